@@ -1,0 +1,1 @@
+"""The derive flow: the registry of methods and the ``make derive`` driver."""

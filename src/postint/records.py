@@ -1,0 +1,56 @@
+"""Derived records: ``generated/derived/<method>.json`` and ``<method>.tex``.
+
+The JSON layout is fixed by ``CONTRACT.md``; every expression is a string that
+``sympy.sympify`` (or :func:`postint.symbols.parse`) reads back.
+"""
+
+from __future__ import annotations
+
+import json
+
+import sympy as sp
+
+from .schemes import DerivedScheme
+
+
+def expr_text(expr) -> str:
+    """The canonical text of an expression: SymPy's ``str``, deterministic."""
+    return sp.sstr(sp.sympify(expr))
+
+
+def matrix_text(m: sp.Matrix) -> list:
+    return [[expr_text(m[i, j]) for j in range(m.shape[1])] for i in range(m.shape[0])]
+
+
+def scheme_record(d: DerivedScheme) -> dict:
+    """The part of a record the derivation engine gives: A, B and the samples (eqs. 10-14, 22-24)."""
+    return {
+        "method": d.name,
+        "description": d.scheme.description,
+        "params": [p.name for p in d.scheme.params],
+        "samples": [expr_text(c) for c in d.samples],
+        "A": matrix_text(d.A),
+        "B": matrix_text(d.B),
+    }
+
+
+def json_text(record: dict) -> str:
+    """One fixed format: sorted keys, two-space indent, LF, final newline."""
+    return json.dumps(record, indent=2, sort_keys=True, ensure_ascii=True) + "\n"
+
+
+def matrix_tex(m: sp.Matrix) -> str:
+    return sp.latex(m, mat_delim="[", mat_str="bmatrix")
+
+
+def scheme_tex(d: DerivedScheme) -> str:
+    """LaTeX of A and B, pasteable into a paper."""
+    lines = [
+        f"% {d.name}: {d.scheme.description}",
+        r"\begin{align}",
+        r"\mathbf{A} &= " + matrix_tex(d.A) + r" \\",
+        r"\mathbf{B} &= " + matrix_tex(d.B) + r" \\",
+        r"\mathbf{r}_n^T &= [" + ", ".join(f"f(t_n + {sp.latex(c)}\\Delta t)" for c in d.samples) + "]",
+        r"\end{align}",
+    ]
+    return "\n".join(lines) + "\n"

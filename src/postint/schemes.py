@@ -1,0 +1,155 @@
+"""The postintegration scheme, eqs. (15)-(21), derived exactly.
+
+``u_{n+1} = u_n + dt v_n + D_n`` and ``v_{n+1} = v_n + V_n`` (eqs. 15-16) with
+
+    D_n = dt**2 * integral_0^1 (1 - s) a(s) ds,   V_n = dt * integral_0^1 a(s) ds
+
+(eqs. 17-18 in the local time ``t = t_n + s*dt``), where the acceleration comes
+from the equation of motion with damping (eq. 4),
+``a(s) = f(s) - 2 xi omega u'(s) - omega**2 u(s)``, ``u`` and ``u'`` from the
+interpolant, each integral by its quadrature rule. The forcing is either
+sampled at the quadrature nodes (PI3, eq. 24) or interpolated linearly from its
+nodal values (the Newmark family, eq. 14). Solving the implicit step for
+``u_{n+1}, v_{n+1}`` gives the time advance scheme ``y_{n+1} = A y_n + B r_n``
+(eqs. 10-11).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from . import symbols as S
+from .interpolants import Interpolant, Nodal
+from .quadrature import Rule
+
+SAMPLED = "sampled"
+INTERPOLATED = "interpolated"
+
+
+@dataclass(frozen=True)
+class Scheme:
+    """One member of the postintegration family: interpolant x quadrature x forcing.
+
+    Parameters
+    ----------
+    name : the method's name, shared by its record, kernel module and tests.
+    interpolant : the displacement interpolant.
+    rule_d, rule_v : quadrature rules for the integrals of eqs. (20) and (21).
+    forcing : ``"sampled"`` (f at the quadrature nodes) or ``"interpolated"``
+        (f linear between its nodal values ``f_n, f_{n+1}``).
+    params : symbols the method keeps free (``beta``, ``gamma`` for newmark).
+    expected : exact values the derivation must reproduce, checked before
+        anything is written (``{"beta": 1/4, "gamma": 1/2}`` for trapezoidal).
+    """
+
+    name: str
+    interpolant: Interpolant
+    rule_d: Rule
+    rule_v: Rule
+    forcing: str = SAMPLED
+    params: tuple = ()
+    expected: dict = field(default_factory=dict)
+    description: str = ""
+
+    def __post_init__(self):
+        if self.forcing not in (SAMPLED, INTERPOLATED):
+            raise ValueError(f"scheme {self.name!r}: forcing must be {SAMPLED!r} or {INTERPOLATED!r}")
+
+    def fingerprint(self) -> str:
+        """A canonical text of every input of the derivation (used for caching)."""
+        return (
+            f"{self.name}|{type(self.interpolant).__name__}|{self.rule_d!r}|{self.rule_v!r}|"
+            f"{self.forcing}|{[p.name for p in self.params]}|{sorted((k, str(v)) for k, v in self.expected.items())}"
+        )
+
+    def samples(self) -> tuple:
+        """Sample fractions of the forcing within a step, exact, sorted (eqs. 14, 24)."""
+        if self.forcing == INTERPOLATED:
+            return (sp.Integer(0), sp.Integer(1))
+        nodes = set()
+        for rule in (self.rule_d, self.rule_v):
+            if rule.exact:
+                raise ValueError(f"scheme {self.name!r}: sampled forcing needs quadrature nodes, not exact integration")
+            nodes.update(sp.nsimplify(c) if c.is_number else c for c in rule.nodes)
+        return tuple(sorted(nodes, key=lambda c: (float(c), sp.srepr(c))))
+
+
+@dataclass
+class DerivedScheme:
+    """The exact result of a derivation: A and B of eqs. (10)-(11) and the samples.
+
+    ``A`` (2 x 2) and ``B`` (2 x len(samples)) are SymPy matrices in
+    ``Omega``, ``dt``, ``xi`` and the method's parameters.
+    """
+
+    scheme: Scheme
+    A: sp.Matrix
+    B: sp.Matrix
+    samples: tuple
+
+    @property
+    def name(self) -> str:
+        return self.scheme.name
+
+
+def forcing_symbols(k: int) -> tuple:
+    return sp.symbols(f"r0:{k}")
+
+
+def to_Omega(expr: sp.Expr) -> sp.Expr:
+    """Write an expression in ``Omega = omega*dt`` and ``dt``, as one cancelled fraction."""
+    return sp.factor_terms(sp.cancel(sp.together(sp.sympify(expr).subs(S.omega, S.Omega / S.dt))))
+
+
+def derive(scheme: Scheme) -> DerivedScheme:
+    """Derive A, B and the sample fractions of a scheme, exactly (eqs. 15-21)."""
+    s, dt, w, xi = S.s, S.dt, S.omega, S.xi
+    un, vn, u1, v1 = sp.symbols("u_n v_n u_n1 v_n1")
+    samples = scheme.samples()
+    r = forcing_symbols(len(samples))
+
+    if scheme.forcing == INTERPOLATED:
+        f0, f1 = r
+        force_at = lambda c: (1 - c) * f0 + c * f1  # noqa: E731 - linear in the nodal forcing
+        a_end = (f0 - 2 * xi * w * vn - w**2 * un, f1 - 2 * xi * w * v1 - w**2 * u1)
+    else:
+        index = {c: i for i, c in enumerate(samples)}
+        fs = sp.Function("f")
+        force_at = fs  # replaced by the sample symbols below
+        a_end = (sp.Integer(0), sp.Integer(0))  # nodal accelerations unknown without f at the ends
+        if samples[0] == 0 and samples[-1] == 1:
+            a_end = (r[0] - 2 * xi * w * vn - w**2 * un, r[-1] - 2 * xi * w * v1 - w**2 * u1)
+
+    nodal = Nodal(un, vn, a_end[0], u1, v1, a_end[1], dt)
+    u_s = scheme.interpolant.displacement(s, nodal)
+    v_s = scheme.interpolant.velocity(s, nodal)
+
+    def acceleration(c):
+        uc, vc = u_s.subs(s, c), v_s.subs(s, c)
+        return force_at(c) - 2 * xi * w * vc - w**2 * uc
+
+    def quad(rule: Rule, kernel):
+        if rule.exact:
+            if scheme.forcing == SAMPLED:
+                raise ValueError(f"scheme {scheme.name!r}: exact integration needs interpolated forcing")
+            return rule.integrate(kernel * acceleration(s), s)
+        return sp.Add(*[wt * kernel.subs(s, c) * acceleration(c) for c, wt in zip(rule.nodes, rule.weights)])
+
+    D = dt**2 * quad(scheme.rule_d, 1 - s)
+    V = dt * quad(scheme.rule_v, sp.Integer(1))
+    if scheme.forcing == SAMPLED:
+        D = D.replace(fs, lambda c: r[index[sp.nsimplify(c) if c.is_number else c]])
+        V = V.replace(fs, lambda c: r[index[sp.nsimplify(c) if c.is_number else c]])
+
+    # eqs. (15)-(16): linear in the unknowns u_{n+1}, v_{n+1}; solve exactly
+    eqs = [sp.expand(u1 - (un + dt * vn + D)), sp.expand(v1 - (vn + V))]
+    M, rhs = sp.linear_eq_to_matrix(eqs, [u1, v1])
+    sol = M.LUsolve(rhs)
+    sol = [sp.together(e) for e in sol]
+
+    inputs = [un, vn]
+    A = sp.Matrix(2, 2, lambda i, j: to_Omega(sp.diff(sol[i], inputs[j])))
+    B = sp.Matrix(2, len(r), lambda i, j: to_Omega(sp.diff(sol[i], r[j])))
+    return DerivedScheme(scheme, A, B, samples)
