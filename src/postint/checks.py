@@ -32,6 +32,21 @@ def static_fixed_point(d: DerivedScheme) -> None:
             )
 
 
+def free_fall(d: DerivedScheme) -> None:
+    """With omega = 0 a constant force F is integrated exactly:
+    ``u = u0 + v0 dt + F dt**2/2``, ``v = v0 + F dt`` (consistency of both rules' weights)."""
+    F = sp.Symbol("F")
+    y0 = sp.Matrix([S.u0, S.v0])
+    exact = sp.Matrix([S.u0 + S.v0 * S.dt + F * S.dt**2 / 2, S.v0 + F * S.dt])
+    A0, B0 = d.A.subs(S.Omega, 0), d.B.subs(S.Omega, 0)
+    residual = A0 * y0 + B0 * sp.ones(d.B.shape[1], 1) * F - exact
+    for i, e in enumerate(residual):
+        if not _zero(e):
+            raise DerivationCheckError(
+                f"{d.name}: with omega = 0 a constant force is not integrated exactly (row {i}: residual {sp.simplify(e)})"
+            )
+
+
 def consistent_identity(d: DerivedScheme) -> None:
     """A tends to the identity as dt tends to 0 (omega fixed)."""
     At = d.A.subs(S.Omega, S.omega * S.dt)
@@ -66,7 +81,7 @@ def expected_parameters(d: DerivedScheme) -> None:
             raise DerivationCheckError(f"{d.name}: derived {key} = {got[key]}, the registry says {want}")
 
 
-ALL_CHECKS = (static_fixed_point, consistent_identity, expected_parameters)
+ALL_CHECKS = (static_fixed_point, free_fall, consistent_identity, expected_parameters)
 
 
 def run_checks(d: DerivedScheme) -> None:

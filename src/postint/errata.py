@@ -34,7 +34,7 @@ ERRATA: tuple[Erratum, ...] = (
             "Sign of gamma*Omega**2. The textbook Newmark step (Hughes 1987, eqs. 9.1.5-9.1.6), "
             "solved independently of the postintegration engine, gives the corrected entry, and so "
             "does the engine. For the trapezoidal rule (beta = 1/4, gamma = 1/2) the printed matrix "
-            "has det A = (4 + 3*Omega**2)/(4 + Omega**2) and spectral radius sqrt(1.48) = 1.2166 at "
+            "has det A = (16 + 24*Omega**2 - 3*Omega**4)/(4 + Omega**2)**2 and spectral radius sqrt(1.48) = 1.2166 at "
             "Omega = 1 (unstable, growing without bound), whereas the corrected one has det A = 1 and "
             "spectral radius 1 for every Omega, as the paper itself states for this unconditionally "
             "stable member; the printed v-row is only first-order consistent for gamma = 1/2."
