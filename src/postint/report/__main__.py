@@ -1,0 +1,31 @@
+"""``python -m postint.report``: what ``make report`` runs."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def main(argv=None) -> int:
+    from . import runner
+    from .scenes import all_scenes
+
+    ap = argparse.ArgumentParser(prog="python -m postint.report", description="Run the report's scenes and write generated/report/.")
+    ap.add_argument("--scene", action="append", default=[], help="run only this scene (repeatable; comma-separated allowed)")
+    ap.add_argument("--force", action="store_true", help="re-run even when a scene's inputs did not change")
+    ap.add_argument("--list", action="store_true", help="list the scenes and exit")
+    ap.add_argument("--out", default=None, help="output folder (default: generated/report/)")
+    args = ap.parse_args(argv)
+
+    if args.list:
+        for sc in sorted(all_scenes(), key=lambda s: (s.order, s.name)):
+            flags = " [sympy]" if sc.needs_sympy else ""
+            print(f"{sc.name:24s} {sc.title}{flags}")
+        return 0
+    names = [n for arg in args.scene for n in arg.split(",") if n]
+    return runner.run(names or None, force=args.force, out_dir=Path(args.out) if args.out else None)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

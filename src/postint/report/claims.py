@@ -1,0 +1,103 @@
+"""claims.json: one entry per checked item of the paper (CONTRACT.md).
+
+Scenes emit claims with :func:`claim`; the runner gathers those of every
+stored scene result with :func:`collect` and writes them with
+:func:`claims_json`. Each claim carries its measured evidence (numbers) in
+``detail`` and, machine-readable, in ``measured``.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+from .scene import STATUSES
+
+#: ids claims.json must cover (CONTRACT.md and issue 5): the equations the
+#: toolkit checks, the tables and the figures. The text's claims come on top.
+REQUIRED_IDS = (
+    *(f"eq{n}" for n in (10, 11, 12, 13, 14, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34)),
+    "table1",
+    "table2",
+    *(f"fig{n}" for n in range(1, 7)),
+)
+
+_ID = re.compile(r"^[a-z][a-z0-9_]*$")
+
+
+def claim(id: str, ok: bool | None, detail: str, measured: dict | None = None, *, erratum: bool = False) -> dict:
+    """A claims.json entry.
+
+    Parameters
+    ----------
+    id : ``eq12``, ``table1``, ``fig3`` or a short snake_case name of a text claim.
+    ok : whether the measurement reproduces the paper.
+    detail : what was compared and the numbers (not adjectives).
+    measured : the numbers, machine-readable (JSON-able).
+    erratum : the paper is wrong here (``detail`` says why, with the evidence);
+        overrides ``ok``.
+    """
+    status = "erratum" if erratum else ("reproduced" if ok else "not-reproduced")
+    out = {"id": id, "status": status, "detail": detail}
+    if measured:
+        out["measured"] = measured
+    validate(out)
+    return out
+
+
+def validate(c: Any, where: str = "claim") -> None:
+    """Raise ValueError/TypeError unless ``c`` is a well-formed claim."""
+    if not isinstance(c, dict):
+        raise TypeError(f"{where}: a claim is a dict, got {type(c).__name__}")
+    for key in ("id", "status", "detail"):
+        if not isinstance(c.get(key), str):
+            raise ValueError(f"{where}: missing or non-string {key!r}")
+    if not _ID.match(c["id"]):
+        raise ValueError(f"{where}: id {c['id']!r} is not a lower-case snake_case name")
+    if c["status"] not in STATUSES:
+        raise ValueError(f"{where}: status {c['status']!r} not in {STATUSES}")
+    extra = set(c) - {"id", "status", "detail", "measured"}
+    if extra:
+        raise ValueError(f"{where}: unknown keys {sorted(extra)}")
+
+
+def _id_key(cid: str):
+    """Natural order: eq9 < eq10, then table, fig, then text claims alphabetically."""
+    m = re.match(r"^(eq|table|fig)(\d+)$", cid)
+    if m:
+        return ({"eq": 0, "table": 1, "fig": 2}[m.group(1)], int(m.group(2)), cid)
+    return (3, 0, cid)
+
+
+def collect(stored: list[tuple[str, dict]]) -> tuple[list[dict], list[str]]:
+    """Claims of all stored results (``[(scene name, stored result)]``), in a
+    fixed order; and the problems found (duplicate ids, malformed claims)."""
+    seen: dict[str, str] = {}
+    out: list[dict] = []
+    problems: list[str] = []
+    for name, res in stored:
+        for i, c in enumerate(res.get("claims", [])):
+            try:
+                validate(c, f"scene {name!r} claim {i}")
+            except (TypeError, ValueError) as exc:
+                problems.append(str(exc))
+                continue
+            if c["id"] in seen:
+                problems.append(f"claim id {c['id']!r} comes from both scene {seen[c['id']]!r} and {name!r}")
+                continue
+            seen[c["id"]] = name
+            out.append(c)
+    out.sort(key=lambda c: _id_key(c["id"]))
+    return out, problems
+
+
+def missing(claims: list[dict]) -> list[str]:
+    """Required ids no claim covers."""
+    have = {c["id"] for c in claims}
+    return [i for i in REQUIRED_IDS if i not in have]
+
+
+def claims_json(claims: list[dict]) -> str:
+    from .store import dumps
+
+    return dumps(claims)

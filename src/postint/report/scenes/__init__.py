@@ -1,0 +1,21 @@
+"""The report's scenes, collected from an explicit, sorted list of modules.
+
+Each module ``postint.report.scenes.<name>`` exposes ``SCENES: list[Scene]``.
+To add a module, add its name to :data:`MODULES` (one line, keep it sorted).
+"""
+
+from __future__ import annotations
+
+import importlib
+
+MODULES = (
+)
+
+
+def all_scenes() -> list:
+    """Every scene of every module in :data:`MODULES`, in module order."""
+    out = []
+    for name in MODULES:
+        mod = importlib.import_module(f"{__name__}.{name}")
+        out.extend(mod.SCENES)
+    return out
