@@ -10,6 +10,7 @@ import importlib
 
 MODULES = (
     "frequency",
+    "section5",
 )
 
 

@@ -1,0 +1,457 @@
+"""Section 5: f = sin(nu t), nu = 1 rad/s, u0 = v0 = 0, dt = T/20, t_f = 20 T, omega = nu/eps.
+
+Figures 3-6 (displacement errors of the trapezoidal rule and PI3 at eps = 0.5,
+0.9, 0.99; both at eps = 0.9; the velocity errors), the exact resonance eps = 1
+that the paper omits, the table of maximum errors and the claims of section 5,
+and the observed orders of convergence. Errors are exact minus numerical
+(section 5); the exact solution is eq. (34), at eps = 1 its limit
+(:func:`postint.exact.sine_response`). Forces are per unit mass: f in m/s**2,
+u in m, v in m/s.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..claims import claim
+from ..markdown import table
+from ..scene import Result, Scene
+
+BOTH = ("trapezoidal", "pi3")
+SECTION5 = {"nu": 1.0, "steps_per_period": 20, "periods": 20}
+PANEL = "abcdefgh"
+
+
+def simulate(ctx, method: str, eps: float, steps_per_period: int | None = None) -> dict:
+    """One section-5 run: the errors (exact - numerical) and their per-period envelopes.
+
+    Returns a dict of arrays: ``t`` (s, shape (n+1,)), ``eu``, ``ev`` (m, m/s),
+    ``ue``, ``ve`` (the exact solution), ``env_u``, ``env_v`` (max |error| over
+    each period, shape (periods,)), ``t_env`` (end of each period, s), and the
+    scalars ``omega``, ``T``, ``dt``.
+    """
+    p = ctx.params
+    nu = p["nu"]
+    spp = steps_per_period or p["steps_per_period"]
+    periods = p["periods"]
+    omega = nu / eps
+    T = 2 * np.pi / omega
+    dt = T / spp
+    n = spp * periods
+    from postint.exact import sine_response
+
+    t, u, v = ctx.kernel(method).integrate(omega, dt, n, lambda s: np.sin(nu * s))
+    t, u, v = np.asarray(t), np.asarray(u), np.asarray(v)
+    ue, ve = sine_response(omega, nu, t)
+    eu, ev = ue - u, ve - v
+    env_u = np.abs(eu[1:]).reshape(periods, spp).max(axis=1)
+    env_v = np.abs(ev[1:]).reshape(periods, spp).max(axis=1)
+    return {
+        "t": t, "eu": eu, "ev": ev, "ue": ue, "ve": ve, "env_u": env_u, "env_v": env_v,
+        "t_env": T * np.arange(1, periods + 1), "omega": omega, "T": T, "dt": dt,
+    }
+
+
+def accumulation_rate(run: dict, key: str = "env_u") -> float:
+    """Least-squares slope of the per-period error envelope against time (m/s or m/s**2)."""
+    return float(np.polyfit(run["t_env"], run[key], 1)[0])
+
+
+def summary(run: dict) -> dict:
+    """The numbers a scene keeps of one run (no history)."""
+    return {
+        "max_abs_error_u": float(np.max(np.abs(run["eu"]))),
+        "max_abs_error_v": float(np.max(np.abs(run["ev"]))),
+        "max_abs_exact_u": float(np.max(np.abs(run["ue"]))),
+        "rate_u": accumulation_rate(run, "env_u"),
+        "growth_u": float(run["env_u"][-1] / run["env_u"][0]),
+        "omega": run["omega"],
+        "T": run["T"],
+        "dt": run["dt"],
+    }
+
+
+def _runs(ctx, methods, eps_list):
+    out, n, i = {}, len(methods) * len(eps_list), 0
+    for m in methods:
+        for e in eps_list:
+            ctx.progress(i, n, f"{m} eps={e}")
+            out[(m, e)] = simulate(ctx, m, e)
+            i += 1
+    ctx.progress(n, n, "done")
+    return out
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.3g}"
+
+
+# ------------------------------------------------------------------ figures 3, 4
+
+
+def _history_figure(ctx, method, runs, eps_list, fignum, quantity="u"):
+    from .. import plots
+
+    fig, axes = plots.figure(len(eps_list), 1, figsize=(7.0, 2.3 * len(eps_list) + 0.6))
+    axes = np.atleast_1d(axes)
+    st = plots.method_style(method)
+    for k, (ax, e) in enumerate(zip(axes, eps_list)):
+        r = runs[(method, e)]
+        ax.plot(r["t"], r["e" + quantity], color=st["color"], linestyle="-", linewidth=1.0, label=st["label"])
+        ax.set_title(f"({PANEL[k]}) ε = {e} (ω = {r['omega']:.4g} rad/s, Δt = T/{ctx.params['steps_per_period']} "
+                     f"= {r['dt']:.4g} s)")
+        ax.set_ylabel("e_u (m)" if quantity == "u" else "e_v (m/s)")
+        ax.legend(loc="upper left")
+        ax.set_xlim(0, r["t"][-1])
+    axes[-1].set_xlabel("t (s)")
+    what = "displacement" if quantity == "u" else "velocity"
+    fig.suptitle(f"Figure {fignum}: {what} error (exact - numerical), {st['label']}\n"
+                 f"f = sin(νt), ν = 1 rad/s, u0 = v0 = 0, t_f = 20T")
+    return fig
+
+
+def run_fig3(ctx):
+    return _single_method_figure(ctx, "trapezoidal", 3)
+
+
+def run_fig4(ctx):
+    return _single_method_figure(ctx, "pi3", 4)
+
+
+def _single_method_figure(ctx, method, fignum):
+    eps_list = ctx.params["eps"]
+    other = "pi3" if method == "trapezoidal" else "trapezoidal"
+    runs = _runs(ctx, (method, other), eps_list)
+    fig = _history_figure(ctx, method, runs, eps_list, fignum)
+    summ = {str(e): summary(runs[(method, e)]) for e in eps_list}
+    data = {}
+    if ctx.wants("max_error"):
+        data["max_error"] = {str(e): summ[str(e)]["max_abs_error_u"] for e in eps_list}
+    if ctx.wants("envelope"):
+        data["envelope"] = {str(e): runs[(method, e)]["env_u"] for e in eps_list}
+    if ctx.wants("rate"):
+        data["rate"] = {str(e): summ[str(e)]["rate_u"] for e in eps_list}
+    rates = [summ[str(e)]["rate_u"] for e in eps_list]
+    growth = [summ[str(e)]["growth_u"] for e in eps_list]
+    grows = all(g > 1 for g in growth)
+    faster = all(a < b for a, b in zip(rates, rates[1:]))
+    rel = [summ[str(e)]["max_abs_error_u"] / summ[str(e)]["max_abs_exact_u"] for e in eps_list]
+    ratios = [float(np.max(np.abs(runs[(other, e)]["eu"]))) / summ[str(e)]["max_abs_error_u"] for e in eps_list]
+    per_eps = "; ".join(
+        f"ε = {e}: max |e_u| = {_fmt(summ[str(e)]['max_abs_error_u'])} m ({rel[k]:.2%} of max |u|), "
+        f"envelope last/first period = {growth[k]:.0f}, accumulation rate {_fmt(rates[k])} m/s"
+        for k, e in enumerate(eps_list)
+    )
+    stem = f"fig{fignum}_{method}_displacement_error"
+    if method == "trapezoidal":
+        c = claim(
+            "fig3", grows and faster,
+            "Trapezoidal rule, displacement error histories: the error accumulates at every ε and faster as "
+            f"resonance is approached (rates increase with ε). {per_eps}. Relative to the response amplitude "
+            "(which grows as 1/(1 - ε²)) the rate is nearly constant.",
+            {"max_error": data.get("max_error"), "rate": dict(zip(map(str, eps_list), rates)),
+             "growth": dict(zip(map(str, eps_list), growth))},
+        )
+        caption = ("Trapezoidal rule: displacement error at ε = " + ", ".join(map(str, eps_list))
+                   + " (Δt = T/20, t_f = 20T). The paper's Figure 3.")
+    else:
+        two = all(r >= 100 for r in ratios[1:])
+        c = claim(
+            "fig4", grows and two,
+            "PI3, displacement error histories: small at ε = 0.5 and accumulating slowly at 0.9 and 0.99. "
+            f"{per_eps}. Trapezoidal max error / PI3 max error = "
+            + ", ".join(f"{r:.0f} (ε = {e})" for r, e in zip(ratios, eps_list)) + " (>= 100 at ε = 0.9, 0.99).",
+            {"max_error": data.get("max_error"), "rate": dict(zip(map(str, eps_list), rates)),
+             "trapezoidal_over_pi3": dict(zip(map(str, eps_list), ratios))},
+        )
+        caption = ("PI3: displacement error at ε = " + ", ".join(map(str, eps_list))
+                   + " (Δt = T/20, t_f = 20T); note the scale, about 600 times below Figure 3. The paper's Figure 4.")
+    return Result(data=data, figures={stem: fig}, claims=[c], captions={stem: caption})
+
+
+# ------------------------------------------------------------------ figures 5, 6
+
+
+def _comparison(ctx, quantity, fignum):
+    from .. import plots
+
+    e = ctx.params["eps_compare"]
+    runs = _runs(ctx, BOTH, [e])
+    key = "e" + quantity
+    unit = "m" if quantity == "u" else "m/s"
+    fig, (a1, a2) = plots.figure(2, 1, figsize=(7.0, 6.0), sharex=True)
+    for m in BOTH:
+        r = runs[(m, e)]
+        st = plots.method_style(m)
+        a1.plot(r["t"], r[key], linewidth=1.0, **st)
+        a2.semilogy(r["t"][1:], np.abs(r[key][1:]), linewidth=0.8, **st)
+    what = "displacement" if quantity == "u" else "velocity"
+    a1.set_ylabel(f"e_{quantity} ({unit})")
+    a1.set_title(f"(a) {what} error, ε = {e}, as in the paper")
+    a2.set_ylabel(f"|e_{quantity}| ({unit})")
+    a2.set_title("(b) the same, magnitude on a log scale")
+    a2.set_xlabel("t (s)")
+    for ax in (a1, a2):
+        ax.legend(loc="upper left")
+        ax.set_xlim(0, runs[(BOTH[0], e)]["t"][-1])
+    fig.suptitle(f"Figure {fignum}: {what} errors (exact - numerical) of the trapezoidal rule and PI3\n"
+                 f"ε = {e}, f = sin(νt), ν = 1 rad/s, Δt = T/{ctx.params['steps_per_period']}, t_f = 20T")
+    mx = {m: float(np.max(np.abs(runs[(m, e)][key]))) for m in BOTH}
+    ratio = mx["trapezoidal"] / mx["pi3"]
+    env = {m: runs[(m, e)]["env_" + quantity] for m in BOTH}
+    env_ratio = env["trapezoidal"] / env["pi3"]
+    data = {}
+    if ctx.wants("max_error"):
+        data["max_error"] = mx
+    if ctx.wants("envelope"):
+        data["envelope"] = env
+    stem = f"fig{fignum}_{what}_errors_eps{str(e).replace('.', '')}"
+    c = claim(
+        f"fig{fignum}", ratio >= 100,
+        f"{what.capitalize()} errors at ε = {e}: max |e_{quantity}| trapezoidal {_fmt(mx['trapezoidal'])} {unit}, "
+        f"PI3 {_fmt(mx['pi3'])} {unit}, ratio {ratio:.0f}; per-period envelope ratio between "
+        f"{env_ratio.min():.0f} and {env_ratio.max():.0f} over the 20 periods.",
+        {"max_error": mx, "ratio": ratio, "envelope_ratio_min": float(env_ratio.min()),
+         "envelope_ratio_max": float(env_ratio.max())},
+    )
+    caption = (f"{what.capitalize()} errors of both methods at ε = {e}: solid PI3, dashed trapezoidal rule "
+               f"(the paper's Figure {fignum}); (b) shows the PI3 error that (a) cannot resolve.")
+    return Result(data=data, figures={stem: fig}, claims=[c], captions={stem: caption})
+
+
+def run_fig5(ctx):
+    return _comparison(ctx, "u", 5)
+
+
+def run_fig6(ctx):
+    return _comparison(ctx, "v", 6)
+
+
+# ------------------------------------------------------------------ eps = 1
+
+
+def run_eps1(ctx):
+    from .. import plots
+
+    runs = _runs(ctx, BOTH, [1.0])
+    r0 = runs[(BOTH[0], 1.0)]
+    fig, axes = plots.figure(3, 1, figsize=(7.0, 8.0), sharex=True)
+    t = r0["t"]
+    axes[0].plot(t, r0["ue"], color="0.55", linewidth=3.0, label="exact, limit of eq. (34)")
+    axes[0].plot(t, t / 2, color="0.5", linewidth=0.8, linestyle=":", label="envelope ±t/2")
+    axes[0].plot(t, -t / 2, color="0.5", linewidth=0.8, linestyle=":")
+    for m in BOTH:
+        r = runs[(m, 1.0)]
+        st = plots.method_style(m)
+        axes[0].plot(t, r["ue"] - r["eu"], linewidth=1.0, **st)
+        axes[1].semilogy(t[1:], np.abs(r["eu"][1:]), linewidth=0.8, **st)
+        axes[2].semilogy(t[1:], np.abs(r["ev"][1:]), linewidth=0.8, **st)
+    axes[0].set_ylabel("u (m)")
+    axes[0].set_title("(a) displacement, ν = ω = 1 rad/s; exact u = (sin t - t cos t)/2 m")
+    axes[1].set_ylabel("|e_u| (m)")
+    axes[1].set_title("(b) displacement error")
+    axes[2].set_ylabel("|e_v| (m/s)")
+    axes[2].set_title("(c) velocity error")
+    axes[2].set_xlabel("t (s)")
+    for ax in axes:
+        ax.legend(loc="upper left", fontsize=8)
+        ax.set_xlim(0, t[-1])
+    fig.suptitle("Exact resonance ε = 1 (not in the paper): Δt = T/20, t_f = 20T")
+    summ = {m: summary(runs[(m, 1.0)]) for m in BOTH}
+    ratio_u = summ["trapezoidal"]["max_abs_error_u"] / summ["pi3"]["max_abs_error_u"]
+    ratio_v = summ["trapezoidal"]["max_abs_error_v"] / summ["pi3"]["max_abs_error_v"]
+    finite = bool(np.all(np.isfinite(r0["ue"])) and np.all(np.isfinite(r0["ve"])))
+    data = {}
+    if ctx.wants("max_error"):
+        data["max_error"] = {m: {"u": summ[m]["max_abs_error_u"], "v": summ[m]["max_abs_error_v"]} for m in BOTH}
+    if ctx.wants("exact_peak"):
+        data["exact_peak"] = summ[BOTH[0]]["max_abs_exact_u"]
+    c = claim(
+        "eps1_exact_resonance", finite and ratio_u >= 100 and ratio_v >= 100,
+        "Not in the paper (extension of section 5 to ε = 1): the exact solution is the limit of eq. (34), "
+        "u = (sin ωt - ωt cos ωt)/(2ω²), growing linearly (max |u| = "
+        f"{_fmt(summ[BOTH[0]]['max_abs_exact_u'])} m over 20T). Max |e_u|: trapezoidal "
+        f"{_fmt(summ['trapezoidal']['max_abs_error_u'])} m, PI3 {_fmt(summ['pi3']['max_abs_error_u'])} m "
+        f"(ratio {ratio_u:.0f}); max |e_v|: trapezoidal {_fmt(summ['trapezoidal']['max_abs_error_v'])} m/s, "
+        f"PI3 {_fmt(summ['pi3']['max_abs_error_v'])} m/s (ratio {ratio_v:.0f}): PI3's advantage holds at resonance.",
+        {"ratio_u": ratio_u, "ratio_v": ratio_v, "max_abs_exact_u": summ[BOTH[0]]["max_abs_exact_u"]},
+    )
+    stem = "eps1_exact_resonance"
+    return Result(data=data, figures={stem: fig}, claims=[c], captions={
+        stem: "Exact resonance ε = 1, which the paper omits: the exact response (limit of eq. 34, computed as such) "
+              "and both methods' errors."})
+
+
+# ------------------------------------------------------------------ section 5 table and claims
+
+
+def run_section5(ctx):
+    eps_list = ctx.params["eps"]
+    runs = _runs(ctx, BOTH, eps_list)
+    summ = {(m, e): summary(runs[(m, e)]) for m in BOTH for e in eps_list}
+    rows = []
+    ratios = {}
+    for e in eps_list:
+        tr, pi = summ[("trapezoidal", e)], summ[("pi3", e)]
+        ru = tr["max_abs_error_u"] / pi["max_abs_error_u"]
+        rv = tr["max_abs_error_v"] / pi["max_abs_error_v"]
+        ratios[str(e)] = {"u": ru, "v": rv}
+        rows.append([
+            f"{e}" + (" (not in the paper)" if e == 1.0 else ""), f"{tr['omega']:.6g}", f"{tr['dt']:.4g}",
+            _fmt(tr["max_abs_exact_u"]), _fmt(tr["max_abs_error_u"]), _fmt(pi["max_abs_error_u"]), f"{ru:.0f}",
+            _fmt(tr["max_abs_error_v"]), _fmt(pi["max_abs_error_v"]), f"{rv:.0f}",
+        ])
+    md = table(
+        ["ε", "ω (rad/s)", "Δt (s)", "max abs u exact (m)", "max abs e_u trap. (m)", "max abs e_u PI3 (m)",
+         "ratio u", "max abs e_v trap. (m/s)", "max abs e_v PI3 (m/s)", "ratio v"],
+        rows,
+    )
+    paper_eps = [e for e in ctx.params["two_orders_eps"]]
+    two_ok = all(ratios[str(e)]["u"] >= 100 and ratios[str(e)]["v"] >= 100 for e in paper_eps)
+    claims = [
+        claim(
+            "errors_two_orders_lower", two_ok,
+            "Section 5 (and the introduction): at ε = 0.9 and 0.99 PI3's errors are at least two orders of magnitude "
+            "below the trapezoidal rule's. Max-error ratios trapezoidal/PI3: "
+            + "; ".join(f"ε = {e}: u {ratios[str(e)]['u']:.0f}, v {ratios[str(e)]['v']:.0f}" for e in eps_list)
+            + " (criterion: >= 100 for u and v at ε = " + ", ".join(map(str, paper_eps)) + ").",
+            {"ratios": ratios},
+        )
+    ]
+    e_in = [e for e in eps_list if e < 1.0]
+    rates = {m: [summ[(m, e)]["rate_u"] for e in e_in] for m in BOTH}
+    growth = {m: [summ[(m, e)]["growth_u"] for e in e_in] for m in BOTH}
+    tr_rates, tr_growth = rates["trapezoidal"], growth["trapezoidal"]
+    ok = all(a < b for a, b in zip(tr_rates, tr_rates[1:])) and all(a < b for a, b in zip(tr_growth, tr_growth[1:]))
+    claims.append(claim(
+        "error_accumulation_faster_near_resonance", ok,
+        "Section 5 (Figure 3): the trapezoidal rule's error accumulation is slow at ε = 0.5 and faster as the "
+        "resonance is approached. Slope of the per-period max |e_u| against t: "
+        + ", ".join(f"{_fmt(r)} m/s (ε = {e})" for r, e in zip(tr_rates, e_in))
+        + "; envelope of the last period over the first: "
+        + ", ".join(f"{g:.0f} (ε = {e})" for g, e in zip(tr_growth, e_in)) + " (criterion: both increase with ε).",
+        {"rate_u": dict(zip(map(str, e_in), tr_rates)), "growth_u": dict(zip(map(str, e_in), tr_growth))},
+    ))
+    slow = {str(e): rates["trapezoidal"][k] / rates["pi3"][k] for k, e in enumerate(e_in)}
+    claims.append(claim(
+        "pi3_error_accumulation_slow", all(slow[str(e)] >= 100 for e in paper_eps),
+        "Section 5 (Figure 4): even at ε = 0.9 and 0.99 PI3's error accumulation is quite slow. Slope of the "
+        "per-period max |e_u| against t, PI3: " + ", ".join(f"{_fmt(r)} m/s (ε = {e})" for r, e in zip(rates["pi3"], e_in))
+        + "; the trapezoidal rule's slope over PI3's: " + ", ".join(f"{slow[str(e)]:.0f} (ε = {e})" for e in e_in)
+        + " (criterion: >= 100 at ε = " + ", ".join(map(str, paper_eps)) + ").",
+        {"rate_u_pi3": dict(zip(map(str, e_in), rates["pi3"])), "trapezoidal_over_pi3": slow},
+    ))
+    # "the velocity error time evolutions are very similar to the displacement error" (trapezoidal)
+    sim = {}
+    for e in eps_list:
+        r = runs[("trapezoidal", e)]
+        corr = float(np.corrcoef(r["env_u"], r["env_v"])[0, 1])
+        scaled = r["env_v"] / (r["omega"] * r["env_u"])
+        sim[str(e)] = {"corr": corr, "min": float(scaled.min()), "max": float(scaled.max())}
+    ok = all(s["corr"] >= 0.99 for s in sim.values())
+    claims.append(claim(
+        "velocity_errors_similar", ok,
+        "Section 5: for the trapezoidal rule the velocity error evolves like the displacement error. Correlation "
+        "of the per-period envelopes of e_v and e_u: "
+        + ", ".join(f"{s['corr']:.4f} (ε = {e})" for e, s in sim.items())
+        + "; envelope of e_v over ω times that of e_u between "
+        + ", ".join(f"{s['min']:.2f}-{s['max']:.2f}" for s in sim.values()) + " (criterion: correlation >= 0.99).",
+        {"similarity": sim},
+    ))
+    data = {}
+    if ctx.wants("max_error"):
+        data["max_error"] = {m: {str(e): {"u": summ[(m, e)]["max_abs_error_u"], "v": summ[(m, e)]["max_abs_error_v"]}
+                                 for e in eps_list} for m in BOTH}
+    if ctx.wants("ratio"):
+        data["ratio"] = ratios
+    if ctx.wants("rate"):
+        data["rate"] = {m: {str(e): summ[(m, e)]["rate_u"] for e in eps_list} for m in BOTH}
+    return Result(data=data, tables={"Section 5: maximum errors over t in [0, 20T] (Δt = T/20, ν = 1 rad/s)": md},
+                  claims=claims)
+
+
+# ------------------------------------------------------------------ convergence
+
+
+def run_convergence(ctx):
+    from .. import plots
+
+    p = ctx.params
+    e = p["eps_compare"]
+    levels = p["steps_per_period_levels"]
+    errs = {m: [] for m in BOTH}
+    n, i = len(BOTH) * len(levels), 0
+    for m in BOTH:
+        for spp in levels:
+            ctx.progress(i, n, f"{m} T/{spp}")
+            r = simulate(ctx, m, e, steps_per_period=spp)
+            errs[m].append(float(np.max(np.abs(r["eu"]))))
+            i += 1
+    ctx.progress(n, n, "done")
+    orders = {m: [float(np.log(a / b) / np.log(l2 / l1))
+                  for a, b, l1, l2 in zip(errs[m], errs[m][1:], levels, levels[1:])] for m in BOTH}
+    fig, ax = plots.figure(figsize=(6.0, 4.4))
+    T = 2 * np.pi * e / p["nu"]
+    dts = T / np.array(levels, dtype=float)
+    for m in BOTH:
+        ax.loglog(dts, errs[m], marker="o", **plots.method_style(m))
+    for m, k in (("pi3", 4), ("trapezoidal", 2)):
+        ref = errs[m][-1] * (dts / dts[-1]) ** k
+        ax.loglog(dts, ref, color="0.5", linewidth=0.8, linestyle=":")
+        ax.annotate(f"slope {k}", (dts[1], ref[1]), textcoords="offset points", xytext=(4, -12), fontsize=8,
+                    color="0.3")
+    ax.set_xlabel("Δt (s)")
+    ax.set_ylabel("max |e_u| over [0, 20T] (m)")
+    ax.set_title(f"Convergence: f = sin(νt), ε = {e}, Δt = T/{levels[0]} ... T/{levels[-1]}")
+    ax.legend(loc="lower right")
+    lte = {}
+    for m in BOTH:
+        try:
+            rec = ctx.record(m)
+            lte[m] = {q: rec["lte_homogeneous"][q]["power"] for q in ("u", "v")}
+        except (FileNotFoundError, KeyError, TypeError):
+            lte[m] = None
+    claims = []
+    for m, want in (("pi3", 4), ("trapezoidal", 2)):
+        last = orders[m][-1]
+        lte_txt = (f"derived LTE of the homogeneous solution O(Δt^{lte[m]['u']}) (u), O(Δt^{lte[m]['v']}) (v)"
+                   if lte[m] else "derived LTE not in the record")
+        lte_ok = lte[m] is not None and lte[m]["u"] == want + 1 and lte[m]["v"] == want + 1
+        cid = "pi3_fourth_order" if m == "pi3" else "trapezoidal_second_order"
+        claims.append(claim(
+            cid, abs(last - want) <= 0.1 and lte_ok,
+            f"Section 4.1: {'PI3 is fourth' if m == 'pi3' else 'Newmark with γ = 1/2 (trapezoidal) is second'} "
+            f"order accurate. {lte_txt}; observed global order of max |e_u| at ε = {e} over [0, 20T] between "
+            f"Δt = T/{levels[0]} and T/{levels[-1]}: " + ", ".join(f"{o:.3f}" for o in orders[m])
+            + f" (criterion: last within 0.1 of {want}).",
+            {"max_error": dict(zip(map(str, levels), errs[m])), "observed_order": orders[m], "lte_power": lte[m]},
+        ))
+    data = {}
+    if ctx.wants("observed_order"):
+        data["observed_order"] = orders
+    if ctx.wants("max_error"):
+        data["max_error"] = {m: dict(zip(map(str, levels), errs[m])) for m in BOTH}
+    stem = "convergence_section5"
+    return Result(data=data, figures={stem: fig}, claims=claims, captions={
+        stem: "Maximum displacement error of the section-5 problem (ε = 0.9, t_f = 20T) against Δt; "
+              "dotted: slopes 4 and 2."})
+
+
+SCENES = [
+    Scene("fig3", "Figure 3: displacement error, trapezoidal rule", BOTH,
+          {**SECTION5, "eps": [0.5, 0.9, 0.99]}, ("max_error", "envelope", "rate"), run_fig3, order=30),
+    Scene("fig4", "Figure 4: displacement error, PI3", BOTH,
+          {**SECTION5, "eps": [0.5, 0.9, 0.99]}, ("max_error", "envelope", "rate"), run_fig4, order=40),
+    Scene("fig5", "Figure 5: displacement errors of both methods, ε = 0.9", BOTH,
+          {**SECTION5, "eps_compare": 0.9}, ("max_error", "envelope"), run_fig5, order=50),
+    Scene("fig6", "Figure 6: velocity errors of both methods, ε = 0.9", BOTH,
+          {**SECTION5, "eps_compare": 0.9}, ("max_error", "envelope"), run_fig6, order=60),
+    Scene("eps1", "Exact resonance ε = 1 (beyond the paper)", BOTH,
+          {**SECTION5}, ("max_error", "exact_peak"), run_eps1, order=65),
+    Scene("section5", "Section 5: maximum errors and the claims of the numerical tests", BOTH,
+          {**SECTION5, "eps": [0.5, 0.9, 0.99, 1.0], "two_orders_eps": [0.9, 0.99]},
+          ("max_error", "ratio", "rate"), run_section5, order=70),
+    Scene("convergence", "Observed order of convergence (section 4.1)", BOTH,
+          {**SECTION5, "eps_compare": 0.9, "steps_per_period_levels": [20, 40, 80, 160]},
+          ("observed_order", "max_error"), run_convergence, order=75),
+]

@@ -1,0 +1,298 @@
+"""Stiff, extreme and long: the robustness cases of issue 7 as one table.
+
+Every case is a function of :mod:`postint.robustness` that measures numbers
+and judges them by a stated criterion; this scene runs them at full size
+(1e6-step free vibration over Omega = 1e-5 ... 1e5, 1e7-step growth from
+``det A != 1``, resonance at eps = 1 and 1 +- 1e-6, damping ratios 0 ... 5,
+dt and loads over hundreds of decades, MDOF models) and lays out one row per
+case and method, pass or fail, with the numbers. A case that raises is a
+failed row carrying the message (the other cases still run).
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..claims import claim
+from ..markdown import table
+from ..scene import Result, Scene
+
+METHODS = ("linear_acceleration", "newmark", "pi3", "trapezoidal")
+#: the Newmark member shown: dissipative (gamma > 1/2, beta = (gamma + 1/2)**2/4),
+#: since the default (beta, gamma) = (1/4, 1/2) is the trapezoidal rule
+NEWMARK = {"beta": 0.3025, "gamma": 0.6}
+
+PARAMS = {
+    "newmark": NEWMARK,
+    "mdof": {"dt": 0.01, "n_steps": 200},
+    "decades": {"n_dof": 10, "decades": 12.0, "per_period": 50, "n_periods": 5.0},
+    "free": {"Omegas": [10.0**k for k in range(-5, 6)], "n_steps": 1_000_000, "chunk": 250_000},
+    "det": {"methods": ["pi3", "trapezoidal"], "Omegas": [1e-3, 2 * math.pi / 20, 10.0], "n_steps": 10_000_000,
+            "chunk": 1_000_000, "dps": 30},
+    "resonance": {"eps": [1 - 1e-6, 1.0, 1 + 1e-6], "per_period": 20, "n_periods": 20},
+    "damping": {"xi": [0.0, 1e-6, 0.05, 1.0, 5.0], "per_period": [40, 80, 160, 320], "n_periods": 2.0},
+    "scale_time": {"Omega": 0.3, "dts": [1e-100, 1e-50, 1e-10, 1.0, 1e10, 1e50, 1e100], "n_steps": 200},
+    "scale_step": {"ratios": [10.0**k for k in (-8, -4, -2, 0, 2, 4, 8, 16, 50, 100, 150)], "n_steps": 1000},
+    "scale_load": {"loads": [1e-200, 1e200], "n_steps": 400},
+}
+
+
+def _g(x, digits: int = 3) -> str:
+    """A number for a table cell."""
+    if x is None:
+        return "-"
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if isinstance(x, int):
+        return str(x)
+    if isinstance(x, float):
+        if math.isnan(x):
+            return "nan"
+        if math.isinf(x):
+            return "inf" if x > 0 else "-inf"
+        return f"{x:.{digits}g}"
+    return str(x)
+
+
+def _clean(obj):
+    """JSON-able and finite: non-finite floats become strings ("inf", "nan")."""
+    if isinstance(obj, dict):
+        return {str(k): _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return _g(obj)
+    return obj
+
+
+def _label(method: str) -> str:
+    if method == "newmark":
+        return f"newmark (beta={NEWMARK['beta']}, gamma={NEWMARK['gamma']})"
+    return method
+
+
+def _params(method: str, p: dict) -> dict:
+    return dict(p["newmark"]) if method == "newmark" else {}
+
+
+def run(ctx) -> Result:
+    from postint import robustness as R
+
+    p = ctx.params
+    kernels = {m: ctx.kernel(m) for m in METHODS}
+    rows = []  # the summary table: case, method, measured, criterion, verdict
+    detail: dict[str, list] = {k: [] for k in ("mdof", "free", "det", "resonance", "damping", "scale")}
+    jobs = []
+
+    def add(case, method, fn, summary, section):
+        jobs.append((case, method, fn, summary, section))
+
+    for m in METHODS:
+        k, mp = kernels[m], _params(m, p)
+        add("MDOF 3-DOF, Rayleigh, vs 40-digit expm", m,
+            lambda k=k, mp=mp: R.mdof_small(k, dt=p["mdof"]["dt"], n_steps=p["mdof"]["n_steps"], **mp),
+            lambda r: f"error u {_g(r['error_u'])}, order {_g(r['order'])}, sum-of-modes {_g(r['sum_of_modes'])}",
+            "mdof")
+        add("MDOF free-free (rigid mode), C matrix", m,
+            lambda k=k, mp=mp: R.mdof_small(k, rigid=True, damping="C", dt=p["mdof"]["dt"],
+                                            n_steps=p["mdof"]["n_steps"], **mp),
+            lambda r: f"error u {_g(r['error_u'])}, order {_g(r['order'])}, sum-of-modes {_g(r['sum_of_modes'])}",
+            "mdof")
+    for m in ("pi3", "trapezoidal"):
+        k = kernels[m]
+        d = p["decades"]
+        add(f"MDOF {d['n_dof']}-DOF chain, stiffness over {d['decades']:g} decades", m,
+            lambda k=k: R.mdof_decades(k, n_dof=d["n_dof"], decades=d["decades"], per_period=d["per_period"],
+                                       n_periods=d["n_periods"]),
+            lambda r: (f"omega {_g(r['omega_min'])} .. {_g(r['omega_max'])} rad/s, Omega {_g(r['Omega_min'])} .. "
+                       f"{_g(r['Omega_max'])}; error u {_g(r['error_u'])} (bound {_g(r['bound_u'])}), "
+                       f"eig rel. error {_g(r['eig_rel_error'])}"),
+            "mdof")
+    for m in METHODS:
+        k, mp = kernels[m], _params(m, p)
+        f = p["free"]
+        add(f"free vibration, Omega 1e-5 .. 1e5, {f['n_steps']:.0e} steps", m,
+            lambda k=k, mp=mp: R.free_vibration(k, Omegas=f["Omegas"], n_steps=f["n_steps"], chunk=f["chunk"], **mp),
+            lambda r: "max drift of u^2+(v/omega)^2 {}; of the invariant {}; non-finite/raised at Omega {}".format(
+                _g(max((x["drift_energy"] for x in r["rows"] if x["drift_energy"] is not None), default=None)),
+                _g(max((x["drift_invariant"] for x in r["rows"] if x["drift_invariant"] is not None), default=None)),
+                ", ".join(_g(x["Omega"]) for x in r["rows"] if not x["finite"]) or "none"),
+            "free")
+    dp = p["det"]
+    for m in dp["methods"]:
+        for Om in dp["Omegas"]:
+            k = kernels[m]
+            add(f"det A - 1 growth, Omega = {_g(Om)}, {dp['n_steps']:.0e} steps", m,
+                lambda k=k, Om=Om: R.det_growth(k, Om, n_steps=dp["n_steps"], chunk=dp["chunk"], dps=dp["dps"]),
+                lambda r: (f"det-1 = {_g(r['det_ulps'])} eps; det^n-1 = {_g(r['predicted'])}; 30-digit A_f^n "
+                           f"{_g(r['growth_exact_Af'])}; kernel {_g(r['growth_kernel'])} (E: {_g(r['growth_kernel_E'])})"),
+                "det")
+    for m in METHODS:
+        k, mp = kernels[m], _params(m, p)
+        rp = p["resonance"]
+        add("resonance eps = 1, 1 +- 1e-6", m,
+            lambda k=k, mp=mp: R.resonance(k, rp["eps"], per_period=rp["per_period"], n_periods=rp["n_periods"], **mp),
+            lambda r: "error u {} (eps=1); reference error {}; continuity {}".format(
+                _g(next(x["error_u"] for x in r["rows"] if x["eps"] == 1.0)),
+                _g(max(x["ref_error_u"] for x in r["rows"])), _g(r["continuity"])),
+            "resonance")
+    for m in METHODS:
+        k, mp = kernels[m], _params(m, p)
+        dmp = p["damping"]
+        for xi in dmp["xi"]:
+            add(f"damping xi = {_g(xi)}", m,
+                lambda k=k, mp=mp, xi=xi: R.damping_case(k, xi, per_period=tuple(dmp["per_period"]),
+                                                         n_periods=dmp["n_periods"], **mp),
+                lambda r: (f"orders {', '.join(_g(o, 3) for o in r['orders'])}; stable {_g(r['stable'])}, "
+                           f"rho max {_g(r['rho_max'], 17)}"),
+                "damping")
+    for m in METHODS:
+        k, mp = kernels[m], _params(m, p)
+        st, ss, sl = p["scale_time"], p["scale_step"], p["scale_load"]
+        add("scale: dt 1e-100 .. 1e100 at fixed Omega, load 1/dt^2", m,
+            lambda k=k, mp=mp: R.scale_time(k, Omega=st["Omega"], dts=st["dts"], n_steps=st["n_steps"], **mp),
+            lambda r: f"max diff from dt = 1: {_g(max(max(x['diff_u'], x['diff_v']) for x in r['rows']))}",
+            "scale")
+        add("scale: dt/T 1e-8 .. 1e150", m,
+            lambda k=k, mp=mp: R.scale_step(k, ratios=ss["ratios"], n_steps=ss["n_steps"], **mp),
+            lambda r: "free drift max {}; not finite at dt/T {}".format(
+                _g(max((x["drift"] for x in r["rows"] if x["drift"] is not None), default=None)),
+                ", ".join(_g(x["ratio"]) for x in r["rows"] if x["outcome"] != "finite") or "none"),
+            "scale")
+        add("scale: loads 1e-200, 1e200", m,
+            lambda k=k, mp=mp: R.scale_load(k, loads=sl["loads"], n_steps=sl["n_steps"], **mp),
+            lambda r: f"max diff of u/L from L = 1: {_g(max(max(x['diff_u'], x['diff_v']) for x in r['rows']))}",
+            "scale")
+
+    results = []
+    for i, (case, method, fn, summary, section) in enumerate(jobs):
+        ctx.progress(i, len(jobs), f"{case} [{method}]")
+        try:
+            r = fn()
+            verdict = "PASS" if r["passed"] else "FAIL"
+            measured = summary(r)
+            crit = r["criterion"]
+        except Exception as exc:  # noqa: BLE001 - a case that raises is a failed row, with the message
+            r = {"error": f"{type(exc).__name__}: {exc}"}
+            verdict, measured, crit = "FAIL", f"raised {type(exc).__name__}: {exc}", "-"
+        rows.append([case, _label(method), measured, crit, verdict])
+        results.append({"case": case, "method": method, "passed": verdict == "PASS", "measured": measured})
+        detail[section].append(_clean(dict(r, case=case)))
+    ctx.progress(len(jobs), len(jobs), "done")
+
+    tables = {}
+    n_pass = sum(r["passed"] for r in results)
+    tables["Robustness cases"] = (
+        f"{n_pass} of {len(results)} cases pass. Sizes: free vibration {p['free']['n_steps']:.0e} steps per Omega, "
+        f"det growth {p['det']['n_steps']:.0e} steps; every reference is independent of the kernels "
+        "(40-digit matrix exponential, mpmath eigenvalues, `postint.exact` checked against 50-digit eq. (34), "
+        "exact rational det of the matrices the kernels apply).\n\n"
+        + table(["case", "method", "measured", "criterion", "verdict"], rows)
+    )
+    tables["Free vibration: drift per Omega"] = _free_table(detail["free"])
+    tables["Growth from det A != 1 in floating point"] = _det_table(detail["det"])
+    tables["Damping: observed orders"] = _damping_table(detail["damping"])
+
+    claims = _claims(results, detail)
+    data = {}
+    if ctx.wants("cases"):
+        data["cases"] = results
+    for key in ("mdof", "free", "det", "resonance", "damping", "scale"):
+        if ctx.wants(key):
+            data[key] = detail[key]
+    return Result(data=data, tables=tables, claims=claims)
+
+
+def _free_table(free: list) -> str:
+    Oms = []
+    for r in free:
+        for x in r.get("rows", []):
+            if x["Omega"] not in Oms:
+                Oms.append(x["Omega"])
+    header = ["method", "quantity"] + [_g(o, 2) for o in Oms]
+    out = []
+    for r in free:
+        if "rows" not in r:
+            continue
+        by = {x["Omega"]: x for x in r["rows"]}
+        m = _label(r["method"])
+        out.append([m, "drift u^2+(v/omega)^2"] + [_g(by[o]["drift_energy"], 2) if o in by else "-" for o in Oms])
+        out.append([m, "drift invariant"] + [_g(by[o]["drift_invariant"], 2) if o in by else "-" for o in Oms])
+        out.append([m, "det A_f - 1 (eps)"] + [_g(by[o]["det_minus_1"] / 2.220446049250313e-16, 2) if o in by
+                                               else "-" for o in Oms])
+    note = ("Largest relative drift over every step of the free vibration from (u, v/omega) = (1, 0.5), "
+            "dt = 1, omega = Omega. The invariant is the quadratic form the method's matrix conserves "
+            "(`robustness.invariant_form`): u^2 + (v/omega)^2 itself for pi3 and the trapezoidal rule, "
+            "u^2 + (v/omega)^2/(1 - Omega^2/12) for the linear acceleration method. '-' : the run did not stay "
+            "finite (the kernel raised).\n\n")
+    return note + table(header, out)
+
+
+def _det_table(det: list) -> str:
+    out = []
+    for r in det:
+        if "det_ulps" not in r:
+            continue
+        out.append([_label(r["method"]), _g(r["Omega"]), _g(r["n_steps"]), _g(r["det_ulps"]), _g(r["predicted"]),
+                    _g(r["growth_exact_Af"]), _g(r["growth_kernel"]), _g(r["growth_kernel_E"]),
+                    _g(r["max_drift_kernel_E"]), _g(r["rounding_walk"])])
+    note = ("A_f: the matrix the kernel applies (read off one step). Its det - 1 is exact (rational arithmetic); "
+            "A^T Q A = det(A) Q holds for every 2x2 matrix, so its invariant form E_Q grows by det^n exactly, "
+            "confirmed by propagating A_f^n in 30 digits; the exact method conserves E = u^2 + (v/omega)^2.\n\n")
+    return note + table(["method", "Omega", "steps", "det A_f - 1 (eps)", "det^n - 1", "30-digit A_f^n (E_Q)",
+                         "kernel E_Q", "kernel E", "max drift E", "kernel - det^n"], out)
+
+
+def _damping_table(damp: list) -> str:
+    out = []
+    for r in damp:
+        if "orders" not in r:
+            continue
+        out.append([_label(r["method"]), _g(r["xi"]), ", ".join(str(n) for n in r["per_period"]),
+                    ", ".join(_g(e, 2) for e in r["errors"]), ", ".join(_g(o, 3) for o in r["orders"]),
+                    _g(r["nominal_order"]), _g(r["stable"]), _g(r["first_unstable_Omega"])])
+    note = ("omega = 1, f = sin(0.7 t), u0 = 1, v0 = 0.5 over two periods; error = max |u - u_exact| / max |u_exact| "
+            "(exact: `postint.exact`, damped). Stability: Jury conditions on A over Omega in [1e-4, 1e4].\n\n")
+    return note + table(["method", "xi", "steps per period", "errors", "observed orders", "nominal", "stable",
+                         "first unstable Omega"], out)
+
+
+def _claims(results: list, detail: dict) -> list:
+    out = []
+    md = [r for r in results if r["case"].startswith("MDOF")]
+    if md:
+        ok = all(r["passed"] for r in md)
+        out.append(claim(
+            "modal_decomposition", ok,
+            "Section 2: with proportional damping the modal decomposition decouples eqs. (1)-(3). "
+            f"solve_modal against the 40-digit matrix exponential of the first-order system: "
+            f"{sum(r['passed'] for r in md)} of {len(md)} MDOF cases pass (order, single-mode sum, decades model).",
+            {"passed": sum(r["passed"] for r in md), "cases": len(md)},
+        ))
+    free = [r for r in detail["free"] if r.get("method") == "pi3" and "rows" in r]
+    if free:
+        drift = max(x["drift_energy"] for x in free[0]["rows"] if x["drift_energy"] is not None)
+        ok = free[0]["passed"]
+        out.append(claim(
+            "pi3_spectral_radius_one",
+            ok,
+            "Section 4.1: PI3 is unconditionally stable with spectral radius 1 for all dt. Free vibration over "
+            f"{free[0]['n_steps']} steps at Omega = 1e-5 ... 1e5: all finite, largest relative drift of "
+            f"u^2 + (v/omega)^2 {drift:.3g} (rounding only; the exact A is a rotation of (u, v/omega)).",
+            {"max_drift": drift, "n_steps": free[0]["n_steps"]},
+        ))
+    return out
+
+
+SCENES = [
+    Scene(
+        name="stiff",
+        title="Stiff, extreme and long: robustness of the kernels",
+        methods=METHODS,
+        params=PARAMS,
+        outputs=("cases", "mdof", "free", "det", "resonance", "damping", "scale"),
+        run=run,
+        order=900,
+        sources=("postint.robustness", "postint.mdof"),
+    )
+]
