@@ -27,17 +27,18 @@ MANIFEST = "MANIFEST.json"
 
 
 def _source_files() -> list[Path]:
+    """Every file of the derive flow: derivations/ and the modules in ``postint.DERIVE_MODULES``
+    (a module that is a package contributes all its files, templates included)."""
     import postint
 
     pkg = Path(postint.__file__).resolve().parent
-    files = sorted((ROOT / "derivations").glob("*.py"))
+    files = list((ROOT / "derivations").glob("*.py"))
     for name in postint.DERIVE_MODULES:
-        p = pkg / (name.replace(".", "/") + ".py")
-        if not p.exists():
-            p = pkg / name.replace(".", "/") / "__init__.py"
-        if p.exists():
-            files.append(p)
-        files += sorted((pkg / name).glob("*.py")) if (pkg / name).is_dir() else []
+        module = pkg / (name + ".py")
+        if module.exists():
+            files.append(module)
+        elif (pkg / name).is_dir():
+            files += [p for p in (pkg / name).rglob("*") if p.is_file() and "__pycache__" not in p.parts]
     return sorted(set(files))
 
 
