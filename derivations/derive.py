@@ -27,18 +27,19 @@ MANIFEST = "MANIFEST.json"
 
 
 def _source_files() -> list[Path]:
-    """Every file of the derive flow: derivations/ and the modules in ``postint.DERIVE_MODULES``
-    (a module that is a package contributes all its files, templates included)."""
+    """Every file of the derive flow: derivations/ and all of ``postint`` except the
+    run-flow modules in ``postint.RUN_MODULES`` (templates included)."""
     import postint
 
     pkg = Path(postint.__file__).resolve().parent
     files = list((ROOT / "derivations").glob("*.py"))
-    for name in postint.DERIVE_MODULES:
-        module = pkg / (name + ".py")
-        if module.exists():
-            files.append(module)
-        elif (pkg / name).is_dir():
-            files += [p for p in (pkg / name).rglob("*") if p.is_file() and "__pycache__" not in p.parts]
+    for p in pkg.rglob("*"):
+        rel = p.relative_to(pkg)
+        if not p.is_file() or "__pycache__" in rel.parts or p.suffix == ".pyc":
+            continue
+        if rel.parts[0] in postint.RUN_MODULES or rel.parts[0].removesuffix(".py") in postint.RUN_MODULES:
+            continue
+        files.append(p)
     return sorted(set(files))
 
 

@@ -9,19 +9,7 @@ this one.
 
 __version__ = "0.1.0"
 
-#: modules of the derive flow; their source is part of every method's
-#: derivation inputs (see ``derivations/derive.py``)
-DERIVE_MODULES = (
-    "symbols",
-    "interpolants",
-    "quadrature",
-    "schemes",
-    "checks",
-    "records",
-    "pipeline",
-    "accuracy",
-    "frequency",
-    "errata",
-    "paper",
-    "codegen",
-)
+#: modules and packages of the run flow (scenes, report, benchmarks, solvers on the
+#: kernels). Everything else in ``postint`` belongs to the derive flow, and its
+#: source is part of every method's derivation inputs (``derivations/derive.py``).
+RUN_MODULES = ("report", "bench", "workprecision", "mdof", "robustness", "exact")
