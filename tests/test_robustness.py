@@ -1,0 +1,227 @@
+"""The robustness cases of issue 7 (postint.robustness), at test sizes.
+
+The report scene runs them at full size (1e6 / 1e7 steps); here the same
+functions run with 2e4-2e5 steps so that the suite stays fast, and the
+references they rely on are themselves checked: the invariant form of A in
+exact arithmetic (SymPy on the derived records), the Chebyshev power formula
+against repeated multiplication, the MDOF matrix-exponential reference against
+a closed form.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import mpmath as mp
+import numpy as np
+import pytest
+
+from postint import exact, robustness as R
+
+pytest.importorskip("postint_kernels.pi3")
+
+ROOT = Path(__file__).resolve().parent.parent
+EPS = np.finfo(float).eps
+ALL = ("pi3", "trapezoidal", "linear_acceleration")
+
+
+# ------------------------------------------------------------ exact facts
+
+
+def _A_exact(method):
+    import sympy as sp
+
+    from postint.symbols import Omega, dt, omega, parse, xi
+
+    rec = json.loads((ROOT / "generated" / "derived" / f"{method}.json").read_text())
+    A = sp.Matrix([[parse(e) for e in row] for row in rec["A"]]).subs(xi, 0)
+    return sp, A, Omega, dt, omega
+
+
+@pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
+def test_A_conserves_u2_plus_v_over_omega_squared_exactly(method):
+    """Issue 7's premise, in exact arithmetic: A^T diag(1, 1/omega^2) A = diag(1, 1/omega^2)."""
+    sp, A, Omega, dt, omega = _A_exact(method)
+    D = sp.diag(1, dt**2 / Omega**2)  # 1/omega**2 with omega = Omega/dt
+    assert sp.simplify(A.T * D * A - D) == sp.zeros(2, 2)
+
+
+def test_linear_acceleration_conserves_another_form():
+    """det A = 1 too, but its invariant is u^2 + (v/omega)^2 / (1 - Omega^2/12), not u^2 + (v/omega)^2."""
+    sp, A, Omega, dt, omega = _A_exact("linear_acceleration")
+    D = sp.diag(1, dt**2 / Omega**2)
+    assert sp.simplify(A.T * D * A - D) != sp.zeros(2, 2)
+    Q = sp.diag(1, dt**2 / (Omega**2 * (1 - Omega**2 / 12)))
+    assert sp.simplify(A.T * Q * A - Q) == sp.zeros(2, 2)
+    assert sp.simplify(A.det() - 1) == 0
+
+
+def test_invariant_form_identity():
+    """A^T Q A = det(A) Q for any 2x2 A, with Q = invariant_form(A) (exact in rationals)."""
+    from fractions import Fraction
+
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        A = rng.normal(size=(2, 2))
+        Q = R.invariant_form(A)
+        F = [[Fraction(float(x)) for x in row] for row in A]
+        (a, b), (c, d) = F
+        QF = [[-c, (a - d) / 2], [(a - d) / 2, b]]  # the form, in rationals
+        # the float form is that rational form rounded (a - d rounds once)
+        np.testing.assert_allclose(Q, np.array(QF, dtype=float), rtol=EPS, atol=0)
+        det = a * d - b * c
+        for i in range(2):
+            for j in range(2):
+                lhs = sum(F[k][i] * QF[k][l] * F[l][j] for k in range(2) for l in range(2))
+                assert lhs == det * QF[i][j]
+
+
+def test_power_formula_against_repeated_multiplication():
+    A = np.array([[0.9, 0.43], [-0.41, 0.88]])
+    y0 = (1.0, -0.5)
+    with mp.workdps(40):
+        u, v = R._power_exact(A, y0, 37, 40)
+        M = mp.matrix([[mp.mpf(float(x)) for x in row] for row in A])
+        y = mp.matrix([mp.mpf(y0[0]), mp.mpf(y0[1])])
+        for _ in range(37):
+            y = M * y
+        assert abs(u - y[0]) < mp.mpf(10) ** -30 and abs(v - y[1]) < mp.mpf(10) ** -30
+
+
+def test_first_order_reference_against_closed_form():
+    """One DOF: M u'' + K u = F sin(nu t) plus initial values, against postint.exact."""
+    M, K = np.array([[2.0]]), np.array([[18.0]])
+    h, n = 0.05, 80
+    u, v = R.first_order_reference(M, K, None, np.array([4.0]), 1.7, np.array([0.3]), np.array([-0.2]), h, n,
+                                   dps=30)
+    t = np.arange(n + 1) * h
+    us, vs = exact.sine_response(3.0, 1.7, t)
+    uh, vh = exact.free_response(3.0, t, 0.3, -0.2)
+    ue, ve = 2.0 * us + uh, 2.0 * vs + vh  # F/m = 2
+    # both are accurate to rounding (30 digits vs a few ulp of postint.exact)
+    np.testing.assert_allclose(u[:, 0], ue, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(v[:, 0], ve, rtol=0, atol=1e-13)
+
+
+def test_used_matrix_is_the_amplification_matrix():
+    """The matrix integrate applies is the one amplification() returns (the same rounding)."""
+    for m in ALL:
+        kern = __import__(f"postint_kernels.{m}", fromlist=["x"])
+        Om = np.array([1e-4, 0.3, 3.0, 1e4])
+        np.testing.assert_array_equal(R.used_matrix(kern, Om, 1.0), kern.amplification(Om, 1.0))
+
+
+# ------------------------------------------------------------- the cases
+
+
+@pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
+def test_free_vibration_energy(method):
+    r = R.free_vibration(method, n_steps=20_000, chunk=7_000)
+    assert r["passed"], r
+    for row in r["rows"]:
+        assert row["finite"]
+        # drift grows like n (det A_f - 1): 20 000 steps x ~2 eps, well below 1e-9
+        assert row["drift_energy"] < 1e-10, row
+
+
+def test_free_vibration_linear_acceleration():
+    """Conditionally stable: finite below Omega = sqrt(12) with its own invariant conserved;
+    above, the run must not silently return inf (the kernel raises)."""
+    r = R.free_vibration("linear_acceleration", Omegas=(1e-3, 0.1, 1.0, 10.0, 1e3), n_steps=5_000, chunk=2_000)
+    assert r["passed"], r
+    rows = {x["Omega"]: x for x in r["rows"]}
+    for om in (1e-3, 0.1, 1.0):
+        assert rows[om]["finite"] and rows[om]["drift_invariant"] < 1e-11
+        # u^2 + (v/omega)^2 is not its invariant: it oscillates by ~ Omega^2/12 relative
+        assert rows[om]["drift_energy"] > om**2 / 24
+    for om in (10.0, 1e3):
+        assert not rows[om]["stable"] and rows[om]["outcome"].startswith("raised")
+
+
+def test_free_vibration_dissipative_newmark_decays():
+    r = R.free_vibration("newmark", Omegas=(0.1, 1.0, 10.0), n_steps=2_000, chunk=1_000, beta=0.3025, gamma=0.6)
+    assert r["passed"]
+    for row in r["rows"]:
+        assert row["finite"] and row["det_minus_1"] < 0  # gamma > 1/2: det A < 1, numerical dissipation
+
+
+@pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
+@pytest.mark.parametrize("Omega", [1e-3, 2 * math.pi / 20, 10.0])
+def test_det_growth(method, Omega):
+    r = R.det_growth(method, Omega, n_steps=200_000, chunk=100_000)
+    assert r["passed"], r
+    # the growth the rounded matrix causes is exactly det^n - 1, confirmed in 30 digits
+    assert abs(r["growth_exact_Af"] - r["predicted"]) <= 1e-12 * max(1.0, abs(r["predicted"])) + 1e-20
+    # the kernels' entries are within ~1 ulp, so det A_f is within a few eps of 1
+    assert abs(r["det_ulps"]) <= 4
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_resonance(method):
+    r = R.resonance(method)
+    assert r["passed"], r
+    for row in r["rows"]:
+        assert row["ref_error_u"] <= 1e-13 and row["ref_error_v"] <= 1e-13
+
+
+def test_resonance_pi3_two_orders_below_trapezoidal():
+    """Section 5's claim at the paper's dt = T/20, at and next to resonance."""
+    p = R.resonance("pi3")
+    t = R.resonance("trapezoidal")
+    for a, b in zip(p["rows"], t["rows"]):
+        assert a["error_u"] * 100 <= b["error_u"], (a, b)
+
+
+@pytest.mark.parametrize("xi", [0.0, 1e-6, 0.05, 1.0, 5.0])
+@pytest.mark.parametrize("method", ALL)
+def test_damping(method, xi):
+    r = R.damping_case(method, xi, per_period=(40, 80, 160))
+    assert r["passed"], r
+    assert r["stable"]
+
+
+def test_damping_newmark_first_order():
+    r = R.damping_case("newmark", 0.05, per_period=(40, 80, 160), beta=0.3025, gamma=0.6)
+    assert r["passed"] and abs(r["order"] - 1) <= 0.3
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_scale_time(method):
+    r = R.scale_time(method, n_steps=100)
+    assert r["passed"], r
+
+
+@pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
+def test_scale_step(method):
+    r = R.scale_step(method, n_steps=200)
+    assert r["passed"], r
+    small = [x for x in r["rows"] if x["ratio"] <= 1e-2]
+    for x in small:
+        # dt <= T/100 over 200 steps: the forced response is accurate (order 2 or 4)
+        assert x["error_forced"] < 1e-2
+
+
+def test_scale_step_unstable_method_never_silently_non_finite():
+    r = R.scale_step("linear_acceleration", n_steps=200)
+    assert r["passed"], r
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_scale_load(method):
+    r = R.scale_load(method, n_steps=200)
+    assert r["passed"], r
+    for x in r["rows"]:
+        assert x["finite"]
+
+
+def test_mdof_cases():
+    for m in ("pi3", "trapezoidal"):
+        assert R.mdof_small(m, n_steps=100)["passed"]
+        assert R.mdof_decades(m, n_dof=5, decades=8.0, n_periods=1.0, dps=30)["passed"]
+
+
+def test_nominal_order_bad_method():
+    with pytest.raises(ValueError, match="method"):
+        R.nominal_order("rk4")
