@@ -1,0 +1,293 @@
+"""Frequency-domain analysis of a time advance scheme (section 4.2, eqs. 25-33).
+
+Following Preumont, the response of ``y_{n+1} = A y_n + B r_n`` (eq. 10) to
+``f(t) = exp(I nu t)`` is ``y_n = H exp(I nu n dt)`` with
+``H = [x I - A]^{-1} B r`` (eqs. 26-27), ``x = exp(I nu dt) = exp(I Omega eps)``,
+``eps = nu/omega`` and ``r`` the forcing samples of one step divided by
+``f(t_n)`` (``[1, x]`` for the Newmark family, ``[1, x**(1/2), x]`` for PI3).
+The exact transfer function is ``H_u* = 1/(omega**2 - nu**2)`` (eq. 25),
+``H_v* = I nu H_u*``.
+
+The denominator of ``|H_u|/|H_u*|`` vanishes where ``det(x I - A) = 0``; cleared
+of denominators this is the resonance polynomial of eqs. (28)-(29). Its root
+``x = exp(I Omega eps)`` with positive argument gives ``eps(Omega)`` of
+eqs. (30)-(31), the principal value ``atan2(b, a)/Omega``, whose Taylor series
+are eqs. (32)-(33).
+
+Everything here is undamped (``xi = 0``), as in the paper.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import sympy as sp
+
+from . import symbols as S
+from .schemes import DerivedScheme
+from .taylor import Taylor
+
+Omega, dt, eps, x = S.Omega, S.dt, S.eps, S.x
+
+
+def per_derivation(fn):
+    """Cache ``fn(d, *args)`` per derived scheme object (``DerivedScheme`` is unhashable).
+
+    The cache holds the scheme object itself, so an ``id`` is never reused for
+    another derivation while its entry lives.
+    """
+    cache: dict = {}
+
+    @functools.wraps(fn)
+    def wrapper(d, *args):
+        key = (id(d), args)
+        hit = cache.get(key)
+        if hit is None or hit[0] is not d:
+            hit = (d, fn(d, *args))
+            cache[key] = hit
+        return hit[1]
+
+    wrapper.cache_clear = cache.clear
+    return wrapper
+
+
+def _undamped(m: sp.Matrix) -> sp.Matrix:
+    return m.subs(S.xi, 0)
+
+
+def _generators(d: DerivedScheme) -> tuple:
+    """Polynomial generators, in a fixed order: x, Omega, then the method's parameters."""
+    return (x, Omega) + tuple(d.scheme.params)
+
+
+def _primitive(expr: sp.Expr, gens: tuple) -> sp.Poly:
+    """The primitive integer polynomial of ``expr``, leading coefficient positive.
+
+    The leading coefficient is taken in the first generator at ``Omega = 0``
+    (for the resonance polynomial: the ``x**2`` coefficient at ``Omega = 0``).
+    """
+    poly = sp.Poly(sp.expand(expr), *gens, domain="ZZ")
+    _, poly = poly.primitive()
+    lead = sp.Poly(poly.as_expr(), gens[0]).LC()
+    lead0 = sp.sympify(lead).subs(Omega, 0)
+    if lead0.is_number and lead0 < 0:
+        poly = -poly
+    return poly
+
+
+@per_derivation
+def _resonance_poly(d: DerivedScheme) -> sp.Poly:
+    A = _undamped(d.A)
+    char = sp.cancel(sp.together(x**2 - A.trace() * x + A.det(method="berkowitz")))
+    num, _ = sp.fraction(char)
+    gens = _generators(d)
+    extra = sorted((str(sy) for sy in num.free_symbols - set(gens)))
+    if extra:
+        raise ValueError(f"{d.name}: resonance polynomial depends on {extra} (dt must cancel)")
+    return _primitive(num, gens)
+
+
+def resonance_polynomial(d: DerivedScheme) -> sp.Expr:
+    """The resonance polynomial of eqs. (28)-(29), in ``x`` and ``Omega``.
+
+    ``det(x I - A)`` (undamped) cleared of its denominator: the primitive
+    integer polynomial whose ``x**2`` coefficient is the common denominator
+    ``d`` of ``A`` (``Omega**4 + 12 Omega**2 + 144`` for PI3, ``Omega**2 + 4``
+    for the trapezoidal rule). For the symbolic Newmark family the
+    coefficients are integer polynomials in ``beta`` and ``gamma`` and the
+    ``x**2`` coefficient is ``2 (1 + beta Omega**2)``, twice the ``d`` of
+    eq. (12), because ``A[1,1]`` carries a factor 1/2.
+
+    Parameters
+    ----------
+    d : the derived scheme (``A`` in ``Omega``, ``dt``, ``xi``, parameters).
+
+    Returns
+    -------
+    sympy.Expr
+        Polynomial in ``x`` (degree 2), ``Omega`` and the method's parameters.
+    """
+    return sp.collect(_resonance_poly(d).as_expr(), x)
+
+
+def _square_root(expr: sp.Expr, gens: tuple) -> tuple:
+    """``sqrt(expr) = s * sqrt(R)`` with every square factor of ``expr`` in ``s``, exactly.
+
+    The sign of ``s`` is chosen positive as ``Omega -> 0+`` (the branch of the
+    paper's eqs. 30-31). Returns ``(s, R)``, polynomials.
+    """
+    const, factors = sp.factor_list(sp.expand(expr), *gens[1:])
+    out, rad = sp.Integer(1), sp.Integer(1)
+    for f, k in factors:
+        out *= f ** (k // 2)
+        rad *= f ** (k % 2)
+    root = sp.sqrt(const)  # a rational times the square root of a square-free integer
+    c_out, c_rad = root.as_coeff_Mul()
+    out, rad = sp.expand(c_out * out), sp.expand(c_rad**2 * rad)
+    # sign: the lowest-order term in Omega of the extracted factor must be positive
+    low = sp.Poly(out, Omega).terms()[-1][1] if out.has(Omega) else out
+    if not low.is_number:
+        raise ValueError(f"cannot fix the sign of the square root factor {out} for small Omega")
+    if low < 0:
+        out = -out
+    return out, rad
+
+
+@per_derivation
+def _eps_parts(d: DerivedScheme) -> tuple:
+    """``(s, R, a)`` with ``b = s sqrt(R)``: the arguments of eqs. (30)-(31) in parts."""
+    P = _resonance_poly(d)
+    gens = _generators(d)
+    c2, c1, c0 = (sp.expand(c) for c in sp.Poly(P.as_expr(), x).all_coeffs())
+    # roots x = (-c1 +- I sqrt(4 c0 c2 - c1**2)) / (2 c2); 2 c2 > 0 drops out of the argument
+    s, R = _square_root(4 * c0 * c2 - c1**2, gens)
+    a = -c1
+    # divide the common integer content (eqs. 30-31 print the reduced arguments)
+    ca = sp.Poly(a, *gens[1:]).primitive()[0]
+    cs = sp.Poly(s, *gens[1:]).primitive()[0]
+    g = sp.gcd(sp.Integer(ca), sp.Integer(cs))
+    return sp.expand(s / g), R, sp.expand(a / g)
+
+
+@per_derivation
+def _eps_args(d: DerivedScheme) -> tuple:
+    s, R, a = _eps_parts(d)
+    return sp.expand(s * sp.sqrt(R)), a
+
+
+def resonance_eps_args(d: DerivedScheme) -> tuple:
+    """The arguments ``(b, a)`` of eqs. (30)-(31): ``eps = atan2(b, a)/Omega``.
+
+    The root ``x = (a + I b)/c`` (``c > 0``) of the resonance polynomial with
+    ``b > 0`` for small ``Omega``; ``b`` is the square root of the
+    discriminant with its square factors taken out, with the sign that is
+    positive as ``Omega -> 0+`` (as the paper does: for PI3
+    ``b = 144 Omega - 12 Omega**3``, negative beyond ``Omega**2 = 12``).
+
+    For the symbolic Newmark family the radical does not simplify:
+    ``b = Omega sqrt(16 + (16 beta - (2 gamma + 1)**2) Omega**2)`` (expanded),
+    ``a = 4 + (4 beta - 2 gamma - 1) Omega**2``; ``b`` is real where the roots
+    are complex (always when ``16 beta >= (2 gamma + 1)**2``), and for
+    ``gamma != 1/2`` the root is off the unit circle, so ``eps`` is the
+    argument of the root over ``Omega`` (the position of the spurious peak),
+    not a real solution of the resonance condition.
+
+    Returns
+    -------
+    (b, a) : tuple of sympy.Expr in ``Omega`` (and the method's parameters).
+    """
+    return _eps_args(d)
+
+
+def resonance_eps(d: DerivedScheme) -> sp.Expr:
+    """``eps(Omega) = atan2(b, a)/Omega`` of eqs. (30)-(31), principal value in (-pi, pi]."""
+    b, a = _eps_args(d)
+    return sp.atan2(b, a) / Omega
+
+
+@per_derivation
+def eps_series(d: DerivedScheme, max_power: int = 16) -> tuple:
+    """Taylor series of ``eps(Omega)`` about 0, eqs. (32)-(33).
+
+    ``eps = 1 + c Omega**p + o(Omega**(p+1))``: ``eps`` is even in ``Omega``
+    (``b`` odd, ``a`` even), so the term after the leading shift is at least
+    ``Omega**(p+2)``; this is checked, not assumed.
+
+    Returns
+    -------
+    (expression, k) : ``1 + c Omega**p`` and ``k = p + 1`` of ``o(Omega**k)``.
+    """
+    s, R, a = _eps_parts(d)
+    for n in range(4, max_power + 3, 2):
+        # atan(b/a)/Omega; a > 0 near 0 so atan2 is atan there
+        b = Taylor.of(s, Omega, n + 1) * Taylor.of(R, Omega, n + 1).sqrt()
+        u = b * Taylor.of(a, Omega, n + 1).inverse()
+        e = u.atan().shift(-1)
+        coeffs = e.coefficients(n)
+        if coeffs[0] != 1:
+            raise ValueError(f"{d.name}: eps(0) = {coeffs[0]}, not 1")
+        lead = next((p for p in range(1, n) if coeffs[p] != 0), None)
+        if lead is not None and lead + 1 < n:
+            if coeffs[lead + 1] != 0:
+                raise ValueError(f"{d.name}: eps has an Omega**{lead + 1} term")
+            return 1 + sp.factor(coeffs[lead]) * Omega**lead, lead + 1
+    raise ValueError(f"{d.name}: no shift of the resonance found up to Omega**{max_power}")
+
+
+# --- transfer functions, eqs. (25)-(27) ---------------------------------------
+
+
+def _sample_lcm(d: DerivedScheme) -> int:
+    return int(sp.ilcm(*[sp.Rational(c).q for c in d.samples]))
+
+
+def transfer_functions(d: DerivedScheme) -> tuple:
+    """``(H_u, H_v)`` of eq. (27), undamped, in ``Omega``, ``eps`` and ``dt``.
+
+    ``x = exp(I Omega eps)``, the samples ``r_j = exp(I Omega eps s_j)``
+    (eqs. 14, 24). Written in ``z = exp(I Omega eps / L)``, ``L`` the common
+    denominator of the sample fractions, the result is a rational function of
+    ``z``; it is returned with ``z`` substituted back.
+
+    Returns
+    -------
+    (H_u, H_v) : sympy.Expr; units s**2 (``H_u``) and s (``H_v``) per unit force.
+    """
+    Hu, Hv, z, L = _transfer_in_z(d)
+    back = sp.exp(sp.I * Omega * eps / L)
+    return Hu.subs(z, back), Hv.subs(z, back)
+
+
+@per_derivation
+def _transfer_in_z(d: DerivedScheme) -> tuple:
+    L = _sample_lcm(d)
+    z = sp.Symbol("z")
+    A, B = _undamped(d.A), _undamped(d.B)
+    r = sp.Matrix([z ** int(c * L) for c in d.samples])
+    M = z**L * sp.eye(2) - A
+    det = sp.cancel(sp.together(M.det(method="berkowitz")))
+    H = M.adjugate() * B * r
+    Hu = sp.factor(sp.cancel(sp.together(H[0] / det)))
+    Hv = sp.factor(sp.cancel(sp.together(H[1] / det)))
+    return Hu, Hv, z, L
+
+
+def exact_transfer_functions() -> tuple:
+    """``(H_u*, H_v*)`` of eq. (25) and ``H_v* = I nu H_u*``, in ``Omega``, ``eps``, ``dt``.
+
+    ``omega = Omega/dt``, ``nu = eps Omega/dt``.
+    """
+    Hu = dt**2 / (Omega**2 * (1 - eps**2))
+    return Hu, sp.I * eps * Omega / dt * Hu
+
+
+def transfer_ratio(d: DerivedScheme) -> sp.Expr:
+    """``H_u / H_u*`` (complex), undamped; its modulus is the ratio of Figs. 1-2.
+
+    A function of ``Omega`` and ``eps`` only (``dt`` cancels).
+    """
+    Hu, _, z, L = _transfer_in_z(d)
+    Hs, _ = exact_transfer_functions()
+    ratio = sp.factor(sp.cancel(Hu / Hs))
+    return ratio.subs(z, sp.exp(sp.I * Omega * eps / L))
+
+
+def transfer_denominator(d: DerivedScheme) -> sp.Expr:
+    """The denominator of ``H_u`` as a polynomial in ``x = z**L`` (the route of section 4.2).
+
+    A second route to the resonance polynomial: it must equal
+    :func:`resonance_polynomial` (which is ``det(x I - A)`` cleared).
+    """
+    Hu, _, z, L = _transfer_in_z(d)
+    _, den = sp.fraction(sp.cancel(Hu))
+    den = sp.expand(den)
+    poly = sp.Poly(den, z)
+    terms = {}
+    for (k,), c in poly.terms():
+        if k % L:
+            raise ValueError(f"{d.name}: denominator of H_u has z**{k}, not a power of x = z**{L}")
+        terms[k // L] = c
+    expr = sp.Add(*[c * x**k for k, c in sorted(terms.items())])
+    gens = _generators(d)
+    expr = expr.subs(dt, 1) if expr.has(dt) else expr  # dt enters as a constant factor only
+    return _primitive(expr, gens).as_expr()
