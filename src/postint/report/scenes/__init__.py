@@ -9,8 +9,11 @@ from __future__ import annotations
 import importlib
 
 MODULES = (
+    "equations",
     "frequency",
     "section5",
+    "stiff",
+    "work_precision",
 )
 
 

@@ -271,14 +271,14 @@ def _claims(results: list, detail: dict) -> list:
         ))
     free = [r for r in detail["free"] if r.get("method") == "pi3" and "rows" in r]
     if free:
-        drift = max(x["drift_energy"] for x in free[0]["rows"] if x["drift_energy"] is not None)
+        drift = max((x["drift_energy"] for x in free[0]["rows"] if x["drift_energy"] is not None), default=None)
         ok = free[0]["passed"]
         out.append(claim(
             "pi3_spectral_radius_one",
             ok,
             "Section 4.1: PI3 is unconditionally stable with spectral radius 1 for all dt. Free vibration over "
             f"{free[0]['n_steps']} steps at Omega = 1e-5 ... 1e5: all finite, largest relative drift of "
-            f"u^2 + (v/omega)^2 {drift:.3g} (rounding only; the exact A is a rotation of (u, v/omega)).",
+            f"u^2 + (v/omega)^2 {_g(drift)} (rounding only; the exact A is a rotation of (u, v/omega)).",
             {"max_drift": drift, "n_steps": free[0]["n_steps"]},
         ))
     return out
