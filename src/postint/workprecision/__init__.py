@@ -1,0 +1,36 @@
+"""Work-precision benchmarks: error against run time (issue 6).
+
+Users choose a method by the accuracy it buys per second of computing. This
+package measures it for the generated kernels (trapezoidal rule, linear
+acceleration, dissipative Newmark, Fox-Goodwin, PI3) and for the solvers
+users would pick instead (``scipy.integrate.solve_ivp`` with DOP853, RK45,
+Radau), on section 5's oscillator, a damped case and a shear building.
+
+- :mod:`.problems`: the problems and their exact solutions (:mod:`postint.exact`).
+- :mod:`.methods`: the methods and how one run of each is prepared.
+- :mod:`.measures`: error norms, wall time, observed order, round-off floor.
+- :mod:`.sweep`: dt and tolerance sweeps, the target-error table, the goal comparison, CSV.
+- :mod:`.plots`: the work-precision and error-against-dt figures.
+- :mod:`.tables`: the markdown tables and the CSV of orders and floors.
+- :mod:`.study`: the whole comparison in one call (used by the scene and the bench).
+
+Used by ``make bench`` (:mod:`postint.bench.work_precision`) and by the
+report scene ``work_precision``. Run flow only: it imports the generated
+kernels, scipy and matplotlib, never SymPy.
+"""
+
+from .measures import Floor, OrderFit, Timing, error_norms, observed_order, roundoff_floor, time_call
+from .methods import IVP_METHODS, KERNEL_METHODS, METHODS, Method, kernel_modules
+from .problems import Problem, section5, shear_building, standard_problems
+from .sweep import (BASELINE, TARGETS, MethodFit, Point, SweepSpec, cost_per_step, csv_text, fits, goal_comparison,
+                    run_sweep, target_table, time_to_target)
+
+#: the modules of this package (a scene's ``sources``: their code is part of its inputs)
+MODULES = tuple(f"{__name__}.{m}" for m in ("measures", "methods", "plots", "problems", "study", "sweep", "tables")) + (__name__,)
+
+__all__ = [
+    "BASELINE", "Floor", "IVP_METHODS", "KERNEL_METHODS", "METHODS", "MODULES", "Method", "MethodFit",
+    "OrderFit", "Point", "Problem", "SweepSpec", "TARGETS", "Timing", "cost_per_step", "csv_text", "error_norms", "fits",
+    "goal_comparison", "kernel_modules", "observed_order", "roundoff_floor", "run_sweep", "section5", "shear_building",
+    "standard_problems", "target_table", "time_call", "time_to_target",
+]

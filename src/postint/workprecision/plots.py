@@ -1,0 +1,170 @@
+"""Figures of the work-precision comparison (report style of :mod:`postint.report.plots`).
+
+- :func:`work_precision_figure`: relative max error against wall time,
+  log-log, one line per method, one panel per problem.
+- :func:`error_dt_figure`: relative max error against dt / T for the
+  fixed-step methods, with the fitted slopes over the fitted range.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from postint.report import plots
+
+from .methods import IVP, KERNEL, METHODS
+from .sweep import TARGETS, MethodFit, Point
+
+#: colour and marker per method: kernels solid with filled markers, solve_ivp dashed with open ones
+STYLE = {
+    "pi3": {"color": "C0", "marker": "o"},
+    "trapezoidal": {"color": "C3", "marker": "s"},
+    "linear_acceleration": {"color": "C2", "marker": "^"},
+    "newmark_dissipative": {"color": "C4", "marker": "v"},
+    "fox_goodwin": {"color": "C1", "marker": "D"},
+    "DOP853": {"color": "k", "marker": "o"},
+    "RK45": {"color": "C7", "marker": "s"},
+    "Radau": {"color": "C5", "marker": "^"},
+}
+
+
+#: short names for the fitted-order legends inside the panels
+SHORT = {"pi3": "PI3", "trapezoidal": "trap.", "linear_acceleration": "lin. acc.",
+         "newmark_dissipative": "Newmark 0.6", "fox_goodwin": "Fox-Goodwin"}
+
+
+def _short(method: str) -> str:
+    return SHORT.get(method, method)
+
+
+def _style(method: str) -> dict:
+    m = METHODS[method]
+    st = dict(STYLE.get(method, {}))
+    st.update(label=m.label, markersize=4, linewidth=1.2)
+    if m.kind == IVP:
+        st.update(linestyle="--", markerfacecolor="none")
+    else:
+        st.update(linestyle="-")
+    return st
+
+
+#: points with a larger error are off the plots (a diverged or unstable run; axes end at this)
+SHOWN = 10.0
+
+
+def _shown(p: Point) -> bool:
+    return p.ok and p.err_max < SHOWN
+
+
+def _sweep_order(pts: list[Point]) -> list[Point]:
+    """Along the sweep, coarse to fine: n_steps ascending (kernels), rtol descending (solve_ivp)."""
+    return sorted(pts, key=lambda p: p.n_steps if METHODS[p.method].kind == KERNEL else -p.setting)
+
+
+def _by(points: list[Point]):
+    problems = list(dict.fromkeys(p.problem for p in points))
+    methods = list(dict.fromkeys(p.method for p in points))
+    return problems, methods
+
+
+def _grid(n: int):
+    ncols = min(3, n)
+    nrows = math.ceil(n / ncols)
+    fig, axes = plots.figure(nrows, ncols, figsize=(3.9 * ncols, 3.3 * nrows + 0.7))
+    axes = np.atleast_1d(axes).reshape(nrows, ncols)
+    flat = list(axes.ravel())
+    for ax in flat[n:]:
+        ax.set_visible(False)
+    return fig, flat[:n]
+
+
+def _legend(fig, axes) -> None:
+    handles, labels = {}, []
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in handles:
+                handles[lab] = h
+                labels.append(lab)
+    fig.legend([handles[lab] for lab in labels], labels, loc="outside lower center", ncols=4, frameon=False)
+
+
+def work_precision_figure(points: list[Point], titles: dict[str, str] | None = None):
+    """Relative max error against wall time per run, log-log, one line per method, one panel per problem.
+
+    Parameters
+    ----------
+    points : the measured runs (:func:`postint.workprecision.sweep.run_sweep`).
+    titles : problem name -> panel title (default: the name).
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    problems, methods = _by(points)
+    fig, axes = _grid(len(problems))
+    for ax, prob in zip(axes, problems):
+        for m in methods:
+            pts = _sweep_order([p for p in points if p.problem == prob and p.method == m and _shown(p)
+                                and math.isfinite(p.seconds)])
+            if pts:
+                ax.loglog([p.seconds for p in pts], [p.err_max for p in pts], **_style(m))
+        for tgt in TARGETS:
+            ax.axhline(tgt, color="0.5", linewidth=0.7, linestyle=":")
+        ax.set_title((titles or {}).get(prob, prob))
+        ax.set_xlabel("wall time per run (s)")
+        ax.set_ylabel("max |u - u_exact| / max |u_exact|")
+        ax.set_ylim(top=min(10.0, ax.get_ylim()[1]))
+    _legend(fig, axes)
+    return fig
+
+
+def error_dt_figure(points: list[Point], method_fits: list[MethodFit], titles: dict[str, str] | None = None,
+                    periods: dict[str, float] | None = None):
+    """Relative max error against dt / T for the fixed-step methods, with the fitted slopes.
+
+    Parameters
+    ----------
+    points : the measured runs.
+    method_fits : :func:`postint.workprecision.sweep.fits` of them; each
+        fitted line is drawn as a pale band over the range it was fitted on,
+        and the fitted orders are listed in the panel's corner.
+    titles : problem name -> panel title.
+    periods : problem name -> the reference period T (s) (default 1: dt in s).
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    problems, methods = _by(points)
+    methods = [m for m in methods if METHODS[m].kind == KERNEL]
+    fig, axes = _grid(len(problems))
+    fit_of = {(f.problem, f.method): f for f in method_fits}
+    for ax, prob in zip(axes, problems):
+        T = (periods or {}).get(prob, 1.0)
+        orders = []
+        for m in methods:
+            pts = sorted((p for p in points if p.problem == prob and p.method == m and _shown(p)), key=lambda p: p.dt)
+            if not pts:
+                continue
+            st = _style(m)
+            f = fit_of.get((prob, m))
+            if f is not None and math.isfinite(f.fit.order):
+                # the fit, as a wide pale band under the points it was fitted on
+                h = np.geomspace(f.fit.dt_min, f.fit.dt_max, 20)
+                ax.loglog(h / T, f.fit.predict(h), color=st["color"], linewidth=6, alpha=0.25,
+                          solid_capstyle="round")
+                orders.append((m, f"{f.fit.order:.2f}"))
+            else:
+                orders.append((m, "-"))
+            ax.loglog([p.dt / T for p in pts], [p.err_max for p in pts], **st)
+        for i, (m, text) in enumerate(orders):
+            ax.text(0.98, 0.03 + 0.075 * i, f"{_short(m)}: {text}", transform=ax.transAxes, ha="right",
+                    va="bottom", fontsize=8, color=STYLE.get(m, {}).get("color", "k"))
+        ax.set_title((titles or {}).get(prob, prob))
+        ax.set_xlabel("dt / T")
+        ax.set_ylabel("max |u - u_exact| / max |u_exact|")
+        ax.set_ylim(top=min(10.0, ax.get_ylim()[1]))
+    _legend(fig, axes)
+    return fig
