@@ -12,6 +12,7 @@ MODULES = (
     "equations",
     "frequency",
     "section5",
+    "stability",
     "stiff",
     "work_precision",
 )

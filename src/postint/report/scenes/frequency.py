@@ -235,3 +235,116 @@ SCENES = [
         order=20,
     ),
 ]
+
+
+# ------------------------------------------------------------------ the resonance shift, eqs. (30)-(33)
+
+
+def _fraction(text):
+    """An exact rational from a record string such as "1/720" (None if it is not a plain rational)."""
+    from fractions import Fraction
+
+    try:
+        return Fraction(str(text).replace(" ", ""))
+    except (ValueError, ZeroDivisionError):
+        return None
+
+
+def run_resonance_shift(ctx):
+    from .. import plots
+
+    p = ctx.params
+    Om = np.geomspace(p["Omega_range"][0], p["Omega_range"][1], p["n"])
+    series = {"pi3": (4, 1 / 720, "eq. (32): Ω⁴/720"), "trapezoidal": (2, 1 / 12, "eq. (33): Ω²/12")}
+    fig, ax = plots.figure(figsize=(6.6, 4.4))
+    below, slopes, coef, lte, rpe, claims = {}, {}, {}, {}, {}, []
+    for i, m in enumerate(METHODS):
+        ctx.progress(i, len(METHODS), m)
+        eps = np.asarray(ctx.kernel(m).resonance_eps(Om), dtype=float)
+        shift = 1.0 - eps
+        # where 0 < eps < 1 holds, from the smallest Omega on
+        good = (eps > 0) & (eps < 1)
+        k = len(good) if good.all() else int(np.argmin(good))
+        below[m] = float(Om[k - 1]) if k > 0 else None
+        small = Om <= p["fit_below"][m]
+        sl, ic = np.polyfit(np.log(Om[small]), np.log(shift[small]), 1)
+        slopes[m] = float(sl)
+        pw, c, lab = series[m]
+        coef[m] = float(shift[0] / Om[0] ** pw)
+        st = plots.method_style(m)
+        ok = good[:k]
+        ax.loglog(Om[:k][ok], shift[:k][ok], **st)
+        ax.loglog(Om, c * Om**pw, color=st["color"], linestyle=":", linewidth=1.0, label=f"series {lab}")
+        rec = ctx.record(m)
+        try:
+            lte[m] = int(rec["lte_homogeneous"]["u"]["power"])
+        except (KeyError, TypeError, ValueError):
+            lte[m] = None
+        try:
+            rpe[m] = {"power": int(rec["rpe"]["power"]), "coefficient": _fraction(rec["rpe"]["coefficient"])}
+        except (KeyError, TypeError, ValueError):
+            rpe[m] = None
+    ctx.progress(len(METHODS), len(METHODS), "done")
+    ax.set_xlabel("Ω = ωΔt (-)")
+    ax.set_ylabel("1 - ε of the spurious resonance (-)")
+    ax.set_title("Shift of the spurious resonance below ε = 1 (kernels' resonance_eps)")
+    ax.legend(loc="lower right")
+    ax.set_xlim(Om[0], Om[-1])
+    ax.axvline(2 * np.sqrt(3.0), color="0.5", linewidth=0.8, linestyle="--")
+    ax.annotate("Ω = 2√3: eq. (30) wraps", (2 * np.sqrt(3.0), 1e-7), textcoords="offset points", xytext=(-4, 0),
+                rotation=90, ha="right", fontsize=8, color="0.3")
+    stem = "resonance_shift"
+    wrap = 2 * np.sqrt(3.0)
+    okb = all(below[m] is not None and below[m] >= p["small_Omega"] for m in METHODS)
+    claims.append(claim(
+        "resonance_below_one", okb,
+        "Section 4.2: the spurious resonance lies at ε < 1 for small ωΔt. Kernels' resonance_eps on "
+        f"{p['n']} values of Ω in [{p['Omega_range'][0]:g}, {p['Omega_range'][1]:g}]: 0 < ε < 1 from the smallest Ω "
+        f"up to Ω = {below['trapezoidal']:.4g} for the trapezoidal rule, up to Ω = {below['pi3']:.4g} for PI3 (beyond "
+        f"2√3 = {wrap:.4f}, where 144Ω - 12Ω³ changes sign, eq. (30)'s principal value of atan2 wraps to ε < 0) "
+        f"(criterion: ε < 1 at least up to Ω = {p['small_Omega']}).",
+        {"eps_below_one_up_to": below},
+    ))
+    okp, parts = True, []
+    for m in METHODS:
+        pw = series[m][0]
+        okm = abs(slopes[m] - pw) < 0.02
+        lte_txt = "the derived record has no LTE (make derive)"
+        okm &= lte[m] is not None
+        if lte[m] is not None:
+            okm &= lte[m] == pw + 1
+            lte_txt = f"LTE O(Δt^{lte[m]}), i.e. order k = {lte[m] - 1} in the paper's ||τ|| <= C Δt^(k+1)"
+        if rpe[m] is not None and rpe[m]["coefficient"] is not None:
+            same = rpe[m]["power"] == pw and abs(float(rpe[m]["coefficient"]) - coef[m]) <= 1e-3 * abs(coef[m])
+            lte_txt += (f"; derived rpe {rpe[m]['coefficient']} Ω^{rpe[m]['power']}, "
+                        + ("the same leading term as the shift" if same else "NOT the shift's leading term"))
+        okp &= okm
+        parts.append(f"{m}: 1 - ε ~ Ω^{slopes[m]:.3f} (fit for Ω <= {p['fit_below'][m]}), (1 - ε)/Ω^{pw} = "
+                     f"{coef[m]:.6g} at Ω = {Om[0]:g}; {lte_txt}")
+    claims.append(claim(
+        "resonance_shift_order_of_lte", okp,
+        "Section 4.2, after eq. (33): the shift of the spurious resonance has the order of the local truncation "
+        "error. Read as the order of accuracy k (the LTE is O(Δt^(k+1)) per step): " + "; ".join(parts)
+        + " (criterion: slope within 0.02 of k and LTE power k + 1).",
+        {"slope": slopes, "coefficient": coef, "lte_power": lte},
+    ))
+    data = {}
+    if ctx.wants("slope"):
+        data["slope"] = slopes
+    if ctx.wants("below_one_up_to"):
+        data["below_one_up_to"] = below
+    return Result(data=data, figures={stem: fig}, claims=claims, captions={
+        stem: "1 - ε of the spurious resonance against Ω (solid: kernels' resonance_eps, eqs. 30-31; dotted: the "
+              "leading terms of eqs. 32-33). PI3's shift is fourth order, the trapezoidal rule's second."})
+
+
+SCENES.append(Scene(
+    name="resonance_shift",
+    title="The shift of the spurious resonance, eqs. (30)-(33)",
+    methods=METHODS,
+    params={"Omega_range": [1e-2, 10.0], "n": 600, "small_Omega": 1.0,
+            "fit_below": {"pi3": 0.1, "trapezoidal": 0.1}},
+    outputs=("slope", "below_one_up_to"),
+    run=run_resonance_shift,
+    order=25,
+))

@@ -1,0 +1,148 @@
+"""Section 4 and 4.1: spectral radius of A, unconditional stability and the Newmark conditions.
+
+Spectral radii are the eigenvalues of the kernels' ``amplification`` (numpy),
+over Omega in [1e-6, 1e6]; the printed eq. (12) is evaluated beside them to
+show its erratum (A[2,2], see ``postint.errata``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..claims import claim
+from ..scene import Result, Scene
+
+
+def rho(A) -> np.ndarray:
+    """Spectral radius of a stack of 2x2 matrices, shape (..., 2, 2) -> (...)."""
+    return np.max(np.abs(np.linalg.eigvals(np.asarray(A))), axis=-1)
+
+
+def eq12_printed(Omega, beta, gamma, dt=1.0):
+    """Eq. (12) as printed (with its A[2,2] sign erratum), d = 1 + beta Omega**2."""
+    d = 1 + beta * Omega**2
+    A = np.empty(np.shape(Omega) + (2, 2))
+    A[..., 0, 0] = 0.5 * (2 - Omega**2 + 2 * Omega**2 * beta) / d
+    A[..., 0, 1] = dt / d
+    A[..., 1, 0] = -(Omega**2) * (-gamma * Omega**2 + 2 + 2 * beta * Omega**2) / (2 * dt) / d
+    A[..., 1, 1] = (gamma * Omega**2 + 1 + Omega**2 * beta) / d
+    return A
+
+
+def run_stability(ctx):
+    from .. import plots
+
+    p = ctx.params
+    Om = np.geomspace(p["Omega_range"][0], p["Omega_range"][1], p["n"])
+    radii = {}
+    for i, m in enumerate(("pi3", "trapezoidal", "linear_acceleration")):
+        ctx.progress(i, 4, m)
+        radii[m] = rho(ctx.kernel(m).amplification(Om, 1.0))
+    printed = rho(eq12_printed(Om, 0.25, 0.5))
+    dev = {m: float(np.max(np.abs(radii[m] - 1.0))) for m in ("pi3", "trapezoidal")}
+    la_bad = Om[radii["linear_acceleration"] > 1 + 1e-12]
+    la_crit = float(la_bad[0]) if len(la_bad) else None
+    claims = []
+    rec_flags = {}
+    for m in ("pi3", "trapezoidal"):
+        try:
+            rec_flags[m] = bool(ctx.record(m)["unconditionally_stable"])
+        except (KeyError, FileNotFoundError):
+            rec_flags[m] = None
+    ok = dev["pi3"] <= p["round_off"] and rec_flags["pi3"] is True
+    claims.append(claim(
+        "pi3_unconditionally_stable", ok,
+        "Section 4.1: PI3 is unconditionally stable with spectral radius 1 for all Δt. max |ρ(A) - 1| over "
+        f"{p['n']} values of Ω in [{p['Omega_range'][0]:g}, {p['Omega_range'][1]:g}] (eigenvalues of the kernel's A): "
+        f"{dev['pi3']:.1e} (criterion {p['round_off']:g}, round-off); derived record unconditionally_stable = "
+        f"{rec_flags['pi3']}. Trapezoidal rule: {dev['trapezoidal']:.1e}, record {rec_flags['trapezoidal']}.",
+        {"max_abs_rho_minus_1": dev, "record_unconditionally_stable": rec_flags},
+    ))
+    # Newmark: 1/2 <= gamma <= 2 beta unconditionally stable; outside, rho > 1 somewhere
+    ctx.progress(3, 4, "newmark")
+    nm = ctx.kernel("newmark")
+    inside, outside = {}, {}
+    for beta, gamma in p["newmark_inside"]:
+        inside[f"beta={beta},gamma={gamma}"] = float(np.max(rho(nm.amplification(Om, 1.0, beta=beta, gamma=gamma))))
+    for beta, gamma in p["newmark_outside"]:
+        outside[f"beta={beta},gamma={gamma}"] = float(np.max(rho(nm.amplification(Om, 1.0, beta=beta, gamma=gamma))))
+    okn = all(v <= 1 + p["round_off"] for v in inside.values()) and all(v > 1 + 1e-6 for v in outside.values())
+    claims.append(claim(
+        "newmark_stability_conditions", okn,
+        "Section 4.1: Newmark methods with 1/2 <= γ <= 2β are unconditionally stable. Max ρ(A) over Ω in "
+        f"[{p['Omega_range'][0]:g}, {p['Omega_range'][1]:g}] from the newmark kernel: inside the region "
+        + ", ".join(f"({k}) {v:.15f}" for k, v in inside.items()) + "; outside "
+        + ", ".join(f"({k}) {v:.4g}" for k, v in outside.items())
+        + " (criterion: <= 1 + 1e-12 inside, > 1 + 1e-6 outside).",
+        {"max_rho_inside": inside, "max_rho_outside": outside},
+    ))
+    # second order for gamma = 1/2 (first order otherwise): free vibration u0 = 1, omega = 1, t in [0, 10]
+    orders = {}
+    for beta, gamma in p["newmark_order"]:
+        errs = []
+        for n in p["order_steps"]:
+            dt = 10.0 / n
+            t, u, v = nm.integrate(1.0, dt, n, np.zeros((n, 2)), u0=1.0, beta=beta, gamma=gamma)
+            errs.append(float(np.max(np.abs(np.asarray(u) - np.cos(np.asarray(t))))))
+        orders[f"beta={beta},gamma={gamma}"] = float(np.log2(errs[-2] / errs[-1]))
+    want = {f"beta={b},gamma={g}": (2 if g == 0.5 else 1) for b, g in p["newmark_order"]}
+    oko = all(abs(orders[k] - want[k]) < 0.1 for k in orders)
+    claims.append(claim(
+        "newmark_second_order_for_gamma_half", oko,
+        "Section 4.1: Newmark methods are second order accurate for γ = 1/2. Observed order of the max displacement "
+        f"error, free vibration ω = 1 rad/s, u0 = 1 m, t in [0, 10] s, between {p['order_steps'][-2]} and "
+        f"{p['order_steps'][-1]} steps: " + ", ".join(f"({k}) {v:.3f}" for k, v in orders.items())
+        + " (criterion: within 0.1 of 2 for γ = 1/2 and of 1 otherwise).",
+        {"observed_order": orders},
+    ))
+    ctx.progress(4, 4, "done")
+
+    fig, ax = plots.figure(figsize=(7.0, 4.4))
+    keep = (Om >= p["plot_range"][0]) & (Om <= p["plot_range"][1])
+    Om, printed = Om[keep], printed[keep]
+    radii = {m: r[keep] for m, r in radii.items()}
+    ax.semilogx(Om, radii["pi3"], linewidth=2.6, **plots.method_style("pi3"))
+    ax.semilogx(Om, radii["trapezoidal"], **plots.method_style("trapezoidal"))
+    ax.semilogx(Om, radii["linear_acceleration"], **plots.method_style("linear_acceleration"))
+    ax.semilogx(Om, printed, color="k", linestyle=":", linewidth=1.4,
+                label="eq. (12) as printed, β = 1/4, γ = 1/2 (erratum)")
+    if la_crit:
+        ax.axvline(2 * np.sqrt(3.0), color="C2", linewidth=0.7, linestyle="--")
+    ax.set_ylim(0.5, 3.0)
+    ax.set_xlim(Om[0], Om[-1])
+    ax.set_xlabel("Ω = ωΔt (-)")
+    ax.set_ylabel("spectral radius ρ(A) (-)")
+    ax.set_title("Spectral radius of the amplification matrix (undamped)")
+    ax.legend(loc="upper left")
+    at1 = float(rho(eq12_printed(np.array([1.0]), 0.25, 0.5))[0])
+    data = {}
+    if ctx.wants("max_abs_rho_minus_1"):
+        data["max_abs_rho_minus_1"] = dev
+    if ctx.wants("printed_eq12_rho_at_1"):
+        data["printed_eq12_rho_at_1"] = at1
+    if ctx.wants("linear_acceleration_critical_Omega"):
+        data["linear_acceleration_critical_Omega"] = la_crit
+    stem = "stability_spectral_radius"
+    return Result(data=data, figures={stem: fig}, claims=claims, captions={
+        stem: "ρ(A) against Ω: PI3 and the trapezoidal rule stay at 1 (they overlap); the linear acceleration method "
+              f"leaves the unit circle at Ω = {la_crit:.4g} (2√3 = {2 * np.sqrt(3):.4f}); eq. (12) as printed would "
+              f"give ρ = {at1:.4f} at Ω = 1 (see the errata)." if la_crit else "ρ(A) against Ω."})
+
+
+SCENES = [
+    Scene(
+        name="stability",
+        title="Stability: spectral radius of A (section 4.1)",
+        methods=("linear_acceleration", "newmark", "pi3", "trapezoidal"),
+        params={
+            "Omega_range": [1e-6, 1e6], "n": 1201, "round_off": 1e-12, "plot_range": [1e-2, 1e3],
+            "newmark_inside": [[0.25, 0.5], [0.3025, 0.6], [0.5, 0.5], [1.0, 0.9]],
+            "newmark_outside": [[0.25, 0.45], [0.2, 0.5], [1 / 6, 0.5]],
+            "newmark_order": [[0.25, 0.5], [0.3, 0.5], [0.3025, 0.6]],
+            "order_steps": [200, 400, 800],
+        },
+        outputs=("max_abs_rho_minus_1", "printed_eq12_rho_at_1", "linear_acceleration_critical_Omega"),
+        run=run_stability,
+        order=80,
+    ),
+]
