@@ -84,8 +84,8 @@ class Scene:
                 raise TypeError(f"scene {self.name!r}: {key} must be a tuple")
         try:
             canonical_json(self.params)
-        except TypeError as exc:
-            raise TypeError(f"scene {self.name!r}: params must be JSON-able ({exc})") from None
+        except (TypeError, ValueError) as exc:  # ValueError: NaN or inf, which JSON cannot hold
+            raise type(exc)(f"scene {self.name!r}: params must be JSON-able ({exc})") from None
 
     @property
     def module(self) -> str:
