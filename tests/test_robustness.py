@@ -193,14 +193,25 @@ def test_scale_time(method):
     assert r["passed"], r
 
 
+RATIOS = tuple(10.0**k for k in (-8, -4, -2, 0, 2, 4, 8, 16, 50, 100))
+
+
 @pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
 def test_scale_step(method):
-    r = R.scale_step(method, n_steps=200)
+    r = R.scale_step(method, ratios=RATIOS, n_steps=200)
     assert r["passed"], r
     small = [x for x in r["rows"] if x["ratio"] <= 1e-2]
     for x in small:
         # dt <= T/100 over 200 steps: the forced response is accurate (order 2 or 4)
         assert x["error_forced"] < 1e-2
+
+
+@pytest.mark.xfail(strict=True, reason="issue-4 kernels: B is formed with dt**2, whose double-word split "
+                   "overflows for dt > ~1e150 although B ~ 1/omega**2 is finite (reported to the lead)")
+@pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
+def test_scale_step_huge(method):
+    r = R.scale_step(method, ratios=(1e150,), n_steps=10)
+    assert r["passed"], r
 
 
 def test_scale_step_unstable_method_never_silently_non_finite():

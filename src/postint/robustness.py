@@ -386,6 +386,11 @@ def used_matrix(kern, omega, dt, *, xi=0.0, **params) -> np.ndarray:
     return A.reshape(np.shape(omega) + (2, 2))
 
 
+def _check_count(name: str, n, least: int) -> None:
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < least:
+        raise ValueError(f"{name} must be an integer >= {least}, got {n!r}")
+
+
 def run_free(kern, omega, dt, n_steps, *, u0, v0, chunk: int = 200_000, xi=0.0, on_chunk=None, **params):
     """Free vibration over ``n_steps`` in chunks (the end state starts the next chunk).
 
@@ -393,6 +398,8 @@ def run_free(kern, omega, dt, n_steps, *, u0, v0, chunk: int = 200_000, xi=0.0, 
     the previous chunk's last). Returns the final ``(u, v)``; kernel errors
     (e.g. on overflow) propagate.
     """
+    _check_count("n_steps", n_steps, 0)
+    _check_count("chunk", chunk, 1)
     w = np.atleast_1d(np.asarray(omega, dtype=float))
     u = np.broadcast_to(np.asarray(u0, dtype=float), w.shape).copy()
     v = np.broadcast_to(np.asarray(v0, dtype=float), w.shape).copy()
@@ -431,7 +438,11 @@ def free_vibration(kern, Omegas=tuple(10.0**k for k in range(-5, 6)), n_steps: i
     """
     kern = _kern(kern)
     method = _name(kern)
+    _check_count("n_steps", n_steps, 0)
+    _check_count("chunk", chunk, 1)
     Om = np.asarray(Omegas, dtype=float)
+    if Om.ndim != 1 or Om.size == 0 or not np.all(np.isfinite(Om)) or np.any(Om <= 0):
+        raise ValueError("Omegas must be a non-empty list of finite values > 0")
     u0 = np.ones_like(Om)
     v0 = 0.5 * Om  # v/omega = 0.5
     A = used_matrix(kern, Om, 1.0, **params)
@@ -561,7 +572,8 @@ def det_growth(kern, Omega: float, n_steps: int = 10_000_000, chunk: int = 500_0
         E_Q under the 30-digit propagation of A_f), ``growth_exact_Af_E`` (the
         same for E), ``growth_kernel`` (E_Q after the kernel's run),
         ``growth_kernel_E`` (E), ``max_drift_kernel_E`` (largest relative change
-        of E over every step), ``passed``, ``criterion``.
+        of E over every step), ``rounding_part`` (kernel growth - det**n + 1: the
+        per-step rounding's share), ``passed``, ``criterion``.
     """
     kern = _kern(kern)
     om = float(Omega)
@@ -592,12 +604,14 @@ def det_growth(kern, Omega: float, n_steps: int = 10_000_000, chunk: int = 500_0
     Ek, EQk = forms(float(uf[0]), float(vf[0]))
     growth_kernel_E = Ek / E0 - 1
     growth_kernel = EQk / EQ0 - 1
-    # the kernel's growth is the rounded matrix's (systematic, det**n - 1) plus a
-    # random walk of per-step rounding, ~ sqrt(n) * a few eps; allow 10x that walk
-    walk = 10 * math.sqrt(n_steps) * EPS
+    # the kernel's growth is the rounded matrix's (det**n - 1, exact) plus the per-step
+    # rounding of u and v. The latter is not a random walk in general: at a rotation
+    # angle near 2 pi p/q the orbit revisits the same q points and their rounding errors
+    # add up coherently, so it is bounded only linearly in n. Judged by the issue's
+    # figure: a drift below 1e-9 per 1e6 steps, i.e. 1e-15 per step, in total
+    rate = DRIFT_TOL / 1e6
     consistent = abs(growth_exact_Q - predicted) <= 1e-12 * max(1.0, abs(predicted)) + 1e-20
-    passed = bool(np.isfinite(growth_kernel) and consistent
-                  and abs(growth_kernel - predicted) <= walk + 0.01 * abs(predicted))
+    passed = bool(np.isfinite(growth_kernel) and consistent and worst[0] <= rate * n_steps)
     return {
         "method": _name(kern),
         "Omega": om,
@@ -610,9 +624,9 @@ def det_growth(kern, Omega: float, n_steps: int = 10_000_000, chunk: int = 500_0
         "growth_kernel": float(growth_kernel),
         "growth_kernel_E": float(growth_kernel_E),
         "max_drift_kernel_E": worst[0],
-        "rounding_walk": float(growth_kernel - predicted),
+        "rounding_part": float(growth_kernel - predicted),
         "passed": passed,
-        "criterion": f"30-digit A_f^n gives det^n; kernel's E_Q growth = det^n - 1 within 10 sqrt(n) eps = {walk:.2g} (+1%)",
+        "criterion": f"30-digit A_f^n gives det^n exactly; drift of E below {rate:g} per step ({rate * n_steps:.2g} in all)",
     }
 
 
@@ -856,7 +870,8 @@ def scale_step(kern, *, ratios=tuple(10.0**k for k in (-8, -4, -2, 0, 2, 4, 8, 1
         row = {"ratio": r, "Omega": dt}
         try:
             t, u, v = kern.integrate(1.0, dt, n_steps, _zero_force, u0=1.0, v0=0.5, **params)
-            e = u**2 + v**2
+            with np.errstate(over="ignore"):  # an unstable method's growth past 1e154: inf is the truth
+                e = u**2 + v**2
             row["finite_free"] = bool(np.all(np.isfinite(u)) and np.all(np.isfinite(v)))
             row["drift"] = float(np.max(np.abs(e - 1.25)) / 1.25)
             t, u, v = kern.integrate(1.0, dt, n_steps, lambda s: np.sin(0.7 * s), **params)
@@ -868,12 +883,12 @@ def scale_step(kern, *, ratios=tuple(10.0**k for k in (-8, -4, -2, 0, 2, 4, 8, 1
             row.update(outcome=f"raised {type(exc).__name__}: {exc}", finite_free=False, finite_forced=False,
                        drift=None, error_forced=None)
         rows.append(row)
-    # energy-conserving methods: every dt finite, energy kept to rounding growing
-    # like sqrt(n) (100 sqrt(n) eps is a 10x margin over a random walk of 10-ulp steps)
-    tol = 100 * math.sqrt(n_steps) * EPS
+    # energy-conserving methods: every dt finite, energy kept to rounding, at the
+    # issue's rate (1e-9 per 1e6 steps) as for the long runs
+    tol = DRIFT_TOL / 1e6 * n_steps
     if conserving:
         passed = all(r["outcome"] == "finite" and r["drift"] <= tol for r in rows)
-        crit = f"finite for every dt; energy drift <= 100 sqrt(n) eps = {tol:.2g}"
+        crit = f"finite for every dt; energy drift <= 1e-15 per step = {tol:.2g}"
     else:
         passed = all(r["outcome"] == "finite" or r["outcome"].startswith("raised") for r in rows)
         crit = "finite, or a raised error (never a silent inf/NaN)"

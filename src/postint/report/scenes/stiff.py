@@ -235,7 +235,7 @@ def _det_table(det: list) -> str:
             continue
         out.append([_label(r["method"]), _g(r["Omega"]), _g(r["n_steps"]), _g(r["det_ulps"]), _g(r["predicted"]),
                     _g(r["growth_exact_Af"]), _g(r["growth_kernel"]), _g(r["growth_kernel_E"]),
-                    _g(r["max_drift_kernel_E"]), _g(r["rounding_walk"])])
+                    _g(r["max_drift_kernel_E"]), _g(r["rounding_part"])])
     note = ("A_f: the matrix the kernel applies (read off one step). Its det - 1 is exact (rational arithmetic); "
             "A^T Q A = det(A) Q holds for every 2x2 matrix, so its invariant form E_Q grows by det^n exactly, "
             "confirmed by propagating A_f^n in 30 digits; the exact method conserves E = u^2 + (v/omega)^2.\n\n")
