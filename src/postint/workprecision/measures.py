@@ -209,7 +209,7 @@ def observed_order(
     err_max: float = 1e-2,
     floor_margin: float = 1e2,
     min_points: int = 3,
-    slope_tol: float = 0.15,
+    slope_tol: float = 0.1,
     gain: float = 2.0,
 ) -> OrderFit:
     """The observed convergence order of a dt sweep, fitted on its asymptotic range.
@@ -217,12 +217,13 @@ def observed_order(
     Admissible points have an error below ``err_max`` (coarser points are not
     asymptotic: relative errors of order one saturate), and, if the sweep
     reached its round-off floor (:func:`roundoff_floor`), are coarser than the
-    floor with an error above ``floor_margin`` times it (so that round-off
-    contributes under 1/``floor_margin`` of the error). The fit starts from
-    the ``min_points`` finest admissible points (the most asymptotic ones) and
-    extends to coarser points while the slope from each new point to its
-    finer neighbour stays within ``slope_tol`` of the fitted order (beyond
-    that the next error term still shows: the point is pre-asymptotic).
+    floor with an error above ``floor_margin`` times it. Among the windows of
+    consecutive admissible points, the asymptotic range is the longest one
+    (the finest of equally long ones) in which every local slope (between
+    neighbours) is within ``slope_tol`` of the window's least-squares slope:
+    coarser points where the next error term still shows, and finer ones
+    where round-off starts to flatten the curve before the floor, bend the
+    local slopes away and fall outside it.
 
     Parameters
     ----------
@@ -237,7 +238,7 @@ def observed_order(
     Returns
     -------
     OrderFit
-        ``order`` NaN when fewer than ``min_points`` points are admissible.
+        ``order`` NaN when no window of ``min_points`` admissible points qualifies.
     """
     h = np.asarray(dt, dtype=float)
     e = np.asarray(err, dtype=float)
@@ -251,20 +252,23 @@ def observed_order(
         k = good[i_floor]
         keep &= (np.arange(len(e)) < k) & (e > floor_margin * e[k])
     idx = np.nonzero(keep)[0]
-    # the finest contiguous run of admissible points (a diverged point breaks it)
-    while len(idx) > 1 and idx[-1] - idx[0] != len(idx) - 1:
-        gaps = np.nonzero(np.diff(idx) != 1)[0]
-        idx = idx[gaps[-1] + 1:]
+    # the longest contiguous run of admissible points (a diverged point breaks a run)
+    if len(idx):
+        runs = np.split(idx, np.nonzero(np.diff(idx) != 1)[0] + 1)
+        idx = max(reversed(runs), key=len)  # the finest of equally long runs
     if len(idx) < min_points:
         return OrderFit(math.nan, math.nan, math.nan, math.nan, int(len(idx)))
     x, y = np.log10(h[idx]), np.log10(e[idx])
-    j = len(x) - min_points  # the fit uses x[j:]
-    p, c = np.polyfit(x[j:], y[j:], 1)
-    while j > 0:
-        local = (y[j] - y[j - 1]) / (x[j] - x[j - 1])
-        if abs(local - p) > slope_tol:
-            break
-        j -= 1
-        p, c = np.polyfit(x[j:], y[j:], 1)
-    x = x[j:]
+    local = np.diff(y) / np.diff(x)
+    best = None  # (length, start, p, c)
+    for i in range(len(x)):
+        for j in range(i + min_points, len(x) + 1):
+            p, c = np.polyfit(x[i:j], y[i:j], 1)
+            if np.all(np.abs(local[i:j - 1] - p) <= slope_tol):
+                if best is None or (j - i, i) >= (best[0], best[1]):
+                    best = (j - i, i, p, c)
+    if best is None:
+        return OrderFit(math.nan, math.nan, math.nan, math.nan, 0)
+    n, i, p, c = best
+    x = x[i:i + n]
     return OrderFit(float(p), float(c), float(10 ** x.min()), float(10 ** x.max()), int(len(x)))

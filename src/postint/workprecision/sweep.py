@@ -39,8 +39,8 @@ class SweepSpec:
     rtols : solve_ivp settings, descending.
     rtol_min : per solve_ivp method, the tightest rtol it runs (Radau's cost
         grows steeply: its points below this cost seconds each).
-    max_steps : kernel runs with more steps are skipped (memory: the output
-        and the load samples grow with n_steps * n_dof).
+    max_steps : kernel runs with ``n_steps * n_dof`` above this are skipped
+        (memory: the output and the load samples grow with it).
     budget : seconds of timing repeats per point (beyond the first run).
     min_repeats, max_repeats : bounds on the timed batches per point beyond
         its first run (which is timed too, after the method's warm-up; with
@@ -171,7 +171,7 @@ def settings(problem: Problem, method: Method, spec: SweepSpec) -> list:
         out = []
         for m in spec.steps_per_period:
             n = problem.n_steps(m)
-            if n <= spec.max_steps and n not in out:
+            if n * problem.n_dof <= spec.max_steps and n not in out:
                 out.append(n)
         return out
     lo = spec.rtol_min.get(method.name, 0.0)

@@ -84,10 +84,10 @@ def orders_table(fits: list[MethodFit], titles: dict, periods: dict) -> str:
                  else f"not reached (at {f.floor_n_steps} steps: {f.floor_error:.2g})")
         body.append([titles.get(f.problem, f.problem), METHODS[f.method].label, number(f.fit.order), rng, floor])
     return table(["problem", "method", "observed order", "fitted on dt/T", "round-off floor"], body) + (
-        "\nOrder: least-squares slope of log(max error) against log(dt) on the asymptotic range (from the finest "
-        "points above 100x the floor, extended to coarser ones while each local slope stays within 0.15 of the "
-        "fit). Floor: where refining dt stops reducing the error (the coarsest dt within 2x of the sweep's least "
-        "error, if a finer dt follows it).\n")
+        "\nOrder: least-squares slope of log(max error) against log(dt) on the asymptotic range: the longest run of "
+        "consecutive points (error below 1e-2, above 100x the round-off floor) whose local slopes all stay within "
+        "0.1 of the fit. Floor: where refining dt stops reducing the error (the coarsest dt within 2x of the "
+        "sweep's least error, if a finer dt follows it).\n")
 
 
 def fits_csv(fits: list[MethodFit], periods: dict) -> str:

@@ -1,0 +1,102 @@
+"""Error against run time (issue 6): the full work-precision sweep, bigger than the report scene's.
+
+Half-octave dt sweeps up to 2**23 steps (the round-off floors show), tolerance
+sweeps at two per decade down to 1e-13, more timing repeats. Writes the CSV,
+the markdown tables and the two figures to ``generated/bench/`` (or ``--out``)
+and prints the tables and the goal: PI3 through ``postint_kernels`` against
+DOP853 at 1e-6 relative max error on section 5's eps = 0.9 problem over
+t_f = 20 T, measured side by side in this run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+DESCRIPTION = "error against run time: kernels (dt sweep) and solve_ivp (tolerance sweep), goal PI3 vs DOP853"
+
+OUT = Path(__file__).resolve().parents[3] / "generated" / "bench"
+
+
+def study(quick: bool = False):
+    """The bench's :class:`postint.workprecision.study.Study` (``quick``: the report scene's smaller one)."""
+    from postint import workprecision as wp
+    from postint.workprecision.study import Study
+
+    if quick:
+        from postint.report.scenes.work_precision import STUDY
+
+        return STUDY
+    return Study(
+        problems=tuple(p.spec for p in wp.standard_problems()),
+        methods=tuple(m.name for m in wp.KERNEL_METHODS + wp.IVP_METHODS),
+        sweep=wp.SweepSpec(
+            steps_per_period=tuple(round(4 * 2 ** (k / 2)) for k in range(35)),  # 4 ... 2**19
+            rtols=tuple(10.0 ** (-k / 2) for k in range(6, 27)),  # 1e-3 ... 1e-13
+            rtol_min={"RK45": 1e-11, "Radau": 1e-9},  # Radau at 1e-9 takes seconds per run already
+            max_steps=2**23,
+            budget=0.2,
+            min_repeats=1,
+            max_repeats=7,
+        ),
+        goal={"problem": wp.section5(0.9).spec, "target": 1e-6, "fast": "pi3", "reference": "DOP853",
+              "ratio": 100.0},
+        cost={"problem": wp.section5(0.9).spec, "methods": ["trapezoidal", "pi3"], "n_steps": 2**22},
+    )
+
+
+def main(argv=None) -> int:
+    """Run the work-precision benchmark; 0 on success (whatever the goal's outcome: it is reported)."""
+    p = argparse.ArgumentParser(prog="python -m postint.bench work_precision", description=DESCRIPTION)
+    p.add_argument("--quick", action="store_true", help="the report scene's smaller sweep")
+    p.add_argument("--out", type=Path, default=OUT, help=f"output folder (default {OUT})")
+    p.add_argument("--problem", action="append", help="only these problems (by name, e.g. eps0.9; repeatable)")
+    args, _ = p.parse_known_args(argv)  # the dispatcher passes the same extra arguments to every benchmark
+
+    from dataclasses import replace
+
+    from postint.report import plots, store
+    from postint.workprecision import plots as wplots
+    from postint.workprecision import study as st
+    from postint.workprecision.problems import from_spec
+
+    s = study(args.quick)
+    if args.problem:
+        chosen = tuple(spec for spec in s.problems if from_spec(spec).name in args.problem)
+        if not chosen:
+            names = ", ".join(from_spec(spec).name for spec in s.problems)
+            print(f"work_precision: no problem named {', '.join(args.problem)}; known: {names}", file=sys.stderr)
+            return 2
+        s = replace(s, problems=chosen)
+
+    def progress(i, n, msg):
+        print(f"  [{100 * i // max(n, 1):3d}%] {msg}", flush=True)
+
+    out = st.run_study(s, progress=progress)
+    md = st.markdown_tables(s, out)
+    text = "# Error against run time (make bench)\n\n" + "".join(f"## {h}\n\n{t}\n" for h, t in md.items())
+    text += "![work precision](work_precision.png)\n\n![error against dt](work_precision_dt.png)\n"
+    args.out.mkdir(parents=True, exist_ok=True)
+    for name, content in st.csv_files(out).items():
+        store.write_text(args.out / name, content)
+    store.write_text(args.out / "work_precision.md", text)
+    for stem, fig in (("work_precision", wplots.work_precision_figure(out.points, out.titles)),
+                      ("work_precision_dt", wplots.error_dt_figure(out.points, out.fits, out.titles, out.periods))):
+        store.write_bytes(args.out / f"{stem}.png", plots.png_bytes(fig))
+        plots.close(fig)
+    print()
+    print(text)
+    if out.goal is not None:
+        g, goal = s.goal, out.goal
+        verdict = "met" if goal["ratio"] >= g["ratio"] else "NOT met"
+        print(f"GOAL: {g['reference']} / {g['fast']} = {goal['ratio']:.0f} at {g['target']:g} "
+              f"(required {g['ratio']:g}: {verdict}); {g['fast']} {goal[g['fast']]['seconds'] * 1e6:.0f} µs at "
+              f"{goal[g['fast']]['setting']} steps, {g['reference']} {goal[g['reference']]['seconds'] * 1e3:.1f} ms at "
+              f"rtol {goal[g['reference']]['setting']:.2g}")
+    print(f"written: {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
