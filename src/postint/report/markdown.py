@@ -10,12 +10,16 @@ from .claims import missing
 
 TITLE = 'Reproduction of "Spurious resonances in numerical time integration methods for linear dynamics"'
 
-_BADGE = {"reproduced": "reproduced", "erratum": "**erratum**", "not-reproduced": "**NOT reproduced**"}
+_BADGE = {"reproduced": "reproduced", "erratum": "ERRATUM", "not-reproduced": "NOT REPRODUCED"}
 
 
 def cell(text) -> str:
-    """Text safe inside a markdown table cell."""
-    return str(text).replace("\\", "\\\\").replace("|", "\\|").replace("\r", "").replace("\n", "<br>")
+    """Text safe inside a markdown table cell: ``|`` escaped, newlines as ``<br>``, and
+    ``*`` escaped outside ``$...$`` math (``Omega**2`` must not turn bold)."""
+    parts = str(text).replace("\r", "").split("$")
+    for i in range(0, len(parts), 2):  # outside math
+        parts[i] = parts[i].replace("*", "\\*")
+    return "$".join(parts).replace("|", "\\|").replace("\n", "<br>")
 
 
 def table(header: list[str], rows: list[list]) -> str:

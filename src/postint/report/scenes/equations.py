@@ -66,6 +66,14 @@ def _expr_txt(e) -> str:
     return sp.sstr(e)
 
 
+def _order(var: str, p) -> str:
+    """``Δt^5`` as markdown math; empty when there is no order."""
+    if p is None:
+        return ""
+    sym = "\\Delta t" if var == "Δt" else "\\Omega"
+    return "$" + sym + "^{" + str(p) + "}$"
+
+
 def _tex(e) -> str:
     sp, _, _ = _sp()
     return "$" + sp.latex(e) + "$"
@@ -105,15 +113,15 @@ def run_tables(ctx):
             if dc is None:
                 ok[tab] = False
                 missing[tab].append(f"{key}{'.' + q if q else ''}")
-                rows[tab].append([label, "(not in the record)", "", _tex(pc), f"{var}^{pp}" if pp else "", "missing"])
+                rows[tab].append([label, "(not in the record)", "", _tex(pc), _order(var, pp), "missing"])
                 continue
             same_c = _is_zero(dc - pc)
             # a zero coefficient has no order (Table 1 prints none for adr)
             same_p = (pp is None and same_c and pc == 0) or dp == pp
             match = same_c and same_p
             ok[tab] &= match
-            rows[tab].append([label, _tex(dc), f"{var}^{dp}" if dp is not None else "", _tex(pc),
-                              f"{var}^{pp}" if pp else "", "yes" if match else "**no**"])
+            rows[tab].append([label, _tex(dc), _order(var, dp), _tex(pc),
+                              _order(var, pp), "yes" if match else "**no**"])
             measured[f"{tab}.{label}"] = {"derived": [_expr_txt(dc), dp], "printed": [_expr_txt(pc), pp]}
     tables = {
         "Table 1: PI3, accuracy of the homogeneous solution (derived | paper)": table(
@@ -140,7 +148,7 @@ def run_tables(ctx):
                        ("lte_particular", "v"), ("adr", None), ("rpe", None)):
             c, p = _lte_entry(r, key, q)
             var = "Ω" if key in ("adr", "rpe") else "Δt"
-            cells.append("(missing)" if c is None else (_tex(c) + (f" {var}^{p}" if p is not None else "")))
+            cells.append("(missing)" if c is None else (_tex(c) + (" " + _order(var, p) if p is not None else "")))
         other_rows.append(cells)
     tables["The same measures for the Newmark members (derived; not in the paper)"] = table(
         ["method", "LTE u (hom.)", "LTE v (hom.)", "LTE u (part.)", "LTE v (part.)", "adr", "rpe"], other_rows)
