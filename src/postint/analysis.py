@@ -1,15 +1,195 @@
-"""Accuracy and frequency-domain analysis of a derived scheme (issue 3).
+"""Accuracy and frequency-domain analysis of a derived scheme: the record keys (issue 3).
 
-Placeholder until issue 3 lands: ``analyse`` returns the record keys of
-CONTRACT.md beyond A, B and samples; ``tex`` their LaTeX.
+``analyse(d)`` returns the keys of ``generated/derived/<method>.json`` beyond
+``A``, ``B`` and ``samples`` (CONTRACT.md), computed exactly by
+:mod:`postint.accuracy` (section 4, Tables 1-2) and :mod:`postint.frequency`
+(eqs. 25-33); ``tex(d, results)`` their LaTeX. Every expression is written
+with :func:`postint.records.expr_text` (``sympy.sstr``), deterministic.
+
+Contract keys: ``unconditionally_stable``, ``lte_homogeneous``,
+``lte_particular``, ``adr``, ``rpe``, ``resonance_polynomial``,
+``resonance_eps``, ``eps_series``. Extra keys:
+
+``order``
+    the order of accuracy ``k``, ``tau = O(dt**(k+1))`` (generic parameters).
+``order_conditions``
+    methods with parameters: ``[{"order": k, "solutions": [{param: value}]}]``,
+    up to the first order no parameter choice reaches (Newmark: order 2 iff
+    ``gamma = 1/2``, order 3 never).
+``stability_conditions``, ``stability_conditions_exact``
+    the parameter conditions (Schur-Cohn on eqs. 28-29) for unconditional
+    stability, and whether they are necessary as well as sufficient.
+``stability_limit``
+    the largest ``Omega`` with ``rho(A) <= 1`` (``"oo"`` if unconditional;
+    ``null`` for a method with parameters).
+``spectral_radius``, ``spectral_radius_infinity``
+    ``rho(A)`` (undamped) in ``Omega`` and its limit as ``Omega -> oo``.
+``adr_damped``, ``rpe_damped``
+    leading terms in ``Omega`` of ``xibar - xi`` and ``Tbar_d/T_d - 1`` for
+    ``0 <= xi < 1``, coefficients in ``xi``.
+``resonance_eps_args``
+    ``{"b": ..., "a": ...}`` with ``eps = atan2(b, a)/Omega``.
+``resonance_shift``
+    the leading term of ``1 - eps`` (the remark after eq. 33).
+``transfer``
+    ``{"H_u": ..., "H_v": ..., "ratio": ...}`` of eq. (27) and ``H_u/H_u*``
+    (eq. 25), undamped, in ``Omega``, ``eps``, ``dt`` (``eps = nu/omega``,
+    which ``postint.symbols.parse`` reads).
 """
 
 from __future__ import annotations
 
+import sympy as sp
+
+from . import accuracy, frequency
+from . import symbols as S
+from .records import expr_text
+
+#: the keys CONTRACT.md fixes, in the order they are documented
+CONTRACT_KEYS = (
+    "unconditionally_stable",
+    "lte_homogeneous",
+    "lte_particular",
+    "adr",
+    "rpe",
+    "resonance_polynomial",
+    "resonance_eps",
+    "eps_series",
+)
+
+
+def _term(coeff, power) -> dict:
+    return {"coefficient": expr_text(coeff), "power": None if power is None else int(power)}
+
+
+def _lte(entry: dict) -> dict:
+    return {q: _term(*entry[q]) for q in ("u", "v")}
+
 
 def analyse(d) -> dict:
-    return {}
+    """The accuracy and frequency-domain record of one derived scheme.
+
+    Parameters
+    ----------
+    d : postint.schemes.DerivedScheme
+
+    Returns
+    -------
+    dict
+        JSON-ready (strings, ints, bools, None): the contract keys and the
+        extra keys listed in the module docstring.
+    """
+    stab = accuracy.stability(d)
+    hom, part = accuracy.lte_homogeneous(d), accuracy.lte_particular(d)
+    order = accuracy.order_of_accuracy(d)
+    b, a = frequency.resonance_eps_args(d)
+    series, k = frequency.eps_series(d)
+    shift = sp.expand(1 - series)
+    shift_power = int(sp.Poly(shift, S.Omega).monoms()[-1][0])
+    shift_coeff = sp.factor(shift / S.Omega**shift_power)
+    Hu, Hv = frequency.transfer_functions(d)
+    out = {
+        "unconditionally_stable": bool(stab["unconditionally_stable"]),
+        "lte_homogeneous": _lte(hom),
+        "lte_particular": _lte(part),
+        "adr": _term(*accuracy.adr(d)),
+        "rpe": _term(*accuracy.rpe(d)),
+        "resonance_polynomial": expr_text(frequency.resonance_polynomial(d)),
+        "resonance_eps": expr_text(frequency.resonance_eps(d)),
+        "eps_series": {"expression": expr_text(series), "order": int(k)},
+        # extra keys
+        "order": int(order),
+        "stability_conditions": [expr_text(c) for c in stab["conditions"]],
+        "stability_conditions_exact": bool(stab["exact"]),
+        "stability_limit": None if stab["stability_limit"] is None else expr_text(stab["stability_limit"]),
+        "spectral_radius": expr_text(stab["spectral_radius"]),
+        "spectral_radius_infinity": expr_text(stab["spectral_radius_infinity"]),
+        "adr_damped": _term(*accuracy.adr_damped(d)),
+        "rpe_damped": _term(*accuracy.rpe_damped(d)),
+        "resonance_eps_args": {"b": expr_text(b), "a": expr_text(a)},
+        "resonance_shift": _term(shift_coeff, shift_power),
+        "transfer": {
+            "H_u": expr_text(Hu),
+            "H_v": expr_text(Hv),
+            "ratio": expr_text(frequency.transfer_ratio(d)),
+        },
+    }
+    if d.scheme.params:
+        out["order_conditions"] = [
+            {"order": int(kk), "solutions": [{p.name: expr_text(v) for p, v in sol.items()} for sol in sols]}
+            for kk, sols in accuracy.order_conditions(d)
+        ]
+    return out
+
+
+# --- LaTeX ---------------------------------------------------------------------
 
 
 def tex(d, results: dict) -> str:
-    return ""
+    """LaTeX of the results: Tables 1-2 in the paper's layout, eqs. (28)-(33), stability.
+
+    Parameters
+    ----------
+    d : the derived scheme; results : the dict :func:`analyse` returned.
+    """
+    r = results
+    L = sp.latex
+    DT, OM = r"\Delta t", r"\Omega"
+
+    def cell(entry, var):
+        c = L(S.parse(entry["coefficient"]))
+        p = "" if entry["power"] is None else f"${var}^{{{entry['power']}}}$"
+        return f"${c}$ & {p}"
+
+    lines = [
+        f"% {d.name}: accuracy of the homogeneous solution (Table 1)",
+        r"\begin{tabular}{lll}",
+        r" & Coefficient & Order \\ \hline",
+        f"Displacement & {cell(r['lte_homogeneous']['u'], DT)} \\\\",
+        f"Velocity & {cell(r['lte_homogeneous']['v'], DT)} \\\\",
+        f"adr & {cell(r['adr'], OM)} \\\\",
+        f"rpe & {cell(r['rpe'], OM)} \\\\",
+        r"\end{tabular}",
+        "",
+        f"% {d.name}: local truncation error of the particular solution, f = exp(i nu t) (Table 2)",
+        r"\begin{tabular}{lll}",
+        r" & Coefficient & Order \\ \hline",
+        f"Displacement & {cell(r['lte_particular']['u'], DT)} \\\\",
+        f"Velocity & {cell(r['lte_particular']['v'], DT)} \\\\",
+        r"\end{tabular}",
+        "",
+        f"% {d.name}: damped counterparts (0 <= xi < 1): xibar - xi and Tbar_d/T_d - 1",
+        r"\begin{align}",
+        r"\bar\xi - \xi &\approx " + L(S.parse(r["adr_damped"]["coefficient"])) + rf"\,\Omega^{{{r['adr_damped']['power']}}} \\",
+        r"\bar T_d/T_d - 1 &\approx " + L(S.parse(r["rpe_damped"]["coefficient"])) + rf"\,\Omega^{{{r['rpe_damped']['power']}}}",
+        r"\end{align}",
+        "",
+        f"% {d.name}: spurious resonance (eqs. 28-33), x = exp(i Omega eps)",
+        r"\begin{align}",
+        L(S.parse(r["resonance_polynomial"])) + r" &= 0 \\",
+        r"\varepsilon &= \frac{1}{\Omega}\arctan\left(" + L(S.parse(r["resonance_eps_args"]["b"])) + ", "
+        + L(S.parse(r["resonance_eps_args"]["a"])) + r"\right) \\",
+        r"\varepsilon &= " + L(S.parse(r["eps_series"]["expression"])) + rf" + o(\Omega^{{{r['eps_series']['order']}}})",
+        r"\end{align}",
+        "",
+        f"% {d.name}: stability (undamped) and order",
+        r"\begin{align}",
+        r"\rho(\mathbf{A}) &= " + L(S.parse(r["spectral_radius"])) + r" \\",
+        r"\lim_{\Omega\to\infty}\rho(\mathbf{A}) &= " + L(S.parse(r["spectral_radius_infinity"])),
+        r"\end{align}",
+        f"% unconditionally stable: {'yes' if r['unconditionally_stable'] else 'no'}"
+        + (f"; stable for Omega <= {r['stability_limit']}" if r["stability_limit"] not in (None, "oo") else "")
+        + f"; order of accuracy {r['order']}",
+    ]
+    if r["stability_conditions"]:
+        conds = r", \quad ".join(L(S.parse(c)) for c in r["stability_conditions"])
+        lines += [
+            "% unconditionally stable iff (Schur-Cohn conditions on eqs. 28-29):",
+            r"\begin{equation}",
+            conds,
+            r"\end{equation}",
+        ]
+    for oc in r.get("order_conditions", []):
+        sols = "; ".join(", ".join(f"{k} = {v}" for k, v in s.items()) or "any" for s in oc["solutions"]) or "none"
+        lines.append(f"% order {oc['order']}: {sols}")
+    return "\n".join(lines) + "\n"

@@ -25,7 +25,7 @@ import sympy as sp
 
 from . import symbols as S
 from .schemes import DerivedScheme
-from .taylor import Taylor
+from .taylor import Taylor, coefficient_field
 
 Omega, dt, eps, x = S.Omega, S.dt, S.eps, S.x
 
@@ -198,12 +198,13 @@ def eps_series(d: DerivedScheme, max_power: int = 16) -> tuple:
     (expression, k) : ``1 + c Omega**p`` and ``k = p + 1`` of ``o(Omega**k)``.
     """
     s, R, a = _eps_parts(d)
+    K = coefficient_field(*d.scheme.params)
     for n in range(4, max_power + 3, 2):
         # atan(b/a)/Omega; a > 0 near 0 so atan2 is atan there
-        b = Taylor.of(s, Omega, n + 1) * Taylor.of(R, Omega, n + 1).sqrt()
-        u = b * Taylor.of(a, Omega, n + 1).inverse()
+        b = Taylor.of(s, Omega, n + 1, K) * Taylor.of(R, Omega, n + 1, K).sqrt()
+        u = b * Taylor.of(a, Omega, n + 1, K).inverse()
         e = u.atan().shift(-1)
-        coeffs = e.coefficients(n)
+        coeffs = [e.expr(k) for k in range(n)]
         if coeffs[0] != 1:
             raise ValueError(f"{d.name}: eps(0) = {coeffs[0]}, not 1")
         lead = next((p for p in range(1, n) if coeffs[p] != 0), None)

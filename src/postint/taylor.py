@@ -3,9 +3,13 @@
 The accuracy measures (local truncation errors, adr, rpe, the shift of the
 resonance) are leading terms of Taylor series of rational functions composed
 with ``exp``, ``sin``, ``cos``, ``atan``, ``log`` and ``sqrt``. ``sympy.series``
-gets them, but slowly (seconds per entry with symbolic coefficients); this
-does the same arithmetic on coefficient lists, which keeps ``make derive``
-within its budget. Coefficients are kept canonical with ``sympy.cancel``.
+gets them, but slowly (seconds per entry with symbolic coefficients), and
+``sympy.cancel`` on expression trees is not much faster. Here the
+coefficients live in a field of rational functions over ``QQ``
+(``sympy.polys.fields.FracField``), whose arithmetic is sparse-polynomial
+arithmetic with gcds, so every coefficient is canonical and a zero test is
+exact. Radicals and ``I`` are not field elements: callers substitute them
+away first (e.g. ``nu = -I*kappa`` for the forcing ``exp(I nu t)``).
 """
 
 from __future__ import annotations
@@ -13,26 +17,28 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.polys.fields import FracField
 
 
-def _canon(c) -> sp.Expr:
-    c = sp.sympify(c)
-    if c.is_Rational:
-        return c
-    return sp.cancel(sp.expand(c))
+def coefficient_field(*symbols: sp.Symbol) -> FracField:
+    """The field ``QQ(symbols)`` of the coefficients, generators sorted by name."""
+    gens = sorted(set(symbols), key=lambda s: s.name)
+    return FracField(tuple(gens), sp.QQ)
 
 
 @dataclass(frozen=True)
 class Taylor:
     """``sum(c[k] * t**(val + k) for k in range(len(c))) + O(t**(val + len(c)))``.
 
-    ``val`` may be negative (Laurent series). The series is known up to, not
-    including, the absolute order ``val + len(c)`` (:attr:`prec`).
+    ``c`` are elements of the field ``K``; ``val`` may be negative (Laurent
+    series). The series is known up to, not including, the absolute order
+    ``val + len(c)`` (:attr:`prec`).
     """
 
     t: sp.Symbol
     val: int
     c: tuple
+    K: FracField
 
     @property
     def prec(self) -> int:
@@ -41,52 +47,52 @@ class Taylor:
     # --- construction -------------------------------------------------------
 
     @classmethod
-    def of(cls, expr, t: sp.Symbol, prec: int) -> "Taylor":
+    def of(cls, expr, t: sp.Symbol, prec: int, K: FracField) -> "Taylor":
         """The series of a rational function of ``t`` up to ``O(t**prec)``."""
         expr = sp.cancel(sp.together(sp.sympify(expr)))
         num, den = sp.fraction(expr)
         pn, pd = sp.Poly(num, t), sp.Poly(den, t)
         if pn.is_zero:
-            return cls(t, prec, ())
+            return cls(t, prec, (), K)
         vn = min(m[0] for m in pn.monoms())
         vd = min(m[0] for m in pd.monoms())
         val = vn - vd
-        n = max(prec - val, 0)
-        nc = [_canon(pn.coeff_monomial(t ** (vn + k))) for k in range(n)]
-        dc = [_canon(pd.coeff_monomial(t ** (vd + k))) for k in range(n)]
-        return cls(t, val, tuple(nc)) * cls(t, 0, tuple(dc)).inverse()
+        n = prec - val
+        if n <= 0:
+            return cls(t, prec, (), K)  # nothing known below O(t**prec)
+        nc = tuple(K.from_expr(pn.coeff_monomial(t ** (vn + k))) for k in range(n))
+        dc = tuple(K.from_expr(pd.coeff_monomial(t ** (vd + k))) for k in range(n))
+        return cls(t, val, nc, K) * cls(t, 0, dc, K).inverse()
 
     @classmethod
-    def const(cls, value, t: sp.Symbol, prec: int) -> "Taylor":
-        return cls(t, 0, tuple([_canon(value)] + [sp.Integer(0)] * (prec - 1)))
+    def from_coefficients(cls, coeffs, t: sp.Symbol, K: FracField, val: int = 0) -> "Taylor":
+        """From SymPy coefficients of ``t**val, t**(val+1), ...``."""
+        return cls(t, val, tuple(K.from_expr(sp.sympify(c)) for c in coeffs), K)
 
-    @classmethod
-    def from_function(cls, coeff, t: sp.Symbol, prec: int) -> "Taylor":
-        """``sum(coeff(k) t**k)`` for ``k < prec``."""
-        return cls(t, 0, tuple(_canon(coeff(k)) for k in range(prec)))
+    def const(self, value, prec: int | None = None) -> "Taylor":
+        """The constant ``value`` in this series' variable and field."""
+        prec = self.prec if prec is None else prec
+        value = value if not isinstance(value, (int, sp.Basic)) else self.K.from_expr(sp.sympify(value))
+        return Taylor(self.t, 0, tuple([value] + [self.K.zero] * (prec - 1)), self.K)
 
     # --- access -------------------------------------------------------------
 
-    def coefficients(self, prec: int | None = None) -> list:
-        """Coefficients of ``t**0 .. t**(prec-1)`` (the series must be known that far)."""
-        prec = self.prec if prec is None else prec
-        if prec > self.prec:
-            raise ValueError(f"series known to O(t**{self.prec}), asked for {prec}")
-        if self.val < 0 and any(c != 0 for c in self.c[: -self.val]):
-            raise ValueError("series has negative powers")
-        return [self.coeff(k) for k in range(prec)]
-
-    def coeff(self, k: int) -> sp.Expr:
+    def coeff(self, k: int):
+        """The field element multiplying ``t**k``."""
         if k >= self.prec:
             raise ValueError(f"coefficient of t**{k} unknown (series known to O(t**{self.prec}))")
         i = k - self.val
-        return self.c[i] if i >= 0 else sp.Integer(0)
+        return self.c[i] if i >= 0 else self.K.zero
+
+    def expr(self, k: int) -> sp.Expr:
+        """The coefficient of ``t**k`` as a SymPy expression."""
+        return self.coeff(k).as_expr()
 
     def leading(self):
-        """``(coefficient, power)`` of the first nonzero term, or ``(0, None)`` if none is known."""
+        """``(coefficient, power)`` of the first nonzero term (SymPy), or ``(0, None)``."""
         for i, c in enumerate(self.c):
             if c != 0:
-                return c, self.val + i
+                return c.as_expr(), self.val + i
         return sp.Integer(0), None
 
     def normalized(self) -> "Taylor":
@@ -94,36 +100,34 @@ class Taylor:
         i = 0
         while i < len(self.c) and self.c[i] == 0:
             i += 1
-        return Taylor(self.t, self.val + i, self.c[i:])
+        return Taylor(self.t, self.val + i, self.c[i:], self.K)
 
     def truncate(self, prec: int) -> "Taylor":
-        return Taylor(self.t, self.val, self.c[: max(prec - self.val, 0)])
+        return Taylor(self.t, self.val, self.c[: max(prec - self.val, 0)], self.K)
 
     def shift(self, k: int) -> "Taylor":
         """Multiply by ``t**k`` (``k < 0`` divides)."""
-        return Taylor(self.t, self.val + k, self.c)
+        return Taylor(self.t, self.val + k, self.c, self.K)
 
     # --- arithmetic ---------------------------------------------------------
 
     def _lift(self, other) -> "Taylor":
-        if isinstance(other, Taylor):
-            return other
-        return Taylor.const(other, self.t, max(self.prec, 1))
+        return other if isinstance(other, Taylor) else self.const(other, max(self.prec, 1))
+
+    def _at(self, k: int):
+        i = k - self.val
+        return self.c[i] if 0 <= i < len(self.c) else self.K.zero
 
     def __add__(self, other) -> "Taylor":
         other = self._lift(other)
         val, prec = min(self.val, other.val), min(self.prec, other.prec)
-        c = [_canon(self.coeff_any(val + k) + other.coeff_any(val + k)) for k in range(prec - val)]
-        return Taylor(self.t, val, tuple(c))
+        c = tuple(self._at(val + k) + other._at(val + k) for k in range(prec - val))
+        return Taylor(self.t, val, c, self.K)
 
     __radd__ = __add__
 
-    def coeff_any(self, k: int) -> sp.Expr:
-        i = k - self.val
-        return self.c[i] if 0 <= i < len(self.c) else sp.Integer(0)
-
     def __neg__(self) -> "Taylor":
-        return Taylor(self.t, self.val, tuple(-c for c in self.c))
+        return Taylor(self.t, self.val, tuple(-c for c in self.c), self.K)
 
     def __sub__(self, other) -> "Taylor":
         return self + (-self._lift(other))
@@ -133,100 +137,136 @@ class Taylor:
 
     def __mul__(self, other) -> "Taylor":
         if not isinstance(other, Taylor):
-            other = sp.sympify(other)
-            return Taylor(self.t, self.val, tuple(_canon(other * c) for c in self.c))
+            k = self.K.from_expr(sp.sympify(other)) if isinstance(other, (int, sp.Basic)) else other
+            return Taylor(self.t, self.val, tuple(k * c for c in self.c), self.K)
         a, b = self.normalized(), other.normalized()
         n = min(len(a.c), len(b.c))
-        c = [_canon(sp.Add(*[a.c[i] * b.c[k - i] for i in range(k + 1)])) for k in range(n)]
-        return Taylor(self.t, a.val + b.val, tuple(c))
+        c = []
+        for k in range(n):
+            acc = self.K.zero
+            for i in range(k + 1):
+                acc += a.c[i] * b.c[k - i]
+            c.append(acc)
+        return Taylor(self.t, a.val + b.val, tuple(c), self.K)
 
     __rmul__ = __mul__
 
     def inverse(self) -> "Taylor":
-        """``1/self``; the leading coefficient must be nonzero after normalisation."""
+        """``1/self``; needs a nonzero term."""
         a = self.normalized()
         if not a.c:
             raise ZeroDivisionError("inverse of a series with no known nonzero term")
-        c0 = a.c[0]
-        out = [_canon(1 / c0)]
+        inv0 = 1 / a.c[0]
+        out = [inv0]
         for k in range(1, len(a.c)):
-            out.append(_canon(-sp.Add(*[a.c[j] * out[k - j] for j in range(1, k + 1)]) / c0))
-        return Taylor(self.t, -a.val, tuple(out))
+            acc = self.K.zero
+            for j in range(1, k + 1):
+                acc += a.c[j] * out[k - j]
+            out.append(-acc * inv0)
+        return Taylor(self.t, -a.val, tuple(out), self.K)
 
     def __truediv__(self, other) -> "Taylor":
         if isinstance(other, Taylor):
             return self * other.inverse()
-        return self * (1 / sp.sympify(other))
-
-    def __pow__(self, k: int) -> "Taylor":
-        if not isinstance(k, int) or k < 1:
-            raise ValueError("only positive integer powers")
-        out = self
-        for _ in range(k - 1):
-            out = out * self
-        return out
+        return self * (1 / self.K.from_expr(sp.sympify(other)))
 
     # --- composition with functions (arguments with no constant term) -------
 
-    def _compose(self, coeffs) -> "Taylor":
-        """``sum(coeffs[k] * self**k)`` for a series ``self = O(t)``."""
+    def compose(self, coeffs) -> "Taylor":
+        """``sum(coeffs(k) * self**k)`` for ``self = O(t)``; ``coeffs(k)`` rational."""
         u = self.normalized()
         if u.c and u.val < 1:
             raise ValueError("composition needs an argument with no constant term")
         prec = self.prec
-        out = Taylor(self.t, 0, tuple([coeffs(0)] + [sp.Integer(0)] * (prec - 1)))
-        power = Taylor.const(1, self.t, prec)
+        out = self.const(coeffs(0), prec)
+        power = self.const(1, prec)
         for k in range(1, prec + 1):
             power = (power * u).truncate(prec)
-            if power.normalized().val >= prec or not power.normalized().c:
+            pn = power.normalized()
+            if not pn.c or pn.val >= prec:
                 break
-            ck = coeffs(k)
+            ck = sp.sympify(coeffs(k))
             if ck != 0:
                 out = out + power * ck
         return out.truncate(prec)
 
     def atan(self) -> "Taylor":
         """``atan(self)`` for ``self = O(t)``."""
-        return self._compose(lambda k: sp.Integer(0) if k % 2 == 0 else sp.Rational((-1) ** (k // 2), k))
+        return self.compose(lambda k: 0 if k % 2 == 0 else sp.Rational((-1) ** (k // 2), k))
 
     def log1p(self) -> "Taylor":
         """``log(1 + self)`` for ``self = O(t)``."""
-        return self._compose(lambda k: sp.Integer(0) if k == 0 else sp.Rational((-1) ** (k + 1), k))
-
-    def exp(self) -> "Taylor":
-        """``exp(self)`` for ``self = O(t)``."""
-        return self._compose(lambda k: sp.Rational(1, sp.factorial(k)))
+        return self.compose(lambda k: 0 if k == 0 else sp.Rational((-1) ** (k + 1), k))
 
     def sqrt1p(self) -> "Taylor":
         """``sqrt(1 + self)`` for ``self = O(t)``."""
-        return self._compose(lambda k: sp.binomial(sp.Rational(1, 2), k))
+        return self.compose(lambda k: sp.binomial(sp.Rational(1, 2), k))
 
     def log(self) -> "Taylor":
-        """``log(self)`` for ``self = c0 + O(t)``, ``c0 != 0`` (``log(c0)`` kept symbolic)."""
+        """``log(self)`` for ``self = 1 + O(t)``."""
         a = self.normalized()
-        if a.val != 0:
-            raise ValueError("log of a series with a zero or pole at 0")
-        c0 = a.c[0]
-        rest = (a * (1 / c0)) - 1
-        return rest.log1p() + sp.log(c0)
+        if a.val != 0 or a.c[0] != 1:
+            raise ValueError("log of a series that does not start with 1")
+        return (a - 1).log1p()
 
     def sqrt(self) -> "Taylor":
-        """``sqrt(self)`` for a series ``c0 t**(2m) + ...`` (``sqrt(c0)`` kept symbolic)."""
+        """``sqrt(self)`` for ``c0 t**(2m) + ...`` with ``c0`` a square in the field."""
         a = self.normalized()
-        if a.val % 2:
-            raise ValueError("sqrt of a series of odd valuation")
+        if not a.c or a.val % 2:
+            raise ValueError("sqrt of a series of odd or unknown valuation")
         c0 = a.c[0]
-        rest = Taylor(self.t, 0, tuple(_canon(c / c0) for c in a.c)) - 1
-        return rest.sqrt1p().shift(a.val // 2) * sp.sqrt(c0)
+        root = sp.sqrt(sp.factor(c0.as_expr()))
+        try:
+            r0 = self.K.from_expr(root)
+        except (ValueError, sp.PolificationFailed, sp.CoercionFailed) as exc:
+            raise ValueError(f"sqrt: leading coefficient {c0} is not a square in the field") from exc
+        if r0 * r0 != c0:
+            raise ValueError(f"sqrt: leading coefficient {c0} is not a square in the field")
+        inv = 1 / c0
+        rest = Taylor(self.t, 0, tuple(c * inv for c in a.c), self.K) - 1
+        return rest.sqrt1p().shift(a.val // 2) * r0
 
 
-def trig_series(kind: str, k, t: sp.Symbol, prec: int) -> Taylor:
-    """``exp(k t)``, ``cos(k t)`` or ``sin(k t)`` up to ``O(t**prec)``, ``k`` any expression."""
-    k = sp.sympify(k)
-    if kind == "exp":
-        return Taylor.from_function(lambda n: k**n / sp.factorial(n), t, prec)
-    if kind == "cos":
-        return Taylor.from_function(lambda n: 0 if n % 2 else (-1) ** (n // 2) * k**n / sp.factorial(n), t, prec)
-    if kind == "sin":
-        return Taylor.from_function(lambda n: 0 if n % 2 == 0 else (-1) ** (n // 2) * k**n / sp.factorial(n), t, prec)
-    raise ValueError(f"unknown function {kind!r}")
+def trig_series(expr: sp.Expr, t: sp.Symbol, prec: int, K: FracField, subs: dict | None = None) -> Taylor:
+    """Series of a linear combination of ``exp(k t)``, ``cos(k t)``, ``sin(k t)`` and powers of ``t``.
+
+    ``expr`` may carry a factor independent of ``t`` (e.g. the denominator of
+    eq. 9). Each coefficient is built as a SymPy expression, ``subs`` applied
+    (to remove ``I``), and expanded before it enters the field.
+    """
+    expr = sp.sympify(expr)
+    num, den = sp.fraction(sp.together(expr))
+    if den.has(t):
+        raise ValueError("trig_series: the denominator depends on t")
+    terms = sp.Add.make_args(sp.expand(num))
+    coeffs = [sp.Integer(0)] * prec
+    for term in terms:
+        fac, rest = term.as_independent(t, as_Add=False)
+        if rest == 1:
+            coeffs[0] += fac
+            continue
+        if rest.is_Pow and rest.base == t and rest.exp.is_Integer:
+            if rest.exp < prec:
+                coeffs[int(rest.exp)] += fac
+            continue
+        if rest == t:
+            if prec > 1:
+                coeffs[1] += fac
+            continue
+        if not isinstance(rest, (sp.exp, sp.cos, sp.sin)):
+            raise ValueError(f"trig_series: cannot expand {rest}")
+        k = sp.cancel(rest.args[0] / t)
+        if k.has(t):
+            raise ValueError(f"trig_series: argument {rest.args[0]} is not linear in t")
+        for n in range(prec):
+            if isinstance(rest, sp.exp):
+                c = k**n / sp.factorial(n)
+            elif isinstance(rest, sp.cos):
+                c = 0 if n % 2 else (-1) ** (n // 2) * k**n / sp.factorial(n)
+            else:
+                c = 0 if n % 2 == 0 else (-1) ** (n // 2) * k**n / sp.factorial(n)
+            coeffs[n] += fac * c
+    subs = subs or {}
+    inv_den = sp.expand((1 / den).subs(subs))
+    out = [K.from_expr(sp.expand((c * inv_den).subs(subs))) for c in coeffs]
+    return Taylor(t, 0, tuple(out), K)

@@ -1,0 +1,508 @@
+"""Accuracy of a time advance scheme: stability, local truncation error, adr, rpe (section 4).
+
+All exact (SymPy), from the derived ``A`` and ``B`` of eqs. (10)-(11):
+
+* **Stability** (section 4): the spectral radius of ``A`` (undamped) as a
+  function of ``Omega``, and whether ``rho(A) <= 1`` for every ``Omega > 0``,
+  from the Schur-Cohn (Jury) conditions on the characteristic polynomial of
+  ``A`` (the resonance polynomial of eqs. 28-29). For the Newmark family these
+  give the parameter conditions; nothing about ``beta`` and ``gamma`` is typed in.
+* **Local truncation error** (section 4), with the sign consistent with
+  eq. (10): ``tau(t_n) = y(t_{n+1}) - A y(t_n) - L_n`` (the paper prints
+  ``+ L_n``; see the erratum ``sec4-lte-sign``), at ``t_n = 0``: for the
+  homogeneous part (eq. 8, ``L_n = 0``, Table 1) and for the particular
+  solution of eq. (9) with ``f = exp(I nu t)`` sampled at the method's
+  samples (Table 2).
+* **Algorithmic damping ratio and relative period error** (section 4.1):
+  from the eigenvalues ``lambda = exp(Omegabar (-xibar +- I))`` of ``A``
+  (Hughes 1987, section 9.3), ``rpe = Omega/Omegabar - 1``; and their damped
+  counterparts for ``xi > 0``.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from . import frequency
+from . import symbols as S
+from .frequency import per_derivation
+from .schemes import DerivedScheme
+from .taylor import Taylor, coefficient_field, trig_series
+
+Omega, dt, omega, nu, xi = S.Omega, S.dt, S.omega, S.nu, S.xi
+u0, v0 = S.u0, S.v0
+#: ``kappa = I nu``: the forcing ``exp(I nu t) = exp(kappa t)`` has real Taylor
+#: coefficients in ``kappa``, so they live in a field over QQ (no ``I``)
+kappa = sp.Symbol("kappa")
+
+#: highest power of dt (or Omega) searched for a leading term
+MAX_POWER = 12
+
+
+# --- local truncation error -----------------------------------------------------
+
+
+def _in_dt(expr: sp.Expr) -> sp.Expr:
+    """Back from ``Omega`` to ``omega*dt``, so that series are in ``dt`` at fixed ``omega``."""
+    return expr.subs(Omega, omega * dt)
+
+
+def _matrix_series(m: sp.Matrix, prec: int, K) -> list:
+    return [[Taylor.of(_in_dt(m[i, j]), dt, prec, K) for j in range(m.shape[1])] for i in range(m.shape[0])]
+
+
+def _mat_vec(ms: list, vec: list) -> list:
+    out = []
+    for row in ms:
+        acc = None
+        for a, v in zip(row, vec):
+            term = a * v
+            acc = term if acc is None else acc + term
+        out.append(acc)
+    return out
+
+
+def homogeneous_solution(t: sp.Symbol) -> tuple:
+    """``(u, v)`` of eq. (8) and its derivative."""
+    u = u0 * sp.cos(omega * t) + v0 / omega * sp.sin(omega * t)
+    return u, sp.diff(u, t)
+
+
+def particular_solution(t: sp.Symbol) -> tuple:
+    """``(u_p, v_p)`` of eq. (9), ``f = exp(I nu t)``, ``u_p(0) = v_p(0) = 0``, and its derivative."""
+    I = sp.I
+    up = (-omega * sp.cos(nu * t) + omega * sp.cos(omega * t) - I * omega * sp.sin(nu * t) + I * nu * sp.sin(omega * t)) / (
+        omega * (nu**2 - omega**2)
+    )
+    return up, sp.diff(up, t)
+
+
+@per_derivation
+def _lte_homogeneous_series(d: DerivedScheme, prec: int) -> list:
+    """``[tau_u, tau_v]`` of the homogeneous solution (eq. 8), ``L_n = 0``, to ``O(dt**prec)``."""
+    K = coefficient_field(omega, u0, v0, *d.scheme.params)
+    A = _matrix_series(d.A.subs(xi, 0), prec, K)
+    y = [trig_series(c, dt, prec, K) for c in homogeneous_solution(dt)]
+    one = y[0].const(1)
+    Ay = _mat_vec(A, [one * u0, one * v0])
+    return [y[i] - Ay[i] for i in range(2)]
+
+
+@per_derivation
+def _lte_particular_series(d: DerivedScheme, prec: int, load_sign: int = -1) -> list:
+    """``[tau_u, tau_v]`` of the particular solution (eq. 9), ``y_p(0) = 0``, to ``O(dt**prec)``.
+
+    ``tau = y_p(dt) - A y_p(0) + load_sign * B r`` with ``r_j = exp(I nu s_j dt)``
+    (eqs. 11, 14, 24). ``load_sign = -1`` is the definition consistent with
+    eq. (10); ``+1`` is the one printed in section 4 (kept for the erratum).
+    Coefficients in ``kappa = I nu`` (see :data:`kappa`).
+    """
+    K = coefficient_field(omega, kappa, *d.scheme.params)
+    to_kappa = {nu: -sp.I * kappa}
+    B = _matrix_series(d.B.subs(xi, 0), prec, K)
+    y = [trig_series(c, dt, prec, K, to_kappa) for c in particular_solution(dt)]
+    r = [trig_series(sp.exp(sp.I * nu * c * dt), dt, prec, K, to_kappa) for c in d.samples]
+    Br = _mat_vec(B, r)
+    return [y[0] + Br[0] * load_sign, y[1] + Br[1] * load_sign]
+
+
+def _from_kappa(c: sp.Expr) -> sp.Expr:
+    return sp.factor(sp.expand(sp.sympify(c).subs(kappa, sp.I * nu)))
+
+
+def _lte_leading(series_of, d: DerivedScheme) -> dict:
+    for prec in (4, 7, MAX_POWER + 1):
+        tau = series_of(d, prec)
+        lead = [(_from_kappa(c), p) for c, p in (t.leading() for t in tau)]
+        if all(p is not None for _, p in lead):
+            return {"u": lead[0], "v": lead[1]}
+    raise ValueError(f"{d.name}: local truncation error vanishes to O(dt**{MAX_POWER})")
+
+
+def lte_homogeneous(d: DerivedScheme) -> dict:
+    """Leading terms of the local truncation error of the homogeneous solution (Table 1).
+
+    Returns
+    -------
+    dict
+        ``{"u": (coefficient, power), "v": (coefficient, power)}``: ``tau ~
+        coefficient * dt**power`` at ``t_n = 0``, ``y(0) = [u0, v0]``;
+        coefficients in ``omega``, ``u0``, ``v0`` (and ``beta``, ``gamma``:
+        for the symbolic Newmark family the generic leading term).
+    """
+    return _lte_leading(_lte_homogeneous_series, d)
+
+
+def lte_particular(d: DerivedScheme) -> dict:
+    """Leading terms of the local truncation error of the particular solution (Table 2).
+
+    The particular solution is eq. (9) (``f = exp(I nu t)``, ``y_p(0) = 0``),
+    ``L_0 = B r_0`` with the method's samples. Same layout as
+    :func:`lte_homogeneous`; coefficients in ``omega`` and ``nu``.
+    """
+    return _lte_leading(_lte_particular_series, d)
+
+
+def order_of_accuracy(d: DerivedScheme) -> int:
+    """``k`` with ``tau = O(dt**(k+1))`` for both parts and both components (generic parameters)."""
+    powers = [p for part in (lte_homogeneous(d), lte_particular(d)) for _, p in part.values()]
+    return min(powers) - 1
+
+
+def _monomial_equations(coeff: sp.Expr, params: tuple) -> list:
+    """The equations in ``params`` that make ``coeff`` vanish for all ``u0, v0, omega, nu``."""
+    coeff = sp.together(sp.expand(coeff))
+    num, _ = sp.fraction(coeff)
+    num = sp.expand(num)
+    if num == 0:
+        return []
+    gens = [g for g in (u0, v0, omega, nu, kappa) if num.has(g)]
+    if not gens:
+        return [num]
+    return [sp.expand(c) for c in sp.Poly(num, *gens).coeffs()]
+
+
+@per_derivation
+def order_conditions(d: DerivedScheme, max_order: int = 6) -> list:
+    """Parameter values for each order of accuracy, from the LTE (the Newmark family).
+
+    Order ``k`` needs every LTE coefficient of ``dt**j``, ``j <= k``, to vanish
+    (homogeneous and particular, both components, all ``u0, v0, omega, nu``).
+
+    Returns
+    -------
+    list of ``(k, solutions)``
+        ``solutions`` a list of ``{param: value}`` dicts (empty dict: no
+        condition); the list stops at the first order with no solution.
+        Empty for methods without parameters.
+    """
+    params = tuple(d.scheme.params)
+    if not params:
+        return []
+    prec = max_order + 2
+    tau = _lte_homogeneous_series(d, prec) + _lte_particular_series(d, prec)
+    solutions = [{}]
+    out = []
+    for k in range(0, max_order + 1):
+        eqs = [e for t in tau for e in _monomial_equations(t.expr(k), params)]
+        new = []
+        for sol in solutions:
+            sub = [sp.expand(e.subs(sol)) for e in eqs]
+            sub = [e for e in sub if e != 0]
+            if not sub:
+                new.append(sol)
+                continue
+            for s in sp.solve(sub, [p for p in params if p not in sol], dict=True):
+                merged = {**{p: sp.simplify(v.subs(s)) for p, v in sol.items()}, **s}
+                if merged not in new:
+                    new.append(merged)
+        solutions = new
+        if k >= 1:
+            out.append((k, [dict(sorted(s.items(), key=lambda kv: kv[0].name)) for s in solutions]))
+        if not solutions:
+            break
+    return out
+
+
+# --- algorithmic damping ratio and relative period error ------------------------
+
+
+def _char(d: DerivedScheme, damped: bool):
+    """``(p, q) = (trace(A)/2, det(A))``, so that ``lambda = p +- I sqrt(q - p**2)``."""
+    A = d.A if damped else d.A.subs(xi, 0)
+    p = sp.cancel(sp.together(A.trace() / 2))
+    q = sp.cancel(sp.together(A.det(method="berkowitz")))
+    return p, q
+
+
+def _phase2_and_log(d: DerivedScheme, prec: int, damped: bool):
+    """Series in ``Omega`` of ``phi**2`` (``phi = arg(lambda)``) and ``sigma = log|lambda|``.
+
+    ``phi = atan(u)``, ``u = sqrt(q - p**2)/p`` (``p > 0`` for small ``Omega``),
+    so ``phi**2 = u**2 F(u**2)**2`` with ``F(y) = sum (-y)**k/(2k+1)`` and
+    ``u**2 = (q - p**2)/p**2`` rational: no radical enters the coefficients
+    (``sqrt(1 - xi**2)`` would make every ``cancel`` slow).
+    """
+    p, q = _char(d, damped)
+    K = coefficient_field(xi, *d.scheme.params)
+    P, Q = Taylor.of(p, Omega, prec + 3, K), Taylor.of(q, Omega, prec + 3, K)
+    u2 = (Q - P * P) / (P * P)  # Omega**2 (1 - xi**2) + ...
+    F = u2.compose(lambda k: sp.Rational((-1) ** k, 2 * k + 1))
+    phi2 = u2 * F * F
+    sigma = Q.log() * sp.Rational(1, 2)
+    return phi2.truncate(prec + 2), sigma.truncate(prec + 1)
+
+
+def _first_term(fn, d: DerivedScheme):
+    for prec in (4, 7, MAX_POWER + 1):
+        c, p = fn(d, prec).leading()
+        if p is not None:
+            return sp.factor(c), p
+    raise ValueError(f"{d.name}: no nonzero term up to Omega**{MAX_POWER}")
+
+
+@per_derivation
+def _adr_series(d: DerivedScheme, prec: int) -> Taylor:
+    phi2, sigma = _phase2_and_log(d, prec, damped=False)
+    return -(sigma / phi2.sqrt())  # undamped: xibar = -log|lambda| / Omegabar, Omegabar = phi
+
+
+@per_derivation
+def _rpe_series(d: DerivedScheme, prec: int) -> Taylor:
+    phi2, _ = _phase2_and_log(d, prec, damped=False)
+    return (Taylor.of(Omega**2, Omega, prec + 2, phi2.K) / phi2).sqrt() - 1
+
+
+def adr(d: DerivedScheme) -> tuple:
+    """Leading term of the algorithmic damping ratio ``xibar`` (undamped, Table 1).
+
+    ``xibar = -log|lambda| / Omegabar``. Returns ``(coefficient, power)`` of
+    ``coefficient * Omega**power``; ``(0, None)`` when ``det A = 1`` exactly
+    (no algorithmic damping at any ``Omega``, as for PI3 and the trapezoidal rule).
+    """
+    _, q = _char(d, damped=False)
+    if sp.cancel(q - 1) == 0:
+        return sp.Integer(0), None
+    return _first_term(_adr_series, d)
+
+
+def rpe(d: DerivedScheme) -> tuple:
+    """Leading term of the relative period error ``Omega/Omegabar - 1`` (undamped, Table 1)."""
+    return _first_term(_rpe_series, d)
+
+
+@per_derivation
+def _damped_series(d: DerivedScheme, prec: int) -> tuple:
+    phi2, sigma = _phase2_and_log(d, prec, damped=True)
+    Obar = (sigma * sigma + phi2).sqrt()  # |log lambda| = Omegabar = Omega + ...
+    adr_err = -(sigma / Obar) - xi
+    # Tbar_d/T_d = Omega sqrt(1 - xi**2)/phi
+    rpe_d = (Taylor.of(Omega**2 * (1 - xi**2), Omega, prec + 2, phi2.K) / phi2).sqrt() - 1
+    return adr_err, rpe_d
+
+
+def adr_damped(d: DerivedScheme) -> tuple:
+    """Leading term of ``xibar - xi`` for ``0 <= xi < 1`` (the paper stops at ``xi = 0``).
+
+    ``lambda = exp(-xibar Omegabar +- I Omegabar sqrt(1 - xibar**2))``,
+    ``Omegabar = |log lambda|``. Coefficient in ``xi`` (and parameters).
+    """
+    return _first_term(lambda dd, prec: _damped_series(dd, prec)[0], d)
+
+
+def rpe_damped(d: DerivedScheme) -> tuple:
+    """Leading term of the damped relative period error ``Tbar_d/T_d - 1``, ``0 <= xi < 1``.
+
+    ``T_d = 2 pi / (omega sqrt(1 - xi**2))``, ``Tbar_d = 2 pi dt / arg(lambda)``.
+    """
+    return _first_term(lambda dd, prec: _damped_series(dd, prec)[1], d)
+
+
+# --- stability ---------------------------------------------------------------------
+
+
+def _w_poly(expr: sp.Expr, params: tuple):
+    """``expr`` (even in Omega) as a polynomial in ``w = Omega**2``."""
+    w = sp.Symbol("w", positive=True)
+    e = sp.expand(expr)
+    poly = sp.Poly(e, Omega)
+    if any(m[0] % 2 for m in poly.monoms()):
+        raise ValueError("odd power of Omega in an undamped stability polynomial")
+    return sp.Poly(sp.expand(e.subs(Omega, sp.sqrt(w))), w), w
+
+
+def _nonneg_on_positive_axis(g: sp.Poly, w: sp.Symbol) -> bool:
+    """Exact: ``g(w) >= 0`` for every ``w > 0`` (numeric coefficients)."""
+    if g.is_zero:
+        return True
+    roots = sorted({r for r in g.real_roots() if r > 0}, key=lambda r: float(r))
+    points = [sp.Integer(0)] + roots
+    tests = [(points[i] + points[i + 1]) / 2 for i in range(len(points) - 1)] + [points[-1] + 1]
+    # also just above 0
+    tests.append(sp.Rational(1, 10**6) if not roots else min(roots) / 2)
+    return all(g.eval(tp) >= 0 for tp in tests)
+
+
+def _jury(d: DerivedScheme) -> list:
+    """The Schur-Cohn (Jury) polynomials of ``c2 x**2 + c1 x + c0`` (``c2 > 0``).
+
+    Both roots in the closed unit disk iff ``c2 - c0 >= 0``, ``c2 + c1 + c0 >= 0``
+    and ``c2 - c1 + c0 >= 0`` (with ``c2 > 0``). Returns
+    ``[(name, polynomial in Omega)]``, ``c2`` first.
+    """
+    P = sp.Poly(frequency.resonance_polynomial(d), S.x)
+    c2, c1, c0 = (sp.expand(c) for c in P.all_coeffs())
+    return [
+        ("c2 > 0", c2),
+        ("|det A| <= 1", sp.expand(c2 - c0)),
+        ("P(1) >= 0", sp.expand(c2 + c1 + c0)),
+        ("P(-1) >= 0", sp.expand(c2 - c1 + c0)),
+    ]
+
+
+def _params_condition(g: sp.Poly, params: tuple, strict: bool) -> tuple:
+    """Conditions on ``params`` for ``g(w) >= 0`` (``> 0`` if strict) on ``w > 0``.
+
+    Exact when ``g`` has degree <= 1 in ``w``: ``g(0) >= 0`` (``w -> 0+``) and the
+    slope ``>= 0`` (``w -> oo``), with ``g(0) > 0`` when strict. Returns
+    ``(conditions, exact)``; for higher degree the coefficient signs are a
+    sufficient condition only (``exact = False``).
+    """
+    coeffs = list(reversed(g.all_coeffs()))  # ascending in w
+    conds = []
+    for k, c in enumerate(coeffs):
+        c = sp.expand(c)
+        rel = (c > 0) if (strict and k == 0) else (c >= 0)
+        if rel is sp.true:
+            continue
+        if rel is sp.false:
+            return [sp.false], True
+        # normalise: primitive integer polynomial in the parameters
+        content, prim = sp.Poly(c, *params).primitive()
+        sign = 1 if content > 0 else -1
+        e = prim.as_expr()
+        rel = (e > 0) if (strict and k == 0) else (e >= 0)
+        if sign < 0:
+            rel = (e < 0) if (strict and k == 0) else (e <= 0)
+        conds.append(rel)
+    return conds, g.degree() <= 1
+
+
+@per_derivation
+def stability(d: DerivedScheme) -> dict:
+    """Stability of the undamped scheme for every ``Omega > 0`` (section 4).
+
+    Returns
+    -------
+    dict with
+        ``unconditionally_stable`` : bool, ``rho(A) <= 1`` for all ``Omega > 0``
+            (for a method with free parameters: for all parameter values, so
+            ``False``; see ``conditions``);
+        ``conditions`` : list of sympy relationals in the parameters, all of
+            which together are necessary and sufficient (``exact``) for
+            unconditional stability; empty without parameters;
+        ``exact`` : whether the conditions are necessary as well as sufficient;
+        ``stability_limit`` : the largest ``Omega`` up to which ``rho <= 1``
+            (``oo`` when unconditionally stable), methods without parameters;
+        ``spectral_radius`` : ``rho(A)`` as a function of ``Omega`` (Piecewise
+            where the eigenvalues turn real);
+        ``spectral_radius_infinity`` : ``rho(A)`` as ``Omega -> oo``.
+    """
+    params = tuple(d.scheme.params)
+    jury = _jury(d)
+    out: dict = {}
+    if params:
+        conds, exact = [], True
+        for name, g in jury:
+            gw, w = _w_poly(g, params)
+            c, ex = _params_condition(gw, params, strict=(name == "c2 > 0"))
+            exact = exact and ex
+            for rel in c:
+                if rel not in conds:
+                    conds.append(rel)
+        out["unconditionally_stable"] = False if conds else True
+        out["conditions"] = conds
+        out["exact"] = exact
+        out["stability_limit"] = None
+    else:
+        ok, limit = True, sp.oo
+        for name, g in jury:
+            gw, w = _w_poly(g, params)
+            if name == "c2 > 0":
+                good = _nonneg_on_positive_axis(gw, w) and all(r <= 0 for r in gw.real_roots())
+            else:
+                good = _nonneg_on_positive_axis(gw, w)
+            if not good:
+                ok = False
+                # first w > 0 after which g goes negative
+                for r in sorted({r for r in gw.real_roots() if r > 0}, key=lambda r: float(r)):
+                    if gw.eval(r + sp.Rational(1, 10**9)) < 0 or gw.eval(r * (1 + sp.Rational(1, 10**9))) < 0:
+                        limit = min(limit, sp.sqrt(r), key=lambda v: float(v))
+                        break
+        if ok:
+            ok = _no_defective_unit_root(d)
+        out["unconditionally_stable"] = ok
+        out["conditions"] = []
+        out["exact"] = True
+        out["stability_limit"] = sp.oo if ok else sp.nsimplify(limit)
+    out["spectral_radius"] = spectral_radius(d)
+    out["spectral_radius_infinity"] = spectral_radius_infinity(d)
+    return out
+
+
+def _no_defective_unit_root(d: DerivedScheme) -> bool:
+    """A double eigenvalue on the unit circle (``x = +-1``) must be non-defective (``A = +-I``)."""
+    P = sp.Poly(frequency.resonance_polynomial(d), S.x)
+    for x0 in (1, -1):
+        val = sp.expand(P.as_expr().subs(S.x, x0))
+        der = sp.expand(sp.diff(P.as_expr(), S.x).subs(S.x, x0))
+        g = sp.gcd(sp.Poly(val, Omega), sp.Poly(der, Omega))
+        for r in g.real_roots():
+            if r > 0:
+                A = d.A.subs(xi, 0).subs(Omega, r).applyfunc(sp.simplify)
+                if A != x0 * sp.eye(2):
+                    return False
+    return True
+
+
+def spectral_radius(d: DerivedScheme) -> sp.Expr:
+    """``rho(A)`` (undamped) in ``Omega``: ``sqrt(det A)`` while the eigenvalues are complex.
+
+    Where they are real (the radicand ``R`` of eqs. 30-31 negative),
+    ``|p| + sqrt(p**2 - q)`` with ``p = trace(A)/2``, ``q = det(A)``.
+    """
+    p, q = _char(d, damped=False)
+    _, R, _ = frequency._eps_parts(d)
+    rho_c = sp.sqrt(sp.factor(q))
+    rho_r = sp.Abs(sp.factor(p)) + sp.sqrt(sp.factor(p**2 - q))
+    if not d.scheme.params:
+        Rw, w = _w_poly(R, ())
+        if _nonneg_on_positive_axis(Rw, w):
+            return sp.simplify(rho_c)
+    return sp.Piecewise((rho_c, sp.factor(R) >= 0), (rho_r, True))
+
+
+def spectral_radius_infinity(d: DerivedScheme) -> sp.Expr:
+    """``lim rho(A)`` as ``Omega -> oo`` (undamped), from the leading coefficients of eqs. (28)-(29)."""
+    P = frequency.resonance_polynomial(d)
+    coeffs = [sp.expand(c) for c in sp.Poly(P, S.x).all_coeffs()]
+    m = max(sp.degree(c, Omega) for c in coeffs)
+    lead = [sp.Poly(c, Omega).coeff_monomial(Omega**m) for c in coeffs]
+    c2, c1, c0 = lead
+    if not d.scheme.params:
+        roots = sp.Poly(c2 * S.x**2 + c1 * S.x + c0, S.x).all_roots() if c2 != 0 else []
+        if c2 == 0:
+            raise ValueError(f"{d.name}: an eigenvalue of A grows without bound as Omega -> oo")
+        return sp.nsimplify(max((sp.Abs(r) for r in roots), key=lambda v: float(v)))
+    disc = sp.expand(c1**2 - 4 * c0 * c2)
+    complex_rho = sp.sqrt(sp.factor(c0 / c2))
+    real_rho = (sp.Abs(c1) + sp.sqrt(disc)) / (2 * sp.Abs(c2))
+    return sp.Piecewise((complex_rho, disc <= 0), (real_rho, True))
+
+
+def spectral_radius_sweep(d: DerivedScheme, n: int = 2001, lo: float = 1e-6, hi: float = 1e6, dps: int = 30, values=None):
+    """``rho(A)`` on a log-spaced grid of ``Omega`` in ``[lo, hi]`` at ``dps`` digits (mpmath).
+
+    For methods without a symbolic result (and as independent evidence in the
+    tests). ``values`` maps the method's parameters to numbers.
+
+    Returns
+    -------
+    (Omegas, rhos) : lists of ``mpmath.mpf``, length ``n``.
+    """
+    import mpmath
+
+    p, q = _char(d, damped=False)
+    subs = {k: sp.nsimplify(v) for k, v in (values or {}).items()}
+    p, q = sp.sympify(p).subs(subs), sp.sympify(q).subs(subs)
+    fp = sp.lambdify(Omega, p, modules="mpmath")
+    fq = sp.lambdify(Omega, q, modules="mpmath")
+    with mpmath.workdps(dps):
+        a, b = mpmath.log10(mpmath.mpf(lo)), mpmath.log10(mpmath.mpf(hi))
+        Os = [mpmath.mpf(10) ** (a + (b - a) * k / (n - 1)) for k in range(n)]
+        rhos = []
+        for O in Os:
+            pv, qv = mpmath.mpf(fp(O)), mpmath.mpf(fq(O))
+            root = mpmath.sqrt(mpmath.mpc(pv * pv - qv))
+            rhos.append(max(abs(pv + root), abs(pv - root)))
+    return Os, rhos
