@@ -11,6 +11,8 @@ scene.
 
 from __future__ import annotations
 
+import os
+import shutil
 import sys
 import time
 import traceback
@@ -86,10 +88,22 @@ def run_scene(scene: Scene, out_dir: Path, derived_dir: Path, *, force: bool, lo
     finally:
         for fig in res.figures.values() if isinstance(res, Result) else ():
             plots.close(fig)
-    for stem, png in pngs.items():
-        store.write_bytes(out_dir / f"{stem}.png", png)
-    for name, text in sorted(res.files.items()):
-        store.write_text(out_dir / name, text)
+    # every new figure and file goes to a staging folder first: a write that fails
+    # there leaves all of the previous result's files untouched (not only the one)
+    stage = out_dir / store.STORE / f".staging-{scene.name}"
+    shutil.rmtree(stage, ignore_errors=True)
+    try:
+        for stem, png in pngs.items():
+            store.write_bytes(stage / f"{stem}.png", png)
+        for name, text in sorted(res.files.items()):
+            store.write_text(stage / name, text)
+    except BaseException:
+        shutil.rmtree(stage, ignore_errors=True)
+        raise
+    if stage.exists():
+        for p in sorted(stage.iterdir()):
+            os.replace(p, out_dir / p.name)
+        stage.rmdir()
     stored = {
         "scene": scene.name,
         "inputs": key,
