@@ -177,6 +177,26 @@ def test_invalid_result_keeps_previous(tmp_path, run, word):
         assert after[name] == before[name], name
 
 
+def test_failure_while_writing_a_scenes_files_keeps_all_previous_files(tmp_path, monkeypatch):
+    """The figure is written before the CSV; if the CSV's write fails, the old figure stays too."""
+    assert go(tmp_path, [sc()])[0] == 0
+    before = snapshot(tmp_path / "report")
+    real = store.write_text
+
+    def fail_on_csv(path, text):
+        if Path(path).name == "alpha.csv":
+            raise OSError("No space left on device")
+        return real(path, text)
+
+    monkeypatch.setattr(store, "write_text", fail_on_csv)
+    rc, log = go(tmp_path, [sc(v=7.0)])
+    assert rc == 1 and "alpha: FAILED (OSError: No space left on device)" in log
+    after = snapshot(tmp_path / "report")
+    for name in (".scenes/alpha.json", "alpha_fig.png", "alpha.csv"):
+        assert after[name] == before[name], name
+    assert not [n for n in after if "staging" in n or n.endswith(".tmp")]
+
+
 def test_first_run_failure_writes_no_result(tmp_path):
     rc, log = go(tmp_path, [sc(run=_raises), sc("beta")])
     assert rc == 1

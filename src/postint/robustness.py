@@ -280,6 +280,22 @@ def eigen_accuracy(model: dict, dps: int = 60) -> dict:
     }
 
 
+def eigen_case(n_dof: int = 10, decades: float = 12.0) -> dict:
+    """:func:`eigen_accuracy` for both orderings of :func:`decades_model`.
+
+    Stiff springs at the ground: every eigenvalue to a few ulp (required).
+    Soft springs at the ground: the soft eigenvalues lose accuracy, which must
+    stay within the backward-stability bound ``n eps lambda_max / lambda`` (a
+    limitation of double precision eigensolvers, reported, not hidden).
+    """
+    good = eigen_accuracy(decades_model(n_dof, decades, stiff_at_ground=True))
+    bad = eigen_accuracy(decades_model(n_dof, decades, stiff_at_ground=False))
+    # a few ulp: eigh's relative accuracy on a matrix graded in its favour
+    passed = bool(good["max_rel_error_lambda"] <= 16 * EPS and bad["max_rel_error_lambda"] <= bad["bound"])
+    return {"favourable": good, "unfavourable": bad, "passed": passed,
+            "criterion": "favourable order: <= 16 eps; unfavourable: within n eps lambda_max/lambda_min"}
+
+
 def mdof_decades(kern, *, n_dof: int = 10, decades: float = 12.0, per_period: int = 50, n_periods: float = 5.0,
                  dps: int = 40, **params) -> dict:
     """A model whose modes span many decades, against the 40-digit matrix exponential.

@@ -32,7 +32,8 @@ PARAMS = {
     "resonance": {"eps": [1 - 1e-6, 1.0, 1 + 1e-6], "per_period": 20, "n_periods": 20},
     "damping": {"xi": [0.0, 1e-6, 0.05, 1.0, 5.0], "per_period": [40, 80, 160, 320], "n_periods": 2.0},
     "scale_time": {"Omega": 0.3, "dts": [1e-100, 1e-50, 1e-10, 1.0, 1e10, 1e50, 1e100], "n_steps": 200},
-    "scale_step": {"ratios": [10.0**k for k in (-8, -4, -2, 0, 2, 4, 8, 16, 50, 100, 150)], "n_steps": 1000},
+    "scale_step": {"ratios": [10.0**k for k in (-200, -100, -8, -4, -2, 0, 2, 4, 8, 16, 50, 100, 150)],
+                   "n_steps": 1000},
     "scale_load": {"loads": [1e-200, 1e200], "n_steps": 400},
 }
 
@@ -108,6 +109,13 @@ def run(ctx) -> Result:
                        f"{_g(r['Omega_max'])}; error u {_g(r['error_u'])} (bound {_g(r['bound_u'])}), "
                        f"eig rel. error {_g(r['eig_rel_error'])}"),
             "mdof")
+    d = p["decades"]
+    add(f"eigh accuracy, {d['n_dof']}-DOF chain, soft springs at the ground (unfavourable order)", "-",
+        lambda: R.eigen_case(n_dof=d["n_dof"], decades=d["decades"]),
+        lambda r: (f"max rel. error of lambda {_g(r['unfavourable']['max_rel_error_lambda'])} (bound n eps "
+                   f"lambda_max/lambda_min = {_g(r['unfavourable']['bound'])}); stiff at the ground: "
+                   f"{_g(r['favourable']['max_rel_error_lambda'])}"),
+        "mdof")
     for m in METHODS:
         k, mp = kernels[m], _params(m, p)
         f = p["free"]
@@ -144,7 +152,7 @@ def run(ctx) -> Result:
                 lambda k=k, mp=mp, xi=xi: R.damping_case(k, xi, per_period=tuple(dmp["per_period"]),
                                                          n_periods=dmp["n_periods"], **mp),
                 lambda r: (f"orders {', '.join(_g(o, 3) for o in r['orders'])}; stable {_g(r['stable'])}, "
-                           f"rho max {_g(r['rho_max'], 17)}"),
+                           f"max rho - 1 = {_g(r['rho_max'] - 1, 2)}"),
                 "damping")
     for m in METHODS:
         k, mp = kernels[m], _params(m, p)
@@ -153,7 +161,7 @@ def run(ctx) -> Result:
             lambda k=k, mp=mp: R.scale_time(k, Omega=st["Omega"], dts=st["dts"], n_steps=st["n_steps"], **mp),
             lambda r: f"max diff from dt = 1: {_g(max(max(x['diff_u'], x['diff_v']) for x in r['rows']))}",
             "scale")
-        add("scale: dt/T 1e-8 .. 1e150", m,
+        add("scale: dt/T 1e-200 .. 1e150", m,
             lambda k=k, mp=mp: R.scale_step(k, ratios=ss["ratios"], n_steps=ss["n_steps"], **mp),
             lambda r: "free drift max {}; not finite at dt/T {}".format(
                 _g(max((x["drift"] for x in r["rows"] if x["drift"] is not None), default=None)),
@@ -182,7 +190,7 @@ def run(ctx) -> Result:
 
     tables = {}
     n_pass = sum(r["passed"] for r in results)
-    tables["Robustness cases"] = (
+    tables["Cases: pass or fail, with the measured numbers"] = (
         f"{n_pass} of {len(results)} cases pass. Sizes: free vibration {p['free']['n_steps']:.0e} steps per Omega, "
         f"det growth {p['det']['n_steps']:.0e} steps; every reference is independent of the kernels "
         "(40-digit matrix exponential, mpmath eigenvalues, `postint.exact` checked against 50-digit eq. (34), "
@@ -268,18 +276,6 @@ def _claims(results: list, detail: dict) -> list:
             f"solve_modal against the 40-digit matrix exponential of the first-order system: "
             f"{sum(r['passed'] for r in md)} of {len(md)} MDOF cases pass (order, single-mode sum, decades model).",
             {"passed": sum(r["passed"] for r in md), "cases": len(md)},
-        ))
-    free = [r for r in detail["free"] if r.get("method") == "pi3" and "rows" in r]
-    if free:
-        drift = max((x["drift_energy"] for x in free[0]["rows"] if x["drift_energy"] is not None), default=None)
-        ok = free[0]["passed"]
-        out.append(claim(
-            "pi3_spectral_radius_one",
-            ok,
-            "Section 4.1: PI3 is unconditionally stable with spectral radius 1 for all dt. Free vibration over "
-            f"{free[0]['n_steps']} steps at Omega = 1e-5 ... 1e5: all finite, largest relative drift of "
-            f"u^2 + (v/omega)^2 {_g(drift)} (rounding only; the exact A is a rotation of (u, v/omega)).",
-            {"max_drift": drift, "n_steps": free[0]["n_steps"]},
         ))
     return out
 
