@@ -165,9 +165,15 @@ def test_fig1_fig2_peak_where_eqs_30_31_put_it(report):
     assert p["trapezoidal"]["numerical"] < p["pi3"]["numerical"] < 1.0
     w = stored(out, "fig2")["data"]["width"]
     assert w["pi3"]["0.1"]["width"] * 5 < w["trapezoidal"]["0.1"]["width"]
-    r1 = stored(out, "fig1")["data"]["ratio_at_1"]
+    # the ratio vanishes at eps = 1 and, below the aliasing limit Omega*eps = pi, nowhere else
+    # (beyond it, at 2.5 and 3.2382, the erratum sec42-numerator-zeros)
+    z = stored(out, "fig1")["data"]["ratio_zeros"]
+    alias = np.pi / (0.4 * np.pi)
     for m in ("pi3", "trapezoidal"):
-        assert r1[m]["at_1"] < 1e-12 and r1[m]["min_away_from_1"] > 0
+        eps = [e for e, _ in z[m]]
+        assert any(abs(e - 1) < 1e-9 for e in eps)
+        assert all(abs(e - 1) < 1e-9 or e >= alias - 1e-9 for e in eps)
+    assert any(abs(e - 2.5) < 1e-9 for e, _ in z["trapezoidal"])  # x = -1: the columns of B cancel
 
 
 def test_transfer_ratio_peak_is_a_pole_of_eq27():
@@ -195,9 +201,11 @@ def test_claims_json_covers_the_ids_with_allowed_statuses(report):
         assert set(c) <= {"id", "status", "detail", "measured"}
         assert c["status"] in STATUSES
         assert c["detail"]
-    # the erratum of eq. (12) is reported as such, with its evidence
-    eq12 = next(c for c in claims if c["id"] == "eq12")
-    assert eq12["status"] == "erratum" and "1.2166" in eq12["detail"]
+    # the errata are reported as such, with their evidence
+    by_id = {c["id"]: c for c in claims}
+    assert by_id["eq12"]["status"] == "erratum" and "1.2166" in by_id["eq12"]["detail"]
+    assert by_id["lte_definition"]["status"] == "erratum"
+    assert by_id["transfer_numerator"]["status"] == "erratum"
     # the text's claims are there too
     for cid in ("pi3_unconditionally_stable", "pi3_fourth_order", "resonance_below_one",
                 "resonance_shift_order_of_lte", "errors_two_orders_lower", "pi3_narrower_disturbance"):

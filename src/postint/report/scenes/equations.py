@@ -276,6 +276,40 @@ def run_equations(ctx):
         "39 values of ε in [0.03, 1.93], it equals the kernels' transfer_ratio: max relative difference "
         + ", ".join(f"{m} {d:.1e}" for m, d in tr_diff.items()) + " (criterion: <= 1e-12).", {"max_rel_diff": tr_diff}))
 
+    # section 4's LTE definition, tau = y(t_{n+1}) - A y(t_n) + L_n as printed: the sign of L_n, measured on
+    # the kernels with the exact particular solution (eq. 9, from rest, f = exp(i nu t), omega = 1, nu = 0.7)
+    from postint.exact import exp_response
+
+    dts = np.array([0.1, 0.05, 0.025])
+    slopes = {}
+    for m in ("pi3", "trapezoidal"):
+        k = ctx.kernel(m)
+        c = np.asarray(k.SAMPLES)
+        for sign, lab in ((+1, "printed +L_n"), (-1, "-L_n")):
+            taus = []
+            for h in dts:
+                u, v = exp_response(1.0, 0.7, h)
+                L = np.asarray(k.load_matrix(h, h)) @ np.exp(1j * 0.7 * c * h)
+                taus.append(np.abs(np.array([u, v]) + sign * L))  # y(0) = 0: A y(t_n) drops out
+            taus = np.array(taus)
+            slopes[f"{m} {lab}"] = [float(np.log2(taus[-2, q] / taus[-1, q])) for q in (0, 1)]
+    from postint.errata import by_item
+
+    errs = by_item("lte_definition")
+    minus_ok = all(abs(slopes[f"{m} -L_n"][q] - (5 if m == "pi3" else 3)) < 0.05 for m in ("pi3", "trapezoidal")
+                   for q in (0, 1))
+    plus_bad = all(max(slopes[f"{m} printed +L_n"]) < 2.5 for m in ("pi3", "trapezoidal"))
+    txt = ("Section 4, the local truncation error as printed, τ = y(t_{n+1}) - A y(t_n) + L_n. Observed powers of Δt "
+           "(Δt = 0.05 -> 0.025) of the particular solution's τ (eq. 9 from rest, ω = 1, ν = 0.7, the kernels' B): "
+           + "; ".join(f"{k}: u {v[0]:.2f}, v {v[1]:.2f}" for k, v in slopes.items())
+           + ". With the printed sign the error is not even consistent; with -L_n it has Table 2's order.")
+    if minus_ok and plus_bad:
+        ev = " ".join(f"[{e.id}] correct: {e.correct}. {e.evidence}" for e in errs)
+        claims.append(claim("lte_definition", None, txt + (" " + ev if errs else " No erratum recorded."),
+                            {"observed_power": slopes}, erratum=bool(errs)))
+    else:
+        claims.append(claim("lte_definition", not plus_bad, txt, {"observed_power": slopes}))
+
     # eqs. (28)-(31): resonance polynomials and eps(Omega)
     ctx.progress(3, 6, "eqs. 28-33")
     for cid, m, printed, name in (("eq28", "pi3", paper.EQ28, "eq. (28), PI3"),

@@ -29,17 +29,8 @@ def eq31_printed(Omega):
 PRINTED = {"pi3": (eq30_printed, "eq. (30)"), "trapezoidal": (eq31_printed, "eq. (31)")}
 
 
-def find_peak(ratio, lo: float, hi: float, n: int = 20001) -> float:
-    """The eps of the largest value of ``ratio`` on [lo, hi]: a grid maximum, then a
-    golden-section search of 1/ratio (V-shaped at a pole) between its grid
-    neighbours, down to the spacing of floats."""
-    grid = np.linspace(lo, hi, n)
-    k = int(np.argmax(ratio(grid)))
-    a, b = float(grid[max(k - 1, 0)]), float(grid[min(k + 1, n - 1)])
-
-    def f(e):
-        return 1.0 / float(ratio(np.array([e]))[0])
-
+def golden_min(f, a: float, b: float) -> float:
+    """The minimiser of a unimodal ``f`` on [a, b], by golden section down to float spacing."""
     g = (np.sqrt(5.0) - 1.0) / 2.0
     c, d = b - g * (b - a), a + g * (b - a)
     fc, fd = f(c), f(d)
@@ -55,6 +46,30 @@ def find_peak(ratio, lo: float, hi: float, n: int = 20001) -> float:
             d = a + g * (b - a)
             fd = f(d)
     return 0.5 * (a + b)
+
+
+def find_peak(ratio, lo: float, hi: float, n: int = 20001) -> float:
+    """The eps of the largest value of ``ratio`` on [lo, hi]: a grid maximum, then a
+    golden-section search of 1/ratio (V-shaped at a pole) between its grid neighbours."""
+    grid = np.linspace(lo, hi, n)
+    k = int(np.argmax(ratio(grid)))
+    a, b = float(grid[max(k - 1, 0)]), float(grid[min(k + 1, n - 1)])
+    return golden_min(lambda e: 1.0 / float(ratio(np.array([e]))[0]), a, b)
+
+
+def find_zeros(ratio, lo: float, hi: float, n: int, below: float) -> list[tuple[float, float]]:
+    """Local minima of ``ratio`` on [lo, hi] (grid of n points) whose refined value is
+    below ``below``: [(eps, ratio)], each refined by golden section between grid neighbours."""
+    grid = np.linspace(lo, hi, n)
+    r = ratio(grid)
+    out = []
+    for k in range(1, n - 1):
+        if r[k] <= r[k - 1] and r[k] < r[k + 1]:
+            e = golden_min(lambda x: float(ratio(np.array([x]))[0]), float(grid[k - 1]), float(grid[k + 1]))
+            v = float(ratio(np.array([e]))[0])
+            if v < below:
+                out.append((e, v))
+    return out
 
 
 def lobe_width(eps, ratio, peak: float, tol: float) -> tuple[float, float]:
@@ -142,12 +157,10 @@ def _result(ctx, which):
     err = {m: abs(curves[m]["peak"] - curves[m]["printed"]) for m in METHODS}
     tol = p["peak_tol"]
     if which == "fig1":
-        wide = np.linspace(0.0, 2.0, 200001)
-        zero_at_1 = {m: float(curves[m]["ratio"](np.array([1.0]))[0]) for m in METHODS}
-        away = wide[np.abs(wide - 1.0) > 1e-3]
-        min_away = {m: float(np.min(curves[m]["ratio"](away))) for m in METHODS}
-        if ctx.wants("ratio_at_1"):
-            data["ratio_at_1"] = {m: {"at_1": zero_at_1[m], "min_away_from_1": min_away[m]} for m in METHODS}
+        lo_z, hi_z = p["zero_scan"]
+        zeros = {m: find_zeros(curves[m]["ratio"], lo_z, hi_z, 40001, 1e-9) for m in METHODS}
+        if ctx.wants("ratio_zeros"):
+            data["ratio_zeros"] = {m: [[e, v] for e, v in zeros[m]] for m in METHODS}
         ok = all(err[m] <= tol for m in METHODS)
         claims.append(claim(
             "fig1", ok,
@@ -158,15 +171,34 @@ def _result(ctx, which):
             {"peak_eps": {m: curves[m]["peak"] for m in METHODS},
              "printed_eps": {m: curves[m]["printed"] for m in METHODS}},
         ))
-        ok0 = all(zero_at_1[m] == 0.0 or zero_at_1[m] < 1e-12 for m in METHODS) and all(v > 0 for v in min_away.values())
-        claims.append(claim(
-            "ratio_zero_only_at_resonance", ok0,
-            "Section 4.2: the numerator of |H_u|/|H_u*| vanishes only at ε = 1. Measured at Ω/2π = 0.2: ratio at ε = 1 "
-            + ", ".join(f"{m} {zero_at_1[m]:.1e}" for m in METHODS)
-            + "; smallest ratio on ε in [0, 2] with |ε - 1| > 1e-3 (200001 points): "
-            + ", ".join(f"{m} {min_away[m]:.3g}" for m in METHODS) + " (> 0).",
-            {"ratio_at_1": zero_at_1, "min_ratio_away_from_1": min_away},
-        ))
+        # Section 4.2: "the numerator of |H_u|/|H_u*| is equal to zero only if eps = 1"
+        alias = np.pi / Omega  # Omega*eps = pi: beyond it the samples alias
+        extra = {m: [e for e, _ in zeros[m] if abs(e - 1.0) > 1e-6] for m in METHODS}
+        at_one = {m: [v for e, v in zeros[m] if abs(e - 1.0) <= 1e-6] for m in METHODS}
+        below_alias = {m: [e for e in extra[m] if e < alias * (1 - 1e-9)] for m in METHODS}
+        measured = (
+            f"Zeros of the kernels' |H_u|/|H_u*| at Ω/2π = 0.2, scanning ε in [{lo_z:g}, {hi_z:g}] (40001 points, "
+            "local minima refined by golden section, ratio < 1e-9): "
+            + "; ".join(f"{m}: ε = " + ", ".join(f"{e:.6f}" for e, _ in zeros[m]) for m in METHODS)
+            + f". Below the aliasing limit Ωε = π (ε = {alias:.4f}) the only zero is ε = 1"
+            + (" for both." if not any(below_alias.values()) else ": NOT so, " + str(below_alias) + ".")
+        )
+        only_one = all(at_one[m] for m in METHODS) and not any(extra.values())
+        if only_one:
+            claims.append(claim("transfer_numerator", True, "Section 4.2: the numerator of |H_u|/|H_u*| vanishes "
+                                "only at ε = 1. " + measured, {"zeros": data.get("ratio_zeros")}))
+        else:
+            from postint.errata import by_item
+
+            errs = by_item("transfer_numerator")
+            ev = " ".join(f"[{e.id}] correct: {e.correct}. {e.evidence}" for e in errs)
+            claims.append(claim(
+                "transfer_numerator", False,
+                "Section 4.2: \"the numerator of |H_u|/|H_u*| is equal to zero only if ε = 1\". " + measured
+                + (" " + ev if errs else " No erratum recorded."),
+                {"zeros": {m: [e for e, _ in zeros[m]] for m in METHODS}, "aliasing_eps": alias},
+                erratum=bool(errs) and not any(below_alias.values()),
+            ))
     else:
         grid = np.linspace(0.0, 2.0, 200001)
         lobes = {m: {str(t): lobe_width(grid, curves[m]["ratio"](grid), curves[m]["peak"], t) for t in p["width_tols"]}
@@ -219,10 +251,12 @@ SCENES = [
         name="fig1",
         title="Figure 1: transfer function ratio at Ω/2π = 0.2",
         methods=METHODS,
-        params={**COMMON, "eps_range": [0.0, 2.0], "ylim": [0.0, 3.0], "log_y": False, "legend": "upper right"},
-        outputs=("peak_eps", "ratio_at_1"),
+        params={**COMMON, "eps_range": [0.0, 2.0], "ylim": [0.0, 3.0], "log_y": False, "legend": "upper right",
+                "zero_scan": [0.0, 4.0]},
+        outputs=("peak_eps", "ratio_zeros"),
         run=run_fig1,
         order=10,
+        sources=("postint.errata",),
     ),
     Scene(
         name="fig2",
