@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import os
 from fractions import Fraction
 
 import numpy as np
@@ -26,7 +27,13 @@ from hypothesis import strategies as st
 pytest.importorskip("postint_kernels.pi3")
 
 EPS = np.finfo(float).eps
-SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+#: 60 examples per property keep the suite fast; POSTINT_HYPOTHESIS_EXAMPLES=3000 searches deeper
+#: (all pass at 3000, about a minute)
+SETTINGS = settings(
+    max_examples=int(os.environ.get("POSTINT_HYPOTHESIS_EXAMPLES", "60")),
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
 
 
 def kern(name):
@@ -138,6 +145,39 @@ def _error_bound(k, w, dt, xi, f, u, v):
         e = A @ e + c * local
         out.append(e)
     return np.array(out)
+
+
+@SETTINGS
+@given(
+    st.sampled_from(["pi3", "trapezoidal", "linear_acceleration", "newmark"]),
+    log_uniform(1e-3, 1e3),
+    st.floats(0.0, 2.0),
+    st.integers(1, 30),
+    st.integers(0, 2**32 - 1),
+    st.floats(-1e3, 1e3),
+    st.floats(-1e3, 1e3),
+)
+def test_linear_in_the_load(m, Omega, xi, n, seed, a, b):
+    """integrate(a f + b g) = a integrate(f) + b integrate(g), zero initial values, to rounding."""
+    k = kern(m)
+    S = len(k.SAMPLES)
+    rng = np.random.default_rng(seed)
+    f = rng.normal(size=(n, S))
+    g = rng.normal(size=(n, S))
+    dt = 0.1
+    w = Omega / dt
+    h = a * f + b * g
+    _, uf, vf = k.integrate(w, dt, n, f, xi=xi)
+    _, ug, vg = k.integrate(w, dt, n, g, xi=xi)
+    _, us, vs = k.integrate(w, dt, n, h, xi=xi)
+    # the rounding bounds of the three runs (the load h itself is rounded: one more eps of it)
+    Ef = _error_bound(k, w, dt, xi, f, uf, vf)
+    Eg = _error_bound(k, w, dt, xi, g, ug, vg)
+    Eh = _error_bound(k, w, dt, xi, np.abs(h) * (1 + 2 * EPS), us, vs)
+    for i, (x, y1, y2) in enumerate(((us, uf, ug), (vs, vf, vg))):
+        combo = a * y1 + b * y2
+        tol = Eh[:, i] + abs(a) * Ef[:, i] + abs(b) * Eg[:, i] + EPS * (np.abs(a * y1) + np.abs(b * y2))
+        assert np.all(np.abs(x - combo) <= tol + 1e-300), (m, Omega, xi, n, np.max(np.abs(x - combo) - tol))
 
 
 @SETTINGS
