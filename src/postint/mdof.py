@@ -266,7 +266,7 @@ def _initial(name: str, x, M: np.ndarray, phi: np.ndarray) -> np.ndarray:
 
 def _modal_load(load, phi: np.ndarray, n_steps: int, n_samples: int) -> Callable | np.ndarray:
     """The modal load ``phi^T f`` in a form the kernels take (callable or samples)."""
-    n, m = phi.shape
+    n = phi.shape[0]
     if load is None:
         return lambda t: np.zeros(np.shape(t))
     if callable(load):

@@ -761,7 +761,8 @@ def damping_case(kern, xi: float, *, per_period=(40, 80, 160, 320), n_periods: f
     Returns
     -------
     dict : ``errors`` (per N, relative to the max of the exact u), ``orders``
-        (between successive N), ``order`` (the finest pair), ``stable``,
+        (between successive N), ``order`` (the finest pair), ``errors_v``,
+        ``orders_v`` (the same for v), ``stable``,
         ``rho_max``, ``passed``, ``criterion``.
     """
     kern = _kern(kern)
@@ -770,16 +771,18 @@ def damping_case(kern, xi: float, *, per_period=(40, 80, 160, 320), n_periods: f
     T = 2 * math.pi
     scale = max(1.0, 2.0 * xi)
     Ns = [int(round(N * scale)) for N in per_period]
-    errs = []
+    errs, errs_v = [], []
     for N in Ns:
         dt = T / N
         n = int(round(N * n_periods))
         t, u, v = kern.integrate(1.0, dt, n, lambda s: np.sin(nu * s), u0=u0, v0=v0, xi=xi, **params)
         us, vs = exact.sine_response(1.0, nu, t, xi)
         uh, vh = exact.free_response(1.0, t, u0, v0, xi)
-        ue = us + uh
+        ue, ve = us + uh, vs + vh
         errs.append(_rel(u - ue, ue))
+        errs_v.append(_rel(v - ve, ve))
     orders = [math.log2(errs[i] / errs[i + 1]) for i in range(len(errs) - 1)]
+    orders_v = [math.log2(errs_v[i] / errs_v[i + 1]) for i in range(len(errs_v) - 1)]
     Om = np.asarray(Omegas, dtype=float)
     A = kern.amplification(Om, 1.0, xi=xi, **params)
     stable_all = _jury(A)[0]
@@ -793,15 +796,18 @@ def damping_case(kern, xi: float, *, per_period=(40, 80, 160, 320), n_periods: f
     else:
         stable, limit = stable_all, float("inf")
     order = orders[-1]
-    # observed order at the finest pair within 0.3 of the nominal one (the errors are
-    # far above rounding: >= 1e-11 at the finest step)
-    passed = bool(stable and abs(order - p) <= 0.3 and all(np.isfinite(errs)))
+    # observed order at the finest pair within 0.3 of the nominal one, for u and v (the
+    # errors are far above rounding: >= 1e-12 at the finest step)
+    passed = bool(stable and abs(order - p) <= 0.3 and abs(orders_v[-1] - p) <= 0.3
+                  and all(np.isfinite(errs)) and all(np.isfinite(errs_v)))
     return {
         "method": method,
         "xi": xi,
         "per_period": Ns,
         "errors": errs,
         "orders": orders,
+        "errors_v": errs_v,
+        "orders_v": orders_v,
         "order": order,
         "nominal_order": p,
         "stable": stable,
@@ -809,7 +815,7 @@ def damping_case(kern, xi: float, *, per_period=(40, 80, 160, 320), n_periods: f
         "first_unstable_Omega": limit,
         "passed": passed,
         "criterion": f"Jury-stable over Omega in [1e-4, 1e4]{' (< sqrt 12)' if method == 'linear_acceleration' else ''}; "
-                     f"order within 0.3 of {p}",
+                     f"order of u and v within 0.3 of {p}",
     }
 
 

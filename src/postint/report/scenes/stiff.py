@@ -151,7 +151,8 @@ def run(ctx) -> Result:
             add(f"damping xi = {_g(xi)}", m,
                 lambda k=k, mp=mp, xi=xi: R.damping_case(k, xi, per_period=tuple(dmp["per_period"]),
                                                          n_periods=dmp["n_periods"], **mp),
-                lambda r: (f"orders {', '.join(_g(o, 3) for o in r['orders'])}; stable {_g(r['stable'])}, "
+                lambda r: (f"orders u {', '.join(_g(o, 3) for o in r['orders'])}, v "
+                           f"{', '.join(_g(o, 3) for o in r['orders_v'])}; stable {_g(r['stable'])}, "
                            f"max rho - 1 = {_g(r['rho_max'] - 1, 2)}"),
                 "damping")
     for m in METHODS:
@@ -258,11 +259,12 @@ def _damping_table(damp: list) -> str:
             continue
         out.append([_label(r["method"]), _g(r["xi"]), ", ".join(str(n) for n in r["per_period"]),
                     ", ".join(_g(e, 2) for e in r["errors"]), ", ".join(_g(o, 3) for o in r["orders"]),
+                    ", ".join(_g(o, 3) for o in r["orders_v"]),
                     _g(r["nominal_order"]), _g(r["stable"]), _g(r["first_unstable_Omega"])])
     note = ("omega = 1, f = sin(0.7 t), u0 = 1, v0 = 0.5 over two periods; error = max |u - u_exact| / max |u_exact| "
             "(exact: `postint.exact`, damped). Stability: Jury conditions on A over Omega in [1e-4, 1e4].\n\n")
-    return note + table(["method", "xi", "steps per period", "errors", "observed orders", "nominal", "stable",
-                         "first unstable Omega"], out)
+    return note + table(["method", "xi", "steps per period", "errors (u)", "observed orders (u)",
+                         "observed orders (v)", "nominal", "stable", "first unstable Omega"], out)
 
 
 def _claims(results: list, detail: dict) -> list:
