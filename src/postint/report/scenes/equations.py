@@ -136,7 +136,8 @@ def run_tables(ctx):
             claims.append(claim(tab, False, f"{title}: the derived record lacks {', '.join(missing[tab])} "
                                             "(run `make derive`).", measured or None))
         else:
-            txt = "; ".join(f"{k.split('.', 1)[1]}: {v['derived'][0]} (order {v['derived'][1]})"
+            txt = "; ".join(f"{k.split('.', 1)[1]}: {v['derived'][0]}"
+                            + (f" (order {v['derived'][1]})" if v["derived"][1] is not None else "")
                             for k, v in measured.items() if k.startswith(tab))
             claims.append(compare(tab, title, ok[tab], "see REPORT.md", "see REPORT.md", f"Derived: {txt}."))
     # the other methods, derived only, for comparison (the paper gives PI3 only)
