@@ -1,16 +1,10 @@
-"""REPORT.md: the claims, the errata, then each scene's tables and figures.
+"""Markdown primitives of the report: table cells and tables (GitHub-flavoured).
 
-Assembled only from stored scene results (never by running anything), in
-scene order; the same stored results give the same bytes.
+Scenes build their REPORT.md snippets with :func:`table`; its output is stored
+with each scene's result, so this module is part of every scene's inputs.
 """
 
 from __future__ import annotations
-
-from .claims import missing
-
-TITLE = 'Reproduction of "Spurious resonances in numerical time integration methods for linear dynamics"'
-
-_BADGE = {"reproduced": "reproduced", "erratum": "ERRATUM", "not-reproduced": "NOT REPRODUCED"}
 
 
 def cell(text) -> str:
@@ -27,95 +21,3 @@ def table(header: list[str], rows: list[list]) -> str:
     lines = ["| " + " | ".join(cell(h) for h in header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(cell(c) for c in row) + " |" for row in rows]
     return "\n".join(lines) + "\n"
-
-
-def report_md(scenes: list, stored: dict, claims: list[dict], errata: list, problems: list[str]) -> str:
-    """The text of REPORT.md.
-
-    Parameters
-    ----------
-    scenes : every known Scene, in report order.
-    stored : scene name -> stored result (scenes never run are absent).
-    claims : the collected claims (:func:`postint.report.claims.collect`).
-    errata : ``postint.errata.ERRATA`` entries.
-    problems : messages to show at the top (failed scenes, duplicate ids).
-    """
-    counts = {s: sum(c["status"] == s for c in claims) for s in _BADGE}
-    out = [f"# {TITLE}", ""]
-    out.append(
-        "Written by `make report` from the generated kernels (`postint_kernels`) and the derived "
-        "records (`generated/derived/`); every number below is recomputed, none is copied from the paper "
-        "except in the columns labelled *paper*. Machine-readable: [`claims.json`](claims.json)."
-    )
-    out.append("")
-    out.append(
-        f"**{len(claims)} claims: {counts['reproduced']} reproduced, {counts['erratum']} errata in the "
-        f"printed paper, {counts['not-reproduced']} not reproduced.**"
-    )
-    out.append("")
-    if problems:
-        out.append("> **Problems in this run:**")
-        for p in problems:
-            out.append(f"> - {cell(p)}")
-        out.append("")
-    gaps = missing(claims)
-    if gaps:
-        out.append(f"> Items without a claim yet: {', '.join(gaps)}")
-        out.append("")
-
-    out += ["## Contents", ""]
-    out.append("- [Claims](#claims)")
-    out.append("- [Errata](#errata)")
-    for sc in scenes:
-        out.append(f"- [{sc.title}](#{_anchor(sc.title)})")
-    out.append("")
-
-    out += ["## Claims", ""]
-    out.append(table(["id", "status", "evidence"], [[c["id"], _BADGE[c["status"]], c["detail"]] for c in claims]))
-
-    out += ["## Errata", ""]
-    if errata:
-        out.append(
-            "Where the printed paper is wrong. Each correction is established by a check independent of "
-            "the derivation it is compared with."
-        )
-        out.append("")
-        out.append(
-            table(
-                ["erratum", "item", "printed", "correct", "evidence"],
-                [[e.id, e.item, e.printed, e.correct, e.evidence] for e in errata],
-            )
-        )
-    else:
-        out.append("None found.\n")
-
-    for sc in scenes:
-        out += [f"## {sc.title}", ""]
-        res = stored.get(sc.name)
-        if res is None:
-            out += [f"*Scene `{sc.name}` has not run yet (`make report SCENE={sc.name}`).*", ""]
-            continue
-        for heading, md in res.get("tables", {}).items():
-            out += [f"### {heading}", "", md.rstrip("\n"), ""]
-        captions = res.get("captions", {})
-        for stem in res.get("figures", []):
-            out.append(f"![{stem}]({stem}.png)")
-            out.append("")
-            if stem in captions:
-                out += [f"*{captions[stem]}*", ""]
-        files = res.get("files", [])
-        if files:
-            out += ["Data: " + ", ".join(f"[`{f}`]({f})" for f in files), ""]
-        out += [f"<sub>scene `{sc.name}`, inputs `{res.get('inputs', '')[:12]}`</sub>", ""]
-    return "\n".join(out).rstrip("\n") + "\n"
-
-
-def _anchor(title: str) -> str:
-    """GitHub's heading anchor: lower case, spaces to '-', punctuation dropped."""
-    keep = []
-    for ch in title.lower():
-        if ch.isalnum() or ch in "-_":
-            keep.append(ch)
-        elif ch == " ":
-            keep.append("-")
-    return "".join(keep)

@@ -19,7 +19,7 @@ import traceback
 from pathlib import Path
 
 from . import claims as claims_mod
-from . import markdown, store
+from . import document, store
 from .scene import GENERATED, Context, Result, Scene, inputs_hash, scene_source
 
 OUT_DIR = GENERATED / "report"
@@ -145,7 +145,7 @@ def write_report(scenes: list[Scene], out_dir: Path, problems: list[str]) -> lis
     collected, cproblems = claims_mod.collect([(sc.name, stored[sc.name]) for sc in scenes if sc.name in stored])
     problems += cproblems
     store.write_text(out_dir / "claims.json", claims_mod.claims_json(collected))
-    store.write_text(out_dir / "REPORT.md", markdown.report_md(scenes, stored, collected, list(ERRATA), problems))
+    store.write_text(out_dir / "REPORT.md", document.report_md(scenes, stored, collected, list(ERRATA), problems))
     return problems
 
 

@@ -40,9 +40,15 @@ ROOT = Path(__file__).resolve().parents[3]
 GENERATED = ROOT / "generated"
 
 #: framework modules whose source is part of every scene's inputs (they shape
-#: what a scene computes or how its figures are drawn); the REPORT.md and
-#: claims.json writers are not: they only assemble stored results.
-FRAMEWORK_MODULES = ("postint.report.scene", "postint.report.plots", "postint.exact")
+#: what a scene computes and stores, or how its figures are drawn); the runner
+#: and the REPORT.md writer (``document``) are not: they only assemble stored results.
+FRAMEWORK_MODULES = (
+    "postint.exact",
+    "postint.report.claims",
+    "postint.report.markdown",
+    "postint.report.plots",
+    "postint.report.scene",
+)
 
 
 @dataclass(frozen=True)
