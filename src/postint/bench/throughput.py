@@ -1,0 +1,218 @@
+"""Throughput of ``integrate`` (eq. 10) against a plain C -O3 loop of the same recursion.
+
+The reference is compiled in the same run with the accelerator's flags
+(``postint_kernels._native.FLAGS``) and computes the same operations in the
+same order, so its results are compared bit for bit with ``integrate``'s.
+It is timed two ways: writing into warm, preallocated buffers (the loop alone)
+and into freshly allocated ones, as ``integrate`` does for every call (fresh
+memory costs the kernel's page zeroing, which no loop avoids). ``integrate``
+is timed as a user calls it (checks, A and B, allocation, the loop) and with
+``out=`` buffers. Times are the minimum over interleaved repetitions.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ctypes
+import importlib
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+DESCRIPTION = "integrate's ns per step against a plain C -O3 loop of the same recursion (PI3 by default)"
+
+#: (label, number of modes or None for a float omega, steps, one load per mode)
+CASES = (
+    ("one mode", None, 2_000_000, False),
+    ("256 modes", 256, 20_000, False),
+    ("256 modes, a load per mode", 256, 20_000, True),
+)
+TARGET = 1.5  # issue 4: integrate within 1.5x of the C loop
+
+_REFERENCE = r"""
+/* the time advance scheme y' = A y + B r (eq. 10), plainly: S samples per step */
+void ref_one(long n, int S, const double *a, const double *b, const double *f, double dt,
+             double u, double v, double *t, double *U, double *V) {
+    const double a00 = a[0], a01 = a[1], a10 = a[2], a11 = a[3];
+    t[0] = 0.0; U[0] = u; V[0] = v;
+    if (S == 3) {
+        const double b00 = b[0], b01 = b[1], b02 = b[2], b10 = b[3], b11 = b[4], b12 = b[5];
+        for (long i = 0; i < n; i++) {
+            const double *r = f + 3 * i;
+            const double lu = (b00 * r[0] + b01 * r[1]) + b02 * r[2];
+            const double lv = (b10 * r[0] + b11 * r[1]) + b12 * r[2];
+            const double un = (a00 * u + a01 * v) + lu, vn = (a10 * u + a11 * v) + lv;
+            u = un; v = vn;
+            t[i + 1] = (double)(i + 1) * dt; U[i + 1] = u; V[i + 1] = v;
+        }
+    } else {
+        const double b00 = b[0], b01 = b[1], b10 = b[2], b11 = b[3];
+        for (long i = 0; i < n; i++) {
+            const double *r = f + 2 * i;
+            const double lu = b00 * r[0] + b01 * r[1], lv = b10 * r[0] + b11 * r[1];
+            const double un = (a00 * u + a01 * v) + lu, vn = (a10 * u + a11 * v) + lv;
+            u = un; v = vn;
+            t[i + 1] = (double)(i + 1) * dt; U[i + 1] = u; V[i + 1] = v;
+        }
+    }
+}
+
+/* M modes, a: 4 x M, b: 2S x M (coefficient-major); f: n x S (shared) or n x S x M (per mode) */
+void ref_modes(long n, long M, int S, const double *a, const double *b, const double *f, int modal,
+               double dt, double *t, double *U, double *V) {
+    t[0] = 0.0;
+    for (long i = 0; i < n; i++) {
+        const double *Ui = U + i * M, *Vi = V + i * M;
+        double *Un = U + (i + 1) * M, *Vn = V + (i + 1) * M;
+        if (S == 3 && !modal) {
+            const double r0 = f[3 * i], r1 = f[3 * i + 1], r2 = f[3 * i + 2];
+            for (long m = 0; m < M; m++) {
+                const double lu = (b[m] * r0 + b[M + m] * r1) + b[2 * M + m] * r2;
+                const double lv = (b[3 * M + m] * r0 + b[4 * M + m] * r1) + b[5 * M + m] * r2;
+                const double u = Ui[m], v = Vi[m];
+                Un[m] = (a[m] * u + a[M + m] * v) + lu;
+                Vn[m] = (a[2 * M + m] * u + a[3 * M + m] * v) + lv;
+            }
+        } else if (S == 3) {
+            const double *r0 = f + 3 * M * i, *r1 = r0 + M, *r2 = r1 + M;
+            for (long m = 0; m < M; m++) {
+                const double lu = (b[m] * r0[m] + b[M + m] * r1[m]) + b[2 * M + m] * r2[m];
+                const double lv = (b[3 * M + m] * r0[m] + b[4 * M + m] * r1[m]) + b[5 * M + m] * r2[m];
+                const double u = Ui[m], v = Vi[m];
+                Un[m] = (a[m] * u + a[M + m] * v) + lu;
+                Vn[m] = (a[2 * M + m] * u + a[3 * M + m] * v) + lv;
+            }
+        } else {
+            for (long m = 0; m < M; m++) {
+                const double r0 = modal ? f[2 * M * i + m] : f[2 * i];
+                const double r1 = modal ? f[2 * M * i + M + m] : f[2 * i + 1];
+                const double lu = b[m] * r0 + b[M + m] * r1, lv = b[2 * M + m] * r0 + b[3 * M + m] * r1;
+                const double u = Ui[m], v = Vi[m];
+                Un[m] = (a[m] * u + a[M + m] * v) + lu;
+                Vn[m] = (a[2 * M + m] * u + a[3 * M + m] * v) + lv;
+            }
+        }
+        t[i + 1] = (double)(i + 1) * dt;
+    }
+}
+"""
+
+
+def compile_reference(folder: Path, flags) -> ctypes.CDLL:
+    """The reference loops, compiled with ``flags`` (those of the accelerator)."""
+    from postint_kernels import _native
+
+    src = folder / "reference.c"
+    src.write_text(_REFERENCE)
+    so = folder / "reference.so"
+    cc = _native._compiler()
+    if cc is None:
+        raise RuntimeError("make bench: no C compiler (gcc or cc) for the reference loop")
+    subprocess.run([cc, *flags, "-o", str(so), str(src)], check=True, capture_output=True, text=True)
+    lib = ctypes.CDLL(str(so))
+    P, L, I, D = ctypes.c_void_p, ctypes.c_long, ctypes.c_int, ctypes.c_double
+    lib.ref_one.argtypes = [L, I, P, P, P, D, D, D, P, P, P]
+    lib.ref_one.restype = None
+    lib.ref_modes.argtypes = [L, L, I, P, P, P, I, D, P, P, P]
+    lib.ref_modes.restype = None
+    return lib
+
+
+def _best(fn, results: dict, key: str) -> None:
+    t0 = time.perf_counter()
+    fn()
+    dt = time.perf_counter() - t0
+    results[key] = min(results.get(key, np.inf), dt)
+
+
+def run_case(kern, lib, n_modes, n_steps: int, per_mode: bool, repeat: int, params: dict) -> dict:
+    """Best times (s) of the reference (warm and fresh buffers) and of ``integrate`` (plain, ``out=``)."""
+    S = len(kern.SAMPLES)
+    dt = 0.01
+    rng = np.random.default_rng(20240611)
+    omega = 2 * np.pi * 0.2 / dt if n_modes is None else np.linspace(1.0, 0.8 * np.pi / dt, n_modes)
+    M = 1 if n_modes is None else n_modes
+    shape = (n_steps, S) if not per_mode else (n_steps, S, M)
+    F = np.ascontiguousarray(rng.standard_normal(shape))
+    Om = np.reshape(omega, -1) * dt
+    A = kern.amplification(Om, dt, **params).reshape(M, 4)
+    B = kern.load_matrix(Om, dt, **params).reshape(M, 2 * S)
+    p = lambda x: x.ctypes.data  # noqa: E731
+    rows = (n_steps + 1,) if n_modes is None else (n_steps + 1, M)
+    warm = [np.zeros(n_steps + 1), np.zeros(rows), np.zeros(rows)]
+    out = (np.zeros(n_steps + 1), np.zeros(rows), np.zeros(rows))
+    if n_modes is None:
+        a, b = np.ascontiguousarray(A[0]), np.ascontiguousarray(B[0])
+
+        def ref(bufs):
+            lib.ref_one(n_steps, S, p(a), p(b), p(F), dt, 0.0, 0.0, p(bufs[0]), p(bufs[1]), p(bufs[2]))
+    else:
+        a, b = np.ascontiguousarray(A.T), np.ascontiguousarray(B.T)
+
+        def ref(bufs):
+            bufs[1][0] = 0.0
+            bufs[2][0] = 0.0
+            lib.ref_modes(n_steps, M, S, p(a), p(b), p(F), int(per_mode), dt, p(bufs[0]), p(bufs[1]), p(bufs[2]))
+
+    def ref_fresh():
+        ref([np.empty(n_steps + 1), np.empty(rows), np.empty(rows)])
+
+    res: dict = {}
+    got = None
+    for _ in range(repeat):
+        _best(lambda: ref(warm), res, "ref_warm")
+        _best(ref_fresh, res, "ref_fresh")
+        t0 = time.perf_counter()
+        got = kern.integrate(omega, dt, n_steps, F, **params)
+        res["integrate"] = min(res.get("integrate", np.inf), time.perf_counter() - t0)
+        _best(lambda: kern.integrate(omega, dt, n_steps, F, out=out, **params), res, "integrate_out")
+    res["same_bits"] = bool(np.array_equal(got[1], warm[1]) and np.array_equal(got[2], warm[2]) and np.array_equal(got[0], warm[0]))
+    res["mode_steps"] = n_steps * M
+    res["steps"] = n_steps
+    return res
+
+
+def main(argv=()) -> int:
+    ap = argparse.ArgumentParser(prog="python -m postint.bench throughput", description=DESCRIPTION)
+    ap.add_argument("--method", default="pi3", help="kernel module (default pi3)")
+    ap.add_argument("--repeat", type=int, default=7, help="interleaved repetitions (best of)")
+    ap.add_argument("--scale", type=float, default=1.0, help="multiply the step counts (for a quick look)")
+    args, _ = ap.parse_known_args(list(argv))  # the dispatcher passes the same arguments to every benchmark
+    from postint_kernels import _native
+
+    kern = importlib.import_module(f"postint_kernels.{args.method}")
+    if _native.library(args.method) is None:
+        print("make bench: the C accelerator is not available; integrate runs on the numpy fallback")
+    params = {}
+    with tempfile.TemporaryDirectory(prefix="postint-bench-") as tmp:
+        lib = compile_reference(Path(tmp), _native.FLAGS)
+        print(f"method {args.method}, flags {' '.join(_native.FLAGS)}; ns per step (per mode-step), best of {args.repeat}")
+        head = f"{'case':28} {'steps':>9} {'C warm':>13} {'C fresh':>13} {'integrate':>13} {'ratio':>12} {'out=':>13} {'ratio':>6}  same bits"
+        print(head)
+        print("-" * len(head))
+        worst = 0.0
+        for label, n_modes, n_steps, per_mode in CASES:
+            n = max(1, int(n_steps * args.scale))
+            r = run_case(kern, lib, n_modes, n, per_mode, args.repeat, params)
+            unit = r["steps"] if n_modes is None else r["mode_steps"]
+
+            def ns(key):
+                per = r[key] / unit * 1e9
+                return f"{r[key] / r['steps'] * 1e9:7.1f}" + (f" ({per:.2f})" if n_modes else "      ")
+
+            ratio_w = r["integrate"] / r["ref_warm"]
+            ratio_f = r["integrate"] / r["ref_fresh"]
+            ratio_o = r["integrate_out"] / r["ref_warm"]
+            worst = max(worst, ratio_f, ratio_o)
+            print(
+                f"{label:28} {n:9d} {ns('ref_warm'):>13} {ns('ref_fresh'):>13} {ns('integrate'):>13} "
+                f"{ratio_w:5.2f}/{ratio_f:4.2f}  {ns('integrate_out'):>13} {ratio_o:6.2f}  {r['same_bits']}"
+            )
+        print(
+            "ratio: integrate / C warm and / C fresh (both allocate new outputs); out=: integrate(out=...) / C warm.\n"
+            f"target (issue 4): within {TARGET}x of the C loop; worst like-for-like ratio here {worst:.2f}"
+        )
+    return 0

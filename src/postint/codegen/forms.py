@@ -1,0 +1,115 @@
+"""Overflow-free forms of the entries of A and B, exactly (SymPy).
+
+Every entry of A and B (eqs. 10-11) is a rational function. Codegen writes it as
+
+    e = dt**k * Omega**m * N(Omega) / d(Omega),
+
+where ``N`` and ``d`` are polynomials in Omega whose coefficients are
+polynomials with integer coefficients in xi and the method's parameters (so
+that parameter combinations such as ``2*beta - gamma`` are formed before they
+multiply a power of Omega), and ``N(0)``, ``d(0)`` do not vanish identically.
+For ``Omega > 1`` the same entry is
+
+    e = dt**k * Omega**(m + deg N - deg d) * N~(w) / d~(w),   w = 1/Omega,
+
+with ``N~``, ``d~`` the reversed polynomials: every power of Omega that could
+overflow is gone, and what is left is applied one factor at a time.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import reduce
+
+import sympy as sp
+
+
+class CodegenError(ValueError):
+    """An expression codegen cannot emit (wrong symbols, not of the expected form)."""
+
+
+@dataclass(frozen=True)
+class Form:
+    """``dt**k * Omega**m * N(Omega)/d(Omega)``; ``num``, ``den`` ascending coefficients."""
+
+    k: int
+    m: int
+    num: tuple
+    den: tuple
+
+    @property
+    def zero(self) -> bool:
+        return not self.num
+
+    @property
+    def m_large(self) -> int:
+        """The power of Omega left over for Omega > 1 (``N~(w)/d~(w)`` tends to a constant)."""
+        return self.m + (len(self.num) - 1) - (len(self.den) - 1)
+
+    def expr(self, Omega, dt) -> sp.Expr:
+        N = sum((c * Omega**i for i, c in enumerate(self.num)), sp.Integer(0))
+        d = sum((c * Omega**i for i, c in enumerate(self.den)), sp.Integer(0))
+        return dt**self.k * Omega**self.m * N / d
+
+
+def _monomial_in(expr: sp.Expr, x: sp.Symbol, what: str):
+    """``expr = c * x**p`` with c free of x: return (p, c)."""
+    poly = sp.Poly(expr, x)
+    terms = poly.terms()
+    if len(terms) != 1:
+        raise CodegenError(f"{what}: {expr} is not a power of {x} times a function free of {x}")
+    (p,), c = terms[0]
+    return p, c
+
+
+def _ascending(expr: sp.Expr, x: sp.Symbol) -> list:
+    return list(reversed(sp.Poly(expr, x).all_coeffs()))
+
+
+def _strip_low(coeffs: list) -> tuple:
+    """Remove leading zero coefficients: ``(power removed, rest)``."""
+    i = 0
+    while i < len(coeffs) and coeffs[i] == 0:
+        i += 1
+    return i, coeffs[i:]
+
+
+def _denominator_lcm(coeffs: list, gens: tuple) -> int:
+    dens = [1]
+    for c in coeffs:
+        if c == 0:
+            continue
+        for q in sp.Poly(c, *gens, domain="QQ").coeffs() if gens else [sp.Rational(c)]:
+            dens.append(int(sp.Rational(q).q))
+    return reduce(sp.ilcm, dens, 1)
+
+
+def rational_form(expr, Omega: sp.Symbol, dt: sp.Symbol, gens: tuple, what: str) -> Form:
+    """The :class:`Form` of ``expr``; raises :class:`CodegenError` if it has none.
+
+    ``gens``: the other symbols allowed (xi and the method's parameters), in order.
+    """
+    expr = sp.sympify(expr)
+    allowed = {Omega, dt, *gens}
+    extra = expr.free_symbols - allowed
+    if extra:
+        names = ", ".join(sorted(s.name for s in extra))
+        raise CodegenError(f"{what}: free symbols {names} are not among the kernel's arguments")
+    if expr == 0:
+        return Form(0, 0, (), (sp.Integer(1),))
+    N, D = sp.fraction(sp.cancel(sp.together(expr)))
+    kn, N = _monomial_in(N, dt, what)
+    kd, D = _monomial_in(D, dt, what)
+    mn, num = _strip_low(_ascending(N, Omega))
+    md, den = _strip_low(_ascending(D, Omega))
+    L = _denominator_lcm(num + den, gens)
+    num = tuple(sp.factor(sp.expand(c * L)) for c in num)
+    den = tuple(sp.factor(sp.expand(c * L)) for c in den)
+    # a positive constant term of d keeps the printed forms close to the paper's
+    if den[0].could_extract_minus_sign():
+        num = tuple(sp.factor(-c) for c in num)
+        den = tuple(sp.factor(-c) for c in den)
+    form = Form(int(kn - kd), int(mn - md), num, den)
+    if sp.cancel(form.expr(Omega, dt) - expr) != 0:
+        raise CodegenError(f"{what}: internal error, the form does not reproduce {expr}")
+    return form

@@ -1,0 +1,326 @@
+"""Straight-line double-word programs for the entries of a matrix, and their exact check.
+
+A :class:`Program` evaluates a list of :class:`~postint.codegen.forms.Form`
+entries at float inputs: the coefficient polynomials (in xi and the method's
+parameters) once, by canonical CSE with the fixed symbol stream ``_tmp0, _tmp1, ...``;
+then, in each of two branches, Horner's rule in ``Omega`` (``Omega <= 1``) or
+in ``w = 1/Omega`` (``Omega > 1``), one division, and the scale factors
+``dt**k`` and then ``Omega`` or ``w`` one factor at a time, so that every
+intermediate stays normal. Every operation is double-word (``_dd.py``);
+each entry is rounded to a double once, at the end.
+
+The same program is printed as numpy (``emit.python``) and as C
+(``emit.c``), and before anything is printed it is interpreted exactly, with
+SymPy, and compared with the entry it stands for (:func:`verify`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from .forms import CodegenError, Form
+
+D, DD = "d", "dd"  # a node is a double or a double-word
+
+
+@dataclass(frozen=True)
+class Node:
+    """One operation; ``op`` is an input (``in``), a constant, a variable or a ``_dd`` function."""
+
+    op: str
+    args: tuple
+    kind: str
+
+
+def inp(name: str) -> Node:
+    return Node("in", (name,), D)
+
+
+def const(n) -> Node:
+    n = int(n)
+    if abs(n) >= 2**53:
+        raise CodegenError(f"integer constant {n} is not exact in double precision")
+    return Node("const", (n,), D)
+
+
+def var(name: str, kind: str) -> Node:
+    return Node("var", (name,), kind)
+
+
+def as_dd(x: Node) -> Node:
+    return x if x.kind == DD else Node("from_d", (x,), DD)
+
+
+def add(x: Node, y: Node) -> Node:
+    if x.kind == D and y.kind == D:
+        return Node("two_sum", (x, y), DD)
+    if x.kind == D:
+        x, y = y, x
+    return Node("add_d" if y.kind == D else "add", (x, y), DD)
+
+
+def mul(x: Node, y: Node) -> Node:
+    if x.kind == D and y.kind == D:
+        return Node("two_prod", (x, y), DD)
+    if x.kind == D:
+        x, y = y, x
+    return Node("mul_d" if y.kind == D else "mul", (x, y), DD)
+
+
+def div(x: Node, y: Node) -> Node:
+    return Node("div_d" if y.kind == D else "div", (as_dd(x), y), DD)
+
+
+def neg(x: Node) -> Node:
+    return Node("negd" if x.kind == D else "neg", (x,), x.kind)
+
+
+@dataclass(frozen=True)
+class Stmt:
+    """``name = node``; ``new`` is False for an update of an existing variable (Horner)."""
+
+    name: str
+    node: Node
+    new: bool = True
+    comment: str = ""
+
+
+@dataclass
+class Branch:
+    condition: str  # "small" (Omega <= 1) or "large"
+    stmts: list = field(default_factory=list)
+    outputs: list = field(default_factory=list)  # variable names, or None for an exact zero
+
+
+@dataclass
+class Program:
+    """Entries of one matrix: ``inputs`` (Omega, dt, xi, params...), shared coefficient
+    statements, and the two branches."""
+
+    inputs: tuple
+    coeffs: list
+    small: Branch
+    large: Branch
+    labels: tuple  # per output, e.g. "A[0,1]"
+    forms: tuple
+
+    def branches(self):
+        return (self.small, self.large)
+
+
+# ---------------------------------------------------------------- expressions -> nodes
+
+
+def _sort(args):
+    return sorted(args, key=sp.default_sort_key)
+
+
+class _Translator:
+    """SymPy polynomial expressions (integer coefficients) -> nodes."""
+
+    def __init__(self, inputs: tuple):
+        self.inputs = set(inputs)
+        self.kinds: dict[str, str] = {}
+
+    def node(self, e: sp.Expr) -> Node:
+        if e.is_Symbol:
+            if e.name in self.inputs:
+                return inp(e.name)
+            if e.name in self.kinds:
+                return var(e.name, self.kinds[e.name])
+            raise CodegenError(f"unknown symbol {e.name} in a coefficient")
+        if e.is_Integer:
+            return const(e)
+        if e.is_Add:
+            terms = [self.node(a) for a in _sort(e.args)]
+            acc = terms[0]
+            for t in terms[1:]:
+                acc = add(acc, t)
+            return acc
+        if e.is_Mul:
+            c, rest = e.as_coeff_Mul()
+            if c == -1:
+                return neg(self.node(rest))
+            factors = []
+            for a in _sort(e.args):
+                if a.is_Pow:
+                    factors += [a.base] * self._exponent(a)
+                else:
+                    factors.append(a)
+            nodes = [self.node(f) for f in factors]
+            acc = nodes[0]
+            for f in nodes[1:]:
+                acc = mul(acc, f)
+            return acc
+        if e.is_Pow:
+            b = self.node(e.base)
+            acc = b
+            for _ in range(self._exponent(e) - 1):
+                acc = mul(acc, b)
+            return acc
+        raise CodegenError(f"cannot emit {e!r} ({type(e).__name__}) in a coefficient")
+
+    @staticmethod
+    def _exponent(p) -> int:
+        if not (p.exp.is_Integer and p.exp >= 1):
+            raise CodegenError(f"only positive integer powers in coefficients, got {p}")
+        return int(p.exp)
+
+
+def _trivial(e: sp.Expr) -> bool:
+    return bool(e.is_Symbol or e.is_Integer)
+
+
+def build(forms: list, labels: list, inputs: tuple, large_forms: list | None = None) -> Program:
+    """The double-word program of ``forms`` (one per output, in order).
+
+    ``inputs`` are the argument names in order: ``("Omega", "dt", "xi", *params)``.
+    ``large_forms``: other forms for ``Omega > 1`` (the same polynomials, other
+    powers of Omega), for outputs only defined up to a common positive factor.
+    """
+    syms = {n: sp.Symbol(n) for n in inputs}
+    tr = _Translator(inputs)
+
+    def plain(c):  # assumption-free symbols named like the inputs
+        c = sp.sympify(c)
+        return c.xreplace({s: syms[s.name] for s in c.free_symbols})
+
+    forms = [Form(f.k, f.m, tuple(plain(c) for c in f.num), tuple(plain(c) for c in f.den)) for f in forms]
+    large_forms = forms if large_forms is None else [
+        Form(f.k, f.m, tuple(plain(c) for c in f.num), tuple(plain(c) for c in f.den)) for f in large_forms
+    ]
+    # distinct polynomials (numerators and denominators), in order of first use
+    polys: list[tuple] = []
+    for f in forms + large_forms:
+        if f.zero:
+            continue
+        for p in (f.den, f.num):
+            if p not in polys:
+                polys.append(p)
+    # distinct non-trivial coefficients, in order of first use, then canonical CSE
+    coeff_exprs: list = []
+    for p in polys:
+        for c in p:
+            if c != 0 and not _trivial(c) and c not in coeff_exprs:
+                coeff_exprs.append(c)
+    repl, reduced = sp.cse(coeff_exprs, symbols=sp.numbered_symbols("_tmp"), order="canonical") if coeff_exprs else ([], [])
+
+    coeffs: list[Stmt] = []
+    for s, e in repl:
+        n = tr.node(e)
+        tr.kinds[s.name] = n.kind
+        coeffs.append(Stmt(s.name, n))
+    coeff_node: dict = {}
+    for j, (c, r) in enumerate(zip(coeff_exprs, reduced)):
+        n = tr.node(r)
+        if n.op in ("var", "in", "const"):
+            coeff_node[c] = n
+        else:
+            coeffs.append(Stmt(f"_c{j}", n))
+            coeff_node[c] = var(f"_c{j}", n.kind)
+
+    def cnode(c):
+        return coeff_node.get(c) or tr.node(c)
+
+    small = Branch("small")
+    large = Branch("large")
+    w = var("_w", DD)
+    large.stmts.append(Stmt("_w", Node("recip_d", (inp("Omega"),), DD)))
+    for br, arg, order, bforms in ((small, inp("Omega"), 1, forms), (large, w, -1, large_forms)):
+        pvars = []
+        for i, p in enumerate(polys):
+            name = f"_p{i}"
+            cs = list(p) if order == 1 else list(reversed(p))  # coefficient of z**j is cs[j]
+            top = cnode(cs[-1])
+            if len(cs) == 1:
+                pvars.append(top)
+                continue
+            br.stmts.append(Stmt(name, as_dd(top)))
+            h = var(name, DD)
+            for c in reversed(cs[:-1]):
+                step = mul(h, arg)
+                if c != 0:
+                    step = add(step, cnode(c))
+                br.stmts.append(Stmt(name, step, new=False))
+            pvars.append(h)
+        for idx, (f, label) in enumerate(zip(bforms, labels)):
+            if f.zero:
+                br.outputs.append(None)
+                continue
+            N = pvars[polys.index(f.num)]
+            Dn = pvars[polys.index(f.den)]
+            q = N if (Dn.op == "const" and Dn.args[0] == 1) else div(N, Dn)
+            q = as_dd(q)
+            for _ in range(abs(f.k)):
+                q = mul(q, inp("dt")) if f.k > 0 else div(q, inp("dt"))
+            p = f.m if br is small else f.m_large
+            for _ in range(abs(p)):
+                if br is small:
+                    q = mul(q, inp("Omega")) if p > 0 else div(q, inp("Omega"))
+                else:
+                    q = mul(q, w) if p < 0 else mul(q, inp("Omega"))
+            name = f"_e{idx}"
+            br.stmts.append(Stmt(name, q, comment=_describe(label, f, br is small)))
+            br.outputs.append(name)
+    return Program(tuple(inputs), coeffs, small, large, tuple(labels), tuple(forms))
+
+
+def _describe(label: str, f: Form, small: bool) -> str:
+    parts = []
+    if f.k:
+        parts.append(f"dt**{f.k}" if f.k != 1 else "dt")
+    p = f.m if small else f.m_large
+    if p:
+        z = "Omega" if (small or p > 0) else "w"
+        parts.append(f"{z}**{abs(p)}" if abs(p) != 1 else z)
+    parts.append("N/d")
+    return f"{label} = " + " * ".join(parts)
+
+
+# ---------------------------------------------------------------- the exact check
+
+
+def _interpret(node: Node, env: dict):
+    op, a = node.op, node.args
+    if op == "in":
+        return env[a[0]]
+    if op == "var":
+        return env[a[0]]
+    if op == "const":
+        return sp.Integer(a[0])
+    x = [_interpret(n, env) for n in a]
+    if op in ("two_sum", "add", "add_d"):
+        return x[0] + x[1]
+    if op in ("two_prod", "mul", "mul_d"):
+        return x[0] * x[1]
+    if op in ("div", "div_d"):
+        return x[0] / x[1]
+    if op in ("neg", "negd"):
+        return -x[0]
+    if op == "from_d":
+        return x[0]
+    if op == "recip_d":
+        return 1 / x[0]
+    raise CodegenError(f"unknown operation {op}")
+
+
+def verify(prog: Program, exprs: list, symbols: dict, large_exprs: list | None = None) -> None:
+    """Interpret both branches exactly and compare each output with its entry.
+
+    ``symbols`` maps the input names to the SymPy symbols of ``exprs``. Raises
+    :class:`CodegenError` on any difference: the emitted arithmetic is then wrong.
+    """
+    env = dict(symbols)
+    for s in prog.coeffs:
+        env[s.name] = _interpret(s.node, env)
+    for br in prog.branches():
+        benv = dict(env)
+        for s in br.stmts:
+            benv[s.name] = sp.expand(_interpret(s.node, benv)) if s.name.startswith("_p") else _interpret(s.node, benv)
+        want = exprs if (br is prog.small or large_exprs is None) else large_exprs
+        for label, out, e in zip(prog.labels, br.outputs, want):
+            got = sp.Integer(0) if out is None else benv[out]
+            if sp.cancel(sp.together(got - e)) != 0:
+                raise CodegenError(f"{label} ({br.condition} Omega branch): the emitted program gives {got}, not {e}")

@@ -1,0 +1,158 @@
+"""The C accelerator: each method's ``<method>.c`` compiled on first use, loaded with ctypes.
+
+The shared library is cached per user (``$POSTINT_KERNELS_CACHE``, else
+``$XDG_CACHE_HOME/postint_kernels`` or ``~/.cache/postint_kernels``; a temporary
+folder when that is not writable) under a name keyed by the sha256 of the
+sources and the compile command, written by an atomic rename so concurrent
+first uses are safe. Flags: ``-O3 -shared -fPIC -ffp-contract=off``, no
+``-ffast-math`` and no ``-march=native``: the results are bitwise those of the
+numpy fallback, on any machine.
+
+Without a working C compiler (``$CC``, else ``gcc``, else ``cc``) the kernels fall
+back to numpy, with one ``RuntimeWarning``. ``POSTINT_KERNELS_BACKEND=numpy``
+selects the fallback without a warning (tests use it to compare both).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+# only os and sys at import: the package must import fast; the rest is loaded on first use
+FLAGS = ("-O3", "-shared", "-fPIC", "-ffp-contract=off")
+_HERE = os.path.dirname(os.path.abspath(__file__))
+_LOCK = None
+_LIBS: dict = {}
+_WARNED: list = []
+
+
+def backend() -> str:
+    """``"c"`` when the accelerator is in use (or will be tried), ``"numpy"`` when forced off."""
+    return "numpy" if os.environ.get("POSTINT_KERNELS_BACKEND", "").strip().lower() == "numpy" else "c"
+
+
+def _compiler():
+    import shutil
+
+    for cand in (os.environ.get("CC", "").strip(), "gcc", "cc"):
+        if cand:
+            path = shutil.which(cand.split()[0])
+            if path:
+                return path
+    return None
+
+
+def _writable(folder: str) -> bool:
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError:
+        return False
+    return os.access(folder, os.W_OK | os.X_OK)
+
+
+def cache_dir() -> str:
+    """Where the compiled libraries go (created if needed)."""
+    import tempfile
+
+    env = os.environ.get("POSTINT_KERNELS_CACHE")
+    if env:
+        cands = [env]
+    else:
+        base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+        cands = [os.path.join(base, "postint_kernels")]
+    uid = os.getuid() if hasattr(os, "getuid") else os.getpid()
+    cands.append(os.path.join(tempfile.gettempdir(), f"postint_kernels-{uid}"))
+    for c in cands:
+        if _writable(c):
+            return c
+    raise OSError("postint_kernels: no writable cache folder for the compiled kernels")
+
+
+def _warn(msg: str) -> None:
+    import warnings
+
+    if not _WARNED:
+        _WARNED.append(msg)
+        warnings.warn(f"postint_kernels: {msg}; using the (much slower) numpy fallback", RuntimeWarning, stacklevel=4)
+
+
+def _build(name: str):
+    import ctypes
+    import hashlib
+    import platform
+    import subprocess
+    import tempfile
+
+    cc = _compiler()
+    if cc is None:
+        _warn("no C compiler found (set CC, or install gcc)")
+        return None
+    sources = [os.path.join(_HERE, f"{name}.c"), os.path.join(_HERE, "_runtime.c")]
+    h = hashlib.sha256()
+    for part in (cc, " ".join(FLAGS), sys.platform, platform.machine()):
+        h.update(part.encode() + b"\0")
+    for src in sources:
+        with open(src, "rb") as fh:
+            h.update(fh.read())
+    try:
+        folder = cache_dir()
+    except OSError as exc:
+        _warn(str(exc))
+        return None
+    lib = os.path.join(folder, f"{name}-{h.hexdigest()[:20]}.so")
+    if not os.path.exists(lib):
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{name}-", suffix=".so")
+        os.close(fd)
+        cmd = [cc, *FLAGS, "-o", tmp, sources[0]]
+        try:
+            proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
+            if proc.returncode != 0:
+                _warn(f"compiling {name}.c failed ({' '.join(cmd)}): {proc.stderr.strip()[:400]}")
+                return None
+            os.replace(tmp, lib)  # atomic: a concurrent build writes the same bytes
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+    try:
+        so = ctypes.CDLL(lib)
+    except OSError as exc:
+        _warn(f"loading {lib} failed: {exc}")
+        return None
+    return _declare(so, name)
+
+
+def _declare(so, name: str):
+    import ctypes
+
+    P, L, I, D = ctypes.c_void_p, ctypes.c_long, ctypes.c_int, ctypes.c_double
+    so.postint_advance1.argtypes = [L, I, P, P, P, L, P, D, D, D, P, P, P]
+    so.postint_advance1.restype = None
+    so.postint_advance_modes.argtypes = [L, L, I, P, P, P, L, P, I, D, P, P, P]
+    so.postint_advance_modes.restype = None
+    for which in ("A", "B"):
+        fn = getattr(so, f"postint_{name}_{which}")
+        fn.restype = None  # argtypes set at the call: (n, inputs..., out), all pointers but n
+    return so
+
+
+def library(name: str):
+    """The loaded library of method ``name``, or None (numpy fallback)."""
+    global _LOCK
+    if backend() == "numpy":
+        return None
+    lib = _LIBS.get(name, False)
+    if lib is not False:
+        return lib
+    if _LOCK is None:
+        import threading
+
+        _LOCK = threading.Lock()
+    with _LOCK:
+        if name not in _LIBS:
+            _LIBS[name] = _build(name)
+        return _LIBS[name]
+
+
+def ptr(a) -> int:
+    """Address of a C-contiguous numpy array's data."""
+    return a.ctypes.data

@@ -1,0 +1,198 @@
+/* The C accelerator of postint_kernels: double-word arithmetic for the entries
+ * of A and B, and the time advance scheme y_{n+1} = A y_n + B r_n (eq. 10).
+ *
+ * Included by every method's source (<method>.c). Compiled on first use with
+ * `cc -O3 -shared -fPIC -ffp-contract=off` (no -ffast-math, no -march=native):
+ * every operation rounds as in IEEE 754, in the same order as the numpy
+ * fallback in _dd.py and _api.py, so both give the same bits.
+ */
+
+#include <stddef.h>
+
+typedef struct { double hi, lo; } dd;
+
+/* ---- double-word arithmetic (Joldes, Muller, Popescu, ACM TOMS 2017), see _dd.py ---- */
+
+static inline dd dd_two_sum(double a, double b) {
+    double s = a + b, ap = s - b, bp = s - ap;
+    dd r = {s, (a - ap) + (b - bp)};
+    return r;
+}
+
+static inline dd dd_fast_two_sum(double a, double b) {
+    double s = a + b;
+    dd r = {s, b - (s - a)};
+    return r;
+}
+
+static inline void dd_split(double a, double *hi, double *lo) {
+    double c = 134217729.0 * a; /* 2**27 + 1 */
+    *hi = c - (c - a);
+    *lo = a - *hi;
+}
+
+static inline dd dd_two_prod(double a, double b) {
+    double p = a * b, ah, al, bh, bl;
+    dd_split(a, &ah, &al);
+    dd_split(b, &bh, &bl);
+    dd r = {p, ((ah * bh - p) + ah * bl + al * bh) + al * bl};
+    return r;
+}
+
+static inline dd dd_from_d(double a) { dd r = {a, 0.0}; return r; }
+
+static inline dd dd_neg(dd x) { dd r = {-x.hi, -x.lo}; return r; }
+
+static inline dd dd_add_d(dd x, double b) {          /* Algorithm 4 */
+    dd s = dd_two_sum(x.hi, b);
+    return dd_fast_two_sum(s.hi, x.lo + s.lo);
+}
+
+static inline dd dd_add(dd x, dd y) {                /* Algorithm 6 */
+    dd s = dd_two_sum(x.hi, y.hi), t = dd_two_sum(x.lo, y.lo);
+    dd v = dd_fast_two_sum(s.hi, s.lo + t.hi);
+    return dd_fast_two_sum(v.hi, t.lo + v.lo);
+}
+
+static inline dd dd_mul_d(dd x, double b) {          /* Algorithm 7 */
+    dd c = dd_two_prod(x.hi, b);
+    dd t = dd_fast_two_sum(c.hi, x.lo * b);
+    return dd_fast_two_sum(t.hi, t.lo + c.lo);
+}
+
+static inline dd dd_mul(dd x, dd y) {                /* Algorithm 10 */
+    dd c = dd_two_prod(x.hi, y.hi);
+    double cl2 = x.hi * y.lo + x.lo * y.hi;
+    return dd_fast_two_sum(c.hi, c.lo + cl2);
+}
+
+static inline dd dd_div_d(dd x, double b) {          /* Algorithm 15 */
+    double th = x.hi / b;
+    dd p = dd_two_prod(th, b);
+    double d = ((x.hi - p.hi) - p.lo) + x.lo;
+    return dd_fast_two_sum(th, d / b);
+}
+
+static inline dd dd_div(dd x, dd y) {                /* Algorithm 17 */
+    double th = x.hi / y.hi;
+    dd r = dd_mul_d(y, th);
+    dd p = dd_two_sum(x.hi, -r.hi);
+    double d = p.hi + ((p.lo - r.lo) + x.lo);
+    return dd_fast_two_sum(th, d / y.hi);
+}
+
+static inline dd dd_recip_d(double b) { dd one = {1.0, 0.0}; return dd_div_d(one, b); }
+
+/* ---- the time advance scheme, eq. (10) ----
+ *
+ * Forcing sample j of step i (of mode m) is f[i*sn + off[j] (+ m)]: this one
+ * layout covers sample arrays (n, S) and (n, S, M) and the grid of distinct
+ * sample times a callable force is evaluated on. Per step, in this order:
+ *   lu = ((b0[0] r0 + b0[1] r1) + b0[2] r2) ...,  u' = (a00 u + a01 v) + lu,
+ *   lv = ((b1[0] r0 + ...) ...,                   v' = (a10 u + a11 v) + lv,
+ * and t[i] = i * dt.
+ */
+
+#define POSTINT_INLINE static inline __attribute__((always_inline))
+
+POSTINT_INLINE void advance1_impl(const int S, long n, const double *a, const double *b,
+                                  const double *restrict f, long sn, const long *off, double dt,
+                                  double u, double v, double *restrict t, double *restrict U,
+                                  double *restrict V) {
+    const double a00 = a[0], a01 = a[1], a10 = a[2], a11 = a[3];
+    double b0[8], b1[8];
+    long o[8];
+    for (int j = 0; j < S; j++) { b0[j] = b[j]; b1[j] = b[S + j]; o[j] = off[j]; }
+    t[0] = 0.0; U[0] = u; V[0] = v;
+    for (long i = 0; i < n; i++) {
+        const double *fi = f + i * sn;
+        double r = fi[o[0]];
+        double lu = b0[0] * r, lv = b1[0] * r;
+        for (int j = 1; j < S; j++) {
+            r = fi[o[j]];
+            lu = lu + b0[j] * r;
+            lv = lv + b1[j] * r;
+        }
+        const double un = (a00 * u + a01 * v) + lu;
+        const double vn = (a10 * u + a11 * v) + lv;
+        u = un; v = vn;
+        t[i + 1] = (double)(i + 1) * dt;
+        U[i + 1] = u; V[i + 1] = v;
+    }
+}
+
+/* One oscillator: a = [a00, a01, a10, a11], b = B row-major (2 x S), S <= 8. */
+void postint_advance1(long n, int S, const double *a, const double *b, const double *f, long sn,
+                      const long *off, double dt, double u0, double v0, double *t, double *U,
+                      double *V) {
+    switch (S) { /* a constant S lets the compiler unroll the sample loop */
+    case 2: advance1_impl(2, n, a, b, f, sn, off, dt, u0, v0, t, U, V); break;
+    case 3: advance1_impl(3, n, a, b, f, sn, off, dt, u0, v0, t, U, V); break;
+    default: advance1_impl(S, n, a, b, f, sn, off, dt, u0, v0, t, U, V); break;
+    }
+}
+
+POSTINT_INLINE void advance_modes_impl(const int S, const int modal, long n, long M,
+                                       const double *a, const double *b, const double *f, long sn,
+                                       const long *off, double dt, double *t, double *U,
+                                       double *V) {
+    const double *restrict a00 = a, *restrict a01 = a + M, *restrict a10 = a + 2 * M,
+                           *restrict a11 = a + 3 * M;
+    const double *restrict b0[8], *restrict b1[8];
+    long o[8];
+    for (int j = 0; j < S; j++) { b0[j] = b + j * M; b1[j] = b + (S + j) * M; o[j] = off[j]; }
+    t[0] = 0.0;
+    for (long i = 0; i < n; i++) {
+        const double *restrict fi = f + i * sn;
+        const double *restrict Ui = U + i * M, *restrict Vi = V + i * M;
+        double *restrict Un = U + (i + 1) * M, *restrict Vn = V + (i + 1) * M;
+        if (modal) {
+            const double *restrict r[8];
+            for (int j = 0; j < S; j++) r[j] = fi + o[j];
+            for (long m = 0; m < M; m++) {
+                double lu = b0[0][m] * r[0][m], lv = b1[0][m] * r[0][m];
+                for (int j = 1; j < S; j++) {
+                    lu = lu + b0[j][m] * r[j][m];
+                    lv = lv + b1[j][m] * r[j][m];
+                }
+                const double u = Ui[m], v = Vi[m];
+                Un[m] = (a00[m] * u + a01[m] * v) + lu;
+                Vn[m] = (a10[m] * u + a11[m] * v) + lv;
+            }
+        } else {
+            double r[8];
+            for (int j = 0; j < S; j++) r[j] = fi[o[j]];
+            for (long m = 0; m < M; m++) {
+                double lu = b0[0][m] * r[0], lv = b1[0][m] * r[0];
+                for (int j = 1; j < S; j++) {
+                    lu = lu + b0[j][m] * r[j];
+                    lv = lv + b1[j][m] * r[j];
+                }
+                const double u = Ui[m], v = Vi[m];
+                Un[m] = (a00[m] * u + a01[m] * v) + lu;
+                Vn[m] = (a10[m] * u + a11[m] * v) + lv;
+            }
+        }
+        t[i + 1] = (double)(i + 1) * dt;
+    }
+}
+
+/* M modes: a (4 x M) = rows a00, a01, a10, a11; b (2S x M) = rows B[0, j], then B[1, j];
+ * U, V (n + 1) x M with row 0 the initial state; modal = 0: one load for every mode. */
+void postint_advance_modes(long n, long M, int S, const double *a, const double *b,
+                           const double *f, long sn, const long *off, int modal, double dt,
+                           double *t, double *U, double *V) {
+    if (modal) {
+        switch (S) {
+        case 2: advance_modes_impl(2, 1, n, M, a, b, f, sn, off, dt, t, U, V); break;
+        case 3: advance_modes_impl(3, 1, n, M, a, b, f, sn, off, dt, t, U, V); break;
+        default: advance_modes_impl(S, 1, n, M, a, b, f, sn, off, dt, t, U, V); break;
+        }
+    } else {
+        switch (S) {
+        case 2: advance_modes_impl(2, 0, n, M, a, b, f, sn, off, dt, t, U, V); break;
+        case 3: advance_modes_impl(3, 0, n, M, a, b, f, sn, off, dt, t, U, V); break;
+        default: advance_modes_impl(S, 0, n, M, a, b, f, sn, off, dt, t, U, V); break;
+        }
+    }
+}

@@ -1,0 +1,54 @@
+"""Observed order of convergence of the damped kernels against the exact damped solution (issue 4).
+
+``u'' + 2 xi omega u' + omega**2 u = sin(nu t)`` with ``xi = 0.05``, ``u0 = 1``,
+``v0 = 0.5`` (eq. 4 with damping, the paper's forcing of eq. 34), over three
+periods; the exact solution is ``postint.exact`` (free response plus the
+forced response from rest). The error is the largest of ``|u - u*|`` and
+``|v - v*|/omega`` on the grid; halving dt from T/40 to T/320 must show order 4
+for PI3, 2 for the trapezoidal rule and the linear acceleration method, and 1 for
+Newmark with gamma = 0.6 (second order only for gamma = 1/2, section 4.1).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from postint import exact
+
+kernels = pytest.importorskip("postint_kernels")
+
+W, XI, U0, V0 = 2 * np.pi, 0.05, 1.0, 0.5
+NU = 0.9 * W
+PERIOD = 2 * np.pi / W
+STEPS_PER_PERIOD = (40, 80, 160, 320)
+
+
+def errors(name, params):
+    k = getattr(kernels, name)
+    out = []
+    for N in STEPS_PER_PERIOD:
+        dt = PERIOD / N
+        t, u, v = k.integrate(W, dt, 3 * N, lambda s: np.sin(NU * s), u0=U0, v0=V0, xi=XI, **params)
+        uf, vf = exact.free_response(W, t, U0, V0, XI)
+        us, vs = exact.sine_response(W, NU, t, XI)
+        out.append(max(np.abs(u - uf - us).max(), np.abs(v - vf - vs).max() / W))
+    return np.array(out)
+
+
+@pytest.mark.parametrize(
+    "name,params,order",
+    [
+        ("pi3", {}, 4),
+        ("trapezoidal", {}, 2),
+        ("linear_acceleration", {}, 2),
+        ("newmark", {"beta": 0.25, "gamma": 0.5}, 2),
+        ("newmark", {"beta": 0.3025, "gamma": 0.6}, 1),
+    ],
+)
+def test_observed_order(name, params, order):
+    e = errors(name, params)
+    p = np.log2(e[:-1] / e[1:])
+    # at T/160 -> T/320 the next term of the error expansion is below a few percent
+    assert abs(p[-1] - order) < 0.05, f"{name} {params}: observed orders {p}"
+    assert np.all(np.abs(p - order) < 0.1), f"{name} {params}: observed orders {p}"
