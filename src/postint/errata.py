@@ -40,6 +40,49 @@ ERRATA: tuple[Erratum, ...] = (
             "stable member; the printed v-row is only first-order consistent for gamma = 1/2."
         ),
     ),
+    Erratum(
+        id="sec4-lte-sign",
+        item="lte_definition",
+        printed="tau(t_n) = y(t_{n+1}) - A y(t_n) + L_n",
+        correct="tau(t_n) = y(t_{n+1}) - A y(t_n) - L_n",
+        evidence=(
+            "Sign of the load term. With eq. (10), y_{n+1} = A y_n + L_n, the exact solution put into "
+            "the step leaves the residual y(t_{n+1}) - A y(t_n) - L_n. With the printed + L_n the error "
+            "of the particular solution (eq. 9, y_p(0) = 0, f = exp(I nu t)) is y_p(dt) + B r_0, whose "
+            "leading terms are 1*dt**2 (u) and 2*dt (v) for PI3 and the trapezoidal rule alike (the load "
+            "counted twice instead of cancelled): not even consistent, contradicting Table 2's dt**5 and "
+            "the paper's own statement that the particular solution has the order of the homogeneous one. "
+            "With - L_n Table 2 is reproduced exactly, coefficient by coefficient (exact series), and a "
+            "30-digit mpmath evaluation of y_p(dt) - A y_p(0) - B r_0 for PI3 at dt = 1e-2 ... 1e-3 "
+            "scales as dt**5 with the Table 2 coefficients. The homogeneous part (L_n = 0, Table 1) does "
+            "not depend on the sign."
+        ),
+    ),
+    Erratum(
+        id="sec42-numerator-zeros",
+        item="transfer_numerator",
+        printed="for both the Newmark method and the PI3 algorithm the numerator of |H_u|/|H_u*| is equal to zero only if eps = 1",
+        correct=(
+            "the numerator is (1 - eps**2) N(x) and N also vanishes for real eps: for the Newmark family with "
+            "gamma = 1/2 and beta >= 1/4 (all the unconditionally stable second-order members) at "
+            "cos(Omega*eps) = (2*beta - 1)/(2*beta), for the trapezoidal rule at x = -1, eps = (2m+1)*pi/Omega; "
+            "for PI3 where 48*(1 + 2*cos(theta)) = 4*Omega**2*sin(theta)**2, theta = Omega*eps/2 "
+            "(eps = 3.2382 at Omega = 0.4*pi, the Omega of Figure 1; Omega*eps -> 4*pi/3 as Omega -> 0). "
+            "Near the resonance (Omega*eps < pi) the statement holds"
+        ),
+        evidence=(
+            "Exact factorisation of H_u/H_u* from eq. (27): N(z) = 2*beta*(z - 1)**2 + 2*gamma*(z - 1) + z + 1 "
+            "(Newmark, z = x), whose roots have |z|**2 = (2*beta - 2*gamma + 1)/(2*beta), 1 for gamma = 1/2, and "
+            "are complex for beta >= 1/4; for PI3, z = exp(I*Omega*eps/2), N(z) = Omega**2*(z**2 - 1)**2 + "
+            "48*z*(z**2 + z + 1), which on |z| = 1 is z**2 times the real 48*(1 + 2*cos(theta)) - "
+            "4*Omega**2*sin(theta)**2: 144 at theta = 0, -3*Omega**2 at theta = 2*pi/3, so it has a root "
+            "between. Independently of the transfer-function algebra: for the trapezoidal rule at nu*dt = pi "
+            "the samples are f_n = (-1)**n and the two columns of B (eq. 13, beta = 1/4) are equal, so "
+            "L_n = B r_n = 0 for every n and the numerical forced response from rest is identically zero, "
+            "while |H_u*| = 1/|omega**2 - nu**2| is not; for PI3 a 30-digit evaluation of "
+            "[x I - A]^(-1) B r at the root gives |H_u| < 1e-25."
+        ),
+    ),
 )
 
 

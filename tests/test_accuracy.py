@@ -1,0 +1,296 @@
+"""Issue 3: stability, local truncation error, adr and rpe (section 4), checked by second routes.
+
+The exact results of ``postint.accuracy`` against independent evidence:
+``sympy.series`` for the truncated-series engine, 30-digit mpmath eigenvalues
+for the spectral radius, the adr and the rpe, the Pade (2,2) structure of
+PI3's amplification, and the textbook Newmark statement for the conditions.
+"""
+
+import functools
+import itertools
+
+import mpmath
+import pytest
+import sympy as sp
+
+from derivations.registry import METHODS
+from postint import accuracy, paper
+from postint import symbols as S
+from postint.schemes import derive
+from postint.taylor import Taylor, coefficient_field, trig_series
+
+Om, dt, w, nu, xi = S.Omega, S.dt, S.omega, S.nu, S.xi
+beta, gamma = S.beta, S.gamma
+half = sp.Rational(1, 2)
+
+
+@functools.lru_cache(maxsize=None)
+def derived(name):
+    return derive(METHODS[name])
+
+
+def zero(e) -> bool:
+    return sp.simplify(sp.expand(e)) == 0
+
+
+# --- the truncated series engine against sympy.series -------------------------------------
+
+
+def _as_expr(T, n):
+    return sum(T.expr(k) * T.t**k for k in range(n))
+
+
+def test_taylor_matches_sympy_series():
+    t, a, b = sp.symbols("t a b")
+    K = coefficient_field(a, b)
+    f = (1 + a * t + t**2) / (2 - b * t + t**3)
+    assert zero(_as_expr(Taylor.of(f, t, 8, K), 8) - sp.series(f, t, 0, 8).removeO())
+    g = t * (3 + a * t) / (1 + b * t**2)
+    u = Taylor.of(g, t, 9, K)
+    for series, fn in ((u.atan(), sp.atan), (u.log1p(), lambda e: sp.log(1 + e)), (u.sqrt1p(), lambda e: sp.sqrt(1 + e))):
+        assert zero(_as_expr(series, 9) - sp.series(fn(g), t, 0, 9).removeO())
+    h = t**2 * (4 + a * t)
+    assert zero(_as_expr(Taylor.of(h, t, 8, K).sqrt(), 5) - sp.series(sp.sqrt(h), t, 0, 5).removeO())
+    trig = a * sp.cos(b * t) - sp.sin(2 * t) / b + sp.exp(a * t)
+    assert zero(_as_expr(trig_series(trig, t, 7, K), 7) - sp.series(trig, t, 0, 7).removeO())
+
+
+def test_taylor_refuses_what_it_cannot_do():
+    t, a = sp.symbols("t a")
+    K = coefficient_field(a)
+    with pytest.raises(ValueError):
+        Taylor.of(3 + t, t, 5, K).sqrt()  # sqrt(3) is not in QQ(a)
+    with pytest.raises(ValueError):
+        Taylor.of(2 + t, t, 5, K).log()  # log(2) is not either
+    with pytest.raises(ValueError):
+        Taylor.of(1 + t, t, 5, K).atan()  # atan needs an argument O(t)
+    with pytest.raises(ValueError):
+        Taylor.of(t, t, 3, K).coeff(5)  # beyond the known precision
+
+
+# --- stability ----------------------------------------------------------------------------------
+
+
+def _rho_numeric(name, Omegas, values=None):
+    d = derived(name)
+    A = d.A.subs(xi, 0).subs({k: sp.nsimplify(v) for k, v in (values or {}).items()})
+    out = []
+    with mpmath.workdps(30):
+        for O in Omegas:
+            M = mpmath.matrix([[sp.lambdify((Om, dt), A[i, j], "mpmath")(mpmath.mpf(O), 1) for j in range(2)] for i in range(2)])
+            ev = mpmath.eig(M)[0]
+            out.append(max(abs(e) for e in ev))
+    return out
+
+
+def test_pi3_and_trapezoidal_spectral_radius_is_one():
+    # section 4: "the spectral radius is equal to 1 for all dt" (PI3); the trapezoidal rule likewise
+    for name in ("pi3", "trapezoidal"):
+        st = accuracy.stability(derived(name))
+        assert st["unconditionally_stable"] is True and st["spectral_radius"] == 1
+        assert st["spectral_radius_infinity"] == 1 and st["stability_limit"] == sp.oo
+        # the dense 30-digit sweep over Omega in [1e-6, 1e6] agrees
+        _, rhos = accuracy.spectral_radius_sweep(derived(name), n=401)
+        assert max(abs(r - 1) for r in rhos) < mpmath.mpf("1e-25")  # 30 digits, minus cancellation in p**2 - q
+
+
+def test_pi3_double_eigenvalue_is_not_defective():
+    # at Omega**2 = 12 both eigenvalues are -1; A = -I there, so rho = 1 is no linear growth
+    A = derived("pi3").A.subs(xi, 0).subs(Om, sp.sqrt(12))
+    assert A.applyfunc(sp.simplify) == -sp.eye(2)
+
+
+def test_linear_acceleration_is_conditionally_stable():
+    st = accuracy.stability(derived("linear_acceleration"))
+    assert st["unconditionally_stable"] is False
+    assert st["stability_limit"] == 2 * sp.sqrt(3)  # dt <= T sqrt(3)/pi (Hughes 1987, Table 9.1.1)
+    assert st["spectral_radius_infinity"] == 2 + sp.sqrt(3)
+    below, above = _rho_numeric("linear_acceleration", [3.46, 3.47])
+    assert abs(below - 1) < 1e-25 and above > 1
+    rho = st["spectral_radius"]
+    for O in (1, 3, 3.5, 10, 1000):
+        (num,) = _rho_numeric("linear_acceleration", [O])
+        assert abs(float(rho.subs(Om, O)) - float(num)) < 1e-12  # double precision of float(rho)
+
+
+def _known_newmark(b, g) -> bool:
+    """The textbook statement (section 4.1; Hughes 1987, section 9.1): 1/2 <= gamma <= 2 beta."""
+    return half <= g <= 2 * b
+
+
+def _derived_newmark(conds, b, g) -> bool:
+    return all(bool(c.subs({beta: b, gamma: g})) for c in conds)
+
+
+def test_newmark_unconditional_stability_conditions():
+    st = accuracy.stability(derived("newmark"))
+    conds = st["conditions"]
+    assert st["exact"] is True and st["unconditionally_stable"] is False
+    grid = [sp.Rational(k, 8) for k in range(-2, 9)]
+    for b, g in itertools.product(grid, grid):
+        assert _derived_newmark(conds, b, g) == _known_newmark(b, g), (b, g)
+
+
+@pytest.mark.parametrize("b, g", [(sp.Rational(1, 4), half), (sp.Rational(3, 10), sp.Rational(6, 10)),
+                                  (sp.Rational(1, 4), sp.Rational(6, 10)), (sp.Rational(1, 6), half),
+                                  (sp.Rational(3, 10), sp.Rational(4, 10)), (sp.Rational(1, 2), 1)])
+def test_newmark_conditions_against_a_numeric_sweep(b, g):
+    # rho <= 1 on a 30-digit sweep iff the derived conditions hold (boundary (1/2, 1): gamma = 2 beta)
+    _, rhos = accuracy.spectral_radius_sweep(derived("newmark"), n=301, lo=1e-3, hi=1e4, values={beta: b, gamma: g})
+    stable_numeric = max(rhos) <= 1 + mpmath.mpf("1e-25")  # 30 digits
+    conds = accuracy.stability(derived("newmark"))["conditions"]
+    assert stable_numeric == _derived_newmark(conds, b, g) == _known_newmark(b, g)
+
+
+def test_newmark_spectral_radius_at_infinity():
+    rho_inf = accuracy.stability(derived("newmark"))["spectral_radius_infinity"]
+    # the trapezoidal rule keeps rho = 1 as Omega -> oo; other members against 30-digit eigenvalues
+    assert sp.simplify(rho_inf.subs({beta: sp.Rational(1, 4), gamma: half})) == 1
+    for b, g in ((sp.Rational(3, 10), sp.Rational(6, 10)), (sp.Rational(1, 6), half)):
+        (num,) = _rho_numeric("newmark", [1e12], values={beta: b, gamma: g})
+        assert abs(float(rho_inf.subs({beta: b, gamma: g})) - float(num)) < 1e-9  # Omega = 1e12 is not oo: O(1/Omega**2)
+
+
+# --- local truncation error ------------------------------------------------------------------------
+
+
+def test_particular_solution_eq9():
+    t = sp.Symbol("t", real=True)
+    up, vp = accuracy.particular_solution(t)
+    assert zero(sp.diff(up, t, 2) + w**2 * up - sp.exp(sp.I * nu * t))
+    assert up.subs(t, 0) == 0 and sp.simplify(vp.subs(t, 0)) == 0
+    assert zero(up - paper.EQ9_UP.subs(paper.t, t))
+
+
+def _newmark_step_lte(b, g, wv, h, u0v, v0v):
+    """The textbook Newmark step (Hughes 1987, eqs. 9.1.5-9.1.6) from the exact state, 40 digits."""
+    with mpmath.workdps(40):
+        a0 = -(wv**2) * u0v
+        # u1 = u0 + h v0 + h**2 ((1/2 - b) a0 + b a1), a1 = -w**2 u1
+        u1 = (u0v + h * v0v + h**2 * (half_m - b) * a0) / (1 + b * h**2 * wv**2)
+        a1 = -(wv**2) * u1
+        v1 = v0v + h * ((1 - g) * a0 + g * a1)
+        ue = u0v * mpmath.cos(wv * h) + v0v / wv * mpmath.sin(wv * h)
+        ve = -u0v * wv * mpmath.sin(wv * h) + v0v * mpmath.cos(wv * h)
+        return ue - u1, ve - v1
+
+
+half_m = mpmath.mpf(1) / 2
+
+
+@pytest.mark.parametrize("b, g", [(mpmath.mpf(1) / 4, half_m), (mpmath.mpf("0.3"), mpmath.mpf("0.6"))])
+def test_newmark_lte_against_the_textbook_step(b, g):
+    lte = accuracy.lte_homogeneous(derived("newmark"))
+    wv, u0v, v0v = mpmath.mpf("1.3"), mpmath.mpf("0.4"), mpmath.mpf("-0.9")
+    subs = {beta: sp.Float(str(b), 30), gamma: sp.Float(str(g), 30), w: 1.3, S.u0: 0.4, S.v0: -0.9}
+    h = mpmath.mpf("1e-4")
+    tu, tv = _newmark_step_lte(b, g, wv, h, u0v, v0v)
+    for tau, q in ((tu, "u"), (tv, "v")):
+        coeff, power = lte[q]
+        c = complex(coeff.subs(subs))
+        if abs(c) > 0:  # the generic leading term
+            assert abs(complex(tau / h**power) - c) < 1e-2 * abs(c)  # next term O(omega dt) relative
+        else:  # gamma = 1/2 kills the dt**2 velocity term: one order more
+            assert abs(tau) < 1e-10
+
+
+def test_trapezoidal_lte_known():
+    # the trapezoidal rule: tau_u = omega**2 v0 dt**3 / 12, tau_v = -omega**4 u0 dt**3 / 12
+    lte = accuracy.lte_homogeneous(derived("trapezoidal"))
+    assert lte["u"] == (w**2 * S.v0 / 12, 3) and lte["v"] == (-(w**4) * S.u0 / 12, 3)
+
+
+# --- adr and rpe -----------------------------------------------------------------------------------
+
+
+def _eigen_measures(name, O, xiv=0, values=None):
+    """(xibar, Obar, phi) from 40-digit eigenvalues of A: log lambda = -xibar Obar +- I phi, Obar = |log lambda|."""
+    d = derived(name)
+    A = d.A.subs({k: sp.nsimplify(v) for k, v in (values or {}).items()})
+    with mpmath.workdps(40):
+        xv = mpmath.mpf(sp.Rational(xiv).p) / sp.Rational(xiv).q
+        M = mpmath.matrix([[sp.lambdify((Om, dt, xi), A[i, j], "mpmath")(mpmath.mpf(O), 1, xv)
+                            for j in range(2)] for i in range(2)])
+        lam = max(mpmath.eig(M)[0], key=lambda z: mpmath.im(z))
+        z = mpmath.log(lam)
+        Obar = abs(z)
+        return -mpmath.re(z) / Obar, Obar, mpmath.im(z)
+
+
+def accuracy_log_modulus(name, O, values):
+    """-log|lambda| from det A (|lambda|**2 = det A for a complex pair), 40 digits."""
+    A = derived(name).A.subs(xi, 0).subs({k: sp.nsimplify(v) for k, v in values.items()})
+    with mpmath.workdps(40):
+        q = sp.lambdify(Om, sp.cancel(A.det()), "mpmath")(mpmath.mpf(O))
+        return -mpmath.log(q) / 2
+
+
+def test_pi3_phase_is_pade_22():
+    # independent route to Table 1's adr and rpe: the eigenvalue (a + I b)/d of PI3 is the (2,2)
+    # Pade approximant R(z) = N(z)/N(-z) of exp(z) at z = I Omega (error constant 2! 2!/(4! 5!) = 1/720)
+    o = sp.Symbol("o", positive=True)
+    z = sp.I * o
+    N = lambda zz: sum(sp.factorial(4 - j) * 2 / (24 * sp.factorial(j) * sp.factorial(2 - j)) * zz**j for j in range(3))  # noqa: E731
+    R = N(z) / N(-z)
+    A = derived("pi3").A.subs(xi, 0).subs(Om, o)
+    p, q = A.trace() / 2, A.det()
+    lam = p + sp.I * sp.sqrt(q - p**2)
+    for ov in (sp.Rational(1, 3), sp.Rational(7, 5), 3):
+        assert abs(complex(sp.N((lam - R).subs(o, ov), 30))) < 1e-25  # 30-digit evaluation of an exact identity
+    assert zero(sp.simplify(q) - 1)  # |R(I Omega)| = 1: adr = 0
+    Rc = sp.expand_complex(R)
+    phase = sp.series(sp.atan(sp.im(Rc) / sp.re(Rc)), o, 0, 7).removeO()
+    assert zero(phase - (o - o**5 / 720))  # Omegabar = Omega (1 - Omega**4/720): rpe = Omega**4/720
+
+
+@pytest.mark.parametrize("name", ["pi3", "trapezoidal", "linear_acceleration"])
+def test_rpe_against_eigenvalues(name):
+    c, p = accuracy.rpe(derived(name))
+    O = mpmath.mpf("1e-2")
+    _, _, phi = _eigen_measures(name, O)
+    got = O / phi - 1  # Hughes 1987, section 9.3: lambda = exp(Obar (-xibar +- I)), Obar = arg(lambda)
+    assert abs(got / O**p - float(c)) < 1e-2 * float(c)  # next term O(Omega**2) relative
+
+
+def test_newmark_adr_rpe_against_eigenvalues():
+    vals = {beta: sp.Rational(3, 10), gamma: sp.Rational(6, 10)}
+    d = derived("newmark")
+    (ca, pa), (cr, pr) = accuracy.adr(d), accuracy.rpe(d)
+    assert pa == 1 and zero(ca - (2 * gamma - 1) / 4)  # xibar = (gamma - 1/2) Omega/2 (Hughes 1987, section 9.3)
+    O = mpmath.mpf("1e-3")
+    _, _, phi = _eigen_measures("newmark", O, values=vals)
+    with mpmath.workdps(40):
+        lam_abs = mpmath.exp(-accuracy_log_modulus("newmark", O, vals))
+    xb = -mpmath.log(lam_abs) / phi  # Hughes: xibar = -log|lambda| / Obar, Obar = arg(lambda)
+    assert abs(xb / O**pa - float(ca.subs(vals))) < 1e-2 * abs(float(ca.subs(vals)))  # O(Omega) relative
+    assert abs((O / phi - 1) / O**pr - float(cr.subs(vals))) < 1e-2 * abs(float(cr.subs(vals)))
+
+
+@pytest.mark.parametrize("name, values", [("pi3", None), ("trapezoidal", None), ("linear_acceleration", None),
+                                          ("newmark", {beta: sp.Rational(3, 10), gamma: sp.Rational(6, 10)})])
+def test_damped_adr_rpe_against_eigenvalues(name, values):
+    d = derived(name)
+    (ca, pa), (cr, pr) = accuracy.adr_damped(d), accuracy.rpe_damped(d)
+    xiv = sp.Rational(1, 10)
+    subs = {**(values or {}), xi: xiv}
+    ca_v, cr_v = float(ca.subs(subs)), float(cr.subs(subs))
+    # at xi = 0 they reduce to the undamped measures
+    for (c, p), (uc, up) in (((ca, pa), accuracy.adr(d)), ((cr, pr), accuracy.rpe(d))):
+        if up == p:
+            assert zero(c.subs(xi, 0) - uc)
+        else:  # the damped leading term vanishes with xi (Newmark, gamma != 1/2: O(xi Omega))
+            assert c.subs(xi, 0) == 0 and (up is None or up > p)
+    O1, O2 = mpmath.mpf("2e-3"), mpmath.mpf("1e-3")
+    meas = []
+    for O in (O1, O2):
+        xb, Obar, phi = _eigen_measures(name, O, xiv=xiv, values=values)
+        with mpmath.workdps(40):  # rpe_d ~ 1e-15 for PI3: differences need the digits
+            meas.append((xb - mpmath.mpf(1) / 10, O * mpmath.sqrt(1 - mpmath.mpf(1) / 100) / phi - 1))
+    for k, (c, p) in enumerate(((ca_v, pa), (cr_v, pr))):
+        fitted = mpmath.log(abs(meas[0][k] / meas[1][k])) / mpmath.log(2)
+        assert abs(fitted - p) < 0.05, (name, k, fitted, p)  # next term O(Omega): 2e-3 relative
+        assert abs(float(meas[1][k] / O2**p) - c) < 2e-2 * abs(c)  # same truncation, one order slower
+
+
+def test_order_conditions_only_for_parameters():
+    assert accuracy.order_conditions(derived("pi3")) == []

@@ -1,0 +1,159 @@
+"""Issue 3: transfer functions and the spurious resonance (eqs. 25-33), checked by second routes."""
+
+import functools
+
+import mpmath
+import pytest
+import sympy as sp
+
+from derivations.registry import METHODS
+from postint import frequency
+from postint import symbols as S
+from postint.errata import ERRATA
+from postint.schemes import derive
+
+Om, dt, eps, x = S.Omega, S.dt, S.eps, S.x
+beta, gamma = S.beta, S.gamma
+half = sp.Rational(1, 2)
+
+
+@functools.lru_cache(maxsize=None)
+def derived(name):
+    return derive(METHODS[name])
+
+
+def zero(e) -> bool:
+    return sp.simplify(sp.expand(e)) == 0
+
+
+@pytest.mark.parametrize("name", list(METHODS))
+def test_resonance_polynomial_two_routes(name):
+    # det(x I - A) cleared (frequency.resonance_polynomial) and the denominator of H_u of eq. (27)
+    d = derived(name)
+    P = frequency.resonance_polynomial(d)
+    assert zero(frequency.transfer_denominator(d) - P)
+    assert sp.degree(P, x) == 2 and not P.has(dt)
+    poly = sp.Poly(P, x, Om, *d.scheme.params)
+    assert poly.domain == sp.ZZ and poly.primitive()[0] == 1  # integer, primitive
+
+
+def test_newmark_resonance_polynomial_reduces_to_eq29():
+    d = derived("newmark")
+    P = frequency.resonance_polynomial(d).subs({beta: sp.Rational(1, 4), gamma: half})
+    Ptrap = frequency.resonance_polynomial(derived("trapezoidal"))
+    assert zero(sp.cancel(P / Ptrap) - sp.Rational(1, 2))  # the 2 d normalisation of the family
+    b, a = frequency.resonance_eps_args(d)
+    bt, at = frequency.resonance_eps_args(derived("trapezoidal"))
+    b, a = b.subs({beta: sp.Rational(1, 4), gamma: half}), a.subs({beta: sp.Rational(1, 4), gamma: half})
+    assert zero(b - bt) and zero(a - at)
+
+
+@pytest.mark.parametrize("name", ["pi3", "trapezoidal", "linear_acceleration"])
+def test_eps_is_a_root_of_the_resonance_polynomial(name):
+    # x = exp(I Omega eps) with eps = atan2(b, a)/Omega solves eqs. (28)-(29) (30 digits), b > 0 near 0
+    d = derived(name)
+    P = sp.lambdify((x, Om), frequency.resonance_polynomial(d), "mpmath")
+    e = sp.lambdify(Om, frequency.resonance_eps(d), "mpmath")
+    b, _ = frequency.resonance_eps_args(d)
+    assert b.subs(Om, sp.Rational(1, 100)) > 0
+    top = 3.4 if name == "linear_acceleration" else 50  # linear acceleration: real roots beyond 2 sqrt(3)
+    with mpmath.workdps(30):
+        for k in range(1, 60):
+            O = mpmath.mpf(top) * k / 60
+            root = mpmath.exp(1j * O * e(O))
+            scale = abs(P(mpmath.mpf(0), O)) + 1
+            assert abs(P(root, O)) < mpmath.mpf("1e-25") * scale  # 30 digits
+            assert -mpmath.pi < O * e(O) <= mpmath.pi  # the principal value of the paper
+
+
+def test_pi3_eps_principal_value_beyond_sqrt12():
+    # b = 144 Omega - 12 Omega**3 changes sign at Omega**2 = 12: atan2 keeps the argument in (-pi, pi]
+    e = frequency.resonance_eps(derived("pi3"))
+    assert float(e.subs(Om, 3)) > 0 and float(e.subs(Om, 4)) < 0
+    assert abs(float(e.subs(Om, sp.sqrt(12))) * float(sp.sqrt(12)) - float(sp.pi)) < 1e-12  # x = -1
+
+
+@pytest.mark.parametrize("name", ["pi3", "trapezoidal"])
+def test_transfer_functions_tend_to_the_exact_ones(name):
+    # eq. (27) against eq. (25) as dt -> 0 at fixed omega, nu (H_u -> H_u*, H_v -> I nu H_u*)
+    Hu, Hv = frequency.transfer_functions(derived(name))
+    Hs, Hvs = frequency.exact_transfer_functions()
+    vals = {eps: sp.Rational(7, 10), dt: sp.Rational(1, 1)}
+    for O in (sp.Rational(1, 10), sp.Rational(1, 100)):
+        ru = complex(sp.N((Hu / Hs).subs(vals).subs(Om, O), 30))
+        rv = complex(sp.N((Hv / Hvs).subs(vals).subs(Om, O), 30))
+        assert abs(ru - 1) < 2 * float(O) ** 2 and abs(rv - 1) < 2 * float(O) ** 2  # second order at worst
+
+
+def test_transfer_ratio_numerator_has_the_resonance_factor():
+    # "the numerator of |H_u|/|H_u*| is equal to zero ... if eps = 1"
+    for name in ("pi3", "trapezoidal", "newmark"):
+        r = frequency.transfer_ratio(derived(name))
+        assert sp.simplify(r.subs(eps, 1)) == 0
+
+
+def test_transfer_ratio_agrees_with_a_direct_numeric_solve():
+    # |H_u|/|H_u*| from a 30-digit linear solve of eq. (27), at Figure 1's Omega = 0.4 pi
+    d = derived("pi3")
+    ratio = sp.lambdify((Om, eps), frequency.transfer_ratio(d), "mpmath")
+    with mpmath.workdps(30):
+        O = 2 * mpmath.pi * mpmath.mpf("0.2")
+        for e in (mpmath.mpf("0.5"), mpmath.mpf("0.9"), mpmath.mpf("0.99"), mpmath.mpf("1.3")):
+            got = abs(_direct_Hu(d, O, e)) * abs(O**2 * (1 - e**2))  # dt = 1: H_u* = 1/(Omega**2 (1 - eps**2))
+            assert abs(got - abs(ratio(O, e))) < mpmath.mpf("1e-25") * (1 + got)  # 30 digits
+
+
+def _direct_Hu(d, O, e):
+    A = d.A.subs(S.xi, 0)
+    B = d.B.subs(S.xi, 0)
+    fA = [[sp.lambdify((Om, dt), A[i, j], "mpmath")(O, 1) for j in range(2)] for i in range(2)]
+    fB = [[sp.lambdify((Om, dt), B[i, j], "mpmath")(O, 1) for j in range(B.shape[1])] for i in range(2)]
+    xx = mpmath.exp(1j * O * e)
+    r = [mpmath.exp(1j * O * e * mpmath.mpf(sp.Rational(c).p) / sp.Rational(c).q) for c in d.samples]
+    M = mpmath.matrix([[xx * (i == j) - fA[i][j] for j in range(2)] for i in range(2)])
+    rhs = mpmath.matrix([sum(fB[i][j] * r[j] for j in range(len(r))) for i in range(2)])
+    return mpmath.lu_solve(M, rhs)[0]
+
+
+# --- erratum sec42-numerator-zeros ---------------------------------------------------------
+
+
+def test_erratum_numerator_zeros_trapezoidal():
+    e = next(e for e in ERRATA if e.id == "sec42-numerator-zeros")
+    assert e.item == "transfer_numerator"
+    d = derived("trapezoidal")
+    # at nu dt = pi the samples alternate and the columns of B are equal: L_n = 0 for every n
+    B = d.B.subs(S.xi, 0)
+    assert zero(B[0, 0] - B[0, 1]) and zero(B[1, 0] - B[1, 1])
+    r = frequency.transfer_ratio(d)
+    O = sp.Rational(2, 5) * sp.pi
+    assert sp.simplify(r.subs({Om: O, eps: sp.pi / O})) == 0  # the ratio vanishes at eps = pi/Omega != 1
+
+
+def test_erratum_numerator_zeros_newmark_family():
+    # N(x) = 2 beta (x - 1)**2 + 2 gamma (x - 1) + x + 1: for gamma = 1/2, beta >= 1/4 its roots lie on |x| = 1
+    d = derived("newmark")
+    Hu, _, z, L = frequency._transfer_in_z(d)
+    num = sp.fraction(sp.cancel(Hu))[0]
+    N = sp.expand(num / dt**2)
+    assert zero(N - (2 * beta * (z - 1) ** 2 + 2 * gamma * (z - 1) + z + 1))
+    for b in (sp.Rational(1, 4), sp.Rational(3, 10), sp.Rational(1, 2)):
+        roots = sp.Poly(N.subs({beta: b, gamma: half}), z).all_roots()
+        assert all(zero(sp.Abs(rt) - 1) for rt in roots)
+        c = sp.re(roots[0])
+        assert zero(c - (2 * b - 1) / (2 * b))  # cos(Omega eps) = (2 beta - 1)/(2 beta)
+    roots = sp.Poly(N.subs({beta: sp.Rational(1, 6), gamma: half}), z).all_roots()
+    assert all(abs(complex(rt)) != 1 for rt in roots)  # linear acceleration: real roots, no zero
+
+
+def test_erratum_numerator_zeros_pi3():
+    d = derived("pi3")
+    with mpmath.workdps(30):
+        O = 2 * mpmath.pi * mpmath.mpf("0.2")  # Figure 1
+        f = lambda th: 48 * (1 + 2 * mpmath.cos(th)) - 4 * O**2 * mpmath.sin(th) ** 2  # noqa: E731
+        assert f(0) > 0 and f(2 * mpmath.pi / 3) < 0  # a root in between
+        th = mpmath.findroot(f, 2)
+        e = 2 * th / O
+        assert abs(e - mpmath.mpf("3.2382")) < 1e-4  # the value in the erratum
+        assert abs(_direct_Hu(d, O, e)) < mpmath.mpf("1e-25")  # 30 digits: H_u vanishes there
+        assert abs(_direct_Hu(d, O, e + mpmath.mpf("0.1"))) > mpmath.mpf("1e-3")  # and only there
