@@ -7,7 +7,7 @@ scene order; the same stored results give the same bytes.
 from __future__ import annotations
 
 from .claims import missing
-from .markdown import cell, table
+from .markdown import cell, inline, table
 
 TITLE = 'Reproduction of "Spurious resonances in numerical time integration methods for linear dynamics"'
 
@@ -87,7 +87,7 @@ def report_md(scenes: list, stored: dict, claims: list[dict], errata: list, prob
             out.append(f"![{stem}]({stem}.png)")
             out.append("")
             if stem in captions:
-                out += [f"*{captions[stem]}*", ""]
+                out += [f"*{inline(captions[stem])}*", ""]
         files = res.get("files", [])
         if files:
             out += ["Data: " + ", ".join(f"[`{f}`]({f})" for f in files), ""]

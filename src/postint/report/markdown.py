@@ -7,13 +7,18 @@ with each scene's result, so this module is part of every scene's inputs.
 from __future__ import annotations
 
 
-def cell(text) -> str:
-    """Text safe inside a markdown table cell: ``|`` escaped, newlines as ``<br>``, and
-    ``*`` escaped outside ``$...$`` math (``Omega**2`` must not turn bold)."""
+def inline(text) -> str:
+    """Text safe as running markdown: ``*`` escaped outside ``$...$`` math
+    (``Omega**2`` and ``H_u*`` must not turn into emphasis)."""
     parts = str(text).replace("\r", "").split("$")
     for i in range(0, len(parts), 2):  # outside math
         parts[i] = parts[i].replace("*", "\\*")
-    return "$".join(parts).replace("|", "\\|").replace("\n", "<br>")
+    return "$".join(parts)
+
+
+def cell(text) -> str:
+    """Text safe inside a markdown table cell: :func:`inline`, ``|`` escaped, newlines as ``<br>``."""
+    return inline(text).replace("|", "\\|").replace("\n", "<br>")
 
 
 def table(header: list[str], rows: list[list]) -> str:

@@ -230,9 +230,16 @@ def _result(ctx, which):
             {"width": widths, "trapezoidal_over_pi3": ratio_w},
         ))
     fig_stem = "fig1_transfer_ratio" if which == "fig1" else "fig2_transfer_ratio_enlarged"
-    caption = ("|H_u|/|H_u*| against ε = ν/ω for PI3 (solid) and the trapezoidal rule (dashed) at Ω/2π = 0.2; "
-               "dotted verticals: the spurious resonances that eqs. (30)-(31) print. The ratio is 0 at ε = 1 "
-               "(exact resonance, where |H_u*| is infinite).")
+    if which == "fig1":
+        caption = ("|H_u|/|H_u*| against ε = ν/ω for PI3 (solid) and the trapezoidal rule (dashed) at Ω/2π = 0.2; "
+                   "dotted verticals: the spurious resonances that eqs. (30)-(31) print. The ratio is 0 at ε = 1 "
+                   "(exact resonance, where |H_u*| is infinite).")
+    else:
+        t0 = str(p["width_tols"][0])
+        (a1, b1), (a2, b2) = lobes["trapezoidal"][t0], lobes["pi3"][t0]
+        caption = (f"Enlargement of Figure 1 for ε in [{lo}, {hi}], log scale: the ratio exceeds {1 + float(t0):g} "
+                   f"for ε = {a1:.3f}-{b1:.3f} with the trapezoidal rule, for ε = {a2:.3f}-{b2:.4f} only with PI3, "
+                   "squeezed against ε = 1.")
     return Result(data=data, figures={fig_stem: fig}, claims=claims, captions={fig_stem: caption})
 
 
