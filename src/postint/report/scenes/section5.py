@@ -147,8 +147,10 @@ def _single_method_figure(ctx, method, fignum):
         c = claim(
             "fig3", grows and faster,
             "Trapezoidal rule, displacement error histories: the error accumulates at every ε and faster as "
-            f"resonance is approached (rates increase with ε). {per_eps}. Relative to the response amplitude "
-            "(which grows as 1/(1 - ε²)) the rate is nearly constant.",
+            f"resonance is approached (rates increase with ε). {per_eps}. Relative to the exact response's max |u| "
+            "(which grows as 1/(1 - ε²)) the rates are "
+            + ", ".join(f"{rates[k] / summ[str(e)]['max_abs_exact_u']:.2g} 1/s (ε = {e})" for k, e in enumerate(eps_list))
+            + ".",
             {"max_error": data.get("max_error"), "rate": dict(zip(map(str, eps_list), rates)),
              "growth": dict(zip(map(str, eps_list), growth))},
         )
