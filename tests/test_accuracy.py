@@ -91,7 +91,8 @@ def test_pi3_and_trapezoidal_spectral_radius_is_one():
         assert st["spectral_radius_infinity"] == 1 and st["stability_limit"] == sp.oo
         # the dense 30-digit sweep over Omega in [1e-6, 1e6] agrees
         _, rhos = accuracy.spectral_radius_sweep(derived(name), n=401)
-        assert max(abs(r - 1) for r in rhos) < mpmath.mpf("1e-25")  # 30 digits, minus cancellation in p**2 - q
+        with mpmath.workdps(30):
+            assert max(abs(r - 1) for r in rhos) < mpmath.mpf("1e-25")  # 30 digits, a few lost to round-off
 
 
 def test_pi3_double_eigenvalue_is_not_defective():
@@ -137,7 +138,8 @@ def test_newmark_unconditional_stability_conditions():
 def test_newmark_conditions_against_a_numeric_sweep(b, g):
     # rho <= 1 on a 30-digit sweep iff the derived conditions hold (boundary (1/2, 1): gamma = 2 beta)
     _, rhos = accuracy.spectral_radius_sweep(derived("newmark"), n=301, lo=1e-3, hi=1e4, values={beta: b, gamma: g})
-    stable_numeric = max(rhos) <= 1 + mpmath.mpf("1e-25")  # 30 digits
+    with mpmath.workdps(30):
+        stable_numeric = max(rhos) <= 1 + mpmath.mpf("1e-25")  # 30 digits, a few lost to round-off
     conds = accuracy.stability(derived("newmark"))["conditions"]
     assert stable_numeric == _derived_newmark(conds, b, g) == _known_newmark(b, g)
 
@@ -294,3 +296,33 @@ def test_damped_adr_rpe_against_eigenvalues(name, values):
 
 def test_order_conditions_only_for_parameters():
     assert accuracy.order_conditions(derived("pi3")) == []
+
+
+# --- the stability decision on schemes made up for the purpose --------------------------------
+
+
+def _fake(A):
+    """A DerivedScheme with a hand-made amplification matrix (B unused by the stability analysis)."""
+    from postint.schemes import DerivedScheme
+
+    d = derived("trapezoidal")
+    return DerivedScheme(d.scheme, sp.Matrix(A), d.B, d.samples)
+
+
+def test_stability_of_explicit_schemes():
+    # symplectic Euler: det A = 1, stable iff Omega <= 2 (Hughes 1987, central difference limit)
+    st = accuracy.stability(_fake([[1 - Om**2, dt], [-(Om**2) / dt, 1]]))
+    assert st["unconditionally_stable"] is False and st["stability_limit"] == 2 and st["exact"] is True
+    # forward Euler: det A = 1 + Omega**2 > 1 for every Omega > 0: no stable range at all
+    st = accuracy.stability(_fake([[1, dt], [-(Om**2) / dt, 1]]))
+    assert st["unconditionally_stable"] is False and st["stability_limit"] == 0
+
+
+def test_stability_falls_back_to_the_numeric_sweep():
+    # odd powers of Omega: the exact Schur-Cohn route in w = Omega**2 does not apply
+    A = sp.Matrix([[1, 0], [0, 1 / (1 + Om)]])
+    st = accuracy.stability(_fake(A))
+    assert st["method"].startswith("numeric sweep") and st["exact"] is False
+    assert st["unconditionally_stable"] is True  # eigenvalues 1 and 1/(1 + Omega)
+    st = accuracy.stability(_fake(sp.Matrix([[1, 0], [0, 1 + Om / (1 + Om**2)]])))
+    assert st["unconditionally_stable"] is False

@@ -236,3 +236,23 @@ def test_pi3_record_reproduces_tables_1_and_2():
     assert S.parse(rec["resonance_eps"]) == paper.EQ30
     assert zero(S.parse(rec["eps_series"]["expression"]) - paper.EQ32[0]) and rec["eps_series"]["order"] == 5
     assert rec["unconditionally_stable"] is True
+
+
+def test_newmark_record_does_not_depend_on_the_hash_seed():
+    # the symbolic family goes through solve, Piecewise and factor: the most exposed to set order
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "from derivations.registry import METHODS; from postint import analysis; "
+        "from postint.records import json_text; from postint.schemes import derive; "
+        "print(json_text(analysis.analyse(derive(METHODS['newmark']))))"
+    )
+    outs = []
+    for seed in ("1", "987654"):
+        env = dict(os.environ, PYTHONHASHSEED=seed)
+        r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+        assert r.returncode == 0, r.stderr
+        outs.append(r.stdout)
+    assert outs[0] == outs[1]

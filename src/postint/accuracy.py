@@ -311,16 +311,32 @@ def _w_poly(expr: sp.Expr, params: tuple):
     return sp.Poly(sp.expand(e.subs(Omega, sp.sqrt(w))), w), w
 
 
+def _interval_points(roots: list) -> list:
+    """``[(lo, point)]``: the edges ``0 < r_1 < r_2 < ...`` and a rational point strictly inside each
+    interval ``(lo, next edge)``, the last one unbounded. Exact comparisons with the (algebraic) roots."""
+    edges = [sp.Integer(0)] + sorted(set(roots), key=lambda r: float(r))
+    out = []
+    for i, lo in enumerate(edges):
+        if i + 1 == len(edges):
+            out.append((lo, sp.Integer(int(float(lo))) + 1))
+            continue
+        hi = edges[i + 1]
+        q = sp.nsimplify((float(lo) + float(hi)) / 2, rational=True)
+        if not (bool(lo < q) and bool(q < hi)):
+            raise ValueError("could not separate two roots of a stability polynomial")
+        out.append((lo, q))
+    return out
+
+
+def _positive_roots(g: sp.Poly) -> list:
+    return [] if g.is_zero or g.degree() < 1 else [r for r in g.real_roots() if r > 0]
+
+
 def _nonneg_on_positive_axis(g: sp.Poly, w: sp.Symbol) -> bool:
     """Exact: ``g(w) >= 0`` for every ``w > 0`` (numeric coefficients)."""
     if g.is_zero:
         return True
-    roots = sorted({r for r in g.real_roots() if r > 0}, key=lambda r: float(r))
-    points = [sp.Integer(0)] + roots
-    tests = [(points[i] + points[i + 1]) / 2 for i in range(len(points) - 1)] + [points[-1] + 1]
-    # also just above 0
-    tests.append(sp.Rational(1, 10**6) if not roots else min(roots) / 2)
-    return all(g.eval(tp) >= 0 for tp in tests)
+    return all(g.eval(point) >= 0 for _, point in _interval_points(_positive_roots(g)))
 
 
 def _jury(d: DerivedScheme) -> list:
@@ -404,45 +420,64 @@ def stability(d: DerivedScheme) -> dict:
         out["conditions"] = conds
         out["exact"] = exact
         out["stability_limit"] = None
+        out["method"] = "Schur-Cohn conditions on eqs. (28)-(29), " + ("exact" if exact else "sufficient only")
     else:
-        ok, limit = True, sp.oo
-        for name, g in jury:
-            gw, w = _w_poly(g, params)
-            if name == "c2 > 0":
-                good = _nonneg_on_positive_axis(gw, w) and all(r <= 0 for r in gw.real_roots())
-            else:
-                good = _nonneg_on_positive_axis(gw, w)
-            if not good:
-                ok = False
-                # first w > 0 after which g goes negative
-                for r in sorted({r for r in gw.real_roots() if r > 0}, key=lambda r: float(r)):
-                    if gw.eval(r + sp.Rational(1, 10**9)) < 0 or gw.eval(r * (1 + sp.Rational(1, 10**9))) < 0:
-                        limit = min(limit, sp.sqrt(r), key=lambda v: float(v))
-                        break
-        if ok:
-            ok = _no_defective_unit_root(d)
+        try:
+            ok, limit = _exact_unconditional(d, jury)
+            out["method"] = "Schur-Cohn conditions on eqs. (28)-(29), exact"
+        except ValueError:  # no exact decision: the dense 30-digit sweep of section 4
+            _, rhos = spectral_radius_sweep(d)
+            ok, limit = sweep_stable(rhos), None
+            out["method"] = "numeric sweep, Omega in [1e-6, 1e6], 2001 points, 30 digits"
         out["unconditionally_stable"] = ok
         out["conditions"] = []
-        out["exact"] = True
-        out["stability_limit"] = sp.oo if ok else sp.nsimplify(limit)
-    out["spectral_radius"] = spectral_radius(d)
-    out["spectral_radius_infinity"] = spectral_radius_infinity(d)
+        out["exact"] = out["method"].endswith("exact")
+        out["stability_limit"] = sp.oo if ok else (None if limit is None else sp.nsimplify(limit))
+    try:
+        out["spectral_radius"] = spectral_radius(d)
+        out["spectral_radius_infinity"] = spectral_radius_infinity(d)
+    except ValueError:
+        out["spectral_radius"] = out["spectral_radius_infinity"] = None
     return out
 
 
-def _no_defective_unit_root(d: DerivedScheme) -> bool:
-    """A double eigenvalue on the unit circle (``x = +-1``) must be non-defective (``A = +-I``)."""
+def _exact_unconditional(d: DerivedScheme, jury: list) -> tuple:
+    """``(rho <= 1 for all Omega > 0, largest Omega up to which rho <= 1)``, no parameters.
+
+    Exact: the positive real roots of the Schur-Cohn polynomials (in
+    ``w = Omega**2``) split ``w > 0`` into intervals; each is tested at a
+    rational point strictly inside it, from ``w = 0`` outwards. A zero of
+    ``c2`` (an eigenvalue through infinity) and a defective double eigenvalue
+    on the unit circle also end the stable range.
+    """
+    polys = [_w_poly(g, ())[0] for _, g in jury]
+    c2 = polys[0]
+    defective = [sp.sympify(r) ** 2 for r in _defective_unit_roots(d)]
+    roots = [r for g in polys for r in _positive_roots(g)] + defective
+    bad = set(_positive_roots(c2)) | set(defective)
+    for lo, point in _interval_points(roots):
+        if lo in bad:
+            return False, sp.sqrt(lo)
+        values = [g.eval(point) for g in polys]
+        if values[0] <= 0 or any(v < 0 for v in values[1:]):
+            return False, sp.sqrt(lo)
+    return True, sp.oo
+
+
+def _defective_unit_roots(d: DerivedScheme) -> list:
+    """``Omega > 0`` where A has a double eigenvalue ``+-1`` but is not ``+-I`` (linear growth)."""
     P = sp.Poly(frequency.resonance_polynomial(d), S.x)
+    bad = []
     for x0 in (1, -1):
         val = sp.expand(P.as_expr().subs(S.x, x0))
         der = sp.expand(sp.diff(P.as_expr(), S.x).subs(S.x, x0))
         g = sp.gcd(sp.Poly(val, Omega), sp.Poly(der, Omega))
-        for r in g.real_roots():
+        for r in (g.real_roots() if g.degree() > 0 else []):
             if r > 0:
                 A = d.A.subs(xi, 0).subs(Omega, r).applyfunc(sp.simplify)
                 if A != x0 * sp.eye(2):
-                    return False
-    return True
+                    bad.append(r)
+    return bad
 
 
 def spectral_radius(d: DerivedScheme) -> sp.Expr:
@@ -495,14 +530,26 @@ def spectral_radius_sweep(d: DerivedScheme, n: int = 2001, lo: float = 1e-6, hi:
     p, q = _char(d, damped=False)
     subs = {k: sp.nsimplify(v) for k, v in (values or {}).items()}
     p, q = sp.sympify(p).subs(subs), sp.sympify(q).subs(subs)
+    disc = sp.cancel(sp.together(p**2 - q))  # exact: no cancellation in p**2 - q near Omega = 0
     fp = sp.lambdify(Omega, p, modules="mpmath")
     fq = sp.lambdify(Omega, q, modules="mpmath")
+    fdisc = sp.lambdify(Omega, disc, modules="mpmath")
     with mpmath.workdps(dps):
         a, b = mpmath.log10(mpmath.mpf(lo)), mpmath.log10(mpmath.mpf(hi))
         Os = [mpmath.mpf(10) ** (a + (b - a) * k / (n - 1)) for k in range(n)]
         rhos = []
         for O in Os:
             pv, qv = mpmath.mpf(fp(O)), mpmath.mpf(fq(O))
-            root = mpmath.sqrt(mpmath.mpc(pv * pv - qv))
-            rhos.append(max(abs(pv + root), abs(pv - root)))
+            root = mpmath.sqrt(mpmath.mpc(fdisc(O)))
+            big = pv + root if mpmath.re(pv) >= 0 else pv - root  # no cancellation in the larger root
+            small = qv / big if big != 0 else pv - root
+            rhos.append(max(abs(big), abs(small)))
     return Os, rhos
+
+
+def sweep_stable(rhos, dps: int = 30) -> bool:
+    """``max(rho) <= 1`` up to the sweep's precision (``10**(5 - dps)``: a few digits for round-off)."""
+    import mpmath
+
+    with mpmath.workdps(dps):
+        return bool(max(rhos) <= 1 + mpmath.mpf(10) ** (5 - dps))

@@ -8,7 +8,12 @@ with :func:`postint.records.expr_text` (``sympy.sstr``), deterministic.
 
 Contract keys: ``unconditionally_stable``, ``lte_homogeneous``,
 ``lte_particular``, ``adr``, ``rpe``, ``resonance_polynomial``,
-``resonance_eps``, ``eps_series``. Extra keys:
+``resonance_eps``, ``eps_series``. For a method with free parameters (the
+symbolic Newmark family) ``unconditionally_stable`` is ``false``: it is not
+stable for every ``beta, gamma``; ``stability_conditions`` says for which.
+The LTE and adr/rpe of such a method are its generic leading terms (they may
+vanish for special parameter values; ``order_conditions`` lists those).
+Extra keys:
 
 ``order``
     the order of accuracy ``k``, ``tau = O(dt**(k+1))`` (generic parameters).
@@ -22,6 +27,9 @@ Contract keys: ``unconditionally_stable``, ``lte_homogeneous``,
 ``stability_limit``
     the largest ``Omega`` with ``rho(A) <= 1`` (``"oo"`` if unconditional;
     ``null`` for a method with parameters).
+``stability_method``
+    how ``unconditionally_stable`` was decided: exact Schur-Cohn conditions,
+    or (where those cannot decide) the dense 30-digit sweep of ``rho(A)``.
 ``spectral_radius``, ``spectral_radius_infinity``
     ``rho(A)`` (undamped) in ``Omega`` and its limit as ``Omega -> oo``.
 ``adr_damped``, ``rpe_damped``
@@ -60,6 +68,10 @@ CONTRACT_KEYS = (
 
 def _term(coeff, power) -> dict:
     return {"coefficient": expr_text(coeff), "power": None if power is None else int(power)}
+
+
+def _maybe(expr):
+    return None if expr is None else expr_text(expr)
 
 
 def _lte(entry: dict) -> dict:
@@ -102,8 +114,9 @@ def analyse(d) -> dict:
         "stability_conditions": [expr_text(c) for c in stab["conditions"]],
         "stability_conditions_exact": bool(stab["exact"]),
         "stability_limit": None if stab["stability_limit"] is None else expr_text(stab["stability_limit"]),
-        "spectral_radius": expr_text(stab["spectral_radius"]),
-        "spectral_radius_infinity": expr_text(stab["spectral_radius_infinity"]),
+        "stability_method": stab["method"],
+        "spectral_radius": _maybe(stab["spectral_radius"]),
+        "spectral_radius_infinity": _maybe(stab["spectral_radius_infinity"]),
         "adr_damped": _term(*accuracy.adr_damped(d)),
         "rpe_damped": _term(*accuracy.rpe_damped(d)),
         "resonance_eps_args": {"b": expr_text(b), "a": expr_text(a)},
@@ -174,8 +187,8 @@ def tex(d, results: dict) -> str:
         "",
         f"% {d.name}: stability (undamped) and order",
         r"\begin{align}",
-        r"\rho(\mathbf{A}) &= " + L(S.parse(r["spectral_radius"])) + r" \\",
-        r"\lim_{\Omega\to\infty}\rho(\mathbf{A}) &= " + L(S.parse(r["spectral_radius_infinity"])),
+        r"\rho(\mathbf{A}) &= " + L(S.parse(r["spectral_radius"] or "nan")) + r" \\",
+        r"\lim_{\Omega\to\infty}\rho(\mathbf{A}) &= " + L(S.parse(r["spectral_radius_infinity"] or "nan")),
         r"\end{align}",
         f"% unconditionally stable: {'yes' if r['unconditionally_stable'] else 'no'}"
         + (f"; stable for Omega <= {r['stability_limit']}" if r["stability_limit"] not in (None, "oo") else "")

@@ -289,6 +289,6 @@ def transfer_denominator(d: DerivedScheme) -> sp.Expr:
             raise ValueError(f"{d.name}: denominator of H_u has z**{k}, not a power of x = z**{L}")
         terms[k // L] = c
     expr = sp.Add(*[c * x**k for k, c in sorted(terms.items())])
-    gens = _generators(d)
-    expr = expr.subs(dt, 1) if expr.has(dt) else expr  # dt enters as a constant factor only
-    return _primitive(expr, gens).as_expr()
+    if expr.has(dt):  # dt sits in the numerator of H_u (a factor dt**2), never here
+        raise ValueError(f"{d.name}: denominator of H_u depends on dt")
+    return _primitive(expr, _generators(d)).as_expr()
