@@ -64,11 +64,6 @@ class Taylor:
         dc = tuple(K.from_expr(pd.coeff_monomial(t ** (vd + k))) for k in range(n))
         return cls(t, val, nc, K) * cls(t, 0, dc, K).inverse()
 
-    @classmethod
-    def from_coefficients(cls, coeffs, t: sp.Symbol, K: FracField, val: int = 0) -> "Taylor":
-        """From SymPy coefficients of ``t**val, t**(val+1), ...``."""
-        return cls(t, val, tuple(K.from_expr(sp.sympify(c)) for c in coeffs), K)
-
     def const(self, value, prec: int | None = None) -> "Taylor":
         """The constant ``value`` in this series' variable and field."""
         prec = self.prec if prec is None else prec
