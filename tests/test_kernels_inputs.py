@@ -190,3 +190,9 @@ def test_finite_results_for_finite_extreme_input():
             assert np.all(np.isfinite(k.load_matrix(Om, dt, xi=5.0)))
         t, u, v = k.integrate(np.array([0.0, 1e-3, 1e3, 1e8]), 1e-2, 1000, np.ones((1000, len(k.SAMPLES))))
         assert np.all(np.isfinite(u)) and np.all(np.isfinite(v))
+        # a huge dt with a moderate omega: B ~ dt**2/Omega**2 = 1/omega**2 is finite, and so is every
+        # intermediate (dt and w = 1/Omega are applied together, as dt*w = 1/omega)
+        B = k.load_matrix(2.0 * 1e200, 1e200)
+        assert np.all(np.isfinite(B)) and abs(B[0, -1]) < 1.0
+        A = k.amplification(1e-200 * 1e150, 1e150)  # omega = 1e-200, Omega = 1e-50
+        assert np.all(np.isfinite(A))

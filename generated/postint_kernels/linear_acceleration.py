@@ -60,13 +60,15 @@ def _A(Omega, dt, xi, small):
         _p5 = _dd.add_d(_dd.mul_d(_p5, Omega), -2.0)
         _p5 = _dd.add(_dd.mul_d(_p5, Omega), _c4)
         _p5 = _dd.add_d(_dd.mul_d(_p5, Omega), 6.0)
-        # A[0,0] = N/d
+        # A[0,0] = _p1/_p0
         _e0 = _dd.div(_p1, _p0)
-        # A[0,1] = dt * N/d
+        # A[0,1] = _p2/_p0 * dt
         _e1 = _dd.mul_d(_dd.div(_p2, _p0), dt)
-        # A[1,0] = dt**-1 * Omega**2 * N/d
-        _e2 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div(_p4, _p3), dt), Omega), Omega)
-        # A[1,1] = N/d
+        # Omega/dt = omega
+        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        # A[1,0] = _p4/_p3 * dt**-1 * Omega**2
+        _e2 = _dd.mul_d(_dd.mul(_dd.div(_p4, _p3), _om), Omega)
+        # A[1,1] = _p5/_p0
         _e3 = _dd.div(_p5, _p0)
         return (_e0[0], _e1[0], _e2[0], _e3[0])
     # Omega > 1: Horner in w = 1/Omega
@@ -91,13 +93,15 @@ def _A(Omega, dt, xi, small):
     _p5 = _dd.add(_dd.mul(_p5, _w), _c4)
     _p5 = _dd.add_d(_dd.mul(_p5, _w), -2.0)
     _p5 = _dd.add_d(_dd.mul(_p5, _w), xi)
-    # A[0,0] = Omega * N/d
+    # A[0,0] = _p1/_p0 * Omega
     _e0 = _dd.mul_d(_dd.div(_p1, _p0), Omega)
-    # A[0,1] = dt * N/d
+    # A[0,1] = _p2/_p0 * dt
     _e1 = _dd.mul_d(_dd.div(_p2, _p0), dt)
-    # A[1,0] = dt**-1 * Omega**2 * N/d
-    _e2 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div(_p4, _p3), dt), Omega), Omega)
-    # A[1,1] = Omega * N/d
+    # Omega/dt = omega
+    _om = _dd.div_d(_dd.from_d(Omega), dt)
+    # A[1,0] = _p4/_p3 * dt**-1 * Omega**2
+    _e2 = _dd.mul_d(_dd.mul(_dd.div(_p4, _p3), _om), Omega)
+    # A[1,1] = _p5/_p0 * Omega
     _e3 = _dd.mul_d(_dd.div(_p5, _p0), Omega)
     return (_e0[0], _e1[0], _e2[0], _e3[0])
 
@@ -120,13 +124,13 @@ def _B(Omega, dt, xi, small):
         _p4 = _dd.from_d(-1.0)
         _p4 = _dd.mul_d(_p4, Omega)
         _p4 = _dd.add_d(_dd.mul_d(_p4, Omega), 6.0)
-        # B[0,0] = dt**2 * N/d
+        # B[0,0] = _p1/_p0 * dt**2
         _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), dt), dt)
-        # B[0,1] = dt**2 * N/d
+        # B[0,1] = 1/_p0 * dt**2
         _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(1.0), _p0), dt), dt)
-        # B[1,0] = dt * N/d
+        # B[1,0] = _p4/_p3 * dt
         _e2 = _dd.mul_d(_dd.div(_p4, _p3), dt)
-        # B[1,1] = dt * N/d
+        # B[1,1] = 3/_p0 * dt
         _e3 = _dd.mul_d(_dd.div(_dd.from_d(3.0), _p0), dt)
         return (_e0[0], _e1[0], _e2[0], _e3[0])
     # Omega > 1: Horner in w = 1/Omega
@@ -142,14 +146,16 @@ def _B(Omega, dt, xi, small):
     _p4 = _dd.from_d(6.0)
     _p4 = _dd.mul(_p4, _w)
     _p4 = _dd.add_d(_dd.mul(_p4, _w), -1.0)
-    # B[0,0] = dt**2 * w * N/d
-    _e0 = _dd.mul(_dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), dt), dt), _w)
-    # B[0,1] = dt**2 * w**2 * N/d
-    _e1 = _dd.mul(_dd.mul(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(1.0), _p0), dt), dt), _w), _w)
-    # B[1,0] = dt * N/d
+    # dt/Omega = 1/omega
+    _dtw = _dd.mul_d(_w, dt)
+    # B[0,0] = _p1/_p0 * dt**2 * w
+    _e0 = _dd.mul_d(_dd.mul(_dd.div(_p1, _p0), _dtw), dt)
+    # B[0,1] = 1/_p0 * dt**2 * w**2
+    _e1 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(1.0), _p0), _dtw), _dtw)
+    # B[1,0] = _p4/_p3 * dt
     _e2 = _dd.mul_d(_dd.div(_p4, _p3), dt)
-    # B[1,1] = dt * w**2 * N/d
-    _e3 = _dd.mul(_dd.mul(_dd.mul_d(_dd.div(_dd.from_d(3.0), _p0), dt), _w), _w)
+    # B[1,1] = 3/_p0 * dt * w**2
+    _e3 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(3.0), _p0), _dtw), _w)
     return (_e0[0], _e1[0], _e2[0], _e3[0])
 
 
@@ -163,11 +169,11 @@ def _resonance(Omega, small):
         _p2 = _dd.from_d(-2.0)
         _p2 = _dd.mul_d(_p2, Omega)
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 6.0)
-        # s = Omega * N/d
+        # s = 1 * Omega
         _e0 = _dd.mul_d(_dd.from_d(1.0), Omega)
-        # R = N/d
+        # R = _p1
         _e1 = _p1
-        # a = N/d
+        # a = _p2
         _e2 = _p2
         return (_e0[0], _e1[0], _e2[0])
     # Omega > 1: Horner in w = 1/Omega
@@ -178,11 +184,11 @@ def _resonance(Omega, small):
     _p2 = _dd.from_d(6.0)
     _p2 = _dd.mul(_p2, _w)
     _p2 = _dd.add_d(_dd.mul(_p2, _w), -2.0)
-    # s = N/d
+    # s = 1
     _e0 = _dd.from_d(1.0)
-    # R = N/d
+    # R = _p1
     _e1 = _p1
-    # a = N/d
+    # a = _p2
     _e2 = _p2
     return (_e0[0], _e1[0], _e2[0])
 

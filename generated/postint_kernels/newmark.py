@@ -70,13 +70,15 @@ def _A(Omega, dt, xi, beta, gamma, small):
         _p5 = _dd.add(_dd.mul_d(_p5, Omega), _c9)
         _p5 = _dd.add(_dd.mul_d(_p5, Omega), _c8)
         _p5 = _dd.add_d(_dd.mul_d(_p5, Omega), 1.0)
-        # A[0,0] = N/d
+        # A[0,0] = _p1/_p0
         _e0 = _dd.div(_p1, _p0)
-        # A[0,1] = dt * N/d
+        # A[0,1] = _p3/_p2 * dt
         _e1 = _dd.mul_d(_dd.div(_p3, _p2), dt)
-        # A[1,0] = dt**-1 * Omega**2 * N/d
-        _e2 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div(_p4, _p0), dt), Omega), Omega)
-        # A[1,1] = N/d
+        # Omega/dt = omega
+        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        # A[1,0] = _p4/_p0 * dt**-1 * Omega**2
+        _e2 = _dd.mul_d(_dd.mul(_dd.div(_p4, _p0), _om), Omega)
+        # A[1,1] = _p5/_p2
         _e3 = _dd.div(_p5, _p2)
         return (_e0[0], _e1[0], _e2[0], _e3[0])
     # Omega > 1: Horner in w = 1/Omega
@@ -101,13 +103,15 @@ def _A(Omega, dt, xi, beta, gamma, small):
     _p5 = _dd.add(_dd.mul(_p5, _w), _c8)
     _p5 = _dd.add(_dd.mul(_p5, _w), _c9)
     _p5 = _dd.add(_dd.mul(_p5, _w), _c10)
-    # A[0,0] = Omega * N/d
+    # A[0,0] = _p1/_p0 * Omega
     _e0 = _dd.mul_d(_dd.div(_p1, _p0), Omega)
-    # A[0,1] = dt * N/d
+    # A[0,1] = _p3/_p2 * dt
     _e1 = _dd.mul_d(_dd.div(_p3, _p2), dt)
-    # A[1,0] = dt**-1 * Omega**2 * N/d
-    _e2 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div(_p4, _p0), dt), Omega), Omega)
-    # A[1,1] = Omega * N/d
+    # Omega/dt = omega
+    _om = _dd.div_d(_dd.from_d(Omega), dt)
+    # A[1,0] = _p4/_p0 * dt**-1 * Omega**2
+    _e2 = _dd.mul_d(_dd.mul(_dd.div(_p4, _p0), _om), Omega)
+    # A[1,1] = _p5/_p2 * Omega
     _e3 = _dd.mul_d(_dd.div(_p5, _p2), Omega)
     return (_e0[0], _e1[0], _e2[0], _e3[0])
 
@@ -136,13 +140,13 @@ def _B(Omega, dt, xi, beta, gamma, small):
         _p4 = _tmp1
         _p4 = _dd.mul_d(_p4, Omega)
         _p4 = _dd.add(_dd.mul_d(_p4, Omega), _c5)
-        # B[0,0] = dt**2 * N/d
+        # B[0,0] = _p1/_p0 * dt**2
         _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), dt), dt)
-        # B[0,1] = dt**2 * N/d
+        # B[0,1] = beta/_p2 * dt**2
         _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(beta), _p2), dt), dt)
-        # B[1,0] = dt * N/d
+        # B[1,0] = _p4/_p0 * dt
         _e2 = _dd.mul_d(_dd.div(_p4, _p0), dt)
-        # B[1,1] = dt * N/d
+        # B[1,1] = gamma/_p2 * dt
         _e3 = _dd.mul_d(_dd.div(_dd.from_d(gamma), _p2), dt)
         return (_e0[0], _e1[0], _e2[0], _e3[0])
     # Omega > 1: Horner in w = 1/Omega
@@ -158,14 +162,16 @@ def _B(Omega, dt, xi, beta, gamma, small):
     _p4 = _c5
     _p4 = _dd.mul(_p4, _w)
     _p4 = _dd.add(_dd.mul(_p4, _w), _tmp1)
-    # B[0,0] = dt**2 * w * N/d
-    _e0 = _dd.mul(_dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), dt), dt), _w)
-    # B[0,1] = dt**2 * w**2 * N/d
-    _e1 = _dd.mul(_dd.mul(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(beta), _p2), dt), dt), _w), _w)
-    # B[1,0] = dt * N/d
+    # dt/Omega = 1/omega
+    _dtw = _dd.mul_d(_w, dt)
+    # B[0,0] = _p1/_p0 * dt**2 * w
+    _e0 = _dd.mul_d(_dd.mul(_dd.div(_p1, _p0), _dtw), dt)
+    # B[0,1] = beta/_p2 * dt**2 * w**2
+    _e1 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(beta), _p2), _dtw), _dtw)
+    # B[1,0] = _p4/_p0 * dt
     _e2 = _dd.mul_d(_dd.div(_p4, _p0), dt)
-    # B[1,1] = dt * w**2 * N/d
-    _e3 = _dd.mul(_dd.mul(_dd.mul_d(_dd.div(_dd.from_d(gamma), _p2), dt), _w), _w)
+    # B[1,1] = gamma/_p2 * dt * w**2
+    _e3 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(gamma), _p2), _dtw), _w)
     return (_e0[0], _e1[0], _e2[0], _e3[0])
 
 
@@ -182,11 +188,11 @@ def _resonance(Omega, beta, gamma, small):
         _p2 = _c1
         _p2 = _dd.mul_d(_p2, Omega)
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 4.0)
-        # s = Omega * N/d
+        # s = 1 * Omega
         _e0 = _dd.mul_d(_dd.from_d(1.0), Omega)
-        # R = N/d
+        # R = _p1
         _e1 = _p1
-        # a = N/d
+        # a = _p2
         _e2 = _p2
         return (_e0[0], _e1[0], _e2[0])
     # Omega > 1: Horner in w = 1/Omega
@@ -197,11 +203,11 @@ def _resonance(Omega, beta, gamma, small):
     _p2 = _dd.from_d(4.0)
     _p2 = _dd.mul(_p2, _w)
     _p2 = _dd.add(_dd.mul(_p2, _w), _c1)
-    # s = N/d
+    # s = 1
     _e0 = _dd.from_d(1.0)
-    # R = N/d
+    # R = _p1
     _e1 = _p1
-    # a = N/d
+    # a = _p2
     _e2 = _p2
     return (_e0[0], _e1[0], _e2[0])
 

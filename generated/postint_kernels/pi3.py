@@ -60,13 +60,15 @@ def _A(Omega, dt, xi, small):
         _p4 = _dd.add(_dd.mul_d(_p4, Omega), _c3)
         _p4 = _dd.add(_dd.mul_d(_p4, Omega), _c5)
         _p4 = _dd.add_d(_dd.mul_d(_p4, Omega), 144.0)
-        # A[0,0] = N/d
+        # A[0,0] = _p1/_p0
         _e0 = _dd.div(_p1, _p0)
-        # A[0,1] = dt * N/d
+        # A[0,1] = _p2/_p0 * dt
         _e1 = _dd.mul_d(_dd.div(_p2, _p0), dt)
-        # A[1,0] = dt**-1 * Omega**2 * N/d
-        _e2 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div(_p3, _p0), dt), Omega), Omega)
-        # A[1,1] = N/d
+        # Omega/dt = omega
+        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        # A[1,0] = _p3/_p0 * dt**-1 * Omega**2
+        _e2 = _dd.mul_d(_dd.mul(_dd.div(_p3, _p0), _om), Omega)
+        # A[1,1] = _p4/_p0
         _e3 = _dd.div(_p4, _p0)
         return (_e0[0], _e1[0], _e2[0], _e3[0])
     # Omega > 1: Horner in w = 1/Omega
@@ -92,13 +94,15 @@ def _A(Omega, dt, xi, small):
     _p4 = _dd.add(_dd.mul(_p4, _w), _c3)
     _p4 = _dd.add(_dd.mul(_p4, _w), _tmp2)
     _p4 = _dd.add_d(_dd.mul(_p4, _w), 1.0)
-    # A[0,0] = N/d
+    # A[0,0] = _p1/_p0
     _e0 = _dd.div(_p1, _p0)
-    # A[0,1] = dt * w**2 * N/d
-    _e1 = _dd.mul(_dd.mul(_dd.mul_d(_dd.div(_p2, _p0), dt), _w), _w)
-    # A[1,0] = dt**-1 * N/d
+    # dt/Omega = 1/omega
+    _dtw = _dd.mul_d(_w, dt)
+    # A[0,1] = _p2/_p0 * dt * w**2
+    _e1 = _dd.mul(_dd.mul(_dd.div(_p2, _p0), _dtw), _w)
+    # A[1,0] = _p3/_p0 * dt**-1
     _e2 = _dd.div_d(_dd.div(_p3, _p0), dt)
-    # A[1,1] = N/d
+    # A[1,1] = _p4/_p0
     _e3 = _dd.div(_p4, _p0)
     return (_e0[0], _e1[0], _e2[0], _e3[0])
 
@@ -136,17 +140,19 @@ def _B(Omega, dt, xi, small):
         _p6 = _dd.from_d(4.0)
         _p6 = _dd.add(_dd.mul_d(_p6, Omega), _tmp0)
         _p6 = _dd.add_d(_dd.mul_d(_p6, Omega), 24.0)
-        # B[0,0] = dt**2 * N/d
+        # B[0,0] = _p1/_p0 * dt**2
         _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), dt), dt)
-        # B[0,1] = dt**2 * N/d
+        # B[0,1] = _p2/_p0 * dt**2
         _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_p2, _p0), dt), dt)
-        # B[0,2] = dt**2 * Omega * N/d
-        _e2 = _dd.mul_d(_dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), dt), dt), Omega)
-        # B[1,0] = dt * N/d
+        # Omega*dt
+        _dtz = _dd.two_prod(Omega, dt)
+        # B[0,2] = _p3/_p0 * dt**2 * Omega
+        _e2 = _dd.mul_d(_dd.mul(_dd.div(_p3, _p0), _dtz), dt)
+        # B[1,0] = _p4/_p0 * dt
         _e3 = _dd.mul_d(_dd.div(_p4, _p0), dt)
-        # B[1,1] = dt * N/d
+        # B[1,1] = _p5/_p0 * dt
         _e4 = _dd.mul_d(_dd.div(_p5, _p0), dt)
-        # B[1,2] = dt * N/d
+        # B[1,2] = _p6/_p0 * dt
         _e5 = _dd.mul_d(_dd.div(_p6, _p0), dt)
         return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0])
     # Omega > 1: Horner in w = 1/Omega
@@ -172,18 +178,20 @@ def _B(Omega, dt, xi, small):
     _p6 = _dd.from_d(24.0)
     _p6 = _dd.add(_dd.mul(_p6, _w), _tmp0)
     _p6 = _dd.add_d(_dd.mul(_p6, _w), 4.0)
-    # B[0,0] = dt**2 * w**2 * N/d
-    _e0 = _dd.mul(_dd.mul(_dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), dt), dt), _w), _w)
-    # B[0,1] = dt**2 * w**3 * N/d
-    _e1 = _dd.mul(_dd.mul(_dd.mul(_dd.mul_d(_dd.mul_d(_dd.div(_p2, _p0), dt), dt), _w), _w), _w)
-    # B[0,2] = dt**2 * w**2 * N/d
-    _e2 = _dd.mul(_dd.mul(_dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), dt), dt), _w), _w)
-    # B[1,0] = dt * w**2 * N/d
-    _e3 = _dd.mul(_dd.mul(_dd.mul_d(_dd.div(_p4, _p0), dt), _w), _w)
-    # B[1,1] = dt * w**2 * N/d
-    _e4 = _dd.mul(_dd.mul(_dd.mul_d(_dd.div(_p5, _p0), dt), _w), _w)
-    # B[1,2] = dt * w**2 * N/d
-    _e5 = _dd.mul(_dd.mul(_dd.mul_d(_dd.div(_p6, _p0), dt), _w), _w)
+    # dt/Omega = 1/omega
+    _dtw = _dd.mul_d(_w, dt)
+    # B[0,0] = _p1/_p0 * dt**2 * w**2
+    _e0 = _dd.mul(_dd.mul(_dd.div(_p1, _p0), _dtw), _dtw)
+    # B[0,1] = _p2/_p0 * dt**2 * w**3
+    _e1 = _dd.mul(_dd.mul(_dd.mul(_dd.div(_p2, _p0), _dtw), _dtw), _w)
+    # B[0,2] = _p3/_p0 * dt**2 * w**2
+    _e2 = _dd.mul(_dd.mul(_dd.div(_p3, _p0), _dtw), _dtw)
+    # B[1,0] = _p4/_p0 * dt * w**2
+    _e3 = _dd.mul(_dd.mul(_dd.div(_p4, _p0), _dtw), _w)
+    # B[1,1] = _p5/_p0 * dt * w**2
+    _e4 = _dd.mul(_dd.mul(_dd.div(_p5, _p0), _dtw), _w)
+    # B[1,2] = _p6/_p0 * dt * w**2
+    _e5 = _dd.mul(_dd.mul(_dd.div(_p6, _p0), _dtw), _w)
     return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0])
 
 
@@ -199,11 +207,11 @@ def _resonance(Omega, small):
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), -60.0)
         _p2 = _dd.mul_d(_p2, Omega)
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 144.0)
-        # s = Omega * N/d
+        # s = _p1 * Omega
         _e0 = _dd.mul_d(_p1, Omega)
-        # R = N/d
+        # R = 1
         _e1 = _dd.from_d(1.0)
-        # a = N/d
+        # a = _p2
         _e2 = _p2
         return (_e0[0], _e1[0], _e2[0])
     # Omega > 1: Horner in w = 1/Omega
@@ -216,11 +224,11 @@ def _resonance(Omega, small):
     _p2 = _dd.add_d(_dd.mul(_p2, _w), -60.0)
     _p2 = _dd.mul(_p2, _w)
     _p2 = _dd.add_d(_dd.mul(_p2, _w), 1.0)
-    # s = w * N/d
+    # s = _p1 * w
     _e0 = _dd.mul(_p1, _w)
-    # R = N/d
+    # R = 1
     _e1 = _dd.from_d(1.0)
-    # a = N/d
+    # a = _p2
     _e2 = _p2
     return (_e0[0], _e1[0], _e2[0])
 

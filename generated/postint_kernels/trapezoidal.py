@@ -46,13 +46,15 @@ def _A(Omega, dt, xi, small):
         _p4 = _dd.from_d(-1.0)
         _p4 = _dd.add(_dd.mul_d(_p4, Omega), _c1)
         _p4 = _dd.add_d(_dd.mul_d(_p4, Omega), 4.0)
-        # A[0,0] = N/d
+        # A[0,0] = _p1/_p0
         _e0 = _dd.div(_p1, _p0)
-        # A[0,1] = dt * N/d
+        # A[0,1] = 4/_p0 * dt
         _e1 = _dd.mul_d(_dd.div(_dd.from_d(4.0), _p0), dt)
-        # A[1,0] = dt**-1 * Omega**2 * N/d
-        _e2 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div(_dd.from_d(-4.0), _p0), dt), Omega), Omega)
-        # A[1,1] = N/d
+        # Omega/dt = omega
+        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        # A[1,0] = -4/_p0 * dt**-1 * Omega**2
+        _e2 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(-4.0), _p0), _om), Omega)
+        # A[1,1] = _p4/_p0
         _e3 = _dd.div(_p4, _p0)
         return (_e0[0], _e1[0], _e2[0], _e3[0])
     # Omega > 1: Horner in w = 1/Omega
@@ -66,13 +68,15 @@ def _A(Omega, dt, xi, small):
     _p4 = _dd.from_d(4.0)
     _p4 = _dd.add(_dd.mul(_p4, _w), _c1)
     _p4 = _dd.add_d(_dd.mul(_p4, _w), -1.0)
-    # A[0,0] = N/d
+    # A[0,0] = _p1/_p0
     _e0 = _dd.div(_p1, _p0)
-    # A[0,1] = dt * w**2 * N/d
-    _e1 = _dd.mul(_dd.mul(_dd.mul_d(_dd.div(_dd.from_d(4.0), _p0), dt), _w), _w)
-    # A[1,0] = dt**-1 * N/d
+    # dt/Omega = 1/omega
+    _dtw = _dd.mul_d(_w, dt)
+    # A[0,1] = 4/_p0 * dt * w**2
+    _e1 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(4.0), _p0), _dtw), _w)
+    # A[1,0] = -4/_p0 * dt**-1
     _e2 = _dd.div_d(_dd.div(_dd.from_d(-4.0), _p0), dt)
-    # A[1,1] = N/d
+    # A[1,1] = _p4/_p0
     _e3 = _dd.div(_p4, _p0)
     return (_e0[0], _e1[0], _e2[0], _e3[0])
 
@@ -86,13 +90,13 @@ def _B(Omega, dt, xi, small):
         _p0 = _dd.from_d(1.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
         _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 4.0)
-        # B[0,0] = dt**2 * N/d
+        # B[0,0] = 1/_p0 * dt**2
         _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(1.0), _p0), dt), dt)
-        # B[0,1] = dt**2 * N/d
+        # B[0,1] = 1/_p0 * dt**2
         _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(1.0), _p0), dt), dt)
-        # B[1,0] = dt * N/d
+        # B[1,0] = 2/_p0 * dt
         _e2 = _dd.mul_d(_dd.div(_dd.from_d(2.0), _p0), dt)
-        # B[1,1] = dt * N/d
+        # B[1,1] = 2/_p0 * dt
         _e3 = _dd.mul_d(_dd.div(_dd.from_d(2.0), _p0), dt)
         return (_e0[0], _e1[0], _e2[0], _e3[0])
     # Omega > 1: Horner in w = 1/Omega
@@ -100,14 +104,16 @@ def _B(Omega, dt, xi, small):
     _p0 = _dd.from_d(4.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
     _p0 = _dd.add_d(_dd.mul(_p0, _w), 1.0)
-    # B[0,0] = dt**2 * w**2 * N/d
-    _e0 = _dd.mul(_dd.mul(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(1.0), _p0), dt), dt), _w), _w)
-    # B[0,1] = dt**2 * w**2 * N/d
-    _e1 = _dd.mul(_dd.mul(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(1.0), _p0), dt), dt), _w), _w)
-    # B[1,0] = dt * w**2 * N/d
-    _e2 = _dd.mul(_dd.mul(_dd.mul_d(_dd.div(_dd.from_d(2.0), _p0), dt), _w), _w)
-    # B[1,1] = dt * w**2 * N/d
-    _e3 = _dd.mul(_dd.mul(_dd.mul_d(_dd.div(_dd.from_d(2.0), _p0), dt), _w), _w)
+    # dt/Omega = 1/omega
+    _dtw = _dd.mul_d(_w, dt)
+    # B[0,0] = 1/_p0 * dt**2 * w**2
+    _e0 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(1.0), _p0), _dtw), _dtw)
+    # B[0,1] = 1/_p0 * dt**2 * w**2
+    _e1 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(1.0), _p0), _dtw), _dtw)
+    # B[1,0] = 2/_p0 * dt * w**2
+    _e2 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(2.0), _p0), _dtw), _w)
+    # B[1,1] = 2/_p0 * dt * w**2
+    _e3 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(2.0), _p0), _dtw), _w)
     return (_e0[0], _e1[0], _e2[0], _e3[0])
 
 
@@ -118,11 +124,11 @@ def _resonance(Omega, small):
         _p2 = _dd.from_d(-1.0)
         _p2 = _dd.mul_d(_p2, Omega)
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 4.0)
-        # s = Omega * N/d
+        # s = 4 * Omega
         _e0 = _dd.mul_d(_dd.from_d(4.0), Omega)
-        # R = N/d
+        # R = 1
         _e1 = _dd.from_d(1.0)
-        # a = N/d
+        # a = _p2
         _e2 = _p2
         return (_e0[0], _e1[0], _e2[0])
     # Omega > 1: Horner in w = 1/Omega
@@ -130,11 +136,11 @@ def _resonance(Omega, small):
     _p2 = _dd.from_d(4.0)
     _p2 = _dd.mul(_p2, _w)
     _p2 = _dd.add_d(_dd.mul(_p2, _w), -1.0)
-    # s = w * N/d
+    # s = 4 * w
     _e0 = _dd.mul(_dd.from_d(4.0), _w)
-    # R = N/d
+    # R = 1
     _e1 = _dd.from_d(1.0)
-    # a = N/d
+    # a = _p2
     _e2 = _p2
     return (_e0[0], _e1[0], _e2[0])
 

@@ -13,7 +13,9 @@ For ``Omega > 1`` the same entry is
     e = dt**k * Omega**(m + deg N - deg d) * N~(w) / d~(w),   w = 1/Omega,
 
 with ``N~``, ``d~`` the reversed polynomials: every power of Omega that could
-overflow is gone, and what is left is applied one factor at a time.
+overflow is gone, and the factors left are applied one at a time, a dt factor
+paired with an Omega or w factor (``dt*w = 1/omega``) so that neither a huge
+Omega nor a huge dt overflows on its own (see :mod:`.program`).
 """
 
 from __future__ import annotations

@@ -5,8 +5,9 @@ entries at float inputs: the coefficient polynomials (in xi and the method's
 parameters) once, by canonical CSE with the fixed symbol stream ``_tmp0, _tmp1, ...``;
 then, in each of two branches, Horner's rule in ``Omega`` (``Omega <= 1``) or
 in ``w = 1/Omega`` (``Omega > 1``), one division, and the scale factors
-``dt**k`` and then ``Omega`` or ``w`` one factor at a time, so that every
-intermediate stays normal. Every operation is double-word (``_dd.py``);
+``dt**k`` and ``Omega**p`` (or ``w**-p``): a dt factor and an Omega factor
+together as one (``dt*w = 1/omega``, ``Omega/dt = omega``, ...), the rest one
+factor at a time, so that no intermediate overflows where the entry does not. Every operation is double-word (``_dd.py``);
 each entry is rounded to a double once, at the end.
 
 The same program is printed as numpy (``emit.python``) and as C
@@ -253,29 +254,66 @@ def build(forms: list, labels: list, inputs: tuple, large_forms: list | None = N
             Dn = pvars[polys.index(f.den)]
             q = N if (Dn.op == "const" and Dn.args[0] == 1) else div(N, Dn)
             q = as_dd(q)
-            for _ in range(abs(f.k)):
-                q = mul(q, inp("dt")) if f.k > 0 else div(q, inp("dt"))
-            p = f.m if br is small else f.m_large
-            for _ in range(abs(p)):
+            k, p = f.k, (f.m if br is small else f.m_large)
+            # a dt and an Omega (or w) factor go together: dt*w = 1/omega, Omega/dt = omega, ...,
+            # so that a huge dt or Omega alone never makes an intermediate overflow
+            n_pairs = min(abs(k), abs(p)) if k and p else 0
+            if n_pairs:
+                pair = _pair(br, k > 0, p > 0, w)
+                for _ in range(n_pairs):
+                    q = mul(q, pair)
+            for _ in range(abs(k) - n_pairs):
+                q = mul(q, inp("dt")) if k > 0 else div(q, inp("dt"))
+            for _ in range(abs(p) - n_pairs):
                 if br is small:
                     q = mul(q, inp("Omega")) if p > 0 else div(q, inp("Omega"))
                 else:
                     q = mul(q, w) if p < 0 else mul(q, inp("Omega"))
             name = f"_e{idx}"
-            br.stmts.append(Stmt(name, q, comment=_describe(label, f, br is small)))
+            br.stmts.append(Stmt(name, q, comment=_describe(label, f, br is small, _name(N), _name(Dn))))
             br.outputs.append(name)
     return Program(tuple(inputs), coeffs, small, large, tuple(labels), tuple(forms))
 
 
-def _describe(label: str, f: Form, small: bool) -> str:
-    parts = []
+_PAIRS = {  # (dt up, Omega up) -> (name, what it is)
+    (True, True): ("_dtz", "Omega*dt"),
+    (False, True): ("_om", "Omega/dt = omega"),
+    (True, False): ("_dtw", "dt/Omega = 1/omega"),
+    (False, False): ("_wdt", "1/(Omega*dt)"),
+}
+
+
+def _pair(br: Branch, dt_up: bool, z_up: bool, w: Node) -> Node:
+    """The variable for one dt factor times one Omega factor (emitted at first use in the branch)."""
+    name, what = _PAIRS[(dt_up, z_up)]
+    if not any(s.name == name for s in br.stmts):
+        Om, dt = inp("Omega"), inp("dt")
+        inv = w if br.condition == "large" else Node("recip_d", (Om,), DD)
+        node = {
+            (True, True): mul(Om, dt),
+            (False, True): div(Om, dt),
+            (True, False): mul(inv, dt),
+            (False, False): div(inv, dt),
+        }[(dt_up, z_up)]
+        br.stmts.append(Stmt(name, node, comment=what))
+    return var(name, DD)
+
+
+def _name(n: Node) -> str:
+    if n.op == "const":
+        return str(n.args[0])
+    return n.args[0] if n.op in ("var", "in") else "?"
+
+
+def _describe(label: str, f: Form, small: bool, num: str, den: str) -> str:
+    """``A[1,0] = _p3/_p0 * dt**-1 * Omega**2``: the form the statement evaluates."""
+    parts = [num if den == "1" else f"{num}/{den}"]
+    p = f.m if small else f.m_large
     if f.k:
         parts.append(f"dt**{f.k}" if f.k != 1 else "dt")
-    p = f.m if small else f.m_large
     if p:
         z = "Omega" if (small or p > 0) else "w"
         parts.append(f"{z}**{abs(p)}" if abs(p) != 1 else z)
-    parts.append("N/d")
     return f"{label} = " + " * ".join(parts)
 
 
