@@ -2,7 +2,7 @@
 
 Half-octave dt sweeps up to 2**23 steps (the round-off floors show), tolerance
 sweeps at two per decade down to 1e-13, more timing repeats. Writes the CSV,
-the markdown tables and the two figures to ``generated/bench/`` (or ``--out``)
+the markdown tables and the two figures to ``generated/report/bench/`` (or ``--out``)
 and prints the tables and the goal: PI3 through ``postint_kernels`` against
 DOP853 at 1e-6 relative max error on section 5's eps = 0.9 problem over
 t_f = 20 T, measured side by side in this run.
@@ -16,7 +16,8 @@ from pathlib import Path
 
 DESCRIPTION = "error against run time: kernels (dt sweep) and solve_ivp (tolerance sweep), goal PI3 vs DOP853"
 
-OUT = Path(__file__).resolve().parents[3] / "generated" / "bench"
+#: the run flow owns generated/report; the bench keeps its bigger results apart from the scenes'
+OUT = Path(__file__).resolve().parents[3] / "generated" / "report" / "bench"
 
 
 def study(quick: bool = False):
@@ -34,7 +35,7 @@ def study(quick: bool = False):
         sweep=wp.SweepSpec(
             steps_per_period=tuple(round(4 * 2 ** (k / 2)) for k in range(35)),  # 4 ... 2**19
             rtols=tuple(10.0 ** (-k / 2) for k in range(6, 27)),  # 1e-3 ... 1e-13
-            rtol_min={"RK45": 1e-11, "Radau": 1e-9},  # Radau at 1e-9 takes seconds per run already
+            rtol_min={"RK45": 1e-11, "Radau": 1e-8},  # Radau at 1e-9 takes seconds per run (the bench spent 150 s in Radau)
             max_steps=2**23,
             budget=0.2,
             min_repeats=1,

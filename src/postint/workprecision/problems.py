@@ -18,7 +18,7 @@ Exact solutions come from :mod:`postint.exact`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Callable
 
@@ -68,6 +68,33 @@ class Problem:
     exact: Callable[[np.ndarray], np.ndarray]
     rayleigh: tuple[float, float] | None
     spec: dict
+    _memo: dict = field(default_factory=dict, repr=False)
+
+    #: grids up to this many values (times x dofs) are remembered by :meth:`exact_at`
+    MEMO_VALUES = 2**21
+
+    def exact_at(self, t: np.ndarray) -> np.ndarray:
+        """``exact(t)``, remembered per grid: the sweeps evaluate the same grids for every method.
+
+        Parameters
+        ----------
+        t : ndarray, shape (n_t,)
+            Times (s).
+
+        Returns
+        -------
+        ndarray, shape (n_t,) or (n_t, n_dof): the exact displacement (m); read-only.
+        """
+        t = np.asarray(t, dtype=float)
+        key = (t.shape[0], float(t[0]), float(t[-1])) if t.ndim == 1 and t.size else None
+        hit = self._memo.get(key)
+        if hit is not None and np.array_equal(hit[0], t):
+            return hit[1]
+        u = self.exact(t)
+        if key is not None and t.size * self.n_dof <= self.MEMO_VALUES:
+            u.setflags(write=False)
+            self._memo[key] = (t.copy(), u)
+        return u
 
     @property
     def n_dof(self) -> int:

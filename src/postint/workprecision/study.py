@@ -91,7 +91,19 @@ def run_study(study: Study, *, kernels: dict | None = None,
     Returns
     -------
     Outcome
+
+    BLAS runs on one thread meanwhile (see below).
     """
+    from threadpoolctl import threadpool_limits
+
+    # One BLAS thread: on a shared machine OpenBLAS's threads wait for busy cores (the building's
+    # modal projections, 20 x 20 products over thousands of rows, measured 10-50x slower at random);
+    # every method is then timed on one core.
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _run_study(study, kernels, progress)
+
+
+def _run_study(study: Study, kernels, progress) -> Outcome:
     problems = [from_spec(s) for s in study.problems]
     methods = [METHODS[m] for m in study.methods]
     steps = 1000 * (len(problems) + 1)

@@ -136,7 +136,7 @@ def measure(problem: Problem, method: Method, setting, *, kernels: dict | None =
             t, u = run.work()
         first = time.perf_counter() - t0
         with np.errstate(over="ignore", invalid="ignore"):
-            err = error_norms(u, problem.exact(t))
+            err = error_norms(u, problem.exact_at(t))
     except (ValueError, FloatingPointError, OverflowError, RuntimeError) as exc:
         # an unstable step (linear acceleration, Fox-Goodwin beyond their limits)
         # or a solver failure: no error, no time
@@ -323,7 +323,7 @@ def _cheapest_steps(problem: Problem, method: Method, target: float, mod, lo: in
     while hi - lo > 1:
         mid = (lo + hi) // 2
         t, u = prepare(problem, method, mid, mod).work()
-        if error_norms(u, problem.exact(t))["max"] <= target:
+        if error_norms(u, problem.exact_at(t))["max"] <= target:
             hi = mid
         else:
             lo = mid
@@ -366,7 +366,7 @@ def goal_comparison(
     lo, hi = 0, max(1, problem.n_steps(4))
     while True:
         t, u = prepare(problem, mf, hi, mod).work()
-        if error_norms(u, problem.exact(t))["max"] <= target:
+        if error_norms(u, problem.exact_at(t))["max"] <= target:
             break
         lo, hi = hi, 2 * hi
         if hi > 2**26:
@@ -379,7 +379,7 @@ def goal_comparison(
         rtol = 10.0 ** (-k / rtols_per_decade)
         run = prepare(problem, mr, rtol)
         t, u = run.work()
-        e = error_norms(u, problem.exact(t))["max"]
+        e = error_norms(u, problem.exact_at(t))["max"]
         if e <= target and (best is None or run.counters["nfev"] < best[1]):
             best = (rtol, run.counters["nfev"], e)
         if best is not None and run.counters["nfev"] > 2 * best[1]:
@@ -392,7 +392,7 @@ def goal_comparison(
     results = {}
     for name, run in runs.items():
         t, u = run.work()  # warm-up, and the error of exactly the timed setting
-        results[name] = {"err_max": error_norms(u, problem.exact(t))["max"]}
+        results[name] = {"err_max": error_norms(u, problem.exact_at(t))["max"]}
     times = {name: math.inf for name in runs}
     for _ in range(rounds):
         for name, run in runs.items():
