@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from postint import files
 from postint.report import runner, store
 from postint.report.claims import claim
 from postint.report.scene import Result, Scene
@@ -124,14 +125,14 @@ def test_write_is_atomic_when_the_write_itself_fails(tmp_path, monkeypatch):
 def test_report_write_failure_keeps_previous_report(tmp_path, monkeypatch):
     assert go(tmp_path, [sc()])[0] == 0
     before = snapshot(tmp_path / "report")
-    real = store.write_bytes
+    real = files.write_bytes  # the one writer under store.write_text and derive's writes
 
     def fail_on_report(path, data):
         if Path(path).name == "REPORT.md":
             raise OSError("simulated crash while writing REPORT.md")
         return real(path, data)
 
-    monkeypatch.setattr(store, "write_bytes", fail_on_report)
+    monkeypatch.setattr(files, "write_bytes", fail_on_report)
     with pytest.raises(OSError, match="REPORT.md"):
         go(tmp_path, [sc(v=2.0)])
     after = snapshot(tmp_path / "report")
@@ -318,3 +319,11 @@ def test_stiff_scene_bad_parameter_is_a_failed_row_naming_it(tmp_path, stiff_sce
     assert bad and all(not c["passed"] and "n_steps" in c["measured"] for c in bad), bad
     others = [c for c in cases if not c["case"].startswith("free vibration")]
     assert all(c["passed"] for c in others)
+
+
+def test_empty_scene_name_is_refused_not_run_all():
+    from postint.report.__main__ import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["--scene", " , "])
+    assert exc.value.code == 2

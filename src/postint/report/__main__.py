@@ -23,7 +23,9 @@ def main(argv=None) -> int:
             flags = " [sympy]" if sc.needs_sympy else ""
             print(f"{sc.name:24s} {sc.title}{flags}")
         return 0
-    names = [n for arg in args.scene for n in arg.split(",") if n]
+    names = [n.strip() for arg in args.scene for n in arg.split(",") if n.strip()]
+    if args.scene and not names:
+        ap.error(f"--scene: no scene named in {args.scene!r}; --list shows them")
     return runner.run(names or None, force=args.force, out_dir=Path(args.out) if args.out else None)
 
 

@@ -9,35 +9,12 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
+from ..files import write_bytes, write_text  # noqa: F401 - re-exported for the runner
+
 STORE = ".scenes"
-
-
-def write_bytes(path: Path, data: bytes) -> bool:
-    """Write atomically (temp file in the same folder + ``os.replace``); skip identical bytes."""
-    path = Path(path)
-    if path.exists() and path.read_bytes() == data:
-        return False
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return True
-
-
-def write_text(path: Path, text: str) -> bool:
-    """Text with LF endings, UTF-8, atomically."""
-    return write_bytes(path, text.replace("\r\n", "\n").encode("utf-8"))
 
 
 def jsonable(obj: Any, where: str = "data") -> Any:
