@@ -29,10 +29,10 @@ def duration(s) -> str:
 
 
 def setting(method: str, value) -> str:
-    """``"2133 steps"`` for a kernel method, ``"rtol 6e-08"`` for solve_ivp."""
+    """``"2133 steps"`` for a kernel method, ``"rtol 5.6e-08"`` for solve_ivp."""
     if not method:
         return "-"
-    return f"{int(value)} steps" if METHODS[method].setting == "n_steps" else f"rtol {value:.0e}"
+    return f"{int(value)} steps" if METHODS[method].setting == "n_steps" else f"rtol {value:.2g}"
 
 
 def problems_table(problems) -> str:
