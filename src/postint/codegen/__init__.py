@@ -168,7 +168,14 @@ def _resonance_program(d, inputs: tuple, gens: tuple, symbols: dict):
 
 
 def method_files(d, record: dict) -> dict[str, str]:
-    """``postint_kernels/<name>.py`` and ``<name>.c`` for one derived method."""
+    """``postint_kernels/<name>.py`` and ``<name>.c`` for one derived method.
+
+    Emitted from the exact ``d.A``, ``d.B`` and ``d.samples`` (and eqs. 30-31's
+    arguments from :func:`postint.frequency.resonance_eps_args`), not from the
+    record's strings; ``record`` is accepted for the pipeline's call and unused.
+    Raises :class:`CodegenError` before anything is written if an entry has no
+    overflow-free form or the emitted program does not reproduce it exactly.
+    """
     params = tuple(p.name for p in d.scheme.params)
     gens = (S.xi, *d.scheme.params)
     inputs = ("Omega", "dt", "xi", *params)
