@@ -80,7 +80,7 @@ def report_md(scenes: list, stored: dict, claims: list[dict], errata: list, prob
         if res is None:
             out += [f"*Scene `{sc.name}` has not run yet (`make report SCENE={sc.name}`).*", ""]
             continue
-        for heading, md in res.get("tables", {}).items():
+        for heading, md in res.get("tables", []):
             out += [f"### {heading}", "", md.rstrip("\n"), ""]
         captions = res.get("captions", {})
         for stem in res.get("figures", []):

@@ -108,7 +108,7 @@ def run_scene(scene: Scene, out_dir: Path, derived_dir: Path, *, force: bool, lo
         "scene": scene.name,
         "inputs": key,
         "data": data,
-        "tables": dict(res.tables),
+        "tables": [[h, md] for h, md in res.tables.items()],  # a list: the scene's order survives sort_keys
         "claims": mclaims,
         "figures": sorted(pngs),
         "captions": dict(sorted(res.captions.items())),
