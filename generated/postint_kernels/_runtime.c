@@ -180,6 +180,56 @@ POSTINT_INLINE void advance_modes_impl(const int S, const int modal, long n, lon
     }
 }
 
+/* One load per mode with two or three samples, the common cases, written out: GCC
+ * compiles these about 10% faster than the sample loop above. */
+static void advance_modal_3(long n, long M, const double *a, const double *b, const double *f,
+                            long sn, const long *off, double dt, double *t, double *U, double *V) {
+    const double *restrict a00 = a, *restrict a01 = a + M, *restrict a10 = a + 2 * M,
+                           *restrict a11 = a + 3 * M;
+    const double *restrict b00 = b, *restrict b01 = b + M, *restrict b02 = b + 2 * M,
+                           *restrict b10 = b + 3 * M, *restrict b11 = b + 4 * M,
+                           *restrict b12 = b + 5 * M;
+    const long o0 = off[0], o1 = off[1], o2 = off[2];
+    t[0] = 0.0;
+    for (long i = 0; i < n; i++) {
+        const double *restrict r0 = f + i * sn + o0, *restrict r1 = f + i * sn + o1,
+                               *restrict r2 = f + i * sn + o2;
+        const double *restrict Ui = U + i * M, *restrict Vi = V + i * M;
+        double *restrict Un = U + (i + 1) * M, *restrict Vn = V + (i + 1) * M;
+        for (long m = 0; m < M; m++) {
+            const double lu = (b00[m] * r0[m] + b01[m] * r1[m]) + b02[m] * r2[m];
+            const double lv = (b10[m] * r0[m] + b11[m] * r1[m]) + b12[m] * r2[m];
+            const double u = Ui[m], v = Vi[m];
+            Un[m] = (a00[m] * u + a01[m] * v) + lu;
+            Vn[m] = (a10[m] * u + a11[m] * v) + lv;
+        }
+        t[i + 1] = (double)(i + 1) * dt;
+    }
+}
+
+static void advance_modal_2(long n, long M, const double *a, const double *b, const double *f,
+                            long sn, const long *off, double dt, double *t, double *U, double *V) {
+    const double *restrict a00 = a, *restrict a01 = a + M, *restrict a10 = a + 2 * M,
+                           *restrict a11 = a + 3 * M;
+    const double *restrict b00 = b, *restrict b01 = b + M, *restrict b10 = b + 2 * M,
+                           *restrict b11 = b + 3 * M;
+    const long o0 = off[0], o1 = off[1];
+    t[0] = 0.0;
+    for (long i = 0; i < n; i++) {
+        const double *restrict r0 = f + i * sn + o0, *restrict r1 = f + i * sn + o1;
+        const double *restrict Ui = U + i * M, *restrict Vi = V + i * M;
+        double *restrict Un = U + (i + 1) * M, *restrict Vn = V + (i + 1) * M;
+        for (long m = 0; m < M; m++) {
+            const double lu = b00[m] * r0[m] + b01[m] * r1[m];
+            const double lv = b10[m] * r0[m] + b11[m] * r1[m];
+            const double u = Ui[m], v = Vi[m];
+            Un[m] = (a00[m] * u + a01[m] * v) + lu;
+            Vn[m] = (a10[m] * u + a11[m] * v) + lv;
+        }
+        t[i + 1] = (double)(i + 1) * dt;
+    }
+}
+
 /* M modes: a (4 x M) = rows a00, a01, a10, a11; b (2S x M) = rows B[0, j], then B[1, j];
  * U, V (n + 1) x M with row 0 the initial state; modal = 0: one load for every mode. */
 void postint_advance_modes(long n, long M, int S, const double *a, const double *b,
@@ -187,8 +237,8 @@ void postint_advance_modes(long n, long M, int S, const double *a, const double 
                            double *t, double *U, double *V) {
     if (modal) {
         switch (S) {
-        case 2: advance_modes_impl(2, 1, n, M, a, b, f, sn, off, dt, t, U, V); break;
-        case 3: advance_modes_impl(3, 1, n, M, a, b, f, sn, off, dt, t, U, V); break;
+        case 2: advance_modal_2(n, M, a, b, f, sn, off, dt, t, U, V); break;
+        case 3: advance_modal_3(n, M, a, b, f, sn, off, dt, t, U, V); break;
         default: advance_modes_impl(S, 1, n, M, a, b, f, sn, off, dt, t, U, V); break;
         }
     } else {
