@@ -206,8 +206,6 @@ def test_scale_step(method):
         assert x["error_forced"] < 1e-2
 
 
-@pytest.mark.xfail(strict=True, reason="issue-4 kernels: B is formed with dt**2, whose double-word split "
-                   "overflows for dt > ~1e150 although B ~ 1/omega**2 is finite (reported to the lead)")
 @pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
 def test_scale_step_huge(method):
     r = R.scale_step(method, ratios=(1e150,), n_steps=10)
