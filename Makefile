@@ -19,14 +19,10 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q $(PYTEST_ARGS)
 
 report: $(STAMP) derive
-	@if [ -f src/postint/report.py ] || [ -d src/postint/report ]; then \
-		$(BIN)/python -m postint.report $(if $(SCENE),--scene $(SCENE)); \
-	else echo "make report: not built yet (issue 5)"; fi
+	$(BIN)/python -m postint.report $(if $(SCENE),--scene $(SCENE)) $(if $(FORCE),--force)
 
 bench: $(STAMP)
-	@if [ -f src/postint/bench.py ] || [ -d src/postint/bench ]; then \
-		$(BIN)/python -m postint.bench; \
-	else echo "make bench: not built yet (issues 4 and 6)"; fi
+	$(BIN)/python -m postint.bench $(BENCH)
 
 clean-venv:
 	rm -rf $(VENV)
