@@ -10,6 +10,7 @@ import json
 
 import sympy as sp
 
+from . import symbols as S
 from .schemes import DerivedScheme
 
 
@@ -39,8 +40,19 @@ def json_text(record: dict) -> str:
     return json.dumps(record, indent=2, sort_keys=True, ensure_ascii=True) + "\n"
 
 
+#: the paper's typography: Delta t for the step
+TEX_NAMES = {S.dt: r"\Delta t"}
+
+
 def matrix_tex(m: sp.Matrix) -> str:
-    return sp.latex(m, mat_delim="[", mat_str="bmatrix")
+    return sp.latex(m, mat_delim="", mat_str="bmatrix", symbol_names=TEX_NAMES)
+
+
+def sample_tex(c) -> str:
+    """``f_n``, ``f_{n+1/2}``, ``f_{n+1}``: the paper's names of the forcing samples (eqs. 14, 24)."""
+    if c == 0:
+        return "f_n"
+    return "f_{n+%s}" % (str(c) if c.is_Rational else sp.latex(c))
 
 
 def scheme_tex(d: DerivedScheme) -> str:
@@ -50,7 +62,7 @@ def scheme_tex(d: DerivedScheme) -> str:
         r"\begin{align}",
         r"\mathbf{A} &= " + matrix_tex(d.A) + r" \\",
         r"\mathbf{B} &= " + matrix_tex(d.B) + r" \\",
-        r"\mathbf{r}_n^T &= [" + ", ".join(f"f(t_n + {sp.latex(c)}\\Delta t)" for c in d.samples) + "]",
+        r"\mathbf{r}_n^T &= [" + ", ".join(sample_tex(c) for c in d.samples) + "]",
         r"\end{align}",
     ]
     return "\n".join(lines) + "\n"
