@@ -28,9 +28,23 @@ _LIBS: dict = {}
 _WARNED: list = []
 
 
+# os.environ.get costs about 2 us (it encodes the key and decodes the value) and the
+# backend is read on every call: look the encoded key up in os.environ's own store
+# (what os.environ.get reads, so monkeypatch.setenv and os.environ[...] = ... count)
+_ENV_KEY = "POSTINT_KERNELS_BACKEND"
+try:
+    _ENV_DATA, _ENV_RAW = os.environ._data, os.environ.encodekey(_ENV_KEY)
+except AttributeError:  # an os.environ without them: the public (slower) lookup
+    _ENV_DATA, _ENV_RAW = None, None
+
+
 def backend() -> str:
     """``"c"`` when the accelerator is in use (or will be tried), ``"numpy"`` when forced off."""
-    return "numpy" if os.environ.get("POSTINT_KERNELS_BACKEND", "").strip().lower() == "numpy" else "c"
+    if _ENV_DATA is not None:
+        raw = _ENV_DATA.get(_ENV_RAW)
+        if raw is None:
+            return "c"
+    return "numpy" if os.environ.get(_ENV_KEY, "").strip().lower() == "numpy" else "c"
 
 
 def _compiler():
@@ -133,7 +147,7 @@ def _declare(so, name: str):
     so.postint_advance_modes.restype = None
     for which in ("A", "B"):
         fn = getattr(so, f"postint_{name}_{which}")
-        fn.restype = None  # argtypes set at the call: (n, inputs..., out), all pointers but n
+        fn.restype = None  # argtypes: bind(), which knows the number of parameters
     return so
 
 
@@ -155,6 +169,60 @@ def library(name: str):
         return _LIBS[name]
 
 
+_FROM_BUFFER = None
+
+
 def ptr(a) -> int:
-    """Address of a C-contiguous numpy array's data."""
-    return a.ctypes.data
+    """Address of a C-contiguous numpy array's data.
+
+    ``a.ctypes.data`` builds a helper object (about 3 us); a ctypes view of the
+    array's buffer gives the same address in a quarter of that. Read-only,
+    empty or non-contiguous arrays have no such view: ``a.ctypes.data`` then.
+    """
+    global _FROM_BUFFER
+    if _FROM_BUFFER is None:
+        import ctypes
+
+        _FROM_BUFFER = (ctypes.c_char.from_buffer, ctypes.addressof)
+    try:
+        return _FROM_BUFFER[1](_FROM_BUFFER[0](a))
+    except (TypeError, ValueError, BufferError):
+        return a.ctypes.data
+
+
+class Functions:
+    """A method's C entry points with their ctypes signatures (see :func:`bind`)."""
+
+    __slots__ = ("A", "B", "A1", "B1", "integrate1", "integrate_modes", "grid_times")
+
+
+def bind(so, name: str, n_params: int) -> Functions:
+    """The entry points of method ``name`` in ``so`` (from :func:`library`), with
+    ``argtypes`` and ``restype`` declared once: ctypes then converts Python floats
+    and ints directly, instead of every call building ``c_long``/``c_void_p`` objects."""
+    import ctypes
+
+    P, L, I, D = ctypes.c_void_p, ctypes.c_long, ctypes.c_int, ctypes.c_double
+    fns = Functions()
+    k = 3 + n_params  # Omega, dt, xi, params
+    for which in ("A", "B"):
+        loop = getattr(so, f"postint_{name}_{which}")
+        loop.argtypes = [L] + [P] * k + [P]
+        loop.restype = None
+        one = getattr(so, f"postint_{name}_{which}1")
+        one.argtypes = [D] * k + [P]
+        one.restype = I
+        setattr(fns, which, loop)
+        setattr(fns, which + "1", one)
+    fn = getattr(so, f"postint_{name}_integrate1")
+    fn.argtypes = [L, D, D, D] + [D] * n_params + [P, L, I, D, D, P, P, P]
+    fn.restype = I
+    fns.integrate1 = fn
+    fn = getattr(so, f"postint_{name}_integrate_modes")
+    fn.argtypes = [L, L, P, D, P] + [D] * n_params + [P, L, I, I, P, P, P]
+    fn.restype = I
+    fns.integrate_modes = fn
+    so.postint_grid_times.argtypes = [L, L, D, P]
+    so.postint_grid_times.restype = None
+    fns.grid_times = so.postint_grid_times
+    return fns

@@ -105,6 +105,13 @@ void postint_newmark_A(long n, const double *Omega, const double *dt, const doub
         newmark_A_point(Omega[i], dt[i], xi[i], beta[i], gamma[i], out + 4 * i);
 }
 
+/* one point, inputs by value (no arrays to pass): 1 when every entry is finite */
+int postint_newmark_A1(double Omega, double dt, double xi, double beta, double gamma, double *out)
+{
+    newmark_A_point(Omega, dt, xi, beta, gamma, out);
+    return postint_all_finite(out, 4);
+}
+
 /* B, row-major (2 x 2) */
 static void newmark_B_point(double Omega, double dt, double xi, double beta, double gamma, double *out)
 {
@@ -174,4 +181,35 @@ void postint_newmark_B(long n, const double *Omega, const double *dt, const doub
 {
     for (long i = 0; i < n; i++)
         newmark_B_point(Omega[i], dt[i], xi[i], beta[i], gamma[i], out + 4 * i);
+}
+
+/* one point, inputs by value (no arrays to pass): 1 when every entry is finite */
+int postint_newmark_B1(double Omega, double dt, double xi, double beta, double gamma, double *out)
+{
+    newmark_B_point(Omega, dt, xi, beta, gamma, out);
+    return postint_all_finite(out, 4);
+}
+
+/* integrate (eq. 10) in one call, see _runtime.c; sample j of a step on the grid of
+ * distinct sample times (a callable force) is number newmark_grid[j] of 1 per step */
+static const long newmark_grid[2] = {0, 1};
+
+static void newmark_AB_point(const double *x, double *a, double *b)
+{
+    newmark_A_point(x[0], x[1], x[2], x[3], x[4], a);
+    newmark_B_point(x[0], x[1], x[2], x[3], x[4], b);
+}
+
+int postint_newmark_integrate1(long n, double omega, double dt, double xi, double beta, double gamma, const double *f, long sn,
+        int on_grid, double u0, double v0, double *t, double *U, double *V)
+{
+    const double x[5] = {omega * dt, dt, xi, beta, gamma};
+    return postint_integrate1(newmark_AB_point, 2, newmark_grid, x, n, f, sn, on_grid, u0, v0, t, U, V);
+}
+
+int postint_newmark_integrate_modes(long n, long M, const double *omega, double dt, const double *xi, double beta, double gamma,
+        const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V)
+{
+    double x[5] = {0.0, dt, 0.0, beta, gamma};
+    return postint_integrate_modes(newmark_AB_point, 2, newmark_grid, x, n, M, omega, xi, f, sn, on_grid, modal, t, U, V);
 }

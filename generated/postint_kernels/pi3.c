@@ -99,6 +99,13 @@ void postint_pi3_A(long n, const double *Omega, const double *dt, const double *
         pi3_A_point(Omega[i], dt[i], xi[i], out + 4 * i);
 }
 
+/* one point, inputs by value (no arrays to pass): 1 when every entry is finite */
+int postint_pi3_A1(double Omega, double dt, double xi, double *out)
+{
+    pi3_A_point(Omega, dt, xi, out);
+    return postint_all_finite(out, 4);
+}
+
 /* B, row-major (2 x 3) */
 static void pi3_B_point(double Omega, double dt, double xi, double *out)
 {
@@ -201,4 +208,35 @@ void postint_pi3_B(long n, const double *Omega, const double *dt, const double *
 {
     for (long i = 0; i < n; i++)
         pi3_B_point(Omega[i], dt[i], xi[i], out + 6 * i);
+}
+
+/* one point, inputs by value (no arrays to pass): 1 when every entry is finite */
+int postint_pi3_B1(double Omega, double dt, double xi, double *out)
+{
+    pi3_B_point(Omega, dt, xi, out);
+    return postint_all_finite(out, 6);
+}
+
+/* integrate (eq. 10) in one call, see _runtime.c; sample j of a step on the grid of
+ * distinct sample times (a callable force) is number pi3_grid[j] of 2 per step */
+static const long pi3_grid[3] = {0, 1, 2};
+
+static void pi3_AB_point(const double *x, double *a, double *b)
+{
+    pi3_A_point(x[0], x[1], x[2], a);
+    pi3_B_point(x[0], x[1], x[2], b);
+}
+
+int postint_pi3_integrate1(long n, double omega, double dt, double xi, const double *f, long sn,
+        int on_grid, double u0, double v0, double *t, double *U, double *V)
+{
+    const double x[3] = {omega * dt, dt, xi};
+    return postint_integrate1(pi3_AB_point, 3, pi3_grid, x, n, f, sn, on_grid, u0, v0, t, U, V);
+}
+
+int postint_pi3_integrate_modes(long n, long M, const double *omega, double dt, const double *xi,
+        const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V)
+{
+    double x[3] = {0.0, dt, 0.0};
+    return postint_integrate_modes(pi3_AB_point, 3, pi3_grid, x, n, M, omega, xi, f, sn, on_grid, modal, t, U, V);
 }

@@ -70,6 +70,13 @@ void postint_trapezoidal_A(long n, const double *Omega, const double *dt, const 
         trapezoidal_A_point(Omega[i], dt[i], xi[i], out + 4 * i);
 }
 
+/* one point, inputs by value (no arrays to pass): 1 when every entry is finite */
+int postint_trapezoidal_A1(double Omega, double dt, double xi, double *out)
+{
+    trapezoidal_A_point(Omega, dt, xi, out);
+    return postint_all_finite(out, 4);
+}
+
 /* B, row-major (2 x 2) */
 static void trapezoidal_B_point(double Omega, double dt, double xi, double *out)
 {
@@ -116,4 +123,35 @@ void postint_trapezoidal_B(long n, const double *Omega, const double *dt, const 
 {
     for (long i = 0; i < n; i++)
         trapezoidal_B_point(Omega[i], dt[i], xi[i], out + 4 * i);
+}
+
+/* one point, inputs by value (no arrays to pass): 1 when every entry is finite */
+int postint_trapezoidal_B1(double Omega, double dt, double xi, double *out)
+{
+    trapezoidal_B_point(Omega, dt, xi, out);
+    return postint_all_finite(out, 4);
+}
+
+/* integrate (eq. 10) in one call, see _runtime.c; sample j of a step on the grid of
+ * distinct sample times (a callable force) is number trapezoidal_grid[j] of 1 per step */
+static const long trapezoidal_grid[2] = {0, 1};
+
+static void trapezoidal_AB_point(const double *x, double *a, double *b)
+{
+    trapezoidal_A_point(x[0], x[1], x[2], a);
+    trapezoidal_B_point(x[0], x[1], x[2], b);
+}
+
+int postint_trapezoidal_integrate1(long n, double omega, double dt, double xi, const double *f, long sn,
+        int on_grid, double u0, double v0, double *t, double *U, double *V)
+{
+    const double x[3] = {omega * dt, dt, xi};
+    return postint_integrate1(trapezoidal_AB_point, 2, trapezoidal_grid, x, n, f, sn, on_grid, u0, v0, t, U, V);
+}
+
+int postint_trapezoidal_integrate_modes(long n, long M, const double *omega, double dt, const double *xi,
+        const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V)
+{
+    double x[3] = {0.0, dt, 0.0};
+    return postint_integrate_modes(trapezoidal_AB_point, 2, trapezoidal_grid, x, n, M, omega, xi, f, sn, on_grid, modal, t, U, V);
 }

@@ -201,8 +201,52 @@ def _c_module(d, progA, progB) -> str:
         "",
         c_function(name, "A", progA, "A, row-major (a00, a01, a10, a11)"),
         c_function(name, "B", progB, f"B, row-major (2 x {len(d.samples)})"),
+        _c_integrate(d, progA),
     ]
     return "\n".join(parts)
+
+
+def _c_integrate(d, progA) -> str:
+    """``postint_<name>_integrate1`` and ``_integrate_modes``: A, B and eq. (10) in one call."""
+    name = d.name
+    _, q, p = _samples(d)
+    S = len(d.samples)
+    params = tuple(pn.name for pn in d.scheme.params)
+    inputs = tuple(progA.inputs)
+    nx = len(inputs)
+    pdecl = "".join(f", double {pn}" for pn in params)
+    grid = f"{name}_grid"
+    point_args = ", ".join(f"x[{i}]" for i in range(nx))
+    x1 = ", ".join(["omega * dt", "dt", "xi", *params])
+    xm = ", ".join(["0.0", "dt", "0.0", *params])
+    lines = [
+        f"/* integrate (eq. 10) in one call, see _runtime.c; sample j of a step on the grid of",
+        f" * distinct sample times (a callable force) is number {name}_grid[j] of {q} per step */",
+        f"static const long {grid}[{S}] = {{{', '.join(str(x) for x in p)}}};",
+        "",
+        f"static void {name}_AB_point(const double *x, double *a, double *b)",
+        "{",
+        f"    {name}_A_point({point_args}, a);",
+        f"    {name}_B_point({point_args}, b);",
+        "}",
+        "",
+        f"int postint_{name}_integrate1(long n, double omega, double dt, double xi{pdecl}, const double *f, long sn,",
+        "        int on_grid, double u0, double v0, double *t, double *U, double *V)",
+        "{",
+        f"    const double x[{nx}] = {{{x1}}};",
+        f"    return postint_integrate1({name}_AB_point, {S}, {grid}, x, n, f, sn, on_grid, u0, v0, t, U, V);",
+        "}",
+        "",
+        f"int postint_{name}_integrate_modes(long n, long M, const double *omega, double dt, const double *xi{pdecl},",
+        "        const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V)",
+        "{",
+        f"    double x[{nx}] = {{{xm}}};",
+        f"    return postint_integrate_modes({name}_AB_point, {S}, {grid}, x, n, M, omega, xi, f, sn, on_grid, modal, t, U, V);",
+        "}",
+    ]
+    if inputs != ("Omega", "dt", "xi", *params):
+        raise CodegenError(f"{name}: unexpected inputs {inputs} of the A program")
+    return "\n".join(lines) + "\n"
 
 
 _MODULE_DOC = '''"""{title}.

@@ -60,7 +60,8 @@ def python_function(name: str, prog: Program, doc: str) -> str:
 
 
 def c_function(method: str, which: str, prog: Program, doc: str) -> str:
-    """A per-point ``static`` function and the exported loop ``postint_<method>_<which>``."""
+    """A per-point ``static`` function, the exported loop ``postint_<method>_<which>`` and
+    ``postint_<method>_<which>1``, one point with its inputs by value."""
     n_out = len(prog.labels)
     pargs = ", ".join(f"double {x}" for x in prog.inputs)
     point = f"{method}_{which}_point"
@@ -88,11 +89,19 @@ def c_function(method: str, which: str, prog: Program, doc: str) -> str:
     out.append("")
     cargs = ", ".join(f"const double *{x}" for x in prog.inputs)
     call = ", ".join(f"{x}[i]" for x in prog.inputs)
+    args = ", ".join(prog.inputs)
     out += [
         f"void postint_{method}_{which}(long n, {cargs}, double *out)",
         "{",
         "    for (long i = 0; i < n; i++)",
         f"        {point}({call}, out + {n_out} * i);",
+        "}",
+        "",
+        "/* one point, inputs by value (no arrays to pass): 1 when every entry is finite */",
+        f"int postint_{method}_{which}1({pargs}, double *out)",
+        "{",
+        f"    {point}({args}, out);",
+        f"    return postint_all_finite(out, {n_out});",
         "}",
     ]
     return "\n".join(out) + "\n"

@@ -30,11 +30,44 @@ class Spec:
         self.B = B  # ... -> 2 * len(samples) entries, row-major
         self.resonance = resonance  # (Omega, *params, small) -> (b, a) scaled alike, or None
         self.resonance_note = resonance_note
+        self._c = (None, None)  # (the loaded library, its bound entry points), see _c_functions
         if len(samples) > _MAX_SAMPLES:
             raise ValueError(f"{name}: at most {_MAX_SAMPLES} forcing samples per step")
 
 
+def _c_functions(spec: Spec):
+    """The method's C entry points (``_native.Functions``), or None for the numpy fallback."""
+    lib = _native.library(spec.name)
+    if lib is None:
+        return None
+    cached = spec._c
+    if cached[0] is lib:
+        return cached[1]
+    fns = _native.bind(lib, spec.name, len(spec.params))
+    spec._c = (lib, fns)
+    return fns
+
+
 # ---------------------------------------------------------------- input checks
+
+# The general checks below cost microseconds per argument (numpy arrays, reductions);
+# a Python float (or numpy float64, or an int exactly representable) takes the fast
+# path of _as_float and a comparison. A value that fails the comparison (NaN, inf,
+# out of range) goes through the general check, which raises with its usual message.
+_INF = float("inf")
+_F64 = np.float64
+_EXACT_INT = 2**53
+
+
+def _as_float(x):
+    """``x`` as a float when it is a float, a numpy float64 or an exactly representable int, else None."""
+    t = type(x)
+    if t is float or t is _F64:
+        return float(x)
+    if t is int and -_EXACT_INT <= x <= _EXACT_INT:
+        return float(x)
+    return None
+
 
 
 def real_array(x, name: str, allow_complex: bool = False) -> np.ndarray:
@@ -101,8 +134,18 @@ def _params(spec: Spec, params) -> list:
 
 
 def _broadcast(arrays: list, names: list):
+    shapes = [a.shape for a in arrays]
+    big = max(shapes, key=len)
+    if all(sh == big or sh == () for sh in shapes):  # the common cases, without broadcast_shapes
+        flat = [
+            (a if a.flags.c_contiguous else np.ascontiguousarray(a)).reshape(-1)
+            if a.shape == big
+            else np.full(big, float(a)).reshape(-1)  # a 0-d float64 array: the same value
+            for a in arrays
+        ]
+        return big, flat
     try:
-        shape = np.broadcast_shapes(*(a.shape for a in arrays))
+        shape = np.broadcast_shapes(*shapes)
     except ValueError:
         shapes = ", ".join(f"{n} {a.shape}" for n, a in zip(names, arrays))
         raise ValueError(f"{', '.join(names)}: shapes do not broadcast ({shapes})") from None
@@ -120,13 +163,10 @@ def _entries(spec: Spec, which: str, flat: list) -> np.ndarray:
     out = np.empty((n, k))
     if n == 0:
         return out
-    lib = _native.library(spec.name)
-    if lib is not None:
-        import ctypes
-
-        fn = getattr(lib, f"postint_{spec.name}_{which}")
-        args = [ctypes.c_long(n)] + [ctypes.c_void_p(_native.ptr(a)) for a in flat]
-        fn(*args, ctypes.c_void_p(_native.ptr(out)))
+    fns = _c_functions(spec)
+    if fns is not None:
+        p = _native.ptr
+        (fns.A if which == "A" else fns.B)(n, *[p(a) for a in flat], p(out))
         return out
     kernel = spec.A if which == "A" else spec.B
     small = flat[0] <= 1.0
@@ -151,6 +191,20 @@ def _check_entries(spec: Spec, which: str, out: np.ndarray, flat: list, names: l
 
 def matrix(spec: Spec, which: str, Omega, dt, xi, params) -> np.ndarray:
     """A (eq. 10) or B (eq. 11), shape ``broadcast(Omega, dt, xi, params) + (2, 2 or S)``."""
+    fns = _c_functions(spec)
+    if fns is not None:  # scalar inputs: one call with the values, no arrays to check or pass
+        x = [_as_float(Omega), _as_float(dt), _as_float(xi), *(_as_float(p) for p in params)]
+        if (
+            x[0] is not None and 0.0 <= x[0] < _INF
+            and x[1] is not None and 0.0 < x[1] < _INF
+            and x[2] is not None and 0.0 <= x[2] < _INF
+            and all(v is not None and -_INF < v < _INF for v in x[3:])
+        ):
+            k = 2 if which == "A" else len(spec.samples)
+            out = np.empty((2, k))
+            if (fns.A1 if which == "A" else fns.B1)(*x, _native.ptr(out)):
+                return out
+            # not finite: the general path below raises with its message
     names = ["Omega", "dt", "xi", *spec.params]
     arrays = [
         nonnegative(Omega, "Omega"),
@@ -191,8 +245,14 @@ def _per_mode(x, name: str, n_modes, nonneg: bool = False) -> np.ndarray:
     raise ValueError(f"{name}: must be a scalar or have shape ({n_modes},) (one per mode), got {arr.shape}")
 
 
-def _grid_times(dt: float, n: int, q: int) -> np.ndarray:
-    """The distinct sample times: ``t_k = t_n + (p dt)/q`` for ``k = q n + p``, ``t_n = n dt``."""
+def _grid_times(dt: float, n: int, q: int, fns=None) -> np.ndarray:
+    """The distinct sample times: ``t_k = t_n + (p dt)/q`` for ``k = q n + p``, ``t_n = n dt``.
+
+    With the C accelerator (``fns``) one call computes the same operations."""
+    if fns is not None:
+        tg = np.empty(q * n + 1)
+        fns.grid_times(n, q, dt, _native.ptr(tg))
+        return tg
     tn = np.arange(n + 1) * dt
     if q == 1:
         return tn
@@ -203,38 +263,54 @@ def _grid_times(dt: float, n: int, q: int) -> np.ndarray:
     return tg
 
 
-def _force_layout(spec: Spec, force, n: int, dt: float, n_modes):
-    """``(F, sn, off, modal)``: sample j of step i (mode m) is ``F[i*sn + off[j] (+ m)]``."""
+_DT64 = np.dtype(np.float64)
+
+
+def _force_layout(spec: Spec, force, n: int, dt: float, n_modes, fns=None):
+    """``(F, sn, on_grid, modal)``: sample j of step i (mode m) is ``F[i*sn + off[j] (+ m)]``
+    with ``off`` of :func:`_offsets`."""
     S = len(spec.samples)
     M = 1 if n_modes is None else n_modes
     if callable(force):
         q, p = spec.grid
         if n == 0:
-            return np.zeros(1), 0, np.zeros(S, dtype=np.int64), 0
-        times = _grid_times(dt, n, q)
+            return np.zeros(1), 0, False, 0
+        times = _grid_times(dt, n, q, fns)
         try:
             vals = force(times)
         except Exception as exc:
             if hasattr(exc, "add_note"):
                 exc.add_note(f"(postint_kernels: raised by force(t), t of shape {times.shape})")
             raise
-        F = real_array(vals, "force (the values of f(t))", allow_complex=True)
+        if type(vals) is np.ndarray and vals.dtype is _DT64:
+            F = vals
+        else:
+            F = real_array(vals, "force (the values of f(t))", allow_complex=True)
         K = times.size
         if F.shape == (K,):
-            return F, q, np.asarray(p, dtype=np.int64), 0
+            return F, q, True, 0
         if n_modes is not None and F.shape == (K, M):
-            return F, q * M, np.asarray(p, dtype=np.int64) * M, 1
+            return F, q * M, True, 1
         want = f"({K},)" + ("" if n_modes is None else f" or ({K}, {M})")
         raise ValueError(f"force: f(t) returned shape {F.shape} for t of shape ({K},); expected {want}")
     if force is None or isinstance(force, (str, bytes)):
         raise TypeError(f"force: must be a callable f(t) or an array of samples, got {type(force).__name__}")
-    F = real_array(force, "force", allow_complex=True)
+    if type(force) is np.ndarray and force.dtype is _DT64:
+        F = force
+    else:
+        F = real_array(force, "force", allow_complex=True)
     if F.shape == (n, S):
-        return F, S, np.arange(S, dtype=np.int64), 0
+        return F, S, False, 0
     if n_modes is not None and F.shape == (n, S, M):
-        return F, S * M, np.arange(S, dtype=np.int64) * M, 1
+        return F, S * M, False, 1
     want = f"({n}, {S})" + ("" if n_modes is None else f" or ({n}, {S}, {M})")
     raise ValueError(f"force: samples must have shape {want} (n_steps, len(SAMPLES){'' if n_modes is None else ', n_modes'}), got {F.shape}")
+
+
+def _offsets(spec: Spec, on_grid: bool, modal: int, M: int) -> np.ndarray:
+    """Offsets of the samples of a step in the force layout (see :func:`_force_layout`)."""
+    off = np.asarray(spec.grid[1], dtype=np.int64) if on_grid else np.arange(len(spec.samples), dtype=np.int64)
+    return off * M if modal else off
 
 
 def _advance_numpy(n, S, a, b, F, sn, off, modal, dt, t, U, V, single):
@@ -278,18 +354,11 @@ def _advance_numpy(n, S, a, b, F, sn, off, modal, dt, t, U, V, single):
 
 
 def _run(spec, n, a, b, F, sn, off, modal, dt, t, U, V, single):
+    """The numpy fallback's recursion."""
     S = len(spec.samples)
     F = np.ascontiguousarray(F, dtype=np.float64).reshape(-1)
     off = np.ascontiguousarray(off, dtype=np.int64)
-    lib = _native.library(spec.name)
-    if lib is None:
-        _advance_numpy(n, S, a, b, F, sn, off, modal, dt, t, U, V, single)
-        return
-    p = _native.ptr
-    if single:
-        lib.postint_advance1(n, S, p(a), p(b), p(F), sn, p(off), dt, float(U[0]), float(V[0]), p(t), p(U), p(V))
-    else:
-        lib.postint_advance_modes(n, U.shape[1], S, p(a), p(b), p(F), sn, p(off), modal, dt, p(t), p(U), p(V))
+    _advance_numpy(n, S, a, b, F, sn, off, modal, dt, t, U, V, single)
 
 
 def _outputs(out, n: int, n_modes):
@@ -304,29 +373,122 @@ def _outputs(out, n: int, n_modes):
     return out
 
 
-def integrate(spec: Spec, omega, dt, n_steps, force, u0, v0, xi, params, out=None):
-    """The time advance scheme eq. (10) from t = 0; see the method module's docstring."""
-    dt = scalar(positive(dt, "dt"), "dt")
-    om = nonnegative(omega, "omega")
-    if om.ndim > 1:
-        raise ValueError(f"omega: must be a float or a 1-D array of modal frequencies, got shape {om.shape}")
-    n_modes = None if om.ndim == 0 else om.shape[0]
-    n = _n_steps(n_steps)
-    M = 1 if n_modes is None else n_modes
-    xi_m = _per_mode(xi, "xi", n_modes, nonneg=True)
-    pars = [scalar(check_finite(real_array(x, nm), nm), nm) for nm, x in zip(spec.params, params)]
-    u0c = _per_mode(u0, "u0", n_modes)
-    v0c = _per_mode(v0, "v0", n_modes)
-    F, sn, off, modal = _force_layout(spec, force, n, dt, n_modes)
+def _value(x, name: str, nonneg: bool = False) -> float:
+    """A finite (and, with ``nonneg``, >= 0) scalar as a float: the fast path of :func:`_per_mode`."""
+    v = _as_float(x)
+    if v is not None and v < _INF and (0.0 <= v if nonneg else -_INF < v):
+        return v
+    return float(_per_mode(x, name, None, nonneg)[0])
 
-    Om = om.reshape(M) * dt
+
+def _modes_values(x, name: str, M: int, nonneg: bool = False) -> np.ndarray:
+    """:func:`_per_mode` for ``M`` modes, with a fast path for a float."""
+    v = _as_float(x)
+    if v is not None and v < _INF and (0.0 <= v if nonneg else -_INF < v):
+        return np.full(M, v)
+    return _per_mode(x, name, M, nonneg)
+
+
+def _entries_checked(spec: Spec, om, dt: float, xi_m: np.ndarray, pars: list, M: int):
+    """A and B, shapes (M, 4) and (M, 2 S), at ``Omega = omega*dt``; ValueError if not finite."""
+    Om = np.reshape(om, M) * dt
     flat = [np.ascontiguousarray(Om), np.full(M, dt), xi_m, *(np.full(M, x) for x in pars)]
     names = ["omega*dt", "dt", "xi", *spec.params]
     A = _entries(spec, "A", flat)
     B = _entries(spec, "B", flat)
     _check_entries(spec, "A", A, flat, names)
     _check_entries(spec, "B", B, flat, names)
+    return A, B
+
+
+def integrate(spec: Spec, omega, dt, n_steps, force, u0, v0, xi, params, out=None):
+    """The time advance scheme eq. (10) from t = 0; see the method module's docstring.
+
+    Every input is checked as CONTRACT.md asks; Python floats take a fast path (a
+    comparison each) and the other inputs the general checks. With the C
+    accelerator, A, B, their finiteness, the recursion and the finiteness of the
+    last state are one call (``postint_<method>_integrate1`` or ``_modes``); when
+    that call reports a non-finite value the error is rebuilt with the general
+    code, so that the messages are those of the numpy fallback.
+    """
+    d = _as_float(dt)
+    dt = d if (d is not None and 0.0 < d < _INF) else scalar(positive(dt, "dt"), "dt")
+    w = _as_float(omega)
+    if w is not None and 0.0 <= w < _INF:
+        om, n_modes = w, None
+    else:
+        om = nonnegative(omega, "omega")
+        if om.ndim > 1:
+            raise ValueError(f"omega: must be a float or a 1-D array of modal frequencies, got shape {om.shape}")
+        n_modes = None if om.ndim == 0 else om.shape[0]
+        om = float(om) if n_modes is None else np.ascontiguousarray(om)
+    n = n_steps if (type(n_steps) is int and n_steps >= 0) else _n_steps(n_steps)
     single = n_modes is None
+    M = 1 if single else n_modes
+    if single:
+        xi_v = _value(xi, "xi", nonneg=True)
+    else:
+        xi_m = _modes_values(xi, "xi", M, nonneg=True)
+    pars = []
+    for nm, x in zip(spec.params, params):
+        v = _as_float(x)
+        pars.append(v if (v is not None and -_INF < v < _INF) else scalar(check_finite(real_array(x, nm), nm), nm))
+    if single:
+        u0c, v0c = _value(u0, "u0"), _value(v0, "v0")
+        xi_m = None
+    else:
+        u0c, v0c = _per_mode(u0, "u0", n_modes), _per_mode(v0, "v0", n_modes)
+    fns = _c_functions(spec)
+    F, sn, on_grid, modal = _force_layout(spec, force, n, dt, n_modes, fns)
+    is_complex = F.dtype.kind == "c"
+    if single:
+        xi_m = np.full(1, xi_v)
+    if fns is None:
+        return _integrate_numpy(spec, om, dt, n, F, sn, on_grid, modal, xi_m, pars, u0c, v0c, n_modes, out, is_complex)
+
+    try:
+        t, U, V = _outputs(out, n, n_modes)
+        if is_complex and out is not None:
+            raise TypeError("out: not supported with a complex force")
+    except (TypeError, ValueError):
+        _entries_checked(spec, om, dt, xi_m, pars, M)  # an error of A or B comes first, as it did
+        raise
+    p = _native.ptr
+    shape = (n + 1,) if single else (n + 1, M)
+    if is_complex:
+        Ur, Vr, Ui, Vi = np.empty(shape), np.empty(shape), np.empty(shape), np.empty(shape)
+        runs = ((F.real, Ur, Vr, u0c, v0c), (F.imag, Ui, Vi, 0.0, 0.0))
+    else:
+        runs = ((F, U, V, u0c, v0c),)
+    for Fp, Up, Vp, a0, b0 in runs:
+        Fc = Fp if Fp.flags.c_contiguous else np.ascontiguousarray(Fp)
+        if single:
+            st = fns.integrate1(n, om, dt, xi_v, *pars, p(Fc), sn, on_grid, a0, b0, p(t), p(Up), p(Vp))
+        else:
+            Up[0], Vp[0] = a0, b0
+            st = fns.integrate_modes(n, M, p(om), dt, p(xi_m), *pars, p(Fc), sn, on_grid, modal, p(t), p(Up), p(Vp))
+        if st:
+            _c_failed(spec, st, om, dt, xi_m, pars, M, Up.reshape(n + 1, M), Vp.reshape(n + 1, M), Fp)
+    if is_complex:
+        return t, Ur + 1j * Ui, Vr + 1j * Vi
+    return t, U, V
+
+
+def _c_failed(spec, st, om, dt, xi_m, pars, M, U2, V2, F) -> None:
+    """Raise the error the numpy fallback would for the C call's status ``st`` (see _runtime.c)."""
+    if st < 0:
+        raise MemoryError(f"{spec.name}.integrate: no memory for the coefficients of {M} modes")
+    A, _ = _entries_checked(spec, om, dt, xi_m, pars, M)  # raises for st = 1 (A) and 2 (B)
+    _check_run(spec, U2, V2, F, om, dt, A)  # raises for st = 3
+    raise RuntimeError(f"{spec.name}.integrate: the C accelerator reported status {st}, which the checks do not reproduce")
+
+
+def _integrate_numpy(spec, om, dt, n, F, sn, on_grid, modal, xi_m, pars, u0c, v0c, n_modes, out, is_complex):
+    """integrate without the C accelerator."""
+    single = n_modes is None
+    M = 1 if single else n_modes
+    A, B = _entries_checked(spec, om, dt, xi_m, pars, M)
+    off = _offsets(spec, on_grid, modal, M)
     if single:
         a, b = np.ascontiguousarray(A[0]), np.ascontiguousarray(B[0])
     else:  # coefficient-major, so that the loop over modes is contiguous
@@ -334,7 +496,7 @@ def integrate(spec: Spec, omega, dt, n_steps, force, u0, v0, xi, params, out=Non
 
     t, U, V = _outputs(out, n, n_modes)
     U2, V2 = U.reshape(n + 1, M), V.reshape(n + 1, M)
-    if np.iscomplexobj(F):
+    if is_complex:
         if out is not None:
             raise TypeError("out: not supported with a complex force")
         Ur, Vr = np.empty((n + 1, M)), np.empty((n + 1, M))

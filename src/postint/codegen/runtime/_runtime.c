@@ -246,3 +246,91 @@ void postint_advance_modes(long n, long M, int S, const double *a, const double 
         }
     }
 }
+
+/* ---- one call per integrate: A and B of each mode, then the recursion ----
+ *
+ * ctypes costs about a microsecond per call and per array argument, so that
+ * integrate with one mode and a few steps is dominated by its calls: these
+ * entry points do in C, in one call, what integrate did in several (A, B,
+ * their finiteness, the recursion, the finiteness of the last state), with the
+ * same operations in the same order, hence the same bits. A method's source
+ * (<method>.c) wraps them with its point functions and parameters.
+ *
+ * Return value: 0 when everything is finite, 1 when an entry of A is not, 2
+ * when one of B is not (the recursion is then not run), 3 when the last state
+ * is not (NaN and inf persist through the recursion, so it is finite exactly
+ * when every state is), -1 when the scratch memory cannot be allocated. The
+ * caller recomputes what it needs for its error message.
+ */
+
+#include <stdlib.h>
+
+typedef void (*postint_ab_fn)(const double *x, double *a, double *b);
+
+POSTINT_INLINE int postint_all_finite(const double *x, long k) {
+    for (long i = 0; i < k; i++)
+        if (!__builtin_isfinite(x[i])) return 0;
+    return 1;
+}
+
+/* The distinct sample times of a callable force, as _api._grid_times:
+ * t[q i] = i dt, t[q i + p] = i dt + (p dt) / q for 0 < p < q. */
+void postint_grid_times(long n, long q, double dt, double *t) {
+    for (long i = 0; i < n; i++) {
+        const double tn = (double)i * dt;
+        t[q * i] = tn;
+        for (long p = 1; p < q; p++) t[q * i + p] = tn + ((double)p * dt) / (double)q;
+    }
+    t[q * n] = (double)n * dt;
+}
+
+/* One oscillator; x = [Omega, dt, xi, params...] the point's inputs (Omega = omega*dt).
+ * Sample j of step i is f[i*sn + off_j] with off_j = grid[j] (on_grid) or j. */
+POSTINT_INLINE int postint_integrate1(postint_ab_fn ab, const int S, const long *grid, const double *x,
+                                      long n, const double *f, long sn, int on_grid, double u0,
+                                      double v0, double *t, double *U, double *V) {
+    double a[4], b[16];
+    long off[8];
+    ab(x, a, b);
+    if (!postint_all_finite(a, 4)) return 1;
+    if (!postint_all_finite(b, 2 * S)) return 2;
+    for (int j = 0; j < S; j++) off[j] = on_grid ? grid[j] : j;
+    postint_advance1(n, S, a, b, f, sn, off, x[1], u0, v0, t, U, V);
+    return (__builtin_isfinite(U[n]) && __builtin_isfinite(V[n])) ? 0 : 3;
+}
+
+/* M modes: x[1] = dt and x[3...] the parameters are set by the caller; x[0] and x[2]
+ * are set here per mode (omega[m]*dt and xi[m]). Row 0 of U and V holds the initial
+ * state. The offsets are those of postint_integrate1 times M for one load per mode. */
+POSTINT_INLINE int postint_integrate_modes(postint_ab_fn ab, const int S, const long *grid, double *x,
+                                           long n, long M, const double *omega, const double *xi,
+                                           const double *f, long sn, int on_grid, int modal,
+                                           double *t, double *U, double *V) {
+    const double dt = x[1];
+    double a[4], b[16];
+    long off[8];
+    int bad_a = 0, bad_b = 0, status = 0;
+    double *coef = (double *)malloc(sizeof(double) * (size_t)((4 + 2 * S) * M + 1));
+    if (coef == NULL) return -1;
+    for (long m = 0; m < M; m++) { /* coefficient-major, so that the loop over modes is contiguous */
+        x[0] = omega[m] * dt;
+        x[2] = xi[m];
+        ab(x, a, b);
+        bad_a |= !postint_all_finite(a, 4);
+        bad_b |= !postint_all_finite(b, 2 * S);
+        for (int k = 0; k < 4; k++) coef[k * M + m] = a[k];
+        for (int k = 0; k < 2 * S; k++) coef[(4 + k) * M + m] = b[k];
+    }
+    if (bad_a) {
+        status = 1;
+    } else if (bad_b) {
+        status = 2;
+    } else {
+        for (int j = 0; j < S; j++) off[j] = (on_grid ? grid[j] : j) * (modal ? M : 1);
+        postint_advance_modes(n, M, S, coef, coef + 4 * M, f, sn, off, modal, dt, t, U, V);
+        for (long m = 0; m < M; m++)
+            if (!__builtin_isfinite(U[n * M + m]) || !__builtin_isfinite(V[n * M + m])) { status = 3; break; }
+    }
+    free(coef);
+    return status;
+}
