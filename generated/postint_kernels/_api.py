@@ -52,6 +52,8 @@ def _c_functions(spec: Spec):
 
 # ---------------------------------------------------------------- input checks
 
+_DT64 = np.dtype(np.float64)
+
 # The general checks below cost microseconds per argument (numpy arrays, reductions);
 # a Python float (or numpy float64, or an int exactly representable) takes the fast
 # path of _as_float and a comparison. A value that fails the comparison (NaN, inf,
@@ -69,7 +71,6 @@ def _as_float(x):
     if t is int and -_EXACT_INT <= x <= _EXACT_INT:
         return float(x)
     return None
-
 
 
 def real_array(x, name: str, allow_complex: bool = False) -> np.ndarray:
@@ -111,7 +112,34 @@ def _first_bad(arr, bad) -> str:
     return f"{a[tuple(idx)].item()!r} at index {tuple(int(i) for i in idx)}"
 
 
+def _fast_array(x, lo_ok):
+    """``x`` as a float64 array when it is a float in range or a float64 array all in range
+    (``lo_ok(min)`` and ``max < inf``), else None: the general check then runs and raises."""
+    v = _as_float(x)
+    if v is not None:
+        return np.array(v) if (lo_ok(v) and v < _INF) else None
+    if type(x) is np.ndarray and x.dtype is _DT64:
+        if x.size == 0 or (lo_ok(x.min()) and x.max() < _INF):  # NaN fails both comparisons
+            return x
+    return None
+
+
+def _ge0(v) -> bool:
+    return v >= 0.0
+
+
+def _gt0(v) -> bool:
+    return v > 0.0
+
+
+def _finite_lo(v) -> bool:
+    return v > -_INF
+
+
 def nonnegative(x, name: str) -> np.ndarray:
+    fast = _fast_array(x, _ge0)
+    if fast is not None:
+        return fast
     arr = check_finite(real_array(x, name), name, " and >= 0")
     if (arr < 0).any():
         raise ValueError(f"{name}: must be finite and >= 0, got {_first_bad(arr, lambda a: a < 0)}")
@@ -119,6 +147,9 @@ def nonnegative(x, name: str) -> np.ndarray:
 
 
 def positive(x, name: str) -> np.ndarray:
+    fast = _fast_array(x, _gt0)
+    if fast is not None:
+        return fast
     arr = check_finite(real_array(x, name), name, " and > 0")
     if (arr <= 0).any():
         raise ValueError(f"{name}: must be finite and > 0, got {_first_bad(arr, lambda a: a <= 0)}")
@@ -132,7 +163,11 @@ def scalar(arr: np.ndarray, name: str) -> float:
 
 
 def _params(spec: Spec, params) -> list:
-    return [check_finite(real_array(p, n), n) for n, p in zip(spec.params, params)]
+    out = []
+    for n, p in zip(spec.params, params):
+        fast = _fast_array(p, _finite_lo)
+        out.append(fast if fast is not None else check_finite(real_array(p, n), n))
+    return out
 
 
 def _broadcast(arrays: list, names: list):
@@ -265,9 +300,6 @@ def _grid_times(dt: float, n: int, q: int, fns=None) -> np.ndarray:
     return tg
 
 
-_DT64 = np.dtype(np.float64)
-
-
 def _force_layout(spec: Spec, force, n: int, dt: float, n_modes, fns=None):
     """``(F, sn, on_grid, modal)``: sample j of step i (mode m) is ``F[i*sn + off[j] (+ m)]``
     with ``off`` of :func:`_offsets`."""
@@ -383,11 +415,12 @@ def _value(x, name: str, nonneg: bool = False) -> float:
     return float(_per_mode(x, name, None, nonneg)[0])
 
 
-def _modes_values(x, name: str, M: int, nonneg: bool = False) -> np.ndarray:
-    """:func:`_per_mode` for ``M`` modes, with a fast path for a float."""
+def _modes_values(x, name: str, M: int, nonneg: bool = False, scalar_ok: bool = False):
+    """:func:`_per_mode` for ``M`` modes, with a fast path for a float (returned as it is
+    with ``scalar_ok``: an initial state row takes a float as well as an array)."""
     v = _as_float(x)
     if v is not None and v < _INF and (0.0 <= v if nonneg else -_INF < v):
-        return np.full(M, v)
+        return v if scalar_ok else np.full(M, v)
     return _per_mode(x, name, M, nonneg)
 
 
@@ -439,7 +472,7 @@ def integrate(spec: Spec, omega, dt, n_steps, force, u0, v0, xi, params, out=Non
         u0c, v0c = _value(u0, "u0"), _value(v0, "v0")
         xi_m = None
     else:
-        u0c, v0c = _per_mode(u0, "u0", n_modes), _per_mode(v0, "v0", n_modes)
+        u0c, v0c = _modes_values(u0, "u0", M, scalar_ok=True), _modes_values(v0, "v0", M, scalar_ok=True)
     fns = _c_functions(spec)
     F, sn, on_grid, modal = _force_layout(spec, force, n, dt, n_modes, fns)
     is_complex = F.dtype.kind == "c"

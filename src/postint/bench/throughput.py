@@ -175,6 +175,31 @@ def run_case(kern, lib, n_modes, n_steps: int, per_mode: bool, repeat: int, para
     return res
 
 
+FIXED_STEPS = 10  # a run this short is all fixed cost: checks, A and B, allocation, the calls
+FIXED_CALLS = 300
+
+
+def fixed_cost(kern, params: dict, calls: int = FIXED_CALLS) -> dict:
+    """Best time (us) of one call: ``integrate`` of one mode over FIXED_STEPS steps, with
+    samples and with a callable force, and ``amplification`` at a float Omega."""
+    S = len(kern.SAMPLES)
+    dt, omega = 0.01, 1.0 / 0.9
+    F = np.ones((FIXED_STEPS, S))
+    cases = {
+        "samples": lambda: kern.integrate(omega, dt, FIXED_STEPS, F, **params),
+        "callable": lambda: kern.integrate(omega, dt, FIXED_STEPS, np.sin, **params),
+        "amplification": lambda: kern.amplification(0.5, dt, **params),
+    }
+    best = {}
+    for key, fn in cases.items():
+        fn()  # first use: compile or load the accelerator
+        for _ in range(calls):
+            t0 = time.perf_counter()
+            fn()
+            best[key] = min(best.get(key, np.inf), time.perf_counter() - t0)
+    return {k: v * 1e6 for k, v in best.items()}
+
+
 def main(argv=()) -> int:
     ap = argparse.ArgumentParser(prog="python -m postint.bench throughput", description=DESCRIPTION)
     ap.add_argument("--method", default="pi3", help="kernel module (default pi3)")
@@ -215,4 +240,9 @@ def main(argv=()) -> int:
             "ratio: integrate / C warm and / C fresh (both allocate new outputs); out=: integrate(out=...) / C warm.\n"
             f"target (issue 4): within {TARGET}x of the C loop; worst like-for-like ratio here {worst:.2f}"
         )
+    fc = fixed_cost(kern, params)
+    print(
+        f"fixed cost per call (one mode, {FIXED_STEPS} steps, best of {FIXED_CALLS}): integrate {fc['samples']:.1f} us "
+        f"(samples), {fc['callable']:.1f} us (np.sin as force); amplification of a float {fc['amplification']:.1f} us"
+    )
     return 0
