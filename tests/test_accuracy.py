@@ -6,31 +6,20 @@ for the spectral radius, the adr and the rpe, the Pade (2,2) structure of
 PI3's amplification, and the textbook Newmark statement for the conditions.
 """
 
-import functools
 import itertools
 
 import mpmath
 import pytest
 import sympy as sp
 
-from derivations.registry import METHODS
 from postint import accuracy, paper
 from postint import symbols as S
-from postint.schemes import derive
+from derived_schemes import derived, zero
 from postint.taylor import Taylor, coefficient_field, trig_series
 
 Om, dt, w, nu, xi = S.Omega, S.dt, S.omega, S.nu, S.xi
 beta, gamma = S.beta, S.gamma
 half = sp.Rational(1, 2)
-
-
-@functools.lru_cache(maxsize=None)
-def derived(name):
-    return derive(METHODS[name])
-
-
-def zero(e) -> bool:
-    return sp.simplify(sp.expand(e)) == 0
 
 
 # --- the truncated series engine against sympy.series -------------------------------------

@@ -1,6 +1,5 @@
 """Issue 3: transfer functions and the spurious resonance (eqs. 25-33), checked by second routes."""
 
-import functools
 
 import mpmath
 import pytest
@@ -10,20 +9,11 @@ from derivations.registry import METHODS
 from postint import frequency
 from postint import symbols as S
 from postint.errata import ERRATA
-from postint.schemes import derive
+from derived_schemes import derived, zero
 
 Om, dt, eps, x = S.Omega, S.dt, S.eps, S.x
 beta, gamma = S.beta, S.gamma
 half = sp.Rational(1, 2)
-
-
-@functools.lru_cache(maxsize=None)
-def derived(name):
-    return derive(METHODS[name])
-
-
-def zero(e) -> bool:
-    return sp.simplify(sp.expand(e)) == 0
 
 
 @pytest.mark.parametrize("name", list(METHODS))

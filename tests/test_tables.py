@@ -5,7 +5,6 @@ Each comparison is between the analysis of the *derived* scheme and the
 erratum (``postint.errata``) asserted here with its independent evidence.
 """
 
-import functools
 import json
 from pathlib import Path
 
@@ -17,19 +16,10 @@ from derivations.registry import METHODS
 from postint import accuracy, analysis, frequency, paper
 from postint import symbols as S
 from postint.errata import ERRATA
-from postint.schemes import derive
+from derived_schemes import derived, zero
 
 ROOT = Path(__file__).resolve().parent.parent
 Om, dt, w, nu = S.Omega, S.dt, S.omega, S.nu
-
-
-@functools.lru_cache(maxsize=None)
-def derived(name):
-    return derive(METHODS[name])
-
-
-def zero(e) -> bool:
-    return sp.simplify(sp.expand(e)) == 0
 
 
 # --- Table 1 and Table 2 (PI3) -----------------------------------------------------
