@@ -108,12 +108,12 @@ def run_stability(ctx):
                 label="eq. (12) as printed, β = 1/4, γ = 1/2 (erratum)")
     if la_crit:
         ax.axvline(2 * np.sqrt(3.0), color="C2", linewidth=0.7, linestyle="--")
-    ax.set_ylim(0.5, 3.0)
+    ax.set_ylim(0.0, 3.0)
     ax.set_xlim(Om[0], Om[-1])
     ax.set_xlabel("Ω = ωΔt (-)")
     ax.set_ylabel("spectral radius ρ(A) (-)")
     ax.set_title("Spectral radius of the amplification matrix (undamped)")
-    ax.legend(loc="upper left")
+    ax.legend(loc="lower right", fontsize="small")  # rho < 1 is empty: the legend hides no curve
     at1 = float(rho(eq12_printed(np.array([1.0]), 0.25, 0.5))[0])
     data = {}
     if ctx.wants("max_abs_rho_minus_1"):
