@@ -27,10 +27,13 @@ from hypothesis import strategies as st
 pytest.importorskip("postint_kernels.pi3")
 
 EPS = np.finfo(float).eps
-#: 60 examples per property keep the suite fast; POSTINT_HYPOTHESIS_EXAMPLES=3000 searches deeper
+#: 60 examples per property keep the suite fast, drawn from a fixed seed so that CI is
+#: reproducible; POSTINT_HYPOTHESIS_EXAMPLES=3000 searches deeper, with fresh random draws
 #: (all pass at 3000, about a minute)
+_DEEP = os.environ.get("POSTINT_HYPOTHESIS_EXAMPLES")
 SETTINGS = settings(
-    max_examples=int(os.environ.get("POSTINT_HYPOTHESIS_EXAMPLES", "60")),
+    max_examples=int(_DEEP or "60"),
+    derandomize=_DEEP is None,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow],
 )
