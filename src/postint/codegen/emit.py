@@ -14,26 +14,24 @@ def _literal(n: int) -> str:
     return f"{float(n)!r}"
 
 
-def py_node(n: Node) -> str:
+def _node(n: Node, call: str) -> str:
+    """One expression in double-word calls ``{call}{op}(...)``: ``_dd.`` in Python, ``dd_`` in C."""
     op, a = n.op, n.args
     if op in ("in", "var"):
         return a[0]
     if op == "const":
         return _literal(a[0])
     if op == "negd":
-        return f"(-{py_node(a[0])})"
-    return f"_dd.{op}({', '.join(py_node(x) for x in a)})"
+        return f"(-{_node(a[0], call)})"
+    return f"{call}{op}({', '.join(_node(x, call) for x in a)})"
+
+
+def py_node(n: Node) -> str:
+    return _node(n, "_dd.")
 
 
 def c_node(n: Node) -> str:
-    op, a = n.op, n.args
-    if op in ("in", "var"):
-        return a[0]
-    if op == "const":
-        return _literal(a[0])
-    if op == "negd":
-        return f"(-{c_node(a[0])})"
-    return f"dd_{op}({', '.join(c_node(x) for x in a)})"
+    return _node(n, "dd_")
 
 
 def python_function(name: str, prog: Program, doc: str) -> str:
