@@ -12,12 +12,12 @@ from derivations.registry import METHODS
 from postint import paper
 from postint import symbols as S
 from postint.checks import newmark_parameters
-from postint.schemes import derive
+from derived_schemes import derived as derive_cached
 
 
 @pytest.fixture(scope="module")
 def derived():
-    return {name: derive(scheme) for name, scheme in METHODS.items()}
+    return {name: derive_cached(name) for name in METHODS}
 
 
 def same(a, b) -> bool:
@@ -26,6 +26,14 @@ def same(a, b) -> bool:
 
 def undamped(m):
     return m.subs(S.xi, 0)
+
+
+#: the Newmark members of the registry and the beta, gamma their names say
+NEWMARK_FAMILY = [
+    ("newmark", S.beta, S.gamma),
+    ("trapezoidal", sp.Rational(1, 4), sp.Rational(1, 2)),
+    ("linear_acceleration", sp.Rational(1, 6), sp.Rational(1, 2)),
+]
 
 
 def textbook_newmark(beta, gamma):
@@ -52,14 +60,7 @@ def textbook_newmark(beta, gamma):
     return A.subs(sub), B.subs(sub)
 
 
-@pytest.mark.parametrize(
-    "name, beta, gamma",
-    [
-        ("newmark", S.beta, S.gamma),
-        ("trapezoidal", sp.Rational(1, 4), sp.Rational(1, 2)),
-        ("linear_acceleration", sp.Rational(1, 6), sp.Rational(1, 2)),
-    ],
-)
+@pytest.mark.parametrize("name, beta, gamma", NEWMARK_FAMILY)
 def test_newmark_family_equals_textbook_newmark_with_damping(derived, name, beta, gamma):
     A, B = textbook_newmark(beta, gamma)
     d = derived[name]
@@ -67,14 +68,7 @@ def test_newmark_family_equals_textbook_newmark_with_damping(derived, name, beta
     assert all(same(p, q) for p, q in zip(d.B, B))
 
 
-@pytest.mark.parametrize(
-    "name, beta, gamma",
-    [
-        ("newmark", S.beta, S.gamma),
-        ("trapezoidal", sp.Rational(1, 4), sp.Rational(1, 2)),
-        ("linear_acceleration", sp.Rational(1, 6), sp.Rational(1, 2)),
-    ],
-)
+@pytest.mark.parametrize("name, beta, gamma", NEWMARK_FAMILY)
 def test_newmark_family_equals_eqs_12_to_14(derived, name, beta, gamma):
     d = derived[name]
     A12 = paper.EQ12_A.subs({S.beta: beta, S.gamma: gamma})
