@@ -2,7 +2,7 @@
 
 The only writer of ``generated/`` (except ``generated/report``, which the run
 flow owns). A method is re-derived only when its inputs changed: its scheme
-fingerprint and the source of every module of the derive flow, recorded in
+fingerprint and every file of the derive flow's folders, recorded in
 ``generated/MANIFEST.json``. Output is deterministic: the same bytes on every
 run, machine and ``PYTHONHASHSEED``.
 
@@ -26,20 +26,17 @@ MANIFEST = "MANIFEST.json"
 
 
 
-def _source_files() -> list[Path]:
-    """Every file of the derive flow: derivations/ and all of ``postint`` except the
-    run-flow modules in ``postint.RUN_MODULES`` (templates included)."""
-    import postint
+#: the derive flow's folders: every file in them is a derivation input, and nothing else is
+DERIVE_FOLDERS = ("derivations", "src/postint/symbolic", "src/postint/codegen")
 
-    pkg = Path(postint.__file__).resolve().parent
-    files = list((ROOT / "derivations").glob("*.py"))
-    for p in pkg.rglob("*"):
-        rel = p.relative_to(pkg)
-        if not p.is_file() or "__pycache__" in rel.parts or p.suffix == ".pyc":
-            continue
-        if rel.parts[0] in postint.RUN_MODULES or rel.parts[0].removesuffix(".py") in postint.RUN_MODULES:
-            continue
-        files.append(p)
+
+def _source_files() -> list[Path]:
+    """Every file of the derive flow: the folders of :data:`DERIVE_FOLDERS` (templates included)."""
+    files = []
+    for folder in DERIVE_FOLDERS:
+        for p in (ROOT / folder).rglob("*"):
+            if p.is_file() and "__pycache__" not in p.parts and p.suffix != ".pyc":
+                files.append(p)
     return sorted(set(files))
 
 
@@ -58,8 +55,8 @@ def inputs_hash(scheme) -> str:
 
 def main(argv=None) -> int:
     from derivations.registry import METHODS
-    from postint import pipeline
-    from postint.checks import DerivationCheckError
+    from postint.symbolic import pipeline
+    from postint.symbolic.checks import DerivationCheckError
 
     ap = argparse.ArgumentParser(prog="make derive", description=__doc__.splitlines()[0])
     ap.add_argument("--method", default="", help="derive only this method (default: all)")

@@ -1,6 +1,6 @@
 """Issue 3: stability, local truncation error, adr and rpe (section 4), checked by second routes.
 
-The exact results of ``postint.accuracy`` against independent evidence:
+The exact results of ``postint.symbolic.analysis.accuracy`` against independent evidence:
 ``sympy.series`` for the truncated-series engine, 30-digit mpmath eigenvalues
 for the spectral radius, the adr and the rpe, the Pade (2,2) structure of
 PI3's amplification, and the textbook Newmark statement for the conditions.
@@ -10,12 +10,16 @@ import itertools
 
 import mpmath
 import pytest
+import dataclasses
+
 import sympy as sp
 
-from postint import accuracy, paper
-from postint import symbols as S
+from postint.symbolic.analysis import accuracy
+
+from postint.reference import paper
+from postint.symbolic import symbols as S
 from derived_schemes import derived, zero
-from postint.taylor import Taylor, coefficient_field, trig_series
+from postint.symbolic.taylor import Taylor, coefficient_field, trig_series
 
 Om, dt, w, nu, xi = S.Omega, S.dt, S.omega, S.nu, S.xi
 beta, gamma = S.beta, S.gamma
@@ -291,11 +295,11 @@ def test_order_conditions_only_for_parameters():
 
 
 def _fake(A):
-    """A DerivedScheme with a hand-made amplification matrix (B unused by the stability analysis)."""
-    from postint.schemes import DerivedScheme
+    """A DerivedMethod with a hand-made amplification matrix (B unused by the stability analysis)."""
+    from postint.symbolic.methods.derived import DerivedMethod
 
     d = derived("trapezoidal")
-    return DerivedScheme(d.scheme, sp.Matrix(A), d.B, d.samples)
+    return dataclasses.replace(d, A=sp.Matrix(A))
 
 
 def test_stability_of_explicit_schemes():

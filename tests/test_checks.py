@@ -3,10 +3,10 @@
 import pytest
 import sympy as sp
 
-from postint.checks import DerivationCheckError, run_checks
-from postint.interpolants import CubicHermite, LinearLagrange, QuinticHermite
-from postint.quadrature import gauss_legendre, gauss_lobatto, one_point, simpson
-from postint.schemes import INTERPOLATED, SAMPLED, Scheme, derive
+from postint.symbolic.checks import DerivationCheckError, run_checks
+from postint.symbolic.methods.interpolants import CubicHermite, LinearLagrange, QuinticHermite
+from postint.symbolic.methods.quadrature import gauss_legendre, gauss_lobatto, one_point, simpson
+from postint.symbolic.methods.postintegration import INTERPOLATED, SAMPLED, Scheme, derive
 
 half = sp.Rational(1, 2)
 

@@ -58,9 +58,9 @@ def test_failed_check_stops_derive_and_writes_nothing(tmp_path, monkeypatch, cap
     import sympy as sp
 
     from derivations import derive, registry
-    from postint.interpolants import LinearLagrange
-    from postint.quadrature import one_point
-    from postint.schemes import INTERPOLATED, Scheme
+    from postint.symbolic.methods.interpolants import LinearLagrange
+    from postint.symbolic.methods.quadrature import one_point
+    from postint.symbolic.methods.postintegration import INTERPOLATED, Scheme
 
     half = sp.Rational(1, 2)
     bad = Scheme("bad", LinearLagrange(), one_point(half, 1), one_point(half, 1), INTERPOLATED,

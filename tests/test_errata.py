@@ -3,10 +3,10 @@
 import sympy as sp
 
 from derivations.registry import METHODS
-from postint import paper
-from postint import symbols as S
-from postint.errata import ERRATA
-from postint.schemes import derive
+from postint.reference import paper
+from postint.symbolic import symbols as S
+from postint.reference.errata import ERRATA
+from postint.symbolic.methods.postintegration import derive
 
 Om = S.Omega
 

@@ -1,4 +1,4 @@
-"""Exact solutions (postint.exact) against independent references: eq. (34) in
+"""Exact solutions (postint.numeric.exact) against independent references: eq. (34) in
 50-digit mpmath (with its derivative by mpmath), its limit at nu = omega, and a
 tight ODE integration for the damped cases."""
 
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from postint import exact
+from postint.numeric import exact
 
 mp.mp.dps = 50
 

@@ -6,9 +6,9 @@ import pytest
 import sympy as sp
 
 from derivations.registry import METHODS
-from postint import frequency
-from postint import symbols as S
-from postint.errata import ERRATA
+from postint.symbolic.analysis import frequency
+from postint.symbolic import symbols as S
+from postint.reference.errata import ERRATA
 from derived_schemes import derived, zero
 
 Om, dt, eps, x = S.Omega, S.dt, S.eps, S.x
@@ -23,7 +23,7 @@ def test_resonance_polynomial_two_routes(name):
     P = frequency.resonance_polynomial(d)
     assert zero(frequency.transfer_denominator(d) - P)
     assert sp.degree(P, x) == 2 and not P.has(dt)
-    poly = sp.Poly(P, x, Om, *d.scheme.params)
+    poly = sp.Poly(P, x, Om, *d.params)
     assert poly.domain == sp.ZZ and poly.primitive()[0] == 1  # integer, primitive
 
 

@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from postint import symbols as S
+from postint.symbolic import symbols as S
 
 kernels = pytest.importorskip("postint_kernels")
 

@@ -2,7 +2,7 @@
 
 ``u'' + 2 xi omega u' + omega**2 u = sin(nu t)`` with ``xi = 0.05``, ``u0 = 1``,
 ``v0 = 0.5`` (eq. 4 with damping, the paper's forcing of eq. 34), over three
-periods; the exact solution is ``postint.exact`` (free response plus the
+periods; the exact solution is ``postint.numeric.exact`` (free response plus the
 forced response from rest). The error is the largest of ``|u - u*|`` and
 ``|v - v*|/omega`` on the grid; halving dt from T/40 to T/320 must show order 4
 for PI3, 2 for the trapezoidal rule and the linear acceleration method, and 1 for
@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from postint import exact
+from postint.numeric import exact
 
 kernels = pytest.importorskip("postint_kernels")
 

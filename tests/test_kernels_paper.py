@@ -1,7 +1,7 @@
 """The kernels at xi = 0 against the paper's closed forms (issue 4).
 
 PI3: eqs. (22)-(23); the trapezoidal rule and the Newmark family: eqs. (12)-(13)
-(``postint.paper``, as printed) with A[1,1] as corrected by erratum eq12-A22;
+(``postint.reference.paper``, as printed) with A[1,1] as corrected by erratum eq12-A22;
 eps of the spurious resonance: eqs. (30)-(31); the transfer function ratio from
 eqs. (25)-(27) built on the printed matrices. The printed expressions are
 evaluated in mpmath at the kernels' float inputs; the kernels round each entry
@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from postint import paper
-from postint import symbols as S
-from postint.errata import by_item
+from postint.reference import paper
+from postint.symbolic import symbols as S
+from postint.reference.errata import by_item
 
 kernels = pytest.importorskip("postint_kernels")
 

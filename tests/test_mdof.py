@@ -1,9 +1,9 @@
-"""postint.mdof: modal decomposition over the generated kernels (section 2, eqs. 1-6).
+"""postint.numeric.mdof: modal decomposition over the generated kernels (section 2, eqs. 1-6).
 
 References are independent of the modal route: the first-order system's matrix
 exponential in 30-40 digits (the load carried exactly by two extra states),
 scipy's solve_ivp at tight tolerance, and closed forms (rigid-body motion under
-a constant force; postint.exact for one DOF).
+a constant force; postint.numeric.exact for one DOF).
 """
 
 from __future__ import annotations
@@ -13,7 +13,11 @@ import math
 import numpy as np
 import pytest
 
-from postint import exact, mdof, robustness
+from postint.numeric import exact
+
+from postint.numeric import mdof
+
+from postint.numeric import robustness
 
 pytest.importorskip("postint_kernels.pi3")
 
@@ -69,7 +73,7 @@ def test_small_model_against_solve_ivp():
 
 
 def test_one_dof_is_the_kernel_on_the_scaled_mode():
-    """M = [[m]], K = [[k]]: omega = sqrt(k/m), phi = 1/sqrt(m); against postint.exact."""
+    """M = [[m]], K = [[k]]: omega = sqrt(k/m), phi = 1/sqrt(m); against postint.numeric.exact."""
     M, K = np.array([[4.0]]), np.array([[16.0]])
     dt, N = 2 * math.pi / 2 / 200, 400
     F = 3.0

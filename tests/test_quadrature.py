@@ -5,7 +5,7 @@ import sympy as sp
 from sympy.integrals.quadrature import gauss_legendre as sympy_gl
 from sympy.integrals.quadrature import gauss_lobatto as sympy_gll
 
-from postint import quadrature as Q
+from postint.symbolic.methods import quadrature as Q
 
 DIGITS = 30
 

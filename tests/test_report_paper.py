@@ -97,7 +97,7 @@ def test_section5_error_ratio_is_at_least_two_orders(report, eps):
     # the paper: "at least two orders of magnitude lower"
     assert tu / pu >= 100 and tv / pv >= 100
     got = stored(out, "section5")["data"]["ratio"][str(eps)]
-    # the scene's ratio (through postint.exact) equals the one from the printed formula;
+    # the scene's ratio (through postint.numeric.exact) equals the one from the printed formula;
     # 1e-8: eq. (34) as printed loses ~1/(1 - eps) digits to cancellation at eps = 0.99
     assert got["u"] == pytest.approx(tu / pu, rel=1e-8)
     assert got["v"] == pytest.approx(tv / pv, rel=1e-8)
@@ -144,8 +144,8 @@ def _printed_eps():
     """eqs. (30)-(31) from the SymPy transcription of the paper (not the scene's numpy copy)."""
     import sympy as sp
 
-    from postint import paper
-    from postint.symbols import Omega
+    from postint.reference import paper
+    from postint.symbolic.symbols import Omega
 
     Om = 2 * sp.pi * sp.Rational(1, 5)
     return {"pi3": float(paper.EQ30.subs(Omega, Om).evalf(30)), "trapezoidal": float(paper.EQ31.subs(Omega, Om).evalf(30))}

@@ -1,4 +1,4 @@
-"""The robustness cases of issue 7 (postint.robustness), at test sizes.
+"""The robustness cases of issue 7 (postint.numeric.robustness), at test sizes.
 
 The report scene runs them at full size (1e6 / 1e7 steps); here the same
 functions run with 2e4-2e5 steps so that the suite stays fast, and the
@@ -18,7 +18,9 @@ import mpmath as mp
 import numpy as np
 import pytest
 
-from postint import exact, robustness as R
+from postint.numeric import exact
+
+from postint.numeric import robustness as R
 
 pytest.importorskip("postint_kernels.pi3")
 
@@ -33,7 +35,7 @@ ALL = ("pi3", "trapezoidal", "linear_acceleration")
 def _A_exact(method):
     import sympy as sp
 
-    from postint.symbols import Omega, dt, omega, parse, xi
+    from postint.symbolic.symbols import Omega, dt, omega, parse, xi
 
     rec = json.loads((ROOT / "generated" / "derived" / f"{method}.json").read_text())
     A = sp.Matrix([[parse(e) for e in row] for row in rec["A"]]).subs(xi, 0)
@@ -91,7 +93,7 @@ def test_power_formula_against_repeated_multiplication():
 
 
 def test_first_order_reference_against_closed_form():
-    """One DOF: M u'' + K u = F sin(nu t) plus initial values, against postint.exact."""
+    """One DOF: M u'' + K u = F sin(nu t) plus initial values, against postint.numeric.exact."""
     M, K = np.array([[2.0]]), np.array([[18.0]])
     h, n = 0.05, 80
     u, v = R.first_order_reference(M, K, None, np.array([4.0]), 1.7, np.array([0.3]), np.array([-0.2]), h, n,
@@ -100,7 +102,7 @@ def test_first_order_reference_against_closed_form():
     us, vs = exact.sine_response(3.0, 1.7, t)
     uh, vh = exact.free_response(3.0, t, 0.3, -0.2)
     ue, ve = 2.0 * us + uh, 2.0 * vs + vh  # F/m = 2
-    # both are accurate to rounding (30 digits vs a few ulp of postint.exact)
+    # both are accurate to rounding (30 digits vs a few ulp of postint.numeric.exact)
     np.testing.assert_allclose(u[:, 0], ue, rtol=0, atol=1e-14)
     np.testing.assert_allclose(v[:, 0], ve, rtol=0, atol=1e-13)
 

@@ -9,9 +9,9 @@ import pytest
 import sympy as sp
 
 from derivations.registry import METHODS
-from postint import paper
-from postint import symbols as S
-from postint.checks import newmark_parameters
+from postint.reference import paper
+from postint.symbolic import symbols as S
+from postint.symbolic.checks import newmark_parameters
 from derived_schemes import derived as derive_cached
 
 

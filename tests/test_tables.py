@@ -1,8 +1,8 @@
 """Issue 3: the paper's published accuracy results, exactly (Tables 1-2, eqs. 28-33, section 4).
 
 Each comparison is between the analysis of the *derived* scheme and the
-*printed* item in ``postint.paper``; where they disagree the item is an
-erratum (``postint.errata``) asserted here with its independent evidence.
+*printed* item in ``postint.reference.paper``; where they disagree the item is an
+erratum (``postint.reference.errata``) asserted here with its independent evidence.
 """
 
 import json
@@ -13,9 +13,12 @@ import pytest
 import sympy as sp
 
 from derivations.registry import METHODS
-from postint import accuracy, analysis, frequency, paper
-from postint import symbols as S
-from postint.errata import ERRATA
+from postint.symbolic.analysis import accuracy
+from postint.symbolic import analysis
+from postint.symbolic.analysis import frequency
+from postint.reference import paper
+from postint.symbolic import symbols as S
+from postint.reference.errata import ERRATA
 from derived_schemes import derived, zero
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -204,7 +207,7 @@ def test_record_has_the_contract_keys(name):
             S.parse(rec[key][q]["coefficient"])
             if not rec["params"]:
                 # plain sympify reads it too; with beta, gamma it would make SymPy's beta and
-                # gamma functions, hence postint.symbols.parse (CONTRACT.md names the symbols)
+                # gamma functions, hence postint.symbolic.symbols.parse (CONTRACT.md names the symbols)
                 sp.sympify(rec[key][q]["coefficient"])
     for key in ("adr", "rpe"):
         assert set(rec[key]) == {"coefficient", "power"}
@@ -235,8 +238,8 @@ def test_newmark_record_does_not_depend_on_the_hash_seed():
     import sys
 
     code = (
-        "from derivations.registry import METHODS; from postint import analysis; "
-        "from postint.records import json_text; from postint.schemes import derive; "
+        "from derivations.registry import METHODS; from postint.symbolic import analysis; "
+        "from postint.symbolic.records import json_text; from postint.symbolic.methods.postintegration import derive; "
         "print(json_text(analysis.analyse(derive(METHODS['newmark']))))"
     )
     outs = []

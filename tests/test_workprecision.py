@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from postint import workprecision as wp
-from postint.workprecision import measures, methods, study, sweep
-from postint.workprecision.problems import from_spec
+from postint.numeric import workprecision as wp
+from postint.numeric.workprecision import measures, methods, study, sweep
+from postint.numeric.workprecision.problems import from_spec
 
 #: a sweep that does not time (one run per point) and does not stop early
 UNTIMED = dict(rtols=(), budget=0.0, min_repeats=0, max_repeats=0, stop_after_floor=0)
@@ -47,7 +47,7 @@ def test_fox_goodwin_order_depends_on_the_start():
     (u'''(0) = f'(0) = 0, and the start's dt^4 term vanishes too: 1/24 - beta/2 = 0)."""
     import postint_kernels.newmark as newmark
 
-    from postint import exact
+    from postint.numeric import exact
 
     omega, nu = 1 / 0.9, 1.0
     t_f = 2 * (2 * math.pi / omega)
@@ -63,7 +63,7 @@ def test_fox_goodwin_order_depends_on_the_start():
 
 
 def test_observed_orders_building():
-    """The modal path (postint.mdof with the kernels) on a small building keeps the orders."""
+    """The modal path (postint.numeric.mdof with the kernels) on a small building keeps the orders."""
     problem = wp.shear_building(5, periods=2.0)
     names = ["pi3", "trapezoidal"]
     fits, pts = _orders(problem, names, [20 * 2**k for k in range(8)])
@@ -156,7 +156,7 @@ def test_solve_ivp_runs_converge():
 
 
 def test_building_exact_against_tight_solve():
-    """The building's exact solution (modal sum of postint.exact.sine_response) against DOP853 at rtol 1e-12
+    """The building's exact solution (modal sum of postint.numeric.exact.sine_response) against DOP853 at rtol 1e-12
     on the physical first-order system, independent of the modal decomposition."""
     from scipy.integrate import solve_ivp
 
@@ -227,7 +227,7 @@ def test_study_end_to_end_small():
 
     json.dumps(data, allow_nan=False)  # JSON-able, no NaN
     from postint.report import plots
-    from postint.workprecision import plots as wplots
+    from postint.numeric.workprecision import plots as wplots
 
     for fig in (wplots.work_precision_figure(out.points, out.titles),
                 wplots.error_dt_figure(out.points, out.fits, out.titles, out.periods)):

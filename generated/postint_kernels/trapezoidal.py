@@ -8,7 +8,7 @@ Kernels of the time advance scheme ``y_{n+1} = A y_n + B r_n`` (eqs. 10-11) for
 derivation; at ``xi = 0`` A is eq. (12) with beta = 1/4, gamma = 1/2 and B eq. (13) with beta = 1/4, gamma = 1/2.
 
 The printed eq. (12) has a sign error in A[1,1] (erratum eq12-A22 in
-``postint.errata``); these kernels follow the derivation.
+``postint.reference.errata``); these kernels follow the derivation.
 
 ``SAMPLES`` are the forcing sample times within a step, fractions of ``dt``
 (eq. 14). Entries of A and B are evaluated in double-word arithmetic from

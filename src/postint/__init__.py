@@ -1,15 +1,25 @@
 """postint: symbolic derivation and verification of time integration methods
-for linear structural dynamics (the postintegration family).
+for linear structural dynamics (the postintegration family and the methods
+engineers run).
 
-The derive side (``symbols``, ``interpolants``, ``quadrature``, ``schemes``,
-``checks``, the analyses and ``codegen``) uses SymPy; the generated numeric
-kernels live in the separate package ``postint_kernels`` and never import
-this one.
+The folders carry the two flows, each one-way:
+
+- derive (``make derive``): ``symbolic/`` (SymPy, exact: the symbols, the
+  method producers in ``symbolic/methods``, the analyses in
+  ``symbolic/analysis``, the records) -> ``codegen/`` -> the generated package
+  ``postint_kernels`` (numpy only). ``derivations/``, ``symbolic/`` and
+  ``codegen/`` are the derive hash input, and nothing else is.
+- run (``make report``, ``make bench``): ``numeric/`` (exact solutions,
+  structures, stiff and extreme cases, work precision), ``report/`` (scenes,
+  claims, REPORT.md) and ``bench/``. They import the kernels and read the
+  derived records; they never re-derive, and they import SymPy only where a
+  scene declares it.
+
+``reference/`` holds the paper as printed and its errata: reference data that
+the report compares the derivation with.
+
+``postint.symbols`` and ``postint.mdof`` are the public import paths of
+``symbolic.symbols`` and ``numeric.mdof``.
 """
 
 __version__ = "0.1.0"
-
-#: modules and packages of the run flow (scenes, report, benchmarks, solvers on the
-#: kernels). Everything else in ``postint`` belongs to the derive flow, and its
-#: source is part of every method's derivation inputs (``derivations/derive.py``).
-RUN_MODULES = ("report", "bench", "workprecision", "mdof", "robustness", "exact")

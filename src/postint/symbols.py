@@ -1,39 +1,8 @@
-"""The paper's symbols, one object each, shared by every derivation.
+"""Public import path of :mod:`postint.symbolic.symbols` (``postint.symbols.parse``):
+this name is the same module object."""
 
-Names follow the paper: ``Omega = omega*dt`` (section 3), ``nu`` the forcing
-frequency (eq. 9), ``xi`` the damping ratio (eq. 4), ``beta`` and ``gamma`` the
-Newmark parameters (eqs. 12-13), ``x = exp(I*Omega*eps)`` (eqs. 28-29).
-``s`` is the local time in a step, ``t = t_n + s*dt`` with ``0 <= s <= 1``.
-"""
+import sys
 
-from __future__ import annotations
+from postint.symbolic import symbols as _module
 
-import sympy as sp
-
-Omega = sp.Symbol("Omega", positive=True)
-dt = sp.Symbol("dt", positive=True)
-omega = sp.Symbol("omega", positive=True)
-nu = sp.Symbol("nu", positive=True)
-xi = sp.Symbol("xi", nonnegative=True)
-beta = sp.Symbol("beta", real=True)
-gamma = sp.Symbol("gamma", real=True)
-x = sp.Symbol("x")
-eps = sp.Symbol("eps", positive=True)
-u0 = sp.Symbol("u0", real=True)
-v0 = sp.Symbol("v0", real=True)
-s = sp.Symbol("s", real=True)
-
-#: every public symbol by name, so that record strings parse back to these objects
-BY_NAME: dict[str, sp.Symbol] = {
-    sym.name: sym
-    for sym in (Omega, dt, omega, nu, xi, beta, gamma, x, eps, u0, v0, s)
-}
-
-
-def parse(text: str) -> sp.Expr:
-    """Parse a record string into an expression in the symbols above.
-
-    Plain ``sympy.sympify`` also parses the records, but makes symbols without
-    assumptions; this keeps them identical to the ones the derivation used.
-    """
-    return sp.sympify(text, locals=dict(BY_NAME))
+sys.modules[__name__] = _module

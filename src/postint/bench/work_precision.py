@@ -21,9 +21,9 @@ OUT = Path(__file__).resolve().parents[3] / "generated" / "report" / "bench"
 
 
 def study(quick: bool = False):
-    """The bench's :class:`postint.workprecision.study.Study` (``quick``: the report scene's smaller one)."""
-    from postint import workprecision as wp
-    from postint.workprecision.study import Study
+    """The bench's :class:`postint.numeric.workprecision.study.Study` (``quick``: the report scene's smaller one)."""
+    from postint.numeric import workprecision as wp
+    from postint.numeric.workprecision.study import Study
 
     if quick:
         from postint.report.scenes.work_precision import STUDY
@@ -58,9 +58,9 @@ def main(argv=None) -> int:
     from dataclasses import replace
 
     from postint.report import plots, store
-    from postint.workprecision import plots as wplots
-    from postint.workprecision import study as st
-    from postint.workprecision.problems import from_spec
+    from postint.numeric.workprecision import plots as wplots
+    from postint.numeric.workprecision import study as st
+    from postint.numeric.workprecision.problems import from_spec
 
     s = study(args.quick)
     if args.problem:

@@ -23,11 +23,10 @@ from pathlib import Path
 
 import sympy as sp
 
-from .. import symbols as S
-from ..errata import by_item
-from .emit import c_function, python_function
-from .forms import CodegenError, rational_form
-from .program import build, verify
+from postint.symbolic import symbols as S
+from postint.codegen.emit import c_function, python_function
+from postint.codegen.forms import CodegenError, rational_form
+from postint.codegen.program import build, verify
 
 __all__ = ["method_files", "package_files", "CodegenError"]
 
@@ -35,26 +34,7 @@ PACKAGE = "postint_kernels"
 RUNTIME = Path(__file__).resolve().parent / "runtime"
 RUNTIME_FILES = ("_api.py", "_dd.py", "_native.py", "_runtime.c")
 
-#: defaults of the method parameters (CONTRACT.md: newmark beta = 1/4, gamma = 1/2)
-PARAM_DEFAULTS = {"beta": sp.Rational(1, 4), "gamma": sp.Rational(1, 2)}
-
-#: where the paper prints each method's A, B, samples and eps(Omega), for the docstrings
-PAPER = {
-    "pi3": {"A": "eq. (22)", "B": "eq. (23)", "samples": "eq. 24", "eps": "eq. (30)"},
-    "trapezoidal": {
-        "A": "eq. (12) with beta = 1/4, gamma = 1/2",
-        "B": "eq. (13) with beta = 1/4, gamma = 1/2",
-        "samples": "eq. 14",
-        "eps": "eq. (31)",
-    },
-    "linear_acceleration": {
-        "A": "eq. (12) with beta = 1/6, gamma = 1/2",
-        "B": "eq. (13) with beta = 1/6, gamma = 1/2",
-        "samples": "eq. 14",
-        "eps": "eqs. (30)-(31) for this method",
-    },
-    "newmark": {"A": "eq. (12)", "B": "eq. (13)", "samples": "eq. 14", "eps": "eqs. (30)-(31) for this method"},
-}
+#: the equation references of a method the paper does not print (see DerivedMethod.equations)
 _GENERIC = {"A": "eq. (10)", "B": "eq. (11)", "samples": "eq. 11", "eps": "eqs. (30)-(31) for this method"}
 
 
@@ -76,7 +56,7 @@ def banner(origin: str, c: bool = False) -> str:
 
 
 def _origin(d) -> str:
-    return f'the derivation of "{d.name}" in derivations/registry.py ({d.scheme.description})'
+    return f'the derivation of "{d.name}" in derivations/registry.py ({d.description})'
 
 
 # ---------------------------------------------------------------- per method
@@ -113,11 +93,11 @@ def _matrix_program(d, M, which: str, inputs: tuple, gens: tuple, symbols: dict)
 def _resonance_args(d):
     """``(b, a)`` of eqs. (30)-(31) from the analysis (issue 3), or ``(None, why)``."""
     try:
-        from .. import frequency
+        from postint.symbolic.analysis import frequency
 
         fn = frequency.resonance_eps_args
     except (ImportError, AttributeError):
-        return None, "not generated: postint.frequency.resonance_eps_args is not available"
+        return None, "not generated: postint.symbolic.analysis.frequency.resonance_eps_args is not available"
     try:
         b, a = fn(d)
     except (NotImplementedError, ValueError) as exc:
@@ -171,19 +151,19 @@ def method_files(d, record: dict) -> dict[str, str]:
     """``postint_kernels/<name>.py`` and ``<name>.c`` for one derived method.
 
     Emitted from the exact ``d.A``, ``d.B`` and ``d.samples`` (and eqs. 30-31's
-    arguments from :func:`postint.frequency.resonance_eps_args`), not from the
+    arguments from :func:`postint.symbolic.analysis.frequency.resonance_eps_args`), not from the
     record's strings; ``record`` is accepted for the pipeline's call and unused.
     Raises :class:`CodegenError` before anything is written if an entry has no
     overflow-free form or the emitted program does not reproduce it exactly.
     """
-    params = tuple(p.name for p in d.scheme.params)
-    gens = (S.xi, *d.scheme.params)
+    params = tuple(p.name for p in d.params)
+    gens = (S.xi, *d.params)
     inputs = ("Omega", "dt", "xi", *params)
-    symbols = {"Omega": S.Omega, "dt": S.dt, "xi": S.xi, **{p.name: p for p in d.scheme.params}}
+    symbols = {"Omega": S.Omega, "dt": S.dt, "xi": S.xi, **{p.name: p for p in d.params}}
     progA = _matrix_program(d, d.A, "A", inputs, gens, symbols)
     progB = _matrix_program(d, d.B, "B", inputs, gens, symbols)
     r_inputs = ("Omega", *params)
-    progR, why = _resonance_program(d, r_inputs, tuple(d.scheme.params), symbols)
+    progR, why = _resonance_program(d, r_inputs, tuple(d.params), symbols)
     return {
         f"{PACKAGE}/{d.name}.py": _python_module(d, progA, progB, progR, why),
         f"{PACKAGE}/{d.name}.c": _c_module(d, progA, progB),
@@ -211,7 +191,7 @@ def _c_integrate(d, progA) -> str:
     name = d.name
     _, q, p = _samples(d)
     S = len(d.samples)
-    params = tuple(pn.name for pn in d.scheme.params)
+    params = tuple(pn.name for pn in d.params)
     inputs = tuple(progA.inputs)
     nx = len(inputs)
     pdecl = "".join(f", double {pn}" for pn in params)
@@ -396,24 +376,13 @@ _RESONANCE = '''def resonance_eps(Omega{kw_pos}):
 '''
 
 
-def _erratum_note(d) -> str:
-    if "beta" in d.scheme.expected or d.name == "newmark":
-        ids = ", ".join(e.id for e in by_item("eq12"))
-        if ids:
-            return (
-                "\nThe printed eq. (12) has a sign error in A[1,1] (erratum " + ids + " in\n"
-                "``postint.errata``); these kernels follow the derivation.\n"
-            )
-    return ""
-
-
 def _python_module(d, progA, progB, progR, why: str) -> str:
     name = d.name
-    params = tuple(p.name for p in d.scheme.params)
-    eqs = PAPER.get(name, _GENERIC)
+    params = tuple(p.name for p in d.params)
+    eqs = {**_GENERIC, **d.equations}
     samples, q, p = _samples(d)
     nS = len(samples)
-    defaults = {pn: _float_literal(PARAM_DEFAULTS[pn]) for pn in params}
+    defaults = {p.name: _float_literal(p.default) for p in d.parameters}
     kw = "".join(f", {pn}={defaults[pn]}" for pn in params)
     kw_pos = (", *" + kw) if params else ""
     pcall = "".join(f"{pn}, " for pn in params)
@@ -433,11 +402,11 @@ def _python_module(d, progA, progB, progR, why: str) -> str:
     out = [banner(_origin(d))]
     out.append(
         _MODULE_DOC.format(
-            title=d.scheme.description[:1].upper() + d.scheme.description[1:],
+            title=d.description[:1].upper() + d.description[1:],
             eqA=eqs["A"],
             eqB=eqs["B"],
             eqS=eqs["samples"],
-            erratum=_erratum_note(d),
+            erratum=d.note,
         )
     )
     out.append("from __future__ import annotations\n\nfrom . import _api, _dd\n")

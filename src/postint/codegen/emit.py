@@ -7,7 +7,7 @@ fallback and the C accelerator therefore round identically.
 
 from __future__ import annotations
 
-from .program import DD, Node, Program
+from postint.codegen.program import DD, Node, Program
 
 
 def _literal(n: int) -> str:

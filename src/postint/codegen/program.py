@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from .forms import CodegenError, Form
+from postint.codegen.forms import CodegenError, Form
 
 D, DD = "d", "dd"  # a node is a double or a double-word
 

@@ -7,6 +7,6 @@ runs the scenes of :mod:`postint.report.scenes` and writes ``generated/report/``
 ``postint_kernels``. See :mod:`postint.report.scene` for the scene API.
 """
 
-from .scene import Context, Result, Scene
+from postint.report.scene import Context, Result, Scene
 
 __all__ = ["Context", "Result", "Scene"]

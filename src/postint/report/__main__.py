@@ -8,8 +8,8 @@ from pathlib import Path
 
 
 def main(argv=None) -> int:
-    from . import runner
-    from .scenes import all_scenes
+    from postint.report import runner
+    from postint.report.scenes import all_scenes
 
     ap = argparse.ArgumentParser(prog="python -m postint.report", description="Run the report's scenes and write generated/report/.")
     ap.add_argument("--scene", action="append", default=[], help="run only this scene (repeatable; comma-separated allowed)")

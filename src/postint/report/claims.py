@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from typing import Any
 
-from .scene import STATUSES
+from postint.report.scene import STATUSES
 
 #: ids claims.json must cover (CONTRACT.md and issue 5): the equations the
 #: toolkit checks, the tables and the figures. The text's claims come on top.
@@ -98,6 +98,6 @@ def missing(claims: list[dict]) -> list[str]:
 
 
 def claims_json(claims: list[dict]) -> str:
-    from .store import dumps
+    from postint.report.store import dumps
 
     return dumps(claims)

@@ -6,8 +6,8 @@ scene order; the same stored results give the same bytes.
 
 from __future__ import annotations
 
-from .claims import missing
-from .markdown import cell, inline, table
+from postint.report.claims import missing
+from postint.report.markdown import cell, inline, table
 
 TITLE = 'Reproduction of "Spurious resonances in numerical time integration methods for linear dynamics"'
 
@@ -22,7 +22,7 @@ def report_md(scenes: list, stored: dict, claims: list[dict], errata: list, prob
     scenes : every known Scene, in report order.
     stored : scene name -> stored result (scenes never run are absent).
     claims : the collected claims (:func:`postint.report.claims.collect`).
-    errata : ``postint.errata.ERRATA`` entries.
+    errata : ``postint.reference.errata.ERRATA`` entries.
     problems : messages to show at the top (failed scenes, duplicate ids).
     """
     counts = {s: sum(c["status"] == s for c in claims) for s in _BADGE}

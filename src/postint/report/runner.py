@@ -18,9 +18,9 @@ import time
 import traceback
 from pathlib import Path
 
-from . import claims as claims_mod
-from . import document, store
-from .scene import GENERATED, Context, Result, Scene, inputs_hash, scene_source
+from postint.report import claims as claims_mod
+from postint.report import document, store
+from postint.report.scene import GENERATED, Context, Result, Scene, inputs_hash, scene_source
 
 OUT_DIR = GENERATED / "report"
 RESERVED = ("REPORT.md", "claims.json")
@@ -67,7 +67,7 @@ def _stored_ok(stored: dict | None, key: str, out_dir: Path) -> bool:
 
 def run_scene(scene: Scene, out_dir: Path, derived_dir: Path, *, force: bool, log) -> str:
     """Run one scene if its inputs changed; return ``"skipped"`` or ``"ran"`` (raises on failure)."""
-    from . import plots
+    from postint.report import plots
 
     key = inputs_hash(scene, derived_dir)
     old = store.load(out_dir, scene.name)
@@ -128,7 +128,7 @@ def run_scene(scene: Scene, out_dir: Path, derived_dir: Path, *, force: bool, lo
 
 def write_report(scenes: list[Scene], out_dir: Path, problems: list[str]) -> list[str]:
     """(Re)write REPORT.md and claims.json from the stored results; return the problems found."""
-    from postint.errata import ERRATA
+    from postint.reference.errata import ERRATA
 
     problems = list(problems)
     stored = {}
@@ -169,7 +169,7 @@ def run(
     0: all selected scenes are up to date; 1: a scene failed (its previous
     result is kept) or the claims have a problem; 2: an unknown scene name.
     """
-    from .scenes import all_scenes
+    from postint.report.scenes import all_scenes
 
     log = log if log is not None else sys.stdout
     scenes = sorted(scenes if scenes is not None else all_scenes(), key=lambda s: (s.order, s.name))

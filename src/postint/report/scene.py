@@ -43,7 +43,7 @@ GENERATED = ROOT / "generated"
 #: what a scene computes and stores, or how its figures are drawn); the runner
 #: and the REPORT.md writer (``document``) are not: they only assemble stored results.
 FRAMEWORK_MODULES = (
-    "postint.exact",
+    "postint.numeric.exact",
     "postint.report.claims",
     "postint.report.markdown",
     "postint.report.plots",

@@ -12,7 +12,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from ..files import write_bytes, write_text  # noqa: F401 - re-exported for the runner
+from postint.files import write_bytes, write_text  # noqa: F401 - re-exported for the runner
 
 STORE = ".scenes"
 

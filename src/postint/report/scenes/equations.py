@@ -2,8 +2,8 @@
 
 Symbolic items (eqs. 12-14, 22-24, 28-34, Tables 1-2) compare the derived
 record (``generated/derived/<m>.json``, parsed with SymPy) with what the paper
-prints (``postint.paper``): equal -> reproduced; different and listed in
-``postint.errata`` -> erratum (its evidence quoted); different otherwise ->
+prints (``postint.reference.paper``): equal -> reproduced; different and listed in
+``postint.reference.errata`` -> erratum (its evidence quoted); different otherwise ->
 not reproduced, both shown. Numeric items (eqs. 10-11, 25-27) check the
 kernels against independent numpy computations of the same equations. Both
 scenes declare ``needs_sympy``; SymPy is imported inside ``run`` only.
@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..claims import claim
-from ..markdown import table
-from ..scene import Result, Scene
+from postint.report.claims import claim
+from postint.report.markdown import table
+from postint.report.scene import Result, Scene
 
-SOURCES = ("postint.paper", "postint.errata", "postint.symbols")
+SOURCES = ("postint.reference.paper", "postint.reference.errata", "postint.symbolic.symbols")
 
 
 # ------------------------------------------------------------------ helpers
@@ -26,7 +26,9 @@ SOURCES = ("postint.paper", "postint.errata", "postint.symbols")
 def _sp():
     import sympy as sp
 
-    from postint import paper, symbols
+    from postint.reference import paper
+
+    from postint.symbolic import symbols
 
     return sp, paper, symbols
 
@@ -38,7 +40,7 @@ def _is_zero(expr) -> bool:
 
 
 def _errata_for(item: str):
-    from postint.errata import by_item
+    from postint.reference.errata import by_item
 
     return by_item(item)
 
@@ -279,7 +281,7 @@ def run_equations(ctx):
 
     # section 4's LTE definition, tau = y(t_{n+1}) - A y(t_n) + L_n as printed: the sign of L_n, measured on
     # the kernels with the exact particular solution (eq. 9, from rest, f = exp(i nu t), omega = 1, nu = 0.7)
-    from postint.exact import exp_response
+    from postint.numeric.exact import exp_response
 
     dts = np.array([0.1, 0.05, 0.025])
     slopes = {}
@@ -294,7 +296,7 @@ def run_equations(ctx):
                 taus.append(np.abs(np.array([u, v]) + sign * L))  # y(0) = 0: A y(t_n) drops out
             taus = np.array(taus)
             slopes[f"{m} {lab}"] = [float(np.log2(taus[-2, q] / taus[-1, q])) for q in (0, 1)]
-    from postint.errata import by_item
+    from postint.reference.errata import by_item
 
     errs = by_item("lte_definition")
     minus_ok = all(abs(slopes[f"{m} -L_n"][q] - (5 if m == "pi3" else 3)) < 0.05 for m in ("pi3", "trapezoidal")
@@ -385,7 +387,7 @@ def run_equations(ctx):
                               f"{_expr_txt(got)} + o(Ω^{ser['order']})", f"{_expr_txt(pexpr)} + o(Ω^{porder})",
                               f"Derived: {_expr_txt(got)} + o(Ω^{ser['order']}). " + num_txt))
 
-    # eqs. (9) and (34): the exact solutions satisfy eq. (4) with u0 = v0 = 0; postint.exact equals eq. (34)
+    # eqs. (9) and (34): the exact solutions satisfy eq. (4) with u0 = v0 = 0; postint.numeric.exact equals eq. (34)
     ctx.progress(4, 6, "eqs. 9, 34")
     t = paper.t
     for cid, u, f, name in (("eq9", paper.EQ9_UP, sp.exp(sp.I * S.nu * t), "eq. (9), f = exp(iνt)"),
@@ -396,14 +398,14 @@ def run_equations(ctx):
         ok = res == 0 and ic == [0, 0]
         extra = ""
         if cid == "eq34":
-            from postint.exact import sine_response
+            from postint.numeric.exact import sine_response
 
             fn = sp.lambdify((S.omega, S.nu, t), u, "numpy")
             tt = np.linspace(0.0, 60.0, 601)
             dmax = max(float(np.max(np.abs(sine_response(1.0 / e, 1.0, tt)[0] - fn(1.0 / e, 1.0, tt))))
                        for e in (0.5, 0.9, 0.99))
             ok = ok and dmax < 1e-11
-            extra = (f" postint.exact.sine_response equals the printed formula to {dmax:.1e} at ε = 0.5, 0.9, 0.99 "
+            extra = (f" postint.numeric.exact.sine_response equals the printed formula to {dmax:.1e} at ε = 0.5, 0.9, 0.99 "
                      "(t in [0, 60] s) and, at ε = 1, uses its limit (sin ωt - ωt cos ωt)/(2ω²) (scene eps1).")
         claims.append(compare(cid, f"{name}: u'' + ω² u - f simplifies to {res}, u(0), u'(0) = {ic}", ok,
                               str(res), "0", extra, equal_txt="the printed solution solves eq. (4) from rest."))

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..claims import claim
-from ..scene import Result, Scene
+from postint.report.claims import claim
+from postint.report.scene import Result, Scene
 
 METHODS = ("pi3", "trapezoidal")
 
@@ -115,7 +115,7 @@ def _plot_grid(lo, hi, n, peaks):
 
 
 def _draw(ax, ctx, curves, lo, hi, ylim, log):
-    from .. import plots
+    from postint.report import plots
 
     peaks = [c["peak"] for c in curves.values()]
     e = _plot_grid(lo, hi, 4001, peaks)
@@ -138,7 +138,7 @@ def _draw(ax, ctx, curves, lo, hi, ylim, log):
 
 
 def _result(ctx, which):
-    from .. import plots
+    from postint.report import plots
 
     p = ctx.params
     Omega, curves = _curves(ctx)
@@ -188,7 +188,7 @@ def _result(ctx, which):
             claims.append(claim("transfer_numerator", True, "Section 4.2: the numerator of |H_u|/|H_u*| vanishes "
                                 "only at ε = 1. " + measured, {"zeros": data.get("ratio_zeros")}))
         else:
-            from postint.errata import by_item
+            from postint.reference.errata import by_item
 
             errs = by_item("transfer_numerator")
             ev = " ".join(f"[{e.id}] correct: {e.correct}. {e.evidence}" for e in errs)
@@ -263,7 +263,7 @@ SCENES = [
         outputs=("peak_eps", "ratio_zeros"),
         run=run_fig1,
         order=10,
-        sources=("postint.errata",),
+        sources=("postint.reference.errata",),
     ),
     Scene(
         name="fig2",
@@ -292,7 +292,7 @@ def _fraction(text):
 
 
 def run_resonance_shift(ctx):
-    from .. import plots
+    from postint.report import plots
 
     p = ctx.params
     Om = np.geomspace(p["Omega_range"][0], p["Omega_range"][1], p["n"])

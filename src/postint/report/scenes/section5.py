@@ -5,7 +5,7 @@ Figures 3-6 (displacement errors of the trapezoidal rule and PI3 at eps = 0.5,
 that the paper omits, the table of maximum errors and the claims of section 5,
 and the observed orders of convergence. Errors are exact minus numerical
 (section 5); the exact solution is eq. (34), at eps = 1 its limit
-(:func:`postint.exact.sine_response`). Forces are per unit mass: f in m/s**2,
+(:func:`postint.numeric.exact.sine_response`). Forces are per unit mass: f in m/s**2,
 u in m, v in m/s.
 """
 
@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..claims import claim
-from ..markdown import table
-from ..scene import Result, Scene
+from postint.report.claims import claim
+from postint.report.markdown import table
+from postint.report.scene import Result, Scene
 
 BOTH = ("trapezoidal", "pi3")
 SECTION5 = {"nu": 1.0, "steps_per_period": 20, "periods": 20}
@@ -38,7 +38,7 @@ def simulate(ctx, method: str, eps: float, steps_per_period: int | None = None) 
     T = 2 * np.pi / omega
     dt = T / spp
     n = spp * periods
-    from postint.exact import sine_response
+    from postint.numeric.exact import sine_response
 
     t, u, v = ctx.kernel(method).integrate(omega, dt, n, lambda s: np.sin(nu * s))
     t, u, v = np.asarray(t), np.asarray(u), np.asarray(v)
@@ -90,7 +90,7 @@ def _fmt(x: float) -> str:
 
 
 def _history_figure(ctx, method, runs, eps_list, fignum, quantity="u"):
-    from .. import plots
+    from postint.report import plots
 
     fig, axes = plots.figure(len(eps_list), 1, figsize=(7.0, 2.3 * len(eps_list) + 0.6))
     axes = np.atleast_1d(axes)
@@ -175,7 +175,7 @@ def _single_method_figure(ctx, method, fignum):
 
 
 def _comparison(ctx, quantity, fignum):
-    from .. import plots
+    from postint.report import plots
 
     e = ctx.params["eps_compare"]
     runs = _runs(ctx, BOTH, [e])
@@ -233,7 +233,7 @@ def run_fig6(ctx):
 
 
 def run_eps1(ctx):
-    from .. import plots
+    from postint.report import plots
 
     runs = _runs(ctx, BOTH, [1.0])
     r0 = runs[(BOTH[0], 1.0)]
@@ -376,7 +376,7 @@ def run_section5(ctx):
 
 
 def run_convergence(ctx):
-    from .. import plots
+    from postint.report import plots
 
     p = ctx.params
     e = p["eps_compare"]

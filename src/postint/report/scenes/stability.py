@@ -2,15 +2,15 @@
 
 Spectral radii are the eigenvalues of the kernels' ``amplification`` (numpy),
 over Omega in [1e-6, 1e6]; the printed eq. (12) is evaluated beside them to
-show its erratum (A[2,2], see ``postint.errata``).
+show its erratum (A[2,2], see ``postint.reference.errata``).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..claims import claim
-from ..scene import Result, Scene
+from postint.report.claims import claim
+from postint.report.scene import Result, Scene
 
 
 def rho(A) -> np.ndarray:
@@ -30,7 +30,7 @@ def eq12_printed(Omega, beta, gamma, dt=1.0):
 
 
 def run_stability(ctx):
-    from .. import plots
+    from postint.report import plots
 
     p = ctx.params
     Om = np.geomspace(p["Omega_range"][0], p["Omega_range"][1], p["n"])

@@ -1,6 +1,6 @@
 """Stiff, extreme and long: the robustness cases of issue 7 as one table.
 
-Every case is a function of :mod:`postint.robustness` that measures numbers
+Every case is a function of :mod:`postint.numeric.robustness` that measures numbers
 and judges them by a stated criterion; this scene runs them at full size
 (1e6-step free vibration over Omega = 1e-5 ... 1e5, 1e7-step growth from
 ``det A != 1``, resonance at eps = 1 and 1 +- 1e-6, damping ratios 0 ... 5,
@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import math
 
-from ..claims import claim
-from ..markdown import table
-from ..scene import Result, Scene
+from postint.report.claims import claim
+from postint.report.markdown import table
+from postint.report.scene import Result, Scene
 
 METHODS = ("linear_acceleration", "newmark", "pi3", "trapezoidal")
 #: the Newmark member shown: dissipative (gamma > 1/2, beta = (gamma + 1/2)**2/4),
@@ -77,7 +77,7 @@ def _params(method: str, p: dict) -> dict:
 
 
 def run(ctx) -> Result:
-    from postint import robustness as R
+    from postint.numeric import robustness as R
 
     p = ctx.params
     kernels = {m: ctx.kernel(m) for m in METHODS}
@@ -194,7 +194,7 @@ def run(ctx) -> Result:
     tables["Cases: pass or fail, with the measured numbers"] = (
         f"{n_pass} of {len(results)} cases pass. Sizes: free vibration {p['free']['n_steps']:.0e} steps per Omega, "
         f"det growth {p['det']['n_steps']:.0e} steps; every reference is independent of the kernels "
-        "(40-digit matrix exponential, mpmath eigenvalues, `postint.exact` checked against 50-digit eq. (34), "
+        "(40-digit matrix exponential, mpmath eigenvalues, `postint.numeric.exact` checked against 50-digit eq. (34), "
         "exact rational det of the matrices the kernels apply).\n\n"
         + table(["case", "method", "measured", "criterion", "verdict"], rows)
     )
@@ -262,7 +262,7 @@ def _damping_table(damp: list) -> str:
                     ", ".join(_g(o, 3) for o in r["orders_v"]),
                     _g(r["nominal_order"]), _g(r["stable"]), _g(r["first_unstable_Omega"])])
     note = ("omega = 1, f = sin(0.7 t), u0 = 1, v0 = 0.5 over two periods; error = max |u - u_exact| / max |u_exact| "
-            "(exact: `postint.exact`, damped). Stability: Jury conditions on A over Omega in [1e-4, 1e4].\n\n")
+            "(exact: `postint.numeric.exact`, damped). Stability: Jury conditions on A over Omega in [1e-4, 1e4].\n\n")
     return note + table(["method", "xi", "steps per period", "errors (u)", "observed orders (u)",
                          "observed orders (v)", "nominal", "stable", "first unstable Omega"], out)
 
@@ -291,6 +291,6 @@ SCENES = [
         outputs=("cases", "mdof", "free", "det", "resonance", "damping", "scale"),
         run=run,
         order=900,
-        sources=("postint.robustness", "postint.mdof"),
+        sources=("postint.numeric.robustness", "postint.numeric.mdof"),
     )
 ]

@@ -15,12 +15,12 @@ from __future__ import annotations
 
 import math
 
-from postint import workprecision as wp
-from postint.workprecision import plots as wplots
-from postint.workprecision import study as st
+from postint.numeric import workprecision as wp
+from postint.numeric.workprecision import plots as wplots
+from postint.numeric.workprecision import study as st
 
-from ..claims import claim
-from ..scene import Result, Scene
+from postint.report.claims import claim
+from postint.report.scene import Result, Scene
 
 #: the report's study: 13 dt per problem (5 ... 20480 steps per period), 10 tolerances
 STUDY = st.Study(
@@ -110,6 +110,6 @@ SCENES = [
         outputs=("points", "fits", "targets", "goal", "cost"),
         run=run,
         order=70,
-        sources=wp.MODULES + ("postint.mdof",),
+        sources=wp.MODULES + ("postint.numeric.mdof",),
     ),
 ]

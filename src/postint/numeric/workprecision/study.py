@@ -10,10 +10,10 @@ import math
 from dataclasses import dataclass, field
 from typing import Callable
 
-from . import tables
-from .methods import METHODS
-from .problems import Problem, from_spec
-from .sweep import (BASELINE, TARGETS, MethodFit, Point, SweepSpec, cost_per_step, csv_text, fits, goal_comparison,
+from postint.numeric.workprecision import tables
+from postint.numeric.workprecision.methods import METHODS
+from postint.numeric.workprecision.problems import Problem, from_spec
+from postint.numeric.workprecision.sweep import (BASELINE, TARGETS, MethodFit, Point, SweepSpec, cost_per_step, csv_text, fits, goal_comparison,
                     run_sweep, target_table)
 
 
@@ -24,7 +24,7 @@ class Study:
     Attributes
     ----------
     problems : problem specs (``Problem.spec``).
-    methods : method names (:data:`postint.workprecision.methods.METHODS`).
+    methods : method names (:data:`postint.numeric.workprecision.methods.METHODS`).
     sweep : the sweep settings.
     targets : target errors of the fastest-method table.
     goal : ``{"problem": spec, "target", "fast", "reference", "ratio"}``: the

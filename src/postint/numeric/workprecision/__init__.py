@@ -6,7 +6,7 @@ acceleration, dissipative Newmark, Fox-Goodwin, PI3) and for the solvers
 users would pick instead (``scipy.integrate.solve_ivp`` with DOP853, RK45,
 Radau), on section 5's oscillator, a damped case and a shear building.
 
-- :mod:`.problems`: the problems and their exact solutions (:mod:`postint.exact`).
+- :mod:`.problems`: the problems and their exact solutions (:mod:`postint.numeric.exact`).
 - :mod:`.methods`: the methods and how one run of each is prepared.
 - :mod:`.measures`: error norms, wall time, observed order, round-off floor.
 - :mod:`.sweep`: dt and tolerance sweeps, the target-error table, the goal comparison, CSV.
@@ -19,10 +19,10 @@ report scene ``work_precision``. Run flow only: it imports the generated
 kernels, scipy and matplotlib, never SymPy.
 """
 
-from .measures import Floor, OrderFit, Timing, error_norms, observed_order, roundoff_floor, time_call
-from .methods import IVP_METHODS, KERNEL_METHODS, METHODS, Method, kernel_modules
-from .problems import Problem, section5, shear_building, standard_problems
-from .sweep import (BASELINE, TARGETS, MethodFit, Point, SweepSpec, cost_per_step, csv_text, fits, goal_comparison,
+from postint.numeric.workprecision.measures import Floor, OrderFit, Timing, error_norms, observed_order, roundoff_floor, time_call
+from postint.numeric.workprecision.methods import IVP_METHODS, KERNEL_METHODS, METHODS, Method, kernel_modules
+from postint.numeric.workprecision.problems import Problem, section5, shear_building, standard_problems
+from postint.numeric.workprecision.sweep import (BASELINE, TARGETS, MethodFit, Point, SweepSpec, cost_per_step, csv_text, fits, goal_comparison,
                     run_sweep, target_table, time_to_target)
 
 #: the modules of this package (a scene's ``sources``: their code is part of its inputs)

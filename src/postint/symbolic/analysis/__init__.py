@@ -2,9 +2,9 @@
 
 ``analyse(d)`` returns the keys of ``generated/derived/<method>.json`` beyond
 ``A``, ``B`` and ``samples`` (CONTRACT.md), computed exactly by
-:mod:`postint.accuracy` (section 4, Tables 1-2) and :mod:`postint.frequency`
+:mod:`postint.symbolic.analysis.accuracy` (section 4, Tables 1-2) and :mod:`postint.symbolic.analysis.frequency`
 (eqs. 25-33); ``tex(d, results)`` their LaTeX. Every expression is written
-with :func:`postint.records.expr_text` (``sympy.sstr``), deterministic.
+with :func:`postint.symbolic.records.expr_text` (``sympy.sstr``), deterministic.
 
 Contract keys: ``unconditionally_stable``, ``lte_homogeneous``,
 ``lte_particular``, ``adr``, ``rpe``, ``resonance_polynomial``,
@@ -42,16 +42,18 @@ Extra keys:
 ``transfer``
     ``{"H_u": ..., "H_v": ..., "ratio": ...}`` of eq. (27) and ``H_u/H_u*``
     (eq. 25), undamped, in ``Omega``, ``eps``, ``dt`` (``eps = nu/omega``,
-    which ``postint.symbols.parse`` reads).
+    which ``postint.symbolic.symbols.parse`` reads).
 """
 
 from __future__ import annotations
 
 import sympy as sp
 
-from . import accuracy, frequency
-from . import symbols as S
-from .records import expr_text
+from postint.symbolic.analysis import accuracy
+
+from postint.symbolic.analysis import frequency
+from postint.symbolic import symbols as S
+from postint.symbolic.records import expr_text
 
 #: the keys CONTRACT.md fixes, in the order they are documented
 CONTRACT_KEYS = (
@@ -83,7 +85,7 @@ def analyse(d) -> dict:
 
     Parameters
     ----------
-    d : postint.schemes.DerivedScheme
+    d : postint.symbolic.methods.postintegration.DerivedMethod
 
     Returns
     -------
@@ -127,7 +129,7 @@ def analyse(d) -> dict:
             "ratio": expr_text(frequency.transfer_ratio(d)),
         },
     }
-    if d.scheme.params:
+    if d.params:
         out["order_conditions"] = [
             {"order": int(kk), "solutions": [{p.name: expr_text(v) for p, v in sol.items()} for sol in sols]}
             for kk, sols in accuracy.order_conditions(d)

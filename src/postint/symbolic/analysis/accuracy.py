@@ -23,11 +23,11 @@ from __future__ import annotations
 
 import sympy as sp
 
-from . import frequency
-from . import symbols as S
-from .frequency import per_derivation
-from .schemes import DerivedScheme
-from .taylor import Taylor, coefficient_field, trig_series
+from postint.symbolic.analysis import frequency
+from postint.symbolic import symbols as S
+from postint.symbolic.analysis.frequency import per_derivation
+from postint.symbolic.methods.derived import DerivedMethod
+from postint.symbolic.taylor import Taylor, coefficient_field, trig_series
 
 Omega, dt, omega, nu, xi = S.Omega, S.dt, S.omega, S.nu, S.xi
 u0, v0 = S.u0, S.v0
@@ -78,9 +78,9 @@ def particular_solution(t: sp.Symbol) -> tuple:
 
 
 @per_derivation
-def _lte_homogeneous_series(d: DerivedScheme, prec: int) -> list:
+def _lte_homogeneous_series(d: DerivedMethod, prec: int) -> list:
     """``[tau_u, tau_v]`` of the homogeneous solution (eq. 8), ``L_n = 0``, to ``O(dt**prec)``."""
-    K = coefficient_field(omega, u0, v0, *d.scheme.params)
+    K = coefficient_field(omega, u0, v0, *d.params)
     A = _matrix_series(d.A.subs(xi, 0), prec, K)
     y = [trig_series(c, dt, prec, K) for c in homogeneous_solution(dt)]
     one = y[0].const(1)
@@ -89,7 +89,7 @@ def _lte_homogeneous_series(d: DerivedScheme, prec: int) -> list:
 
 
 @per_derivation
-def _lte_particular_series(d: DerivedScheme, prec: int, load_sign: int = -1) -> list:
+def _lte_particular_series(d: DerivedMethod, prec: int, load_sign: int = -1) -> list:
     """``[tau_u, tau_v]`` of the particular solution (eq. 9), ``y_p(0) = 0``, to ``O(dt**prec)``.
 
     ``tau = y_p(dt) - A y_p(0) + load_sign * B r`` with ``r_j = exp(I nu s_j dt)``
@@ -97,7 +97,7 @@ def _lte_particular_series(d: DerivedScheme, prec: int, load_sign: int = -1) -> 
     eq. (10); ``+1`` is the one printed in section 4 (kept for the erratum).
     Coefficients in ``kappa = I nu`` (see :data:`kappa`).
     """
-    K = coefficient_field(omega, kappa, *d.scheme.params)
+    K = coefficient_field(omega, kappa, *d.params)
     to_kappa = {nu: -sp.I * kappa}
     B = _matrix_series(d.B.subs(xi, 0), prec, K)
     y = [trig_series(c, dt, prec, K, to_kappa) for c in particular_solution(dt)]
@@ -110,7 +110,7 @@ def _from_kappa(c: sp.Expr) -> sp.Expr:
     return sp.factor(sp.expand(sp.sympify(c).subs(kappa, sp.I * nu)))
 
 
-def _lte_leading(series_of, d: DerivedScheme) -> dict:
+def _lte_leading(series_of, d: DerivedMethod) -> dict:
     for prec in (4, 7, MAX_POWER + 1):
         tau = series_of(d, prec)
         lead = [(_from_kappa(c), p) for c, p in (t.leading() for t in tau)]
@@ -119,7 +119,7 @@ def _lte_leading(series_of, d: DerivedScheme) -> dict:
     raise ValueError(f"{d.name}: local truncation error vanishes to O(dt**{MAX_POWER})")
 
 
-def lte_homogeneous(d: DerivedScheme) -> dict:
+def lte_homogeneous(d: DerivedMethod) -> dict:
     """Leading terms of the local truncation error of the homogeneous solution (Table 1).
 
     Returns
@@ -133,7 +133,7 @@ def lte_homogeneous(d: DerivedScheme) -> dict:
     return _lte_leading(_lte_homogeneous_series, d)
 
 
-def lte_particular(d: DerivedScheme) -> dict:
+def lte_particular(d: DerivedMethod) -> dict:
     """Leading terms of the local truncation error of the particular solution (Table 2).
 
     The particular solution is eq. (9) (``f = exp(I nu t)``, ``y_p(0) = 0``),
@@ -143,7 +143,7 @@ def lte_particular(d: DerivedScheme) -> dict:
     return _lte_leading(_lte_particular_series, d)
 
 
-def order_of_accuracy(d: DerivedScheme) -> int:
+def order_of_accuracy(d: DerivedMethod) -> int:
     """``k`` with ``tau = O(dt**(k+1))`` for both parts and both components (generic parameters)."""
     powers = [p for part in (lte_homogeneous(d), lte_particular(d)) for _, p in part.values()]
     return min(powers) - 1
@@ -163,7 +163,7 @@ def _monomial_equations(coeff: sp.Expr, params: tuple) -> list:
 
 
 @per_derivation
-def order_conditions(d: DerivedScheme, max_order: int = 6) -> list:
+def order_conditions(d: DerivedMethod, max_order: int = 6) -> list:
     """Parameter values for each order of accuracy, from the LTE (the Newmark family).
 
     Order ``k`` needs every LTE coefficient of ``dt**j``, ``j <= k``, to vanish
@@ -176,7 +176,7 @@ def order_conditions(d: DerivedScheme, max_order: int = 6) -> list:
         condition); the list stops at the first order with no solution.
         Empty for methods without parameters.
     """
-    params = tuple(d.scheme.params)
+    params = tuple(d.params)
     if not params:
         return []
     prec = max_order + 2
@@ -207,7 +207,7 @@ def order_conditions(d: DerivedScheme, max_order: int = 6) -> list:
 # --- algorithmic damping ratio and relative period error ------------------------
 
 
-def _char(d: DerivedScheme, damped: bool):
+def _char(d: DerivedMethod, damped: bool):
     """``(p, q) = (trace(A)/2, det(A))``, so that ``lambda = p +- I sqrt(q - p**2)``."""
     A = d.A if damped else d.A.subs(xi, 0)
     p = sp.cancel(sp.together(A.trace() / 2))
@@ -215,7 +215,7 @@ def _char(d: DerivedScheme, damped: bool):
     return p, q
 
 
-def _phase2_and_log(d: DerivedScheme, prec: int, damped: bool):
+def _phase2_and_log(d: DerivedMethod, prec: int, damped: bool):
     """Series in ``Omega`` of ``phi**2`` (``phi = arg(lambda)``) and ``sigma = log|lambda|``.
 
     ``phi = atan(u)``, ``u = sqrt(q - p**2)/p`` (``p > 0`` for small ``Omega``),
@@ -224,7 +224,7 @@ def _phase2_and_log(d: DerivedScheme, prec: int, damped: bool):
     (``sqrt(1 - xi**2)`` would make every ``cancel`` slow).
     """
     p, q = _char(d, damped)
-    K = coefficient_field(xi, *d.scheme.params)
+    K = coefficient_field(xi, *d.params)
     P, Q = Taylor.of(p, Omega, prec + 3, K), Taylor.of(q, Omega, prec + 3, K)
     u2 = (Q - P * P) / (P * P)  # Omega**2 (1 - xi**2) + ...
     F = u2.compose(lambda k: sp.Rational((-1) ** k, 2 * k + 1))
@@ -233,7 +233,7 @@ def _phase2_and_log(d: DerivedScheme, prec: int, damped: bool):
     return phi2.truncate(prec + 2), sigma.truncate(prec + 1)
 
 
-def _first_term(fn, d: DerivedScheme):
+def _first_term(fn, d: DerivedMethod):
     for prec in (4, 7, MAX_POWER + 1):
         c, p = fn(d, prec).leading()
         if p is not None:
@@ -242,18 +242,18 @@ def _first_term(fn, d: DerivedScheme):
 
 
 @per_derivation
-def _adr_series(d: DerivedScheme, prec: int) -> Taylor:
+def _adr_series(d: DerivedMethod, prec: int) -> Taylor:
     phi2, sigma = _phase2_and_log(d, prec, damped=False)
     return -(sigma / phi2.sqrt())  # undamped: xibar = -log|lambda| / Omegabar, Omegabar = phi
 
 
 @per_derivation
-def _rpe_series(d: DerivedScheme, prec: int) -> Taylor:
+def _rpe_series(d: DerivedMethod, prec: int) -> Taylor:
     phi2, _ = _phase2_and_log(d, prec, damped=False)
     return (Taylor.of(Omega**2, Omega, prec + 2, phi2.K) / phi2).sqrt() - 1
 
 
-def adr(d: DerivedScheme) -> tuple:
+def adr(d: DerivedMethod) -> tuple:
     """Leading term of the algorithmic damping ratio ``xibar`` (undamped, Table 1).
 
     ``xibar = -log|lambda| / Omegabar``. Returns ``(coefficient, power)`` of
@@ -266,13 +266,13 @@ def adr(d: DerivedScheme) -> tuple:
     return _first_term(_adr_series, d)
 
 
-def rpe(d: DerivedScheme) -> tuple:
+def rpe(d: DerivedMethod) -> tuple:
     """Leading term of the relative period error ``Omega/Omegabar - 1`` (undamped, Table 1)."""
     return _first_term(_rpe_series, d)
 
 
 @per_derivation
-def _damped_series(d: DerivedScheme, prec: int) -> tuple:
+def _damped_series(d: DerivedMethod, prec: int) -> tuple:
     phi2, sigma = _phase2_and_log(d, prec, damped=True)
     Obar = (sigma * sigma + phi2).sqrt()  # |log lambda| = Omegabar = Omega + ...
     adr_err = -(sigma / Obar) - xi
@@ -281,7 +281,7 @@ def _damped_series(d: DerivedScheme, prec: int) -> tuple:
     return adr_err, rpe_d
 
 
-def adr_damped(d: DerivedScheme) -> tuple:
+def adr_damped(d: DerivedMethod) -> tuple:
     """Leading term of ``xibar - xi`` for ``0 <= xi < 1`` (the paper stops at ``xi = 0``).
 
     ``lambda = exp(-xibar Omegabar +- I Omegabar sqrt(1 - xibar**2))``,
@@ -290,7 +290,7 @@ def adr_damped(d: DerivedScheme) -> tuple:
     return _first_term(lambda dd, prec: _damped_series(dd, prec)[0], d)
 
 
-def rpe_damped(d: DerivedScheme) -> tuple:
+def rpe_damped(d: DerivedMethod) -> tuple:
     """Leading term of the damped relative period error ``Tbar_d/T_d - 1``, ``0 <= xi < 1``.
 
     ``T_d = 2 pi / (omega sqrt(1 - xi**2))``, ``Tbar_d = 2 pi dt / arg(lambda)``.
@@ -339,7 +339,7 @@ def _nonneg_on_positive_axis(g: sp.Poly, w: sp.Symbol) -> bool:
     return all(g.eval(point) >= 0 for _, point in _interval_points(_positive_roots(g)))
 
 
-def _jury(d: DerivedScheme) -> list:
+def _jury(d: DerivedMethod) -> list:
     """The Schur-Cohn (Jury) polynomials of ``c2 x**2 + c1 x + c0`` (``c2 > 0``).
 
     Both roots in the closed unit disk iff ``c2 - c0 >= 0``, ``c2 + c1 + c0 >= 0``
@@ -385,7 +385,7 @@ def _params_condition(g: sp.Poly, params: tuple, strict: bool) -> tuple:
 
 
 @per_derivation
-def stability(d: DerivedScheme) -> dict:
+def stability(d: DerivedMethod) -> dict:
     """Stability of the undamped scheme for every ``Omega > 0`` (section 4).
 
     Returns
@@ -404,7 +404,7 @@ def stability(d: DerivedScheme) -> dict:
             where the eigenvalues turn real);
         ``spectral_radius_infinity`` : ``rho(A)`` as ``Omega -> oo``.
     """
-    params = tuple(d.scheme.params)
+    params = tuple(d.params)
     jury = _jury(d)
     out: dict = {}
     if params:
@@ -441,7 +441,7 @@ def stability(d: DerivedScheme) -> dict:
     return out
 
 
-def _exact_unconditional(d: DerivedScheme, jury: list) -> tuple:
+def _exact_unconditional(d: DerivedMethod, jury: list) -> tuple:
     """``(rho <= 1 for all Omega > 0, largest Omega up to which rho <= 1)``, no parameters.
 
     Exact: the positive real roots of the Schur-Cohn polynomials (in
@@ -464,7 +464,7 @@ def _exact_unconditional(d: DerivedScheme, jury: list) -> tuple:
     return True, sp.oo
 
 
-def _defective_unit_roots(d: DerivedScheme) -> list:
+def _defective_unit_roots(d: DerivedMethod) -> list:
     """``Omega > 0`` where A has a double eigenvalue ``+-1`` but is not ``+-I`` (linear growth)."""
     P = sp.Poly(frequency.resonance_polynomial(d), S.x)
     bad = []
@@ -480,7 +480,7 @@ def _defective_unit_roots(d: DerivedScheme) -> list:
     return bad
 
 
-def spectral_radius(d: DerivedScheme) -> sp.Expr:
+def spectral_radius(d: DerivedMethod) -> sp.Expr:
     """``rho(A)`` (undamped) in ``Omega``: ``sqrt(det A)`` while the eigenvalues are complex.
 
     Where they are real (the radicand ``R`` of eqs. 30-31 negative),
@@ -490,21 +490,21 @@ def spectral_radius(d: DerivedScheme) -> sp.Expr:
     _, R, _ = frequency._eps_parts(d)
     rho_c = sp.sqrt(sp.factor(q))
     rho_r = sp.Abs(sp.factor(p)) + sp.sqrt(sp.factor(p**2 - q))
-    if not d.scheme.params:
+    if not d.params:
         Rw, w = _w_poly(R, ())
         if _nonneg_on_positive_axis(Rw, w):
             return sp.simplify(rho_c)
     return sp.Piecewise((rho_c, sp.factor(R) >= 0), (rho_r, True))
 
 
-def spectral_radius_infinity(d: DerivedScheme) -> sp.Expr:
+def spectral_radius_infinity(d: DerivedMethod) -> sp.Expr:
     """``lim rho(A)`` as ``Omega -> oo`` (undamped), from the leading coefficients of eqs. (28)-(29)."""
     P = frequency.resonance_polynomial(d)
     coeffs = [sp.expand(c) for c in sp.Poly(P, S.x).all_coeffs()]
     m = max(sp.degree(c, Omega) for c in coeffs)
     lead = [sp.Poly(c, Omega).coeff_monomial(Omega**m) for c in coeffs]
     c2, c1, c0 = lead
-    if not d.scheme.params:
+    if not d.params:
         roots = sp.Poly(c2 * S.x**2 + c1 * S.x + c0, S.x).all_roots() if c2 != 0 else []
         if c2 == 0:
             raise ValueError(f"{d.name}: an eigenvalue of A grows without bound as Omega -> oo")
@@ -515,7 +515,7 @@ def spectral_radius_infinity(d: DerivedScheme) -> sp.Expr:
     return sp.Piecewise((complex_rho, disc <= 0), (real_rho, True))
 
 
-def spectral_radius_sweep(d: DerivedScheme, n: int = 2001, lo: float = 1e-6, hi: float = 1e6, dps: int = 30, values=None):
+def spectral_radius_sweep(d: DerivedMethod, n: int = 2001, lo: float = 1e-6, hi: float = 1e6, dps: int = 30, values=None):
     """``rho(A)`` on a log-spaced grid of ``Omega`` in ``[lo, hi]`` at ``dps`` digits (mpmath).
 
     For methods without a symbolic result (and as independent evidence in the

@@ -3,14 +3,14 @@
 "Spurious resonances in numerical time integration methods for linear
 dynamics" (text in ``shared/seeds``). These are what the paper *prints*,
 typos included; tests compare them with the derivation, and where the two
-disagree the item is in ``postint.errata`` with the evidence of which is right.
+disagree the item is in ``postint.reference.errata`` with the evidence of which is right.
 """
 
 from __future__ import annotations
 
 import sympy as sp
 
-from .symbols import Omega, beta, dt, gamma, nu, omega, u0, v0, x
+from postint.symbolic.symbols import Omega, beta, dt, gamma, nu, omega, u0, v0, x
 
 I = sp.I
 half = sp.Rational(1, 2)

@@ -23,15 +23,15 @@ import functools
 
 import sympy as sp
 
-from . import symbols as S
-from .schemes import DerivedScheme
-from .taylor import Taylor, coefficient_field
+from postint.symbolic import symbols as S
+from postint.symbolic.methods.derived import DerivedMethod
+from postint.symbolic.taylor import Taylor, coefficient_field
 
 Omega, dt, eps, x = S.Omega, S.dt, S.eps, S.x
 
 
 def per_derivation(fn):
-    """Cache ``fn(d, *args)`` per derived scheme object (``DerivedScheme`` is unhashable).
+    """Cache ``fn(d, *args)`` per derived scheme object (``DerivedMethod`` is unhashable).
 
     The cache holds the scheme object itself, so an ``id`` is never reused for
     another derivation while its entry lives.
@@ -55,9 +55,9 @@ def _undamped(m: sp.Matrix) -> sp.Matrix:
     return m.subs(S.xi, 0)
 
 
-def _generators(d: DerivedScheme) -> tuple:
+def _generators(d: DerivedMethod) -> tuple:
     """Polynomial generators, in a fixed order: x, Omega, then the method's parameters."""
-    return (x, Omega) + tuple(d.scheme.params)
+    return (x, Omega) + tuple(d.params)
 
 
 def _primitive(expr: sp.Expr, gens: tuple) -> sp.Poly:
@@ -76,7 +76,7 @@ def _primitive(expr: sp.Expr, gens: tuple) -> sp.Poly:
 
 
 @per_derivation
-def _resonance_poly(d: DerivedScheme) -> sp.Poly:
+def _resonance_poly(d: DerivedMethod) -> sp.Poly:
     A = _undamped(d.A)
     char = sp.cancel(sp.together(x**2 - A.trace() * x + A.det(method="berkowitz")))
     num, _ = sp.fraction(char)
@@ -87,7 +87,7 @@ def _resonance_poly(d: DerivedScheme) -> sp.Poly:
     return _primitive(num, gens)
 
 
-def resonance_polynomial(d: DerivedScheme) -> sp.Expr:
+def resonance_polynomial(d: DerivedMethod) -> sp.Expr:
     """The resonance polynomial of eqs. (28)-(29), in ``x`` and ``Omega``.
 
     ``det(x I - A)`` (undamped) cleared of its denominator: the primitive
@@ -134,7 +134,7 @@ def _square_root(expr: sp.Expr, gens: tuple) -> tuple:
 
 
 @per_derivation
-def _eps_parts(d: DerivedScheme) -> tuple:
+def _eps_parts(d: DerivedMethod) -> tuple:
     """``(s, R, a)`` with ``b = s sqrt(R)``: the arguments of eqs. (30)-(31) in parts."""
     P = _resonance_poly(d)
     gens = _generators(d)
@@ -150,12 +150,12 @@ def _eps_parts(d: DerivedScheme) -> tuple:
 
 
 @per_derivation
-def _eps_args(d: DerivedScheme) -> tuple:
+def _eps_args(d: DerivedMethod) -> tuple:
     s, R, a = _eps_parts(d)
     return sp.expand(s * sp.sqrt(R)), a
 
 
-def resonance_eps_args(d: DerivedScheme) -> tuple:
+def resonance_eps_args(d: DerivedMethod) -> tuple:
     """The arguments ``(b, a)`` of eqs. (30)-(31): ``eps = atan2(b, a)/Omega``.
 
     The root ``x = (a + I b)/c`` (``c > 0``) of the resonance polynomial with
@@ -179,14 +179,14 @@ def resonance_eps_args(d: DerivedScheme) -> tuple:
     return _eps_args(d)
 
 
-def resonance_eps(d: DerivedScheme) -> sp.Expr:
+def resonance_eps(d: DerivedMethod) -> sp.Expr:
     """``eps(Omega) = atan2(b, a)/Omega`` of eqs. (30)-(31), principal value in (-pi, pi]."""
     b, a = _eps_args(d)
     return sp.atan2(b, a) / Omega
 
 
 @per_derivation
-def eps_series(d: DerivedScheme, max_power: int = 16) -> tuple:
+def eps_series(d: DerivedMethod, max_power: int = 16) -> tuple:
     """Taylor series of ``eps(Omega)`` about 0, eqs. (32)-(33).
 
     ``eps = 1 + c Omega**p + o(Omega**(p+1))``: ``eps`` is even in ``Omega``
@@ -198,7 +198,7 @@ def eps_series(d: DerivedScheme, max_power: int = 16) -> tuple:
     (expression, k) : ``1 + c Omega**p`` and ``k = p + 1`` of ``o(Omega**k)``.
     """
     s, R, a = _eps_parts(d)
-    K = coefficient_field(*d.scheme.params)
+    K = coefficient_field(*d.params)
     for n in range(4, max_power + 3, 2):
         # atan(b/a)/Omega; a > 0 near 0 so atan2 is atan there
         b = Taylor.of(s, Omega, n + 1, K) * Taylor.of(R, Omega, n + 1, K).sqrt()
@@ -218,11 +218,11 @@ def eps_series(d: DerivedScheme, max_power: int = 16) -> tuple:
 # --- transfer functions, eqs. (25)-(27) ---------------------------------------
 
 
-def _sample_lcm(d: DerivedScheme) -> int:
+def _sample_lcm(d: DerivedMethod) -> int:
     return int(sp.ilcm(*[sp.Rational(c).q for c in d.samples]))
 
 
-def transfer_functions(d: DerivedScheme) -> tuple:
+def transfer_functions(d: DerivedMethod) -> tuple:
     """``(H_u, H_v)`` of eq. (27), undamped, in ``Omega``, ``eps`` and ``dt``.
 
     ``x = exp(I Omega eps)``, the samples ``r_j = exp(I Omega eps s_j)``
@@ -240,7 +240,7 @@ def transfer_functions(d: DerivedScheme) -> tuple:
 
 
 @per_derivation
-def _transfer_in_z(d: DerivedScheme) -> tuple:
+def _transfer_in_z(d: DerivedMethod) -> tuple:
     L = _sample_lcm(d)
     z = sp.Symbol("z")
     A, B = _undamped(d.A), _undamped(d.B)
@@ -262,7 +262,7 @@ def exact_transfer_functions() -> tuple:
     return Hu, sp.I * eps * Omega / dt * Hu
 
 
-def transfer_ratio(d: DerivedScheme) -> sp.Expr:
+def transfer_ratio(d: DerivedMethod) -> sp.Expr:
     """``H_u / H_u*`` (complex), undamped; its modulus is the ratio of Figs. 1-2.
 
     A function of ``Omega`` and ``eps`` only (``dt`` cancels).
@@ -273,7 +273,7 @@ def transfer_ratio(d: DerivedScheme) -> sp.Expr:
     return ratio.subs(z, sp.exp(sp.I * Omega * eps / L))
 
 
-def transfer_denominator(d: DerivedScheme) -> sp.Expr:
+def transfer_denominator(d: DerivedMethod) -> sp.Expr:
     """The denominator of ``H_u`` as a polynomial in ``x = z**L`` (the route of section 4.2).
 
     A second route to the resonance polynomial: it must equal

@@ -12,7 +12,7 @@ All start from rest (``u0 = v0 = 0``, eqs. 5-6) under a harmonic load
   top storey; tens of modes, solved by modal decomposition (eqs. 1-6); exact
   solution the sum of the modal exact responses.
 
-Exact solutions come from :mod:`postint.exact`.
+Exact solutions come from :mod:`postint.numeric.exact`.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from typing import Callable
 
 import numpy as np
 
-from postint import exact
+from postint.numeric import exact
 
 
 @dataclass(frozen=True, eq=False)
@@ -221,9 +221,9 @@ def shear_building(
     Returns
     -------
     Problem
-        Exact solution the modal sum of :func:`postint.exact.sine_response`.
+        Exact solution the modal sum of :func:`postint.numeric.exact.sine_response`.
     """
-    from postint import mdof
+    from postint.numeric import mdof
 
     n = int(n_storeys)
     if n < 2:

@@ -10,7 +10,7 @@ the next chunk (the same recurrence, eq. 10, without holding 1e7 steps in memory
 References are independent of the kernels: the first-order system's matrix
 exponential in 40-digit mpmath for MDOF models (the load ``F sin(nu t)`` carried
 exactly by two extra states), mpmath eigenvalues for the modes, the exact SDOF
-solutions of :mod:`postint.exact` (checked here against eq. (34) in 50 digits
+solutions of :mod:`postint.numeric.exact` (checked here against eq. (34) in 50 digits
 near resonance), and exact rational / 30-digit propagation of the kernels'
 floating-point amplification matrices.
 
@@ -25,7 +25,9 @@ from fractions import Fraction
 import mpmath as mp
 import numpy as np
 
-from . import exact, mdof
+from postint.numeric import exact
+
+from postint.numeric import mdof
 
 EPS = float(np.finfo(float).eps)
 
@@ -182,7 +184,7 @@ def mdof_small(kern, *, rigid: bool = False, damping: str = "rayleigh", dt: floa
                dps: int = 30, **params) -> dict:
     """MDOF by modal decomposition against the matrix exponential and against single-mode runs.
 
-    Runs :func:`postint.mdof.solve_modal` on :func:`small_model` at ``dt`` and
+    Runs :func:`postint.numeric.mdof.solve_modal` on :func:`small_model` at ``dt`` and
     ``dt/2`` (damping as Rayleigh coefficients, or as the matrix ``C``), compares
     with :func:`first_order_reference`, and with the sum over modes of one
     ``integrate`` call per mode (scalar ``omega``).
@@ -303,7 +305,7 @@ def mdof_decades(kern, *, n_dof: int = 10, decades: float = 12.0, per_period: in
     ``dt`` resolves the softest mode (``per_period`` steps a period); the stiff
     modes have ``Omega`` up to ~1e5. The physical error of the modal solution is
     ``sum_i phi_i e_i(t)``, so it is bounded by ``sum_i |phi_i| |e_i(t)|`` with
-    the single-mode errors ``e_i`` (each run alone against :mod:`postint.exact`);
+    the single-mode errors ``e_i`` (each run alone against :mod:`postint.numeric.exact`);
     the case passes if the error against the independent reference stays within
     that bound (plus the reference's rounding), which fails if the modes, the
     projections or any stiff mode go wrong.
@@ -322,7 +324,7 @@ def mdof_decades(kern, *, n_dof: int = 10, decades: float = 12.0, per_period: in
     t, u, v = mdof.solve_modal(model["M"], model["K"], load=_load(model), dt=dt, n_steps=n, method=kern, **params)
     ur, vr = first_order_reference(model["M"], model["K"], None, model["F"], model["nu"], model["u0"], model["v0"],
                                    dt, n, dps)
-    # per-mode errors against the exact SDOF solution (postint.exact), triangle bound
+    # per-mode errors against the exact SDOF solution (postint.numeric.exact), triangle bound
     Fm = modes.phi.T @ model["F"]
     eu = np.zeros_like(u)
     ev = np.zeros_like(v)
@@ -651,7 +653,7 @@ def det_growth(kern, Omega: float, n_steps: int = 10_000_000, chunk: int = 500_0
 
 def resonance_reference_error(eps: float, omega: float = 1.0, t_f: float | None = None, n: int = 400,
                               dps: int = 50) -> dict:
-    """:func:`postint.exact.sine_response` against eq. (34) (and its limit) in ``dps`` digits.
+    """:func:`postint.numeric.exact.sine_response` against eq. (34) (and its limit) in ``dps`` digits.
 
     At ``eps = nu/omega = 1`` the reference is the secular limit
     ``(sin(omega t) - omega t cos(omega t)) / (2 omega**2)``; near it eq. (34) in
@@ -689,7 +691,7 @@ def resonance(kern, eps_list=(1 - 1e-6, 1.0, 1 + 1e-6), *, per_period: int = 20,
     """Forced response at and next to resonance (``f = sin(nu t)`` from rest, eq. 34).
 
     ``omega = 1``, ``dt = T/per_period`` (the paper's section 5 setting), up to
-    ``n_periods`` periods. The reference is :func:`postint.exact.sine_response`,
+    ``n_periods`` periods. The reference is :func:`postint.numeric.exact.sine_response`,
     whose own accuracy is checked by :func:`resonance_reference_error`.
 
     Returns
@@ -752,8 +754,8 @@ def damping_case(kern, xi: float, *, per_period=(40, 80, 160, 320), n_periods: f
     """Stability and observed order of accuracy at damping ratio ``xi``.
 
     Problem: ``omega = 1``, ``f = sin(0.7 t)``, ``u0 = 1``, ``v0 = 0.5`` up to
-    ``n_periods`` periods; exact: :func:`postint.exact.sine_response` plus
-    :func:`postint.exact.free_response` (damped). ``dt = T / N`` for the ``N`` in
+    ``n_periods`` periods; exact: :func:`postint.numeric.exact.sine_response` plus
+    :func:`postint.numeric.exact.free_response` (damped). ``dt = T / N`` for the ``N`` in
     ``per_period``, scaled up by ``max(1, 2 xi)`` so that the fast overdamped
     root ``omega (xi + sqrt(xi**2 - 1))`` is resolved too. Stability: the Jury
     conditions on ``A(Omega, xi)`` of the kernel over ``Omegas``.

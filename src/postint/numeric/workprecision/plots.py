@@ -14,8 +14,8 @@ import numpy as np
 
 from postint.report import plots
 
-from .methods import IVP, KERNEL, METHODS
-from .sweep import TARGETS, MethodFit, Point
+from postint.numeric.workprecision.methods import IVP, KERNEL, METHODS
+from postint.numeric.workprecision.sweep import TARGETS, MethodFit, Point
 
 #: colour and marker per method: kernels solid with filled markers, solve_ivp dashed with open ones
 STYLE = {
@@ -95,7 +95,7 @@ def work_precision_figure(points: list[Point], titles: dict[str, str] | None = N
 
     Parameters
     ----------
-    points : the measured runs (:func:`postint.workprecision.sweep.run_sweep`).
+    points : the measured runs (:func:`postint.numeric.workprecision.sweep.run_sweep`).
     titles : problem name -> panel title (default: the name).
 
     Returns
@@ -127,7 +127,7 @@ def error_dt_figure(points: list[Point], method_fits: list[MethodFit], titles: d
     Parameters
     ----------
     points : the measured runs.
-    method_fits : :func:`postint.workprecision.sweep.fits` of them; each
+    method_fits : :func:`postint.numeric.workprecision.sweep.fits` of them; each
         fitted line is drawn as a pale band over the range it was fitted on,
         and the fitted orders are listed in the panel's corner.
     titles : problem name -> panel title.

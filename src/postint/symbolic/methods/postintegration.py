@@ -20,9 +20,10 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from . import symbols as S
-from .interpolants import Interpolant, Nodal
-from .quadrature import Rule
+from postint.symbolic import symbols as S
+from postint.symbolic.methods.derived import DerivedMethod, Param
+from postint.symbolic.methods.interpolants import Interpolant, Nodal
+from postint.symbolic.methods.quadrature import Rule
 
 SAMPLED = "sampled"
 INTERPOLATED = "interpolated"
@@ -39,9 +40,12 @@ class Scheme:
     rule_d, rule_v : quadrature rules for the integrals of eqs. (20) and (21).
     forcing : ``"sampled"`` (f at the quadrature nodes) or ``"interpolated"``
         (f linear between its nodal values ``f_n, f_{n+1}``).
-    params : symbols the method keeps free (``beta``, ``gamma`` for newmark).
+    params : the parameters the method keeps free (:class:`Param`: ``beta``,
+        ``gamma`` for newmark).
     expected : exact values the derivation must reproduce, checked before
         anything is written (``{"beta": 1/4, "gamma": 1/2}`` for trapezoidal).
+    equations, note : where the paper prints the results, and a remark for the
+        kernel's docstring (see :class:`DerivedMethod`).
     """
 
     name: str
@@ -52,6 +56,8 @@ class Scheme:
     params: tuple = ()
     expected: dict = field(default_factory=dict)
     description: str = ""
+    equations: dict = field(default_factory=dict)
+    note: str = ""
 
     def __post_init__(self):
         if self.forcing not in (SAMPLED, INTERPOLATED):
@@ -61,8 +67,12 @@ class Scheme:
         """A canonical text of every input of the derivation (used for caching)."""
         return (
             f"{self.name}|{type(self.interpolant).__name__}|{self.rule_d!r}|{self.rule_v!r}|"
-            f"{self.forcing}|{[p.name for p in self.params]}|{sorted((k, str(v)) for k, v in self.expected.items())}"
+            f"{self.forcing}|{[p.name for p in self.params]}|{[(sp.sstr(p.default), sp.sstr(p.low), sp.sstr(p.high), p.low_open, p.high_open) for p in self.params]}|{sorted((k, str(v)) for k, v in self.expected.items())}"
         )
+
+    def derive(self) -> DerivedMethod:
+        """The exact A, B and samples (eqs. 15-21): :func:`derive`."""
+        return derive(self)
 
     def samples(self) -> tuple:
         """Sample fractions of the forcing within a step, exact, sorted (eqs. 14, 24)."""
@@ -76,24 +86,6 @@ class Scheme:
         return tuple(sorted(nodes, key=lambda c: (float(c), sp.srepr(c))))
 
 
-@dataclass
-class DerivedScheme:
-    """The exact result of a derivation: A and B of eqs. (10)-(11) and the samples.
-
-    ``A`` (2 x 2) and ``B`` (2 x len(samples)) are SymPy matrices in
-    ``Omega``, ``dt``, ``xi`` and the method's parameters.
-    """
-
-    scheme: Scheme
-    A: sp.Matrix
-    B: sp.Matrix
-    samples: tuple
-
-    @property
-    def name(self) -> str:
-        return self.scheme.name
-
-
 def forcing_symbols(k: int) -> tuple:
     return sp.symbols(f"r0:{k}")
 
@@ -103,7 +95,7 @@ def to_Omega(expr: sp.Expr) -> sp.Expr:
     return sp.factor_terms(sp.cancel(sp.together(sp.sympify(expr).subs(S.omega, S.Omega / S.dt))))
 
 
-def derive(scheme: Scheme) -> DerivedScheme:
+def derive(scheme: Scheme) -> DerivedMethod:
     """Derive A, B and the sample fractions of a scheme, exactly (eqs. 15-21)."""
     s, dt, w, xi = S.s, S.dt, S.omega, S.xi
     un, vn, u1, v1 = sp.symbols("u_n v_n u_n1 v_n1")
@@ -152,4 +144,17 @@ def derive(scheme: Scheme) -> DerivedScheme:
     inputs = [un, vn]
     A = sp.Matrix(2, 2, lambda i, j: to_Omega(sp.diff(sol[i], inputs[j])))
     B = sp.Matrix(2, len(r), lambda i, j: to_Omega(sp.diff(sol[i], r[j])))
-    return DerivedScheme(scheme, A, B, samples)
+    return DerivedMethod(
+        name=scheme.name,
+        states=("u", "v"),
+        parameters=tuple(scheme.params),
+        A=A,
+        B=B,
+        samples=samples,
+        description=scheme.description,
+        equations=dict(scheme.equations),
+        note=scheme.note,
+        expected=dict(scheme.expected),
+        producer="postintegration",
+        source=scheme,
+    )

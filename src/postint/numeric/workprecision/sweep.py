@@ -2,7 +2,7 @@
 
 :func:`run_sweep` measures every (method, setting) of a problem: the three
 error norms and the wall time (minimum over repeats after a warm-up, see
-:func:`postint.workprecision.measures.time_call`). From the measured points:
+:func:`postint.numeric.workprecision.measures.time_call`). From the measured points:
 :func:`fits` (observed order, round-off floor), :func:`time_to_target`,
 :func:`target_table` (the fastest method per target error and its speed-up
 over DOP853), and :func:`goal_comparison` (two methods side by side at one
@@ -18,9 +18,9 @@ from typing import Callable
 
 import numpy as np
 
-from .measures import USEFUL, OrderFit, error_norms, observed_order, roundoff_floor, time_call
-from .methods import IVP, KERNEL, METHODS, Method, prepare
-from .problems import Problem
+from postint.numeric.workprecision.measures import USEFUL, OrderFit, error_norms, observed_order, roundoff_floor, time_call
+from postint.numeric.workprecision.methods import IVP, KERNEL, METHODS, Method, prepare
+from postint.numeric.workprecision.problems import Problem
 
 #: errors at which the table names the fastest method (relative max error)
 TARGETS = (1e-3, 1e-6, 1e-9)
@@ -73,7 +73,7 @@ class Point:
     ``t_f / n_steps`` for kernels and NaN for solve_ivp; ``seconds`` the wall
     time per run (s), the least of the first run and ``repeats`` batches
     of ``number`` runs; ``err_*`` the norms of
-    :func:`postint.workprecision.measures.error_norms`; ``nfev`` the load
+    :func:`postint.numeric.workprecision.measures.error_norms`; ``nfev`` the load
     (right-hand side) evaluations -- for kernels the distinct sample times,
     ``n_steps * (len(SAMPLES) - 1) + 1``; ``note`` says why a run has no
     error (e.g. it diverged).
@@ -117,7 +117,7 @@ def measure(problem: Problem, method: Method, setting, *, kernels: dict | None =
     setting : int n_steps (kernel) or float rtol (solve_ivp).
     kernels : kernel module name -> module (e.g. from a scene's context);
         imported when missing.
-    budget, min_repeats, max_repeats : see :func:`postint.workprecision.measures.time_call`.
+    budget, min_repeats, max_repeats : see :func:`postint.numeric.workprecision.measures.time_call`.
 
     Returns
     -------

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from . import symbols as S
-from .schemes import INTERPOLATED, DerivedScheme
+from postint.symbolic import symbols as S
+from postint.symbolic.methods.derived import DerivedMethod
 
 
 class DerivationCheckError(RuntimeError):
@@ -20,7 +20,7 @@ def _zero(expr) -> bool:
     return sp.simplify(sp.cancel(sp.together(expr))) == 0
 
 
-def static_fixed_point(d: DerivedScheme) -> None:
+def static_fixed_point(d: DerivedMethod) -> None:
     """A constant force F has the static solution ``u = F/omega**2, v = 0`` as a fixed point."""
     F = sp.Symbol("F")
     ystar = sp.Matrix([F / S.omega**2, 0]).subs(S.omega, S.Omega / S.dt)
@@ -32,7 +32,7 @@ def static_fixed_point(d: DerivedScheme) -> None:
             )
 
 
-def free_fall(d: DerivedScheme) -> None:
+def free_fall(d: DerivedMethod) -> None:
     """With omega = 0 a constant force F is integrated exactly:
     ``u = u0 + v0 dt + F dt**2/2``, ``v = v0 + F dt`` (consistency of both rules' weights)."""
     F = sp.Symbol("F")
@@ -47,7 +47,7 @@ def free_fall(d: DerivedScheme) -> None:
             )
 
 
-def consistent_identity(d: DerivedScheme) -> None:
+def consistent_identity(d: DerivedMethod) -> None:
     """A tends to the identity as dt tends to 0 (omega fixed)."""
     At = d.A.subs(S.Omega, S.omega * S.dt)
     for (i, j), e in zip([(0, 0), (0, 1), (1, 0), (1, 1)], At):
@@ -57,7 +57,7 @@ def consistent_identity(d: DerivedScheme) -> None:
             raise DerivationCheckError(f"{d.name}: A[{i},{j}] tends to {lim}, not {want}, as dt -> 0")
 
 
-def newmark_parameters(d: DerivedScheme) -> dict:
+def newmark_parameters(d: DerivedMethod) -> dict:
     """The beta and gamma of a Newmark-family scheme, read off its load matrix.
 
     With ``r = [f_n, f_{n+1}]`` (eq. 14), ``B[0,1] -> beta*dt**2`` and
@@ -69,14 +69,14 @@ def newmark_parameters(d: DerivedScheme) -> dict:
     return {"beta": beta, "gamma": gamma}
 
 
-def expected_parameters(d: DerivedScheme) -> None:
+def expected_parameters(d: DerivedMethod) -> None:
     """Each Newmark member has the beta and gamma its name says."""
-    if not d.scheme.expected:
+    if not d.expected:
         return
-    if d.scheme.forcing != INTERPOLATED:
-        raise DerivationCheckError(f"{d.name}: expected Newmark parameters but the forcing is not interpolated")
+    if tuple(d.samples) != (0, 1):
+        raise DerivationCheckError(f"{d.name}: expected Newmark parameters but the samples are {d.samples}, not f_n, f_n+1")
     got = newmark_parameters(d)
-    for key, want in d.scheme.expected.items():
+    for key, want in d.expected.items():
         if sp.simplify(got[key] - sp.sympify(want)) != 0:
             raise DerivationCheckError(f"{d.name}: derived {key} = {got[key]}, the registry says {want}")
 
@@ -84,7 +84,7 @@ def expected_parameters(d: DerivedScheme) -> None:
 ALL_CHECKS = (static_fixed_point, free_fall, consistent_identity, expected_parameters)
 
 
-def run_checks(d: DerivedScheme) -> None:
+def run_checks(d: DerivedMethod) -> None:
     """Run every check; raise :class:`DerivationCheckError` on the first failure."""
     for check in ALL_CHECKS:
         check(d)

@@ -6,23 +6,25 @@
 
 from __future__ import annotations
 
-from . import analysis, codegen
-from .checks import run_checks
-from .records import json_text, scheme_record, scheme_tex
-from .schemes import Scheme, derive
+from postint import codegen
+from postint.symbolic import analysis
+from postint.symbolic.checks import run_checks
+from postint.symbolic.methods import derive
+from postint.symbolic.records import json_text, scheme_record, scheme_tex
 
 
-def method_files(scheme: Scheme) -> dict[str, str]:
-    d = derive(scheme)
+def method_files(definition) -> dict[str, str]:
+    """The record (JSON and TeX) and the kernel module (Python and C) of one registry definition."""
+    d = derive(definition)
     run_checks(d)  # exact; raises DerivationCheckError before anything is written
     record = scheme_record(d)
-    results = analysis.analyse(d)  # issue 3: accuracy and frequency-domain measures
+    results = analysis.analyse(d)  # accuracy and frequency-domain measures (section 4)
     record.update(results)
     files = {
         f"derived/{d.name}.json": json_text(record),
         f"derived/{d.name}.tex": scheme_tex(d) + analysis.tex(d, results),
     }
-    files.update(codegen.method_files(d, record))  # issue 4: postint_kernels/<name>.py
+    files.update(codegen.method_files(d, record))  # postint_kernels/<name>.py and .c
     return files
 
 

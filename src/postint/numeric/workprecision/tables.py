@@ -6,8 +6,8 @@ import math
 
 from postint.report.markdown import table
 
-from .methods import METHODS
-from .sweep import MethodFit
+from postint.numeric.workprecision.methods import METHODS
+from postint.numeric.workprecision.sweep import MethodFit
 
 
 def number(x, digits: int = 3) -> str:
@@ -40,7 +40,7 @@ def problems_table(problems) -> str:
 
 
 def goal_table(goal: dict, fast: str, reference: str, required: float) -> str:
-    """Both methods of :func:`postint.workprecision.sweep.goal_comparison` and their time ratio."""
+    """Both methods of :func:`postint.numeric.workprecision.sweep.goal_comparison` and their time ratio."""
     gf, gr = goal[fast], goal[reference]
     rows = [[METHODS[m].label, setting(m, g["setting"]), g["nfev"], number(g["err_max"]), duration(g["seconds"])]
             for m, g in ((fast, gf), (reference, gr))]
@@ -56,7 +56,7 @@ def goal_table(goal: dict, fast: str, reference: str, required: float) -> str:
 
 
 def targets_table(rows: list[dict], titles: dict, baseline: str) -> str:
-    """:func:`postint.workprecision.sweep.target_table` as markdown."""
+    """:func:`postint.numeric.workprecision.sweep.target_table` as markdown."""
     body = []
     for r in rows:
         sp = r["speedup"]

@@ -1,7 +1,7 @@
 """Derived records: ``generated/derived/<method>.json`` and ``<method>.tex``.
 
 The JSON layout is fixed by ``CONTRACT.md``; every expression is a string that
-``sympy.sympify`` (or :func:`postint.symbols.parse`) reads back.
+``sympy.sympify`` (or :func:`postint.symbolic.symbols.parse`) reads back.
 """
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ import json
 
 import sympy as sp
 
-from . import symbols as S
-from .schemes import DerivedScheme
+from postint.symbolic import symbols as S
+from postint.symbolic.methods.derived import DerivedMethod
 
 
 def expr_text(expr) -> str:
@@ -23,12 +23,31 @@ def matrix_text(m: sp.Matrix) -> list:
     return [[expr_text(m[i, j]) for j in range(m.shape[1])] for i in range(m.shape[0])]
 
 
-def scheme_record(d: DerivedScheme) -> dict:
-    """The part of a record the derivation engine gives: A, B and the samples (eqs. 10-14, 22-24)."""
+def parameter_record(p) -> dict:
+    """One parameter: default, admissible range (exact strings, ``null`` where unbounded), doc."""
+    return {
+        "name": p.name,
+        "default": expr_text(p.default),
+        "low": None if p.low is None else expr_text(p.low),
+        "high": None if p.high is None else expr_text(p.high),
+        "low_open": bool(p.low_open),
+        "high_open": bool(p.high_open),
+        "range": p.range_text(),
+        "doc": p.doc,
+    }
+
+
+def scheme_record(d: DerivedMethod) -> dict:
+    """The part of a record the derivation gives: A, B, the samples, the states and the
+    parameters (eqs. 10-14, 22-24)."""
     return {
         "method": d.name,
-        "description": d.scheme.description,
-        "params": [p.name for p in d.scheme.params],
+        "description": d.description,
+        "producer": d.producer,
+        "states": list(d.states),
+        "params": [p.name for p in d.params],
+        "parameters": [parameter_record(p) for p in d.parameters],
+        "equations": dict(sorted(d.equations.items())),
         "samples": [expr_text(c) for c in d.samples],
         "A": matrix_text(d.A),
         "B": matrix_text(d.B),
@@ -55,10 +74,10 @@ def sample_tex(c) -> str:
     return "f_{n+%s}" % (str(c) if c.is_Rational else sp.latex(c))
 
 
-def scheme_tex(d: DerivedScheme) -> str:
+def scheme_tex(d: DerivedMethod) -> str:
     """LaTeX of A and B, pasteable into a paper."""
     lines = [
-        f"% {d.name}: {d.scheme.description}",
+        f"% {d.name}: {d.description}",
         r"\begin{align}",
         r"\mathbf{A} &= " + matrix_tex(d.A) + r" \\",
         r"\mathbf{B} &= " + matrix_tex(d.B) + r" \\",

@@ -6,7 +6,7 @@ Two kinds:
   fixed step ``dt = t_f / n_steps`` with the load given as a callable (so the
   timed work includes its evaluations at the sample points, eqs. 14 and 24).
   One oscillator goes straight to ``integrate``; a multi-degree-of-freedom
-  problem goes through :func:`postint.mdof.solve_modal` (modal decomposition,
+  problem goes through :func:`postint.numeric.mdof.solve_modal` (modal decomposition,
   one kernel call for all modes, back to physical displacements), all of it
   timed.
 - ``ivp``: ``scipy.integrate.solve_ivp`` on the first-order system
@@ -31,7 +31,7 @@ from typing import Callable
 
 import numpy as np
 
-from .problems import Problem
+from postint.numeric.workprecision.problems import Problem
 
 KERNEL = "kernel"
 IVP = "ivp"
@@ -146,7 +146,7 @@ def kernel_run(problem: Problem, method: Method, n_steps: int, kernel_module=Non
             return t, u
 
     else:
-        from postint import mdof
+        from postint.numeric import mdof
 
         M, K, p, rayleigh = problem.mass, problem.stiffness, problem.load, problem.rayleigh
 

@@ -1,0 +1,20 @@
+"""Method producers: each turns a registry definition into a :class:`DerivedMethod`.
+
+- :mod:`.postintegration`: interpolant x quadrature rules x forcing (eqs. 15-21);
+- :mod:`.step_equations`: a method given by its defining step equations.
+
+A definition has ``name``, ``params`` (:class:`~.derived.Param`), ``fingerprint()``
+and ``derive()``; :func:`derive` calls the latter.
+"""
+
+from __future__ import annotations
+
+from postint.symbolic.methods.derived import DerivedMethod, Param
+
+
+def derive(definition) -> DerivedMethod:
+    """The exact :class:`DerivedMethod` of a registry definition, whatever produced it."""
+    return definition.derive()
+
+
+__all__ = ["DerivedMethod", "Param", "derive"]
