@@ -4,12 +4,12 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: derive test report bench clean-venv
+.PHONY: derive test report bench design clean-venv
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e '.[test,report,bench]'
+	$(BIN)/python -m pip install -q -e '.[test,report,bench,design]'
 	touch $(STAMP)
 
 derive: $(STAMP)
@@ -20,6 +20,9 @@ test: $(STAMP)
 
 report: $(STAMP) derive
 	$(BIN)/python -m postint.report $(if $(SCENE),--scene $(SCENE)) $(if $(FORCE),--force)
+
+design: $(STAMP)
+	$(BIN)/python -m postint.design.sweep $(if $(SCHEDULER),--scheduler $(SCHEDULER)) $(if $(FORCE),--force)
 
 bench: $(STAMP)
 	$(BIN)/python -m postint.bench $(BENCH)
