@@ -80,6 +80,7 @@ def report_md(scenes: list, stored: dict, claims: list[dict], errata: list, prob
         if res is None:
             out += [f"*Scene `{sc.name}` has not run yet (`make report SCENE={sc.name}`).*", ""]
             continue
+        out += [provenance_line(sc, res), ""]
         for heading, md in res.get("tables", []):
             out += [f"### {heading}", "", md.rstrip("\n"), ""]
         captions = res.get("captions", {})
@@ -93,6 +94,29 @@ def report_md(scenes: list, stored: dict, claims: list[dict], errata: list, prob
             out += ["Data: " + ", ".join(f"[`{f}`]({f})" for f in files), ""]
         out += [f"<sub>scene `{sc.name}`, inputs `{res.get('inputs', '')[:12]}`</sub>", ""]
     return "\n".join(out).rstrip("\n") + "\n"
+
+
+def provenance_line(scene, res: dict) -> str:
+    """Where and when the numbers of a scene's section were measured, from its stored provenance."""
+    prov = res.get("provenance")
+    verb = "Measured" if scene.machine_dependent else "Computed"
+    if not prov:
+        return (f"> {verb} on a machine not recorded (a result stored before provenance was kept; "
+                f"`make report SCENE={scene.name} FORCE=1` re-runs it here).")
+    m, v = prov.get("machine", {}), prov.get("versions", {})
+    libs = ", ".join(f"{name} {v[key]}" for key, name in _LIBRARY_NAMES if v.get(key))
+    backend = {"c": "C", "numpy": "numpy"}.get(m.get("kernel_backend", ""), m.get("kernel_backend", "?"))
+    compiler = f" ({m['compiler']})" if backend == "C" and m.get("compiler") else ""
+    where = (f"> {verb} on {m.get('cpu', '?')}, {m.get('cores', '?')} cores ({m.get('arch', '?')}, "
+             f"{m.get('system', '?')}), {prov.get('date', '?')}; {libs}; kernels on the {backend} backend{compiler}.")
+    if scene.machine_dependent:
+        where += " Wall times: re-measured when the machine changes."
+    return inline(where.replace("\n", " "))
+
+
+#: stored version keys and how the provenance line names them
+_LIBRARY_NAMES = (("python", "Python"), ("numpy", "numpy"), ("scipy", "scipy"), ("sympy", "SymPy"),
+                  ("mpmath", "mpmath"), ("matplotlib", "matplotlib"))
 
 
 def _anchor(title: str) -> str:

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from . import claims as claims_mod
 from . import document, store
-from .scene import GENERATED, Context, Result, Scene, inputs_hash, scene_source
+from .scene import GENERATED, Context, Result, Scene, inputs_hash, provenance, scene_source
 
 OUT_DIR = GENERATED / "report"
 RESERVED = ("REPORT.md", "claims.json")
@@ -75,6 +75,7 @@ def run_scene(scene: Scene, out_dir: Path, derived_dir: Path, *, force: bool, lo
         print(f"  {scene.name}: unchanged, skipped", file=log, flush=True)
         return "skipped"
     print(f"  {scene.name}: running ...", file=log, flush=True)
+    where = provenance()  # taken before the run: its date is when the measurement started
     t0 = time.perf_counter()
     sympy_before = "sympy" in sys.modules
     res = scene.run(Context(scene, out_dir, derived_dir, stream=log))
@@ -113,6 +114,8 @@ def run_scene(scene: Scene, out_dir: Path, derived_dir: Path, *, force: bool, lo
         "figures": sorted(pngs),
         "captions": dict(sorted(res.captions.items())),
         "files": sorted(res.files),
+        "machine_dependent": scene.machine_dependent,
+        "provenance": where,
     }
     store.save(out_dir, scene.name, stored)  # the commit point
     if old:  # drop what the previous result had and this one has not
@@ -196,16 +199,30 @@ def run(
 
     t0 = time.perf_counter()
     failures: list[str] = []
+    outcome = {"ran": 0, "skipped": 0}
     for sc in selected:
         try:
-            run_scene(sc, out_dir, derived_dir, force=force, log=log)
+            outcome[run_scene(sc, out_dir, derived_dir, force=force, log=log)] += 1
         except Exception as exc:  # a failing scene keeps its old result; go on
             msg = f"scene {sc.name!r} failed: {type(exc).__name__}: {exc}"
             print(f"  {sc.name}: FAILED ({type(exc).__name__}: {exc})\n      at {scene_source(sc)}\n{_tail(exc)}",
                   file=log, flush=True)
             failures.append(msg)
     problems = write_report(scenes, out_dir, failures)
-    print(f"make report: {len(selected)} scene(s) in {time.perf_counter() - t0:.1f} s -> {out_dir}", file=log)
+    log.flush()
     for p in problems:
-        print(f"make report: {p}", file=sys.stderr)
+        print(f"make report: {p}", file=sys.stderr, flush=True)
+    print(f"make report: {len(selected)} scene(s) in {time.perf_counter() - t0:.1f} s: {outcome['ran']} ran, "
+          f"{outcome['skipped']} unchanged" + (f", {len(failures)} failed" if failures else "")
+          + (" (make report FORCE=1 re-runs them)" if outcome["skipped"] else ""), file=log)
+    # the last line: where the report is (relative to the working folder when inside it)
+    print(f"make report: wrote {_shown_path(out_dir / 'REPORT.md')}", file=log, flush=True)
     return 1 if problems else 0
+
+
+def _shown_path(path: Path) -> str:
+    path = Path(path).resolve()
+    try:
+        return str(path.relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)

@@ -8,6 +8,13 @@ the scene's module, of the report framework and of the exact solutions, and the
 bytes of the kernel modules and derived records of the declared methods; an
 unchanged hash means the stored result is reused and the scene is not run.
 
+Every hash includes the versions of Python and of the numerical libraries
+(:func:`library_versions`). A scene whose numbers depend on the machine as
+well -- wall times -- declares ``machine_dependent=True``; its hash then
+includes :func:`machine_fingerprint` (CPU model, usable cores, architecture,
+kernel backend and C compiler), so that a clone on another machine re-measures
+it, while the same machine with nothing changed still skips it.
+
 Rules a scene follows (the runner enforces the first three):
 
 - it reaches kernels and derived records only through ``ctx.kernel(m)`` and
@@ -24,8 +31,12 @@ from __future__ import annotations
 import hashlib
 import importlib
 import importlib.util
+import functools
 import inspect
 import json
+import os
+import platform
+import subprocess
 import sys
 import time
 from dataclasses import dataclass, field
@@ -70,6 +81,8 @@ class Scene:
     needs_sympy : True only if it needs a symbolic result.
     sources : extra modules (dotted names, e.g. ``"postint.experiments"``) whose
         source is part of its inputs, beyond its own module and the framework.
+    machine_dependent : True if its numbers depend on the machine (wall times):
+        :func:`machine_fingerprint` is then part of its inputs.
     """
 
     name: str
@@ -81,6 +94,7 @@ class Scene:
     order: int = 100
     needs_sympy: bool = False
     sources: tuple[str, ...] = ()
+    machine_dependent: bool = False
 
     def __post_init__(self):
         if not self.name or not all(c.isalnum() or c in "_-" for c in self.name):
@@ -217,10 +231,112 @@ def kernel_files(methods: tuple[str, ...], derived_dir: Path) -> list[Path]:
     return out
 
 
+# ---------------------------------------------------------------- provenance
+
+#: the distributions whose versions are part of every scene's inputs (and of its provenance)
+LIBRARIES = ("numpy", "scipy", "sympy", "mpmath", "matplotlib")
+
+
+def library_versions() -> dict:
+    """Python's version and the installed versions of :data:`LIBRARIES` (``""`` if missing).
+
+    Read from the installed metadata: nothing is imported.
+    """
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {"python": platform.python_version()}
+    for name in LIBRARIES:
+        try:
+            out[name] = version(name)
+        except PackageNotFoundError:
+            out[name] = ""
+    return out
+
+
+def cpu_model() -> str:
+    """The CPU's model name (``/proc/cpuinfo`` on Linux, ``sysctl`` on macOS), else what
+    :func:`platform.processor` says, else the architecture."""
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as fh:
+            for line in fh:
+                key, _, value = line.partition(":")
+                # x86: "model name"; some ARM kernels: "Model" or "Hardware"
+                if key.strip() in ("model name", "Model", "Hardware") and value.strip():
+                    return " ".join(value.split())
+    except OSError:
+        pass
+    if sys.platform == "darwin":
+        try:
+            out = subprocess.run(["sysctl", "-n", "machdep.cpu.brand_string"], capture_output=True, text=True,
+                                 timeout=5, check=False).stdout.strip()
+            if out:
+                return out
+        except (OSError, subprocess.SubprocessError):
+            pass
+    return platform.processor() or platform.machine() or "unknown"
+
+
+def usable_cores() -> int:
+    """The cores this process may run on (its affinity mask where the OS has one)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def _compiler_version() -> str:
+    """The first line of ``--version`` of the C compiler the kernels would build with
+    (``$CC``, else ``gcc``, else ``cc``, as ``postint_kernels`` picks it); ``""`` if none."""
+    import shutil
+
+    for cand in (os.environ.get("CC", "").strip(), "gcc", "cc"):
+        path = shutil.which(cand.split()[0]) if cand else None
+        if path:
+            try:
+                out = subprocess.run([path, "--version"], capture_output=True, text=True, timeout=10, check=False)
+            except (OSError, subprocess.SubprocessError):
+                return ""
+            lines = out.stdout.strip().splitlines()
+            return lines[0].strip() if lines else ""
+    return ""
+
+
+@functools.lru_cache(maxsize=1)
+def _fingerprint() -> tuple:
+    return (
+        ("cpu", cpu_model()),
+        ("cores", usable_cores()),
+        ("arch", platform.machine()),
+        ("system", platform.system()),
+        ("compiler", _compiler_version()),
+    )
+
+
+def machine_fingerprint() -> dict:
+    """What a wall time depends on besides the code: CPU model, usable cores, architecture,
+    operating system, the kernels' backend (``POSTINT_KERNELS_BACKEND``) and C compiler.
+
+    No host name or path: two clones on one machine share it; the load of the machine
+    at the time is not in it (a re-measurement needs ``--force``).
+    """
+    out = dict(_fingerprint())
+    forced = os.environ.get("POSTINT_KERNELS_BACKEND", "").strip().lower() == "numpy"
+    out["kernel_backend"] = "numpy" if forced or not out["compiler"] else "c"
+    return out
+
+
+def provenance() -> dict:
+    """Where and when a scene ran: :func:`machine_fingerprint`, :func:`library_versions`
+    and the UTC date and time (stored with its result, printed in its section)."""
+    return {
+        "machine": machine_fingerprint(),
+        "versions": library_versions(),
+        "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+    }
+
+
 def inputs_hash(scene: Scene, derived_dir: Path | None = None) -> str:
     """sha256 over everything the scene's result depends on (see module doc)."""
-    import numpy
-
     derived_dir = Path(derived_dir) if derived_dir is not None else GENERATED / "derived"
     h = hashlib.sha256()
 
@@ -236,14 +352,9 @@ def inputs_hash(scene: Scene, derived_dir: Path | None = None) -> str:
             "needs_sympy": scene.needs_sympy,
         }
     ).encode())
-    versions = {"numpy": numpy.__version__}
-    try:  # figures depend on the matplotlib version; the hash must not import it
-        from importlib.metadata import version
-
-        versions["matplotlib"] = version("matplotlib")
-    except Exception:  # pragma: no cover - matplotlib missing: no figures either
-        versions["matplotlib"] = ""
-    put("versions", canonical_json(versions).encode())
+    put("versions", canonical_json(library_versions()).encode())
+    if scene.machine_dependent:
+        put("machine", canonical_json(machine_fingerprint()).encode())
     modules = sorted({scene.module, *FRAMEWORK_MODULES, *scene.sources})
     for name in modules:
         put("module:" + name, module_file(name).read_bytes().replace(b"\r\n", b"\n"))

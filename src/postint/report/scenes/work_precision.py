@@ -111,5 +111,6 @@ SCENES = [
         run=run,
         order=70,
         sources=wp.MODULES + ("postint.mdof",),
+        machine_dependent=True,  # wall times
     ),
 ]
