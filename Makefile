@@ -6,11 +6,20 @@ STAMP  := $(VENV)/.installed
 
 .PHONY: derive test report bench clean-venv
 
+# pip's own output goes to $(VENV)/pip.log (shown only if it fails), so that the set-up
+# says in one line what it does and the test or report output follows undisturbed
+PIP := $(BIN)/python -m pip install -q --disable-pip-version-check --progress-bar off
+
 $(STAMP): pyproject.toml
-	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e '.[test,report,bench]'
-	touch $(STAMP)
+	@test -x $(BIN)/python || { echo "make: creating the virtual environment $(VENV) with $(PYTHON)"; \
+		$(PYTHON) -m venv $(VENV); }
+	@echo "make: installing into $(VENV): postint and postint_kernels (editable) with the dependencies of"
+	@echo "      pyproject.toml and its extras test, report, bench (numpy, SymPy, mpmath, scipy, matplotlib,"
+	@echo "      pytest, ...); about a minute the first time, log in $(VENV)/pip.log"
+	@{ $(PIP) --upgrade pip && $(PIP) -e '.[test,report,bench]'; } > $(VENV)/pip.log 2>&1 \
+		|| { cat $(VENV)/pip.log; echo "make: pip failed (log above, also in $(VENV)/pip.log)"; exit 1; }
+	@touch $(STAMP)
+	@echo "make: $(VENV) is ready ($(BIN)/python imports postint and postint_kernels)"
 
 derive: $(STAMP)
 	$(BIN)/python -m derivations.derive $(if $(METHOD),--method $(METHOD)) $(if $(FORCE),--force)
