@@ -2,7 +2,10 @@
 
 Spectral radii are the eigenvalues of the kernels' ``amplification`` (numpy),
 over Omega in [1e-6, 1e6]; the printed eq. (12) is evaluated beside them to
-show its erratum (A[2,2], see ``postint.errata``).
+show its erratum (A[2,2], see ``postint.errata``). A stability limit (the
+linear acceleration method's Omega = 2 sqrt(3)) is read from the derived record,
+where it is exact, never off the sampled grid; the kernel is checked against it
+on both sides (:func:`kernel_agrees`).
 """
 
 from __future__ import annotations
@@ -16,6 +19,51 @@ from ..scene import Result, Scene
 def rho(A) -> np.ndarray:
     """Spectral radius of a stack of 2x2 matrices, shape (..., 2, 2) -> (...)."""
     return np.max(np.abs(np.linalg.eigvals(np.asarray(A))), axis=-1)
+
+
+def stability_limit(record: dict, params: dict | None = None) -> tuple[str, float | None]:
+    """The largest stable ``Omega`` (section 4.1) from a derived record: ``(text, value)``.
+
+    ``text`` is the record's exact expression (``"2*sqrt(3)"``, ``"oo"``); ``value``
+    its float, ``inf`` for an unconditionally stable method. A method with free
+    parameters has no limit in its record but the exact conditions of unconditional
+    stability: at ``params`` (e.g. ``{"beta": 0.3025, "gamma": 0.6}``, read exactly
+    from their decimal text) they either all hold (``("oo", inf)``) or not
+    (``("-", None)``: the record gives no limit). Needs SymPy.
+    """
+    import sympy as sp
+
+    from postint.symbols import BY_NAME, parse
+
+    text = record.get("stability_limit")
+    if text is None:
+        conds = [parse(c) for c in record.get("stability_conditions", [])]
+        if not conds or not params:
+            return "-", None
+        at = {BY_NAME[k]: sp.Rational(repr(float(v))) for k, v in params.items()}
+        held = [bool(c.subs(at)) for c in conds]
+        return ("oo", float("inf")) if all(held) else ("-", None)
+    value = parse(text)
+    return str(text), float("inf") if value == sp.oo else float(value)
+
+
+def jury_stable(A, tol: float = 8 * np.finfo(float).eps) -> np.ndarray:
+    """Whether ``y -> A y`` is stable, per 2x2 matrix of a stack ``(..., 2, 2)``: the Jury
+    conditions ``|det A| <= 1`` and ``|tr A| <= 1 + det A`` (``tol``: a few ulp of the
+    entries). Unlike the eigenvalues, they are well conditioned where the two eigenvalues
+    meet, which is where a stability limit lies."""
+    A = np.asarray(A, dtype=float)
+    tr = A[..., 0, 0] + A[..., 1, 1]
+    det = A[..., 0, 0] * A[..., 1, 1] - A[..., 0, 1] * A[..., 1, 0]
+    return (np.abs(det) <= 1 + tol) & (np.abs(tr) <= 1 + det + tol)
+
+
+def kernel_agrees(kernel, limit: float, rel: float = 1e-6, **kw) -> bool:
+    """The kernel's A is stable at ``limit * (1 - rel)`` and unstable at ``limit * (1 + rel)``
+    (``kw``: ``xi`` and the method's parameters)."""
+    A = kernel.amplification(np.array([limit * (1 - rel), limit * (1 + rel)]), 1.0, **kw)
+    ok = jury_stable(A)
+    return bool(ok[0] and not ok[1])
 
 
 def eq12_printed(Omega, beta, gamma, dt=1.0):
@@ -40,8 +88,9 @@ def run_stability(ctx):
         radii[m] = rho(ctx.kernel(m).amplification(Om, 1.0))
     printed = rho(eq12_printed(Om, 0.25, 0.5))
     dev = {m: float(np.max(np.abs(radii[m] - 1.0))) for m in ("pi3", "trapezoidal")}
-    la_bad = Om[radii["linear_acceleration"] > 1 + 1e-12]
-    la_crit = float(la_bad[0]) if len(la_bad) else None
+    la_text, la_crit = stability_limit(ctx.record("linear_acceleration"))
+    la_crit = la_crit if la_crit is not None and np.isfinite(la_crit) else None
+    la_agrees = kernel_agrees(ctx.kernel("linear_acceleration"), la_crit) if la_crit else False
     claims = []
     rec_flags = {}
     for m in ("pi3", "trapezoidal"):
@@ -101,13 +150,16 @@ def run_stability(ctx):
     keep = (Om >= p["plot_range"][0]) & (Om <= p["plot_range"][1])
     Om, printed = Om[keep], printed[keep]
     radii = {m: r[keep] for m, r in radii.items()}
-    ax.semilogx(Om, radii["pi3"], linewidth=2.6, **plots.method_style("pi3"))
-    ax.semilogx(Om, radii["trapezoidal"], **plots.method_style("trapezoidal"))
-    ax.semilogx(Om, radii["linear_acceleration"], **plots.method_style("linear_acceleration"))
+    # PI3, the trapezoidal rule (and the linear acceleration method below its limit) all
+    # have rho = 1: PI3 as a wide pale band, the others as thin broken lines on top of it
+    ax.semilogx(Om, radii["pi3"], linewidth=7.0, alpha=0.35, solid_capstyle="butt", **plots.method_style("pi3"))
+    ax.semilogx(Om, radii["trapezoidal"], linewidth=1.6, **_dashed("trapezoidal", (5, 3)))
+    ax.semilogx(Om, radii["linear_acceleration"], linewidth=1.6, **_dashed("linear_acceleration", (1.5, 2.5, 6, 2.5)))
     ax.semilogx(Om, printed, color="k", linestyle=":", linewidth=1.4,
                 label="eq. (12) as printed, β = 1/4, γ = 1/2 (erratum)")
     if la_crit:
-        ax.axvline(2 * np.sqrt(3.0), color="C2", linewidth=0.7, linestyle="--")
+        ax.axvline(la_crit, color="C2", linewidth=0.9, linestyle=(0, (4, 3)),
+                   label=f"Ω = {_pretty(la_text)} = {la_crit:.4f}: linear acceleration's stability limit (record)")
     ax.set_ylim(0.0, 3.0)
     ax.set_xlim(Om[0], Om[-1])
     ax.set_xlabel("Ω = ωΔt (-)")
@@ -124,9 +176,29 @@ def run_stability(ctx):
         data["linear_acceleration_critical_Omega"] = la_crit
     stem = "stability_spectral_radius"
     return Result(data=data, figures={stem: fig}, claims=claims, captions={
-        stem: "ρ(A) against Ω: PI3 and the trapezoidal rule stay at 1 (they overlap); the linear acceleration method "
-              f"leaves the unit circle at Ω = {la_crit:.4g} (2√3 = {2 * np.sqrt(3):.4f}); eq. (12) as printed would "
-              f"give ρ = {at1:.4f} at Ω = 1 (see the errata)." if la_crit else "ρ(A) against Ω."})
+        stem: "ρ(A) against Ω: PI3 (pale band) and the trapezoidal rule (dashed) stay at 1, one on the other; the "
+              f"linear acceleration method leaves the unit circle at Ω = {_pretty(la_text)} = {la_crit:.4f}, the "
+              "stability limit of its derived record (exact); its kernel's A is "
+              + ("stable 1e-6 below and unstable 1e-6 above it (Jury conditions)" if la_agrees
+                 else "NOT stable below and unstable above it (Jury conditions, 1e-6 either side)")
+              + f". Eq. (12) as printed would give ρ = {at1:.4f} at Ω = 1 (see the errata)."
+              if la_crit else "ρ(A) against Ω."})
+
+
+def _dashed(method: str, dashes: tuple) -> dict:
+    """The method's plot style with an explicit dash pattern instead of its line style."""
+    from .. import plots
+
+    st = plots.method_style(method)
+    st.pop("linestyle", None)
+    return dict(st, dashes=dashes)
+
+
+def _pretty(expr: str) -> str:
+    """A record expression for a caption: ``2*sqrt(3)`` -> ``2√3``."""
+    import re
+
+    return re.sub(r"sqrt\((\d+)\)", r"√\1", expr).replace("*", "")
 
 
 SCENES = [
@@ -144,5 +216,6 @@ SCENES = [
         outputs=("max_abs_rho_minus_1", "printed_eq12_rho_at_1", "linear_acceleration_critical_Omega"),
         run=run_stability,
         order=80,
+        needs_sympy=True,  # the stability limit of the derived record
     ),
 ]

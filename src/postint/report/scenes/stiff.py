@@ -200,7 +200,7 @@ def run(ctx) -> Result:
     )
     tables["Free vibration: drift per Omega"] = _free_table(detail["free"])
     tables["Growth from det A != 1 in floating point"] = _det_table(detail["det"])
-    tables["Damping: observed orders"] = _damping_table(detail["damping"])
+    tables["Damping: observed orders"] = _damping_table(detail["damping"], _limits(ctx, kernels, p))
 
     claims = _claims(results, detail)
     data = {}
@@ -252,7 +252,36 @@ def _det_table(det: list) -> str:
                          "kernel E_Q", "kernel E", "max drift E", "kernel - det^n"], out)
 
 
-def _damping_table(damp: list) -> str:
+def _limits(ctx, kernels: dict, p: dict) -> dict:
+    """Per method: the stability limit of its derived record (exact, undamped) as
+    ``(text, value)``, and per damping ratio of the table whether the kernel's A is
+    stable just below it and unstable just above it."""
+    from .stability import kernel_agrees, stability_limit
+
+    out = {}
+    for m in METHODS:
+        mp = _params(m, p)
+        text, value = stability_limit(ctx.record(m), mp)
+        agrees = {}
+        if value is not None and math.isfinite(value):
+            agrees = {xi: kernel_agrees(kernels[m], value, xi=xi, **mp) for xi in p["damping"]["xi"]}
+        out[m] = (text, value, agrees)
+    return out
+
+
+def _limit_cells(limit, xi) -> list[str]:
+    if limit is None:
+        return ["-", "-"]
+    text, value, agrees = limit
+    if value is None:
+        return ["not in the record", "-"]
+    if not math.isfinite(value):
+        return ["none (unconditionally stable)", "-"]
+    shown = text if text == _g(value, 5) else f"{text} = {value:.5g}"
+    return [shown, _g(agrees.get(xi))]
+
+
+def _damping_table(damp: list, limits: dict | None = None) -> str:
     out = []
     for r in damp:
         if "orders" not in r:
@@ -260,11 +289,19 @@ def _damping_table(damp: list) -> str:
         out.append([_label(r["method"]), _g(r["xi"]), ", ".join(str(n) for n in r["per_period"]),
                     ", ".join(_g(e, 2) for e in r["errors"]), ", ".join(_g(o, 3) for o in r["orders"]),
                     ", ".join(_g(o, 3) for o in r["orders_v"]),
-                    _g(r["nominal_order"]), _g(r["stable"]), _g(r["first_unstable_Omega"])])
+                    _g(r["nominal_order"]), _g(r["stable"])]
+                   + _limit_cells((limits or {}).get(r["method"]), r["xi"]))
+    checks = [ok for _, _, agrees in (limits or {}).values() for ok in agrees.values()]
     note = ("omega = 1, f = sin(0.7 t), u0 = 1, v0 = 0.5 over two periods; error = max |u - u_exact| / max |u_exact| "
-            "(exact: `postint.exact`, damped). Stability: Jury conditions on A over Omega in [1e-4, 1e4].\n\n")
+            "(exact: `postint.exact`, damped). Stable: Jury conditions on A over Omega in [1e-4, 1e4] (for the "
+            "linear acceleration method below its limit). Stability limit: the largest stable Omega in the derived "
+            "record (exact, undamped; for Newmark the record's conditions of unconditional stability at these beta, "
+            "gamma). Kernel agrees: the kernel's A at this xi is stable at 1 - 1e-6 times the limit and unstable at "
+            "1 + 1e-6 times it (Jury conditions)"
+            + (": damping does not move the limit" if checks and all(checks) else "") + ".\n\n")
     return note + table(["method", "xi", "steps per period", "errors (u)", "observed orders (u)",
-                         "observed orders (v)", "nominal", "stable", "first unstable Omega"], out)
+                         "observed orders (v)", "nominal", "stable", "stability limit Omega (record)",
+                         "kernel agrees"], out)
 
 
 def _claims(results: list, detail: dict) -> list:
@@ -291,6 +328,7 @@ SCENES = [
         outputs=("cases", "mdof", "free", "det", "resonance", "damping", "scale"),
         run=run,
         order=900,
-        sources=("postint.robustness", "postint.mdof"),
+        sources=("postint.robustness", "postint.mdof", "postint.report.scenes.stability"),
+        needs_sympy=True,  # the stability limits of the derived records
     )
 ]
