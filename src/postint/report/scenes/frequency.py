@@ -114,11 +114,13 @@ def _plot_grid(lo, hi, n, peaks):
     return g[(g >= lo) & (g <= hi)]
 
 
-def _draw(ax, ctx, curves, lo, hi, ylim, log):
+def _draw(ax, ctx, curves, lo, hi, ylim, log, *, legend=True, n=4001):
+    from matplotlib import patheffects
+
     from .. import plots
 
     peaks = [c["peak"] for c in curves.values()]
-    e = _plot_grid(lo, hi, 4001, peaks)
+    e = _plot_grid(lo, hi, n, peaks)
     for m in METHODS:
         c = curves[m]
         r = c["ratio"](e)
@@ -126,15 +128,36 @@ def _draw(ax, ctx, curves, lo, hi, ylim, log):
     for m in METHODS:
         c = curves[m]
         st = plots.method_style(m)
-        ax.axvline(c["printed"], color=st["color"], linestyle=":", linewidth=1.0,
-                   label=f"asymptote {c['printed_name']}: ε = {c['printed']:.5f}")
+        # the spike of the ratio stands exactly on its asymptote: the dotted line is drawn on
+        # top of the curves, black over a white edge, and a marker in the method's colour
+        # points at it from the top of the axes, so that line and spike can both be seen
+        ax.axvline(c["printed"], color="k", linestyle=(0, (1, 1.5)), linewidth=1.1, zorder=4,
+                   path_effects=[patheffects.withStroke(linewidth=2.8, foreground="white")])
+        ax.plot([c["printed"]], [0.955], marker="v", markersize=8, color=st["color"], markeredgecolor="k",
+                markeredgewidth=0.6, linestyle=(0, (1, 1.5)), transform=ax.get_xaxis_transform(), zorder=5,
+                label=f"{c['printed_name']} asymptote, ε = {c['printed']:.5f}" if legend else None)
     ax.axhline(1.0, color="0.4", linewidth=0.7)
     ax.set_xlim(lo, hi)
     if log:
         ax.set_yscale("log")
     ax.set_ylim(*ylim)
+
+
+def _labels(ax):
     ax.set_xlabel("ε = ν/ω (-)")
     ax.set_ylabel("|H_u| / |H_u*| (-)")
+
+
+def _inset(ax, ctx, curves, lo, hi, ylim):
+    """An enlargement of [lo, hi] in the upper right of ``ax``: PI3's spike, its asymptote
+    and the zero at ε = 1 lie within 0.004 of each other, about a pixel apart above."""
+    ins = ax.inset_axes([0.56, 0.42, 0.42, 0.47])
+    _draw(ins, ctx, curves, lo, hi, ylim, False, legend=False, n=2001)
+    ins.set_title(f"ε in [{lo:g}, {hi:g}]", fontsize=8, pad=2)
+    ins.tick_params(labelsize=7)
+    ins.set_xticks(np.linspace(lo, hi, 3) if hi - lo > 0 else [lo])
+    ins.grid(True, alpha=0.3)
+    ax.indicate_inset_zoom(ins, edgecolor="0.3", linewidth=0.8)
 
 
 def _result(ctx, which):
@@ -145,9 +168,12 @@ def _result(ctx, which):
     lo, hi = p["eps_range"]
     fig, ax = plots.figure(figsize=(7.0, 4.4))
     _draw(ax, ctx, curves, lo, hi, tuple(p["ylim"]), p["log_y"])
+    _labels(ax)
+    if p.get("inset"):
+        _inset(ax, ctx, curves, *p["inset"], tuple(p["ylim"]))
     ax.set_title(f"{'Figure 1' if which == 'fig1' else 'Figure 2 (enlargement)'}: Ω/2π = {p['Omega_over_2pi']}"
                  f" (Ω = ωΔt = {Omega:.4f})")
-    ax.legend(loc=p["legend"])
+    ax.legend(loc=p["legend"], fontsize=8)
     data, claims = {}, []
     if ctx.wants("peak_eps"):
         data["peak_eps"] = {
@@ -231,9 +257,13 @@ def _result(ctx, which):
         ))
     fig_stem = "fig1_transfer_ratio" if which == "fig1" else "fig2_transfer_ratio_enlarged"
     if which == "fig1":
+        ilo, ihi = p["inset"]
         caption = ("|H_u|/|H_u*| against ε = ν/ω for PI3 (solid) and the trapezoidal rule (dashed) at Ω/2π = 0.2; "
-                   "dotted verticals: the spurious resonances that eqs. (30)-(31) print. The ratio is 0 at ε = 1 "
-                   "(exact resonance, where |H_u*| is infinite).")
+                   "dotted verticals, marked by a triangle in the method's colour: the spurious resonances that "
+                   "eqs. (30)-(31) print. Each spike stands on its asymptote; the inset enlarges ε in "
+                   f"[{ilo:g}, {ihi:g}], where PI3's spike (ε = {curves['pi3']['peak']:.5f}) and the zero of the "
+                   "ratio at ε = 1 (exact resonance, where |H_u*| is infinite) lie about a pixel apart in the "
+                   "full view.")
     else:
         t0 = str(p["width_tols"][0])
         (a1, b1), (a2, b2) = lobes["trapezoidal"][t0], lobes["pi3"][t0]
@@ -258,7 +288,8 @@ SCENES = [
         name="fig1",
         title="Figure 1: transfer function ratio at Ω/2π = 0.2",
         methods=METHODS,
-        params={**COMMON, "eps_range": [0.0, 2.0], "ylim": [0.0, 3.0], "log_y": False, "legend": "upper right",
+        params={**COMMON, "eps_range": [0.0, 2.0], "ylim": [0.0, 3.0], "log_y": False, "legend": "lower left",
+                "inset": [0.99, 1.002],
                 "zero_scan": [0.0, 4.0]},
         outputs=("peak_eps", "ratio_zeros"),
         run=run_fig1,
