@@ -92,18 +92,22 @@ def _fmt(x: float) -> str:
 def _history_figure(ctx, method, runs, eps_list, fignum, quantity="u"):
     from .. import plots
 
-    fig, axes = plots.figure(len(eps_list), 1, figsize=(7.0, 2.3 * len(eps_list) + 0.6))
+    fig, axes = plots.figure(len(eps_list), 1, figsize=(7.0, 2.5 * len(eps_list) + 0.6))
     axes = np.atleast_1d(axes)
     st = plots.method_style(method)
+    ends = [float(runs[(method, e)]["t"][-1]) for e in eps_list]
     for k, (ax, e) in enumerate(zip(axes, eps_list)):
         r = runs[(method, e)]
         ax.plot(r["t"], r["e" + quantity], color=st["color"], linestyle="-", linewidth=1.0, label=st["label"])
         ax.set_title(f"({PANEL[k]}) ε = {e} (ω = {r['omega']:.4g} rad/s, Δt = T/{ctx.params['steps_per_period']} "
                      f"= {r['dt']:.4g} s)")
         ax.set_ylabel("e_u (m)" if quantity == "u" else "e_v (m/s)")
-        ax.legend(loc="upper left")
-        ax.set_xlim(0, r["t"][-1])
-    axes[-1].set_xlabel("t (s)")
+        ax.set_xlim(0, ends[k])
+        # each panel spans its own 20 T: a time axis label wherever the range differs from the next panel's
+        if k == len(eps_list) - 1 or ends[k] != ends[k + 1]:
+            ax.set_xlabel("t (s)")
+    # one method in every panel: one legend, in the first panel
+    axes[0].legend(loc="upper left")
     what = "displacement" if quantity == "u" else "velocity"
     fig.suptitle(f"Figure {fignum}: {what} error (exact - numerical), {st['label']}\n"
                  f"f = sin(νt), ν = 1 rad/s, u0 = v0 = 0, t_f = 20T")
