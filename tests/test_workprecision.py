@@ -141,6 +141,19 @@ def test_time_call_counts():
     assert t.repeats == 2 and t.number == 1 and len(calls) == 2 and t.seconds >= 0
 
 
+def test_time_call_keeps_least_and_slowest_repeat(monkeypatch):
+    """A scripted clock: batches of 3, 5 and 2 units; the least is 2, the slowest 5."""
+    from postint.workprecision import measures
+
+    ticks = iter([0.0, 3.0, 10.0, 15.0, 20.0, 22.0])
+    monkeypatch.setattr(measures.time, "perf_counter", lambda: next(ticks))
+    t = wp.time_call(lambda: None, budget=0.0, min_repeats=3, max_repeats=3, batch_time=0.0, first=1.0)
+    assert (t.repeats, t.number, t.seconds, t.seconds_max) == (3, 1, 2.0, 5.0)
+    # no repeat: the first run is both
+    t0 = wp.time_call(lambda: None, budget=0.0, min_repeats=0, max_repeats=0, first=0.5)
+    assert (t0.repeats, t0.seconds, t0.seconds_max) == (0, 0.5, 0.5)
+
+
 def test_solve_ivp_runs_converge():
     problem = wp.section5(0.9, periods=2.0)
     errs = {}

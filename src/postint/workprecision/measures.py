@@ -52,11 +52,13 @@ def error_norms(u: np.ndarray, u_exact: np.ndarray) -> dict[str, float]:
 
 @dataclass(frozen=True)
 class Timing:
-    """Wall time of one call: ``seconds`` is the minimum over ``repeats`` batches of ``number`` calls."""
+    """Wall time of one call: ``seconds`` is the minimum over ``repeats`` batches of ``number``
+    calls, ``seconds_max`` the slowest of them (their spread is the timing noise)."""
 
     seconds: float
     repeats: int
     number: int
+    seconds_max: float = math.nan
 
 
 def time_call(
@@ -94,7 +96,8 @@ def time_call(
     Returns
     -------
     Timing
-        ``seconds`` per call (s).
+        ``seconds`` per call (s), the least batch; ``seconds_max`` the slowest batch
+        (``first`` when no batch ran).
     """
     if first is None:
         t0 = time.perf_counter()
@@ -105,12 +108,14 @@ def time_call(
     per_batch = first * number
     repeats = int(min(max_repeats, max(min_repeats, math.floor(budget / per_batch))))
     best = first if repeats == 0 else math.inf
+    worst = first if repeats == 0 else 0.0
     for _ in range(repeats):
         t0 = time.perf_counter()
         for _ in range(number):
             fn()
-        best = min(best, (time.perf_counter() - t0) / number)
-    return Timing(seconds=best, repeats=repeats, number=number)
+        sample = (time.perf_counter() - t0) / number
+        best, worst = min(best, sample), max(worst, sample)
+    return Timing(seconds=best, repeats=repeats, number=number, seconds_max=worst)
 
 
 #: a relative error at or above this carries no accuracy (a diverged or unstable run)

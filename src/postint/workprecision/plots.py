@@ -1,7 +1,8 @@
 """Figures of the work-precision comparison (report style of :mod:`postint.report.plots`).
 
 - :func:`work_precision_figure`: relative max error against wall time,
-  log-log, one line per method, one panel per problem.
+  log-log, one line per method, one panel per problem; each point at the
+  least time of its repeats, a bar to the slowest (the timing noise).
 - :func:`error_dt_figure`: relative max error against dt / T for the
   fixed-step methods, with the fitted slopes over the fitted range.
 """
@@ -80,14 +81,55 @@ def _grid(n: int):
     return fig, flat[:n]
 
 
-def _legend(fig, axes) -> None:
+def _legend(fig, axes, extra=()) -> None:
+    """One legend for all panels, below them; ``extra``: (handle, label) pairs appended."""
     handles, labels = {}, []
     for ax in axes:
         for h, lab in zip(*ax.get_legend_handles_labels()):
             if lab not in handles:
                 handles[lab] = h
                 labels.append(lab)
+    for h, lab in extra:
+        handles[lab] = h
+        labels.append(lab)
     fig.legend([handles[lab] for lab in labels], labels, loc="outside lower center", ncols=4, frameon=False)
+
+
+#: the target error lines: colour, style, and the format of their labels
+TARGET_STYLE = {"color": "0.45", "linewidth": 0.8, "linestyle": (0, (1, 2))}
+
+
+def sci(x: float) -> str:
+    """``1e-06`` -> ``1e-6`` (a power of ten as the figures and captions write it)."""
+    m, e = f"{x:.0e}".split("e")
+    return f"{m}e{int(e)}"
+
+
+def _targets(ax) -> None:
+    """The dotted target-error lines, each labelled at the panel's right edge."""
+    from matplotlib.transforms import blended_transform_factory
+
+    tr = blended_transform_factory(ax.transAxes, ax.transData)
+    for tgt in TARGETS:
+        ax.axhline(tgt, zorder=0.5, **TARGET_STYLE)
+        ax.text(0.995, tgt, sci(tgt), transform=tr, ha="right", va="bottom", fontsize=7,
+                color=TARGET_STYLE["color"])
+
+
+def _target_handle():
+    from matplotlib.lines import Line2D
+
+    return Line2D([], [], **TARGET_STYLE), "target errors (" + ", ".join(sci(t) for t in TARGETS) + ")"
+
+
+#: the wall-time spread bars: from the least to the slowest repeat, under the lines
+SPREAD_STYLE = {"linewidth": 2.2, "alpha": 0.3, "zorder": 1.5}
+
+
+def _spread_handle():
+    from matplotlib.lines import Line2D
+
+    return Line2D([], [], color="0.3", **SPREAD_STYLE), "spread: least to slowest repeat"
 
 
 def work_precision_figure(points: list[Point], titles: dict[str, str] | None = None):
@@ -109,14 +151,18 @@ def work_precision_figure(points: list[Point], titles: dict[str, str] | None = N
             pts = _sweep_order([p for p in points if p.problem == prob and p.method == m and _shown(p)
                                 and math.isfinite(p.seconds)])
             if pts:
-                ax.loglog([p.seconds for p in pts], [p.err_max for p in pts], **_style(m))
-        for tgt in TARGETS:
-            ax.axhline(tgt, color="0.5", linewidth=0.7, linestyle=":")
+                st = _style(m)
+                ax.loglog([p.seconds for p in pts], [p.err_max for p in pts], **st)
+                spread = [p for p in pts if math.isfinite(p.seconds_max) and p.seconds_max > p.seconds]
+                if spread:
+                    ax.hlines([p.err_max for p in spread], [p.seconds for p in spread],
+                              [p.seconds_max for p in spread], color=st["color"], **SPREAD_STYLE)
+        _targets(ax)
         ax.set_title((titles or {}).get(prob, prob))
         ax.set_xlabel("wall time per run (s)")
         ax.set_ylabel("max |u - u_exact| / max |u_exact|")
         ax.set_ylim(top=min(10.0, ax.get_ylim()[1]))
-    _legend(fig, axes)
+    _legend(fig, axes, extra=(_target_handle(), _spread_handle()))
     return fig
 
 

@@ -72,7 +72,8 @@ class Point:
     ``setting`` is ``n_steps`` (kernels) or ``rtol`` (solve_ivp); ``dt`` (s) is
     ``t_f / n_steps`` for kernels and NaN for solve_ivp; ``seconds`` the wall
     time per run (s), the least of the first run and ``repeats`` batches
-    of ``number`` runs; ``err_*`` the norms of
+    of ``number`` runs, ``seconds_max`` the slowest of the batches (the first
+    run alone when none ran; the spread is the timing noise); ``err_*`` the norms of
     :func:`postint.workprecision.measures.error_norms`; ``nfev`` the load
     (right-hand side) evaluations -- for kernels the distinct sample times,
     ``n_steps * (len(SAMPLES) - 1) + 1``; ``note`` says why a run has no
@@ -94,6 +95,7 @@ class Point:
     njev: int
     nlu: int
     note: str = ""
+    seconds_max: float = math.nan
 
     @property
     def ok(self) -> bool:
@@ -147,9 +149,11 @@ def measure(problem: Problem, method: Method, setting, *, kernels: dict | None =
         timing = time_call(run.work, budget=budget, min_repeats=min_repeats, max_repeats=max_repeats,
                            first=first)
         seconds, repeats, number = timing.seconds, timing.repeats, timing.number
-        seconds = min(seconds, first)
+        # the spread is that of the repeats (the first run, at a new size, also pays for
+        # allocating it); the minimum includes the first run
+        seconds, seconds_max = min(seconds, first), max(timing.seconds_max, min(seconds, first))
     else:
-        seconds, repeats, number = math.nan, 0, 0
+        seconds, seconds_max, repeats, number = math.nan, math.nan, 0, 0
         note = note or "diverged (non-finite displacement)"
     if method.kind == KERNEL:
         n = int(setting)
@@ -162,7 +166,7 @@ def measure(problem: Problem, method: Method, setting, *, kernels: dict | None =
         njev = run.counters.get("njev", 0)
         nlu = run.counters.get("nlu", 0)
     return Point(problem.name, method.name, float(setting), dt, n, seconds, repeats, number,
-                 err["max"], err["final"], err["rms"], int(nfev), int(njev), int(nlu), note)
+                 err["max"], err["final"], err["rms"], int(nfev), int(njev), int(nlu), note, seconds_max)
 
 
 def settings(problem: Problem, method: Method, spec: SweepSpec) -> list:

@@ -1,4 +1,4 @@
-"""Error against run time: the work-precision comparison of issue 6 (a modest sweep; ``make bench`` runs a bigger one).
+"""Error against run time: the work-precision comparison (a modest sweep; ``make bench`` runs a bigger one).
 
 Every kernel method runs a dt sweep and every ``solve_ivp`` method a tolerance
 sweep on each problem (section 5's oscillator at eps = 0.5, 0.9, 0.99 and 1, a
@@ -14,6 +14,8 @@ eps = 0.9 over 20 T. Section 6's two remarks on cost become claims.
 from __future__ import annotations
 
 import math
+
+import numpy as np
 
 from postint import workprecision as wp
 from postint.workprecision import plots as wplots
@@ -32,7 +34,7 @@ STUDY = st.Study(
         rtol_min={"RK45": 1e-9, "Radau": 1e-6},  # tighter costs seconds per run
         max_steps=2**19,
         budget=0.02,
-        min_repeats=0,
+        min_repeats=2,  # at least two timed repeats per point: their spread is the timing noise
         max_repeats=3,
     ),
     goal={"problem": wp.section5(0.9).spec, "target": 1e-6, "fast": "pi3", "reference": "DOP853", "ratio": 100.0},
@@ -40,6 +42,109 @@ STUDY = st.Study(
 )
 
 TARGET = 1e-6  # the accuracy of section 6's claim as measured here
+
+#: the loose tolerances over which the explicit solvers' cost on a multi-degree-of-freedom
+#: problem is compared with their stability bound (the caption of the work-precision figure)
+LOOSE_RTOLS = (1e-6, 1e-3)
+#: the explicit Runge-Kutta solvers of the comparison (scipy's classes of the same names)
+EXPLICIT = ("RK45", "DOP853")
+
+
+def stability_step(solver: str, eigenvalues) -> float:
+    """The largest step ``h`` for which the explicit Runge-Kutta method ``solver`` (scipy's
+    ``RK45`` or ``DOP853``) is stable on every eigenvalue: ``|R(h lambda)| <= 1`` for all
+    ``h`` up to it, ``R(z) = 1 + z b^T (I - z A)^-1 1`` its stability function (from its
+    Butcher tableau), by a scan from 0 refined by bisection."""
+    import scipy.integrate
+
+    cls = getattr(scipy.integrate, solver)
+    b = np.asarray(cls.B, dtype=float)
+    s = b.size
+    a = np.asarray(cls.A, dtype=float)[:s, :s]
+    A = np.zeros((s, s))
+    A[:, : a.shape[1]] = a
+    lam = np.asarray(eigenvalues, dtype=complex)
+    lam = lam[np.abs(lam) > 0]
+
+    def stable(h: float) -> bool:
+        z = h * lam
+        R = [1 + zi * b @ np.linalg.solve(np.eye(s) - zi * A, np.ones(s)) for zi in z]
+        return bool(np.all(np.abs(R) <= 1 + 1e-12))
+
+    top = 10.0 / float(np.max(np.abs(lam)))  # |h lambda| = 10 is outside both methods' regions
+    hs = np.linspace(top / 2000, top, 2000)
+    bad = next((h for h in hs if not stable(h)), None)
+    if bad is None:
+        return math.inf
+    lo, hi = bad - hs[0], bad
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if stable(mid) else (lo, mid)
+    return lo
+
+
+def _stiff_note(out: st.Outcome) -> str:
+    """Why the explicit solvers stand in vertical clusters on a multi-degree-of-freedom problem:
+    their number of right-hand-side calls at loose tolerances against the least that
+    stability allows over t_f (measured and computed, for the caption)."""
+    import scipy.integrate
+
+    from postint.workprecision.methods import first_order
+
+    parts = []
+    for prob in out.problems:
+        if prob.n_dof < 2:
+            continue
+        J, _ = first_order(prob)
+        lam = np.linalg.eigvals(J)
+        top = lam[np.argmax(np.abs(lam))]
+        lo, hi = LOOSE_RTOLS
+        bits = []
+        for solver in EXPLICIT:
+            pts = [p for p in out.points if p.problem == prob.name and p.method == solver and p.ok
+                   and lo * (1 - 1e-9) <= p.setting <= hi * (1 + 1e-9)]
+            if not pts:
+                continue
+            h = stability_step(solver, lam)
+            per_step = int(getattr(scipy.integrate, solver).n_stages)
+            least = per_step * prob.t_f / h
+            nf = [p.nfev for p in pts]
+            tt = [p.seconds for p in pts]
+            bits.append(f"{solver} {min(nf)}-{max(nf)} calls in {min(tt) * 1e3:.3g}-{max(tt) * 1e3:.3g} ms "
+                        f"(stable steps h <= {h:.3g} s, {per_step} calls per step: at least {least:.0f} calls over "
+                        f"t_f = {prob.t_f:.4g} s)")
+        if bits:
+            parts.append(
+                f"{prob.title}: from rtol {wplots.sci(hi)} to {wplots.sci(lo)} the explicit solvers' number of "
+                "right-hand-side calls hardly changes: "
+                + "; ".join(bits)
+                + f". Their step is held by the stability of the highest mode (|λ| = {abs(top):.3g} rad/s, "
+                f"{abs(top) / (2 * math.pi / prob.period):.3g} times the fundamental; computed from each solver's "
+                "stability function), not by the tolerance: the vertical clusters. Neither a fixed cost nor the "
+                "timer: the number of calls itself stays put.")
+    return " ".join(parts)
+
+
+def _noise_note(out: st.Outcome) -> str:
+    """The timing noise over the repeats: the slowest repeat against the least, per point."""
+    ratios = sorted(p.seconds_max / p.seconds for p in out.points
+                    if p.ok and p.repeats >= 2 and math.isfinite(p.seconds_max) and p.seconds > 0)
+    if not ratios:
+        return ""
+    med = ratios[len(ratios) // 2]
+    timed = [p for p in out.points if p.ok and p.repeats >= 2 and p.seconds > 0]
+    worst = max(timed, key=lambda p: p.seconds_max / p.seconds)
+    rep = sorted({p.repeats for p in out.points if p.ok})
+    return (f"Pale bars: from the least to the slowest timed repeat ({rep[0]}-{rep[-1]} per point after its first "
+            f"run; runs shorter than 2 ms timed in batches). The slowest repeat is a median {100 * (med - 1):.2g}% "
+            f"above the least over {len(ratios)} points, at most {_times(worst.seconds_max / worst.seconds)} "
+            f"({wp.METHODS[worst.method].label}, {out.titles.get(worst.problem, worst.problem)}): the noise "
+            "between identical runs on this machine. Markers and lines are at the least time.")
+
+
+def _times(r: float) -> str:
+    """A ratio of two times as the caption says it: '35% more' below 2, '11 times' above."""
+    return f"{100 * (r - 1):.2g}% more" if r < 2 else f"{r:.2g} times the least"
 
 
 def _claims(out: st.Outcome) -> list[dict]:
@@ -90,9 +195,12 @@ def run(ctx) -> Result:
         "work_precision_dt": wplots.error_dt_figure(out.points, out.fits, out.titles, out.periods),
     }
     captions = {
-        "work_precision": "Relative max displacement error against wall time per run (log-log): fixed-step kernels "
-                          "(solid, dt sweep) and solve_ivp (dashed, tolerance sweep). Dotted: the target errors "
-                          "1e-3, 1e-6, 1e-9. Times are minima over repeats on a shared 2-core machine.",
+        "work_precision": " ".join(t for t in (
+            "Relative max displacement error against wall time per run (log-log): fixed-step kernels (solid, dt "
+            "sweep) and solve_ivp (dashed, tolerance sweep). Dotted: the target errors "
+            + ", ".join(wplots.sci(t) for t in wp.TARGETS) + " (labelled at the right).",
+            _noise_note(out), _stiff_note(out),
+            "Where and when the times were measured: the line at the top of this section.") if t),
         "work_precision_dt": "Relative max displacement error against dt/T (T: the natural period; the fundamental "
                              "one for the building), with the fitted orders (pale bands: the fitted range). Where "
                              "a curve turns up at small dt, round-off has taken over.",
