@@ -261,8 +261,13 @@ def test_figures_are_byte_identical_across_runs_and_hash_seeds(tmp_path):
         outs.append(out)
     files = sorted(p.name for p in outs[0].glob("*.png"))
     assert files == ["fig1_transfer_ratio.png", "fig3_trapezoidal_displacement_error.png"]
-    for f in files + [".scenes/fig1.json", ".scenes/fig3.json"]:
+    for f in files:
         assert (outs[0] / f).read_bytes() == (outs[1] / f).read_bytes(), f
+    for f in (".scenes/fig1.json", ".scenes/fig3.json"):
+        # the same results; only the provenance (the date of each run) may differ
+        a, b = (json.loads((o / f).read_text()) for o in outs)
+        assert a.pop("provenance")["machine"] == b.pop("provenance")["machine"]
+        assert a == b, f
 
 
 def test_scene_that_imports_sympy_undeclared_fails(tmp_path):
