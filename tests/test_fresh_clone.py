@@ -98,6 +98,8 @@ def test_each_section_says_where_and_when_it_was_measured(tmp_path):
         for text in (here["cpu"], f"{here['cores']} cores", prov["date"], prov["versions"]["numpy"]):
             assert text in line.replace("\\*", "*"), (text, line)
         assert ("re-measured when the machine changes" in line) == s.machine_dependent
+        if prov["load_average"] is not None:  # how busy the machine was, beside the wall times
+            assert ("Load average" in line) == s.machine_dependent
 
 
 def test_a_result_without_provenance_says_so(tmp_path):

@@ -110,6 +110,9 @@ def provenance_line(scene, res: dict) -> str:
     where = (f"> {verb} on {m.get('cpu', '?')}, {m.get('cores', '?')} cores ({m.get('arch', '?')}, "
              f"{m.get('system', '?')}), {prov.get('date', '?')}; {libs}; kernels on the {backend} backend{compiler}.")
     if scene.machine_dependent:
+        start, end = prov.get("load_average"), prov.get("load_average_end")
+        if start is not None and end is not None:
+            where += f" Load average (1 min) {start:g} at the start, {end:g} at the end, on {m.get('cores', '?')} cores."
         where += " Wall times: re-measured when the machine changes."
     return inline(where.replace("\n", " "))
 

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from . import claims as claims_mod
 from . import document, store
-from .scene import GENERATED, Context, Result, Scene, inputs_hash, provenance, scene_source
+from .scene import GENERATED, Context, Result, Scene, inputs_hash, load_average, provenance, scene_source
 
 OUT_DIR = GENERATED / "report"
 RESERVED = ("REPORT.md", "claims.json")
@@ -105,6 +105,7 @@ def run_scene(scene: Scene, out_dir: Path, derived_dir: Path, *, force: bool, lo
         for p in sorted(stage.iterdir()):
             os.replace(p, out_dir / p.name)
         stage.rmdir()
+    where["load_average_end"] = load_average()
     stored = {
         "scene": scene.name,
         "inputs": key,

@@ -325,13 +325,24 @@ def machine_fingerprint() -> dict:
     return out
 
 
+def load_average() -> float | None:
+    """The machine's load average over the last minute (None where the OS has none):
+    how busy the cores were while wall times were measured."""
+    try:
+        return round(os.getloadavg()[0], 2)
+    except (AttributeError, OSError):
+        return None
+
+
 def provenance() -> dict:
-    """Where and when a scene ran: :func:`machine_fingerprint`, :func:`library_versions`
-    and the UTC date and time (stored with its result, printed in its section)."""
+    """Where and when a scene ran: :func:`machine_fingerprint`, :func:`library_versions`,
+    the UTC date and time and the :func:`load_average` (stored with its result, printed
+    in its section)."""
     return {
         "machine": machine_fingerprint(),
         "versions": library_versions(),
         "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+        "load_average": load_average(),
     }
 
 

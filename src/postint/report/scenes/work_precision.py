@@ -136,15 +136,16 @@ def _noise_note(out: st.Outcome) -> str:
     worst = max(timed, key=lambda p: p.seconds_max / p.seconds)
     rep = sorted({p.repeats for p in out.points if p.ok})
     return (f"Pale bars: from the least to the slowest timed repeat ({rep[0]}-{rep[-1]} per point after its first "
-            f"run; runs shorter than 2 ms timed in batches). The slowest repeat is a median {100 * (med - 1):.2g}% "
-            f"above the least over {len(ratios)} points, at most {_times(worst.seconds_max / worst.seconds)} "
+            f"run; runs shorter than 2 ms timed in batches). The slowest repeat takes a median {_times(med)} over "
+            f"{len(ratios)} points, at most {_times(worst.seconds_max / worst.seconds)} "
             f"({wp.METHODS[worst.method].label}, {out.titles.get(worst.problem, worst.problem)}): the noise "
-            "between identical runs on this machine. Markers and lines are at the least time.")
+            "between identical runs on this machine (its load average: the line at the top of this section). "
+            "Markers and lines are at the least time.")
 
 
 def _times(r: float) -> str:
-    """A ratio of two times as the caption says it: '35% more' below 2, '11 times' above."""
-    return f"{100 * (r - 1):.2g}% more" if r < 2 else f"{r:.2g} times the least"
+    """A ratio of two times as the caption says it: '35% more than the least' below 2, '11 times the least' above."""
+    return f"{100 * (r - 1):.2g}% more than the least" if r < 2 else f"{r:.2g} times the least"
 
 
 def _claims(out: st.Outcome) -> list[dict]:
