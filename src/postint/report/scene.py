@@ -28,10 +28,10 @@ Rules a scene follows (the runner enforces the first three):
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib
 import importlib.util
-import functools
 import inspect
 import json
 import os
