@@ -1,4 +1,4 @@
-# postint: the commands of CONTRACT.md. Each target sets up .venv on first use.
+# postint: the commands documented in docs/interface.md. Each target sets up .venv on first use.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 derive: $(STAMP)
-	$(BIN)/python -m derivations.derive $(if $(METHOD),--method $(METHOD)) $(if $(FORCE),--force)
+	$(BIN)/python -m derivations.derive $(if $(METHOD),--method $(METHOD)) $(if $(FORCE),--force) $(if $(VERBOSE),--verbose)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q $(PYTEST_ARGS)

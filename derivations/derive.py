@@ -1,12 +1,20 @@
 """``make derive``: walk the registry, derive, check, and write ``generated/``.
 
 The only writer of ``generated/`` (except ``generated/report``, which the run
-flow owns). A method is re-derived only when its inputs changed: its scheme
-fingerprint and every file of the derive flow's folders, recorded in
-``generated/MANIFEST.json``. Output is deterministic: the same bytes on every
-run, machine and ``PYTHONHASHSEED``.
+flow owns). A method is re-derived only when its inputs changed: its
+definition's fingerprint and every file of the derive flow's folders, recorded
+in ``generated/MANIFEST.json``. Output is deterministic: the same bytes on
+every run, machine and ``PYTHONHASHSEED``.
 
-Usage: ``python -m derivations.derive [--method NAME] [--force] [--out DIR]``
+A method whose derivation fails (any exception in derive, checks, analysis or
+codegen) writes nothing: its old files and manifest entry, and every other
+method, stay as they were. The run goes on with the other methods and exits
+with status 1, naming each failed method, the stage and the error. The
+package's ``__init__`` imports exactly the registered methods whose manifest
+entry lists files that all exist, so a failure never leaves an import of a
+missing module behind.
+
+Usage: ``python -m derivations.derive [--method NAME] [--force] [--out DIR] [--verbose]``
 """
 
 from __future__ import annotations
@@ -14,8 +22,10 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import keyword
 import sys
 import time
+import traceback
 from pathlib import Path
 
 from postint.files import write_text
@@ -23,8 +33,7 @@ from postint.files import write_text
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED = ROOT / "generated"
 MANIFEST = "MANIFEST.json"
-
-
+PACKAGE = "postint_kernels"
 
 #: the derive flow's folders: every file in them is a derivation input, and nothing else is
 DERIVE_FOLDERS = ("derivations", "src/postint/symbolic", "src/postint/codegen")
@@ -40,12 +49,12 @@ def _source_files() -> list[Path]:
     return sorted(set(files))
 
 
-def inputs_hash(scheme) -> str:
-    """sha256 of the scheme's fingerprint, the derive-flow sources and the SymPy version."""
+def inputs_hash(definition) -> str:
+    """sha256 of the definition's fingerprint, the derive-flow sources and the SymPy version."""
     import sympy
 
     h = hashlib.sha256()
-    h.update(scheme.fingerprint().encode())
+    h.update(definition.fingerprint().encode())
     h.update(sympy.__version__.encode())
     for p in _source_files():
         h.update(p.relative_to(ROOT).as_posix().encode())
@@ -53,15 +62,75 @@ def inputs_hash(scheme) -> str:
     return h.hexdigest()
 
 
+class MethodError(Exception):
+    """A method could not be derived or written: ``stage`` says where, ``error`` is the cause."""
+
+    def __init__(self, name: str, stage: str, error: BaseException):
+        super().__init__(f"{name}: {stage}: {type(error).__name__}: {error}")
+        self.name, self.stage, self.error = name, stage, error
+
+
+def _module_file(name: str) -> str:
+    return f"{PACKAGE}/{name}.py"
+
+
+def _check_name(name: str, definition) -> None:
+    """The registry key must name an importable module, and the definition the same method."""
+    if not name.isidentifier() or keyword.iskeyword(name) or name.startswith("_"):
+        raise ValueError(f"{name!r} is not a public Python module name")
+    if getattr(definition, "name", name) != name:
+        raise ValueError(f"registry key {name!r} holds a definition named {definition.name!r}")
+
+
+def derive_method(name: str, definition) -> dict[str, str]:
+    """``{path: text}`` of one method, or :class:`MethodError` naming the stage that failed."""
+    from postint.symbolic import pipeline
+
+    try:
+        _check_name(name, definition)
+    except Exception as exc:
+        raise MethodError(name, "registry", exc) from exc
+    try:
+        files = pipeline.method_files(definition)
+    except pipeline.StageError as exc:
+        raise MethodError(name, exc.stage, exc.error) from exc.error
+    if _module_file(name) not in files:
+        err = RuntimeError(f"the pipeline wrote no {_module_file(name)} (it wrote {sorted(files)})")
+        raise MethodError(name, "codegen", err)
+    return files
+
+
+def complete(manifest: dict, out: Path, names) -> list[str]:
+    """The methods of ``names`` whose manifest entry lists files that all exist, the module among them."""
+    done = []
+    for name in names:
+        files = manifest["methods"].get(name, {}).get("files", [])
+        if _module_file(name) in files and all((out / f).exists() for f in files):
+            done.append(name)
+    return sorted(done)
+
+
+def _read_manifest(path: Path) -> dict:
+    if not path.exists():
+        return {"methods": {}}
+    manifest = json.loads(path.read_text())
+    manifest.setdefault("methods", {})
+    return manifest
+
+
+def _write_manifest(path: Path, manifest: dict) -> None:
+    write_text(path, json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+
+
 def main(argv=None) -> int:
     from derivations.registry import METHODS
     from postint.symbolic import pipeline
-    from postint.symbolic.checks import DerivationCheckError
 
     ap = argparse.ArgumentParser(prog="make derive", description=__doc__.splitlines()[0])
     ap.add_argument("--method", default="", help="derive only this method (default: all)")
     ap.add_argument("--force", action="store_true", help="re-derive even when nothing changed")
     ap.add_argument("--out", default=str(GENERATED), help="output folder (default: generated/)")
+    ap.add_argument("--verbose", action="store_true", help="print the traceback of a failed method")
     args = ap.parse_args(argv)
 
     out = Path(args.out)
@@ -71,39 +140,72 @@ def main(argv=None) -> int:
     names = [args.method] if args.method else list(METHODS)
 
     manifest_path = out / MANIFEST
-    manifest = json.loads(manifest_path.read_text()) if manifest_path.exists() else {"methods": {}}
+    manifest = _read_manifest(manifest_path)
+    derived, skipped, failed = [], [], []
     t_all = time.perf_counter()
-    for name in names:
-        scheme = METHODS[name]
-        key = inputs_hash(scheme)
-        entry = manifest["methods"].get(name)
-        if (
-            not args.force
-            and entry
-            and entry.get("inputs") == key
-            and all((out / f).exists() for f in entry.get("files", []))
-        ):
-            print(f"  {name}: unchanged, skipped")
-            continue
+    for i, name in enumerate(names, 1):
+        definition = METHODS[name]
+        head = f"  [{i}/{len(names)}] {name}"
         t0 = time.perf_counter()
-        print(f"  {name}: deriving ...", flush=True)
         try:
-            files = pipeline.method_files(scheme)
-        except DerivationCheckError as exc:
-            print(f"make derive: check failed, nothing written for {name}: {exc}", file=sys.stderr)
-            return 1
-        for rel, text in sorted(files.items()):
-            write_text(out / rel, text)
+            try:
+                key = inputs_hash(definition)
+            except Exception as exc:
+                raise MethodError(name, "fingerprint", exc) from exc
+            entry = manifest["methods"].get(name)
+            if not args.force and entry and entry.get("inputs") == key and name in complete(manifest, out, [name]):
+                print(f"{head}: unchanged, skipped")
+                skipped.append(name)
+                continue
+            print(f"{head}: deriving ...", flush=True)
+            files = derive_method(name, definition)
+            try:
+                for rel, text in sorted(files.items()):
+                    write_text(out / rel, text)
+            except Exception as exc:
+                # some files may be new and some old: the method is not listed until it is re-derived
+                manifest["methods"].pop(name, None)
+                _write_manifest(manifest_path, manifest)
+                raise MethodError(name, "write", exc) from exc
+        except MethodError as exc:
+            failed.append(exc)
+            print(f"{head}: FAILED in {exc.stage}: {type(exc.error).__name__}: {exc.error}", file=sys.stderr, flush=True)
+            if args.verbose:
+                traceback.print_exception(type(exc.error), exc.error, exc.error.__traceback__, file=sys.stderr)
+            continue
         manifest["methods"][name] = {"inputs": key, "files": sorted(files)}
-        print(f"  {name}: {len(files)} files in {time.perf_counter() - t0:.1f} s", flush=True)
-        # record progress after each method, so a later failure keeps what is done
-        write_text(manifest_path, json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+        # record progress after each method, so that a later failure keeps what is done
+        _write_manifest(manifest_path, manifest)
+        derived.append(name)
+        print(f"{head}: {len(files)} files in {time.perf_counter() - t0:.1f} s", flush=True)
 
-    for rel, text in sorted(pipeline.package_files(METHODS).items()):
-        write_text(out / rel, text)
-    write_text(manifest_path, json.dumps(manifest, indent=2, sort_keys=True) + "\n")
-    print(f"make derive: done in {time.perf_counter() - t_all:.1f} s -> {out}")
-    return 0
+    listed = complete(manifest, out, METHODS)
+    if listed or (out / PACKAGE).exists():
+        for rel, text in sorted(pipeline.package_files(listed).items()):
+            write_text(out / rel, text)
+    if manifest["methods"] or manifest_path.exists():
+        _write_manifest(manifest_path, manifest)
+
+    summary = (
+        f"make derive: {len(derived)} derived, {len(skipped)} unchanged, {len(failed)} failed "
+        f"in {time.perf_counter() - t_all:.1f} s -> {out}; {PACKAGE} lists {', '.join(listed) or 'no method'}"
+    )
+    if not failed:
+        print(summary)
+        return 0
+    print(summary, file=sys.stderr)
+    for exc in failed:
+        if exc.stage == "write":
+            what = "its files may be partly written; it is not listed until it is derived again"
+        elif exc.name in listed:
+            what = "nothing of it was written; its previous files stay"
+        else:
+            what = "nothing of it was written"
+        print(f"make derive: {exc.name} failed in {exc.stage} ({type(exc.error).__name__}: {exc.error}); {what}",
+              file=sys.stderr)
+    if not args.verbose:
+        print("make derive: VERBOSE=1 (--verbose) prints the tracebacks", file=sys.stderr)
+    return 1
 
 
 if __name__ == "__main__":

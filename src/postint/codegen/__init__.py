@@ -444,8 +444,9 @@ _INIT = '''"""postint_kernels: numeric kernels generated from the postint deriva
 
 One module per method ({listing}), each with ``SAMPLES``, ``amplification``,
 ``load_matrix``, ``integrate``, ``transfer_ratio`` and ``resonance_eps`` (see
-CONTRACT.md). Needs numpy only; ``integrate`` and the matrices use a small C
-accelerator compiled on first use (``_native``), numpy without a compiler.
+docs/interface.md in the postint repository). Needs numpy only; ``integrate``
+and the matrices use a small C accelerator compiled on first use (``_native``),
+numpy without a compiler.
 """
 
 from __future__ import annotations
@@ -455,20 +456,25 @@ from __future__ import annotations
 #: the kernel modules, sorted by name
 METHODS = ({names})
 
-__all__ = ["METHODS", {quoted}]
+__all__ = ["METHODS"{quoted}]
 '''
 
 
-def package_files(methods: dict) -> dict[str, str]:
-    """The kernel package's ``__init__.py`` and its runtime, for the registry ``methods``."""
-    names = sorted(methods)
+def package_files(names) -> dict[str, str]:
+    """The kernel package's ``__init__.py`` and its runtime.
+
+    ``names``: the methods the package imports, those whose modules ``make derive``
+    has written (any iterable of names; a registry dict gives its keys). Emitted
+    sorted, so the order of ``names`` does not matter.
+    """
+    names = sorted(names)
     files = {
-        f"{PACKAGE}/__init__.py": banner("derivations/registry.py (the list of methods)")
+        f"{PACKAGE}/__init__.py": banner("derivations/registry.py (the methods derived)")
         + _INIT.format(
-            listing=", ".join(f"``{n}``" for n in names),
+            listing=", ".join(f"``{n}``" for n in names) or "none derived yet",
             imports="\n".join(f"from . import {n}" for n in names),
             names=", ".join(f'"{n}"' for n in names) + ("," if len(names) == 1 else ""),
-            quoted=", ".join(f'"{n}"' for n in names),
+            quoted="".join(f', "{n}"' for n in names),
         )
     }
     for fname in RUNTIME_FILES:
