@@ -1,11 +1,12 @@
-"""amplification and load_matrix against 60-digit mpmath over the whole range (issue 4).
+"""amplification and load_matrix against 60-digit mpmath over the whole range.
 
 The reference is the exact entry of the derived record (``generated/derived``)
 evaluated in mpmath at the same float inputs (a float converts to mpf exactly),
-for Omega from 1e-100 to 1e100, dt from 1e-6 to 1e3, xi in {0, 0.05, 1, 5}, and
-Newmark at (beta, gamma) = (1/4, 1/2), (0.3025, 0.6), (1/12, 1/2).
+for Omega from 1e-100 to 1e100, dt from 1e-6 to 1e3, xi in {0, 0.05, 1, 5}, for
+every registered method at its defaults and at the parameter points of
+``registry_cases.cases`` (and Newmark at the cancellation case (0.3025, 0.6)).
 
-The issue's measure: within 16 ulp; for 1e-2 < Omega < 1e2 (where entries
+The required measure: within 16 ulp; for 1e-2 < Omega < 1e2 (where entries
 cross zero) of the largest entry of the dimensionless D A D^-1 and D B / dt**2,
 D = diag(1, dt); entry by entry elsewhere. The kernels evaluate in double-word
 arithmetic and round once, so they are also checked entry by entry, everywhere,
@@ -23,22 +24,16 @@ import numpy as np
 import pytest
 import sympy as sp
 
+import registry_cases
 from postint.symbolic import symbols as S
 
 kernels = pytest.importorskip("postint_kernels")
 
 ROOT = Path(__file__).resolve().parent.parent
 XIS = (0.0, 0.05, 1.0, 5.0)
-CASES = [
-    ("pi3", {}),
-    ("trapezoidal", {}),
-    ("linear_acceleration", {}),
-    ("newmark", {"beta": 0.25, "gamma": 0.5}),
-    ("newmark", {"beta": 0.3025, "gamma": 0.6}),
-    ("newmark", {"beta": 1 / 12, "gamma": 0.5}),
-]
+CASES = registry_cases.cases()
 N_OMEGA = 90  # log-spaced over 200 decades, plus the branch points; times 4 xi
-ULP_ISSUE = 16  # the issue's requirement
+ULP_REQUIRED = 16  # the accuracy the kernels promise for the dimensionless entries
 ULP_ENTRY = 1  # double-word evaluation, one final rounding: at most one ulp per entry
 
 
@@ -49,9 +44,9 @@ def record(name):
 
 @lru_cache(maxsize=None)
 def mp_functions(name, which):
-    """The record's entries as mpmath functions of (Omega, dt, xi, beta, gamma)."""
+    """The record's entries as mpmath functions of (Omega, dt, xi, *the method's parameters)."""
     rows = record(name)[which]
-    args = (S.Omega, S.dt, S.xi, S.beta, S.gamma)
+    args = (S.Omega, S.dt, S.xi, *(S.parse(p) for p in record(name)["params"]))
     return [[sp.lambdify(args, S.parse(e), modules="mpmath") for e in row] for row in rows]
 
 
@@ -64,12 +59,12 @@ def points(seed):
 
 def reference(name, which, Om, dt, xi, params):
     fns = mp_functions(name, which)
-    beta = params.get("beta", 0.25)
-    gamma = params.get("gamma", 0.5)
+    values = {**registry_cases.defaults(name), **params}
+    pvals = [values[p] for p in record(name)["params"]]
     out = np.empty((Om.size, len(fns), len(fns[0])), dtype=object)
     with mpmath.workdps(60):
         for k, (o, h) in enumerate(zip(Om, dt)):
-            a = [mpmath.mpf(float(v)) for v in (o, h, xi, beta, gamma)]
+            a = [mpmath.mpf(float(v)) for v in (o, h, xi, *pvals)]
             for i, row in enumerate(fns):
                 for j, f in enumerate(row):
                     out[k, i, j] = f(*a)
@@ -96,7 +91,7 @@ def ulp(x):
 
 
 @pytest.mark.parametrize("which", ["A", "B"])
-@pytest.mark.parametrize("name,params", CASES, ids=[f"{n}{'-' + str(p['beta']) + '-' + str(p['gamma']) if p else ''}" for n, p in CASES])
+@pytest.mark.parametrize("name,params", CASES, ids=registry_cases.case_ids(CASES))
 def test_against_mpmath(name, params, which):
     kern = getattr(kernels, name)
     fn = kern.amplification if which == "A" else kern.load_matrix
@@ -111,15 +106,15 @@ def test_against_mpmath(name, params, which):
         # entry by entry, everywhere: one ulp
         bad = err > ULP_ENTRY * ulp(reff)
         assert not bad.any(), _report(name, which, params, xi, Om, dt, got, reff, err, bad)
-        # the issue's measure
+        # the required measure
         mid = (Om > 1e-2) & (Om < 1e2)
         with mpmath.workdps(60):
             ref_s = scaled(ref[mid], to_mp(dt[mid]), which).astype(float)
             dtm = to_mp(dt[mid])
             err_s = np.abs(scaled(to_mp(got[mid]), dtm, which) - scaled(ref[mid], dtm, which)).astype(float)
         scale = np.abs(ref_s).reshape(ref_s.shape[0], -1).max(axis=1)
-        assert np.all(err_s <= ULP_ISSUE * np.spacing(scale)[:, None, None])
-        assert np.all(err[~mid] <= ULP_ISSUE * ulp(reff[~mid]))
+        assert np.all(err_s <= ULP_REQUIRED * np.spacing(scale)[:, None, None])
+        assert np.all(err[~mid] <= ULP_REQUIRED * ulp(reff[~mid]))
 
 
 def _report(name, which, params, xi, Om, dt, got, ref, err, bad):

@@ -1,6 +1,6 @@
-"""Bad input to the kernels (CONTRACT.md, issue 7): every public function of every
-method module raises ValueError or TypeError whose message names the parameter,
-and no result silently carries NaN or inf that the input did not."""
+"""Bad input to the kernels (docs/interface.md): every public function of every
+registered method's module raises ValueError or TypeError whose message names
+the parameter, and no result silently carries NaN or inf that the input did not."""
 
 from __future__ import annotations
 
@@ -9,9 +9,15 @@ import importlib
 import numpy as np
 import pytest
 
-pytest.importorskip("postint_kernels.pi3")
+import registry_cases
 
-METHODS = ("pi3", "trapezoidal", "linear_acceleration", "newmark")
+pytest.importorskip("postint_kernels")
+
+METHODS = registry_cases.names()
+#: (method, parameter) for every parameter of every registered method
+PARAMETERS = [(m, p) for m in METHODS for p in registry_cases.defaults(m)]
+#: every parameter name some registered method takes
+ALL_PARAMETERS = sorted({p for _, p in PARAMETERS})
 NAN, INF = float("nan"), float("inf")
 
 
@@ -99,9 +105,10 @@ def test_matrices_bad_input(fn, m, args, kw, exc, word):
 
 
 @pytest.mark.parametrize("fn", ["amplification", "load_matrix", "integrate", "transfer_ratio"])
-@pytest.mark.parametrize("name,value", [("beta", NAN), ("gamma", INF), ("beta", "x")])
-def test_newmark_parameters(fn, name, value):
-    k = kern("newmark")
+@pytest.mark.parametrize("value", [NAN, INF, "x"])
+@pytest.mark.parametrize("m,name", PARAMETERS, ids=[f"{m}-{p}" for m, p in PARAMETERS])
+def test_bad_parameter_values(fn, m, name, value):
+    k = kern(m)
     args = {"amplification": (1.0, 0.1), "load_matrix": (1.0, 0.1), "integrate": (1.0, 0.1, 3, _force(k)),
             "transfer_ratio": (np.array([0.5]), 1.0)}[fn]
     with pytest.raises((ValueError, TypeError)) as info:
@@ -109,10 +116,13 @@ def test_newmark_parameters(fn, name, value):
     assert name in str(info.value)
 
 
-@pytest.mark.parametrize("m", ["pi3", "trapezoidal", "linear_acceleration"])
-def test_fixed_members_take_no_newmark_parameters(m):
-    with pytest.raises(TypeError, match="beta"):
-        kern(m).integrate(1.0, 0.1, 3, _force(kern(m)), beta=0.3)
+@pytest.mark.parametrize("m", METHODS)
+def test_parameters_of_other_methods_are_refused(m):
+    """A keyword that is not one of this method's parameters is a TypeError naming it."""
+    k = kern(m)
+    for name in [p for p in ALL_PARAMETERS if p not in registry_cases.defaults(m)] + ["not_a_parameter"]:
+        with pytest.raises(TypeError, match=name):
+            k.integrate(1.0, 0.1, 3, _force(k), **{name: 0.3})
 
 
 @pytest.mark.parametrize("m", METHODS)

@@ -1,12 +1,13 @@
-"""Observed order of convergence of the damped kernels against the exact damped solution (issue 4).
+"""Observed order of convergence of the damped kernels against the exact damped solution.
 
 ``u'' + 2 xi omega u' + omega**2 u = sin(nu t)`` with ``xi = 0.05``, ``u0 = 1``,
 ``v0 = 0.5`` (eq. 4 with damping, the paper's forcing of eq. 34), over three
 periods; the exact solution is ``postint.numeric.exact`` (free response plus the
 forced response from rest). The error is the largest of ``|u - u*|`` and
-``|v - v*|/omega`` on the grid; halving dt from T/40 to T/320 must show order 4
-for PI3, 2 for the trapezoidal rule and the linear acceleration method, and 1 for
-Newmark with gamma = 0.6 (second order only for gamma = 1/2, section 4.1).
+``|v - v*|/omega`` on the grid; halving dt from T/40 to T/320 must show, for
+every registered method and parameter point (``registry_cases.cases``), the
+order its derived record gives (``order``, raised by ``order_conditions``: 4 for
+PI3, 2 for the trapezoidal rule, 1 for Newmark off gamma = 1/2, section 4.1).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import registry_cases
 from postint.numeric import exact
 
 kernels = pytest.importorskip("postint_kernels")
@@ -36,17 +38,14 @@ def errors(name, params):
     return np.array(out)
 
 
-@pytest.mark.parametrize(
-    "name,params,order",
-    [
-        ("pi3", {}, 4),
-        ("trapezoidal", {}, 2),
-        ("linear_acceleration", {}, 2),
-        ("newmark", {"beta": 0.25, "gamma": 0.5}, 2),
-        ("newmark", {"beta": 0.3025, "gamma": 0.6}, 1),
-    ],
-)
-def test_observed_order(name, params, order):
+CASES = registry_cases.cases()
+
+
+@pytest.mark.parametrize("name,params", CASES, ids=registry_cases.case_ids(CASES))
+def test_observed_order(name, params):
+    order = registry_cases.order(name, params)
+    # the coarsest step must be stable: Omega = omega T/40
+    assert W * PERIOD / STEPS_PER_PERIOD[0] < registry_cases.stability_limit(name, params)
     e = errors(name, params)
     p = np.log2(e[:-1] / e[1:])
     # at T/160 -> T/320 the next term of the error expansion is below a few percent

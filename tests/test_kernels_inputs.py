@@ -1,10 +1,17 @@
-"""Bad input raises ValueError or TypeError naming the parameter (CONTRACT.md, issue 4);
-a result never carries NaN or inf that the input did not."""
+"""Bad input raises ValueError or TypeError naming the parameter (docs/interface.md);
+a result never carries NaN or inf that the input did not. Every registered method
+(``registry_cases``) is checked."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
+import sympy as sp
+
+import registry_cases
+from postint.symbolic import symbols as S
 
 kernels = pytest.importorskip("postint_kernels")
 
@@ -80,7 +87,7 @@ BAD_INTEGRATE = [
 
 
 @pytest.mark.parametrize("over,exc,name", BAD_INTEGRATE, ids=[f"{n}-{i}" for i, (_, _, n) in enumerate(BAD_INTEGRATE)])
-@pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
+@pytest.mark.parametrize("method", registry_cases.names())
 def test_integrate_rejects(method, over, exc, name):
     k = getattr(kernels, method)
     over = {key: (v.make(len(k.SAMPLES)) if isinstance(v, Shaped) else v) for key, v in over.items()}
@@ -91,19 +98,21 @@ def test_integrate_rejects(method, over, exc, name):
 @pytest.mark.parametrize(
     "over,exc,name",
     [
-        ({"force": np.full((N, 3), NAN)}, ValueError, "force"),
-        ({"force": np.where(np.arange(3 * N).reshape(N, 3) == 17, INF, 0.0)}, ValueError, "force"),
-        ({"force": np.zeros((N, 3, 3))}, ValueError, "force"),  # 3 modes, 2 given
-        ({"force": np.zeros((N, 3, 2)).astype(object)}, None, ""),  # numeric objects are fine
+        ({"force": Shaped(lambda S: np.full((N, S), NAN))}, ValueError, "force"),
+        ({"force": Shaped(lambda S: np.where(np.arange(S * N).reshape(N, S) == 17, INF, 0.0))}, ValueError, "force"),
+        ({"force": Shaped(lambda S: np.zeros((N, S, 3)))}, ValueError, "force"),  # 3 modes, 2 given
+        ({"force": Shaped(lambda S: np.zeros((N, S, 2)).astype(object))}, None, ""),  # numeric objects are fine
         ({"u0": np.array([1.0, 2.0, 3.0])}, ValueError, "u0"),
         ({"v0": np.array([1.0, NAN])}, ValueError, "v0"),
         ({"xi": np.array([0.1, -0.1])}, ValueError, "xi"),
         ({"xi": np.array([0.1, 0.2, 0.3])}, ValueError, "xi"),
     ],
 )
-def test_integrate_rejects_with_modes(over, exc, name):
-    k = kernels.pi3
-    args = dict(force=np.zeros((N, 3)))
+@pytest.mark.parametrize("method", registry_cases.names())
+def test_integrate_rejects_with_modes(method, over, exc, name):
+    k = getattr(kernels, method)
+    over = {key: (v.make(len(k.SAMPLES)) if isinstance(v, Shaped) else v) for key, v in over.items()}
+    args = dict(force=F(k))
     args.update(over)
     if exc is None:
         integrate(k, omega=np.array([1.0, 2.0]), **args)
@@ -112,12 +121,17 @@ def test_integrate_rejects_with_modes(over, exc, name):
         integrate(k, omega=np.array([1.0, 2.0]), **args)
 
 
-@pytest.mark.parametrize("over,name", [({"beta": NAN}, "beta"), ({"gamma": INF}, "gamma"), ({"beta": "a"}, "beta"), ({"gamma": np.ones(2)}, "gamma")])
-def test_newmark_parameters_rejected(over, name):
-    k = kernels.newmark
+PARAMETERS = [(m, p) for m in registry_cases.names() for p in registry_cases.defaults(m)]
+
+
+@pytest.mark.parametrize("value", [NAN, INF, "a", np.ones(2)], ids=["nan", "inf", "str", "array"])
+@pytest.mark.parametrize("method,name", PARAMETERS, ids=[f"{m}-{p}" for m, p in PARAMETERS])
+def test_parameters_rejected(method, name, value):
+    k = getattr(kernels, method)
+    over = {name: value}
     with pytest.raises((ValueError, TypeError), match=rf"\b{name}\b"):
         integrate(k, **over)
-    if over.get("gamma") is not None and np.ndim(over["gamma"]):
+    if np.ndim(value):
         return  # arrays are fine for the matrices
     with pytest.raises((ValueError, TypeError), match=rf"\b{name}\b"):
         k.amplification(1.0, 0.1, **over)
@@ -141,9 +155,10 @@ BAD_MATRIX = [
 
 @pytest.mark.parametrize("args,kw,exc,name", BAD_MATRIX)
 @pytest.mark.parametrize("fn", ["amplification", "load_matrix"])
-def test_matrices_reject(fn, args, kw, exc, name):
+@pytest.mark.parametrize("method", registry_cases.names())
+def test_matrices_reject(method, fn, args, kw, exc, name):
     with pytest.raises(exc, match=rf"\b{name}\b"):
-        getattr(kernels.pi3, fn)(*args, **kw)
+        getattr(getattr(kernels, method), fn)(*args, **kw)
 
 
 def test_singular_newmark_step_names_beta():
@@ -158,17 +173,29 @@ def test_overflow_is_an_error_not_inf():
     # Omega**2/dt beyond float64: linear acceleration's A[1,0]
     with pytest.raises(ValueError, match=r"\bOmega\b"):
         kernels.linear_acceleration.amplification(1e160, 1e-6)
-    # an unstable step grows without bound (linear acceleration: Omega > sqrt(12))
-    with pytest.raises(ValueError, match=r"unstable") as info:
-        kernels.linear_acceleration.integrate(50.0, 0.1, 20000, np.zeros((20000, 2)), u0=1.0)
-    assert "dt" in str(info.value) and "omega" in str(info.value)
     # a finite force too large for float64
     with pytest.raises(ValueError, match=r"\bforce\b"):
         kernels.pi3.integrate(0.01, 100.0, 5, np.full((5, 3), 1e308))
 
 
-def test_transfer_ratio_and_resonance_reject():
-    k = kernels.pi3
+#: the conditionally stable methods: a finite stability limit in their records
+CONDITIONAL = [m for m in registry_cases.names() if 0 < registry_cases.stability_limit(m) < math.inf]
+
+
+@pytest.mark.parametrize("method", CONDITIONAL)
+def test_unstable_step_is_an_error_not_inf(method):
+    """Beyond the record's stability limit the solution grows without bound: an error naming
+    dt and omega (linear acceleration: Omega > sqrt(12))."""
+    k = getattr(kernels, method)
+    Omega = 1.5 * registry_cases.stability_limit(method)
+    with pytest.raises(ValueError, match=r"unstable") as info:
+        k.integrate(Omega / 0.1, 0.1, 20000, np.zeros((20000, len(k.SAMPLES))), u0=1.0)
+    assert "dt" in str(info.value) and "omega" in str(info.value)
+
+
+@pytest.mark.parametrize("method", registry_cases.names())
+def test_transfer_ratio_and_resonance_reject(method):
+    k = getattr(kernels, method)
     with pytest.raises(ValueError, match=r"\beps\b"):
         k.transfer_ratio(NAN, 1.0)
     with pytest.raises(ValueError, match=r"\bOmega\b"):
@@ -181,18 +208,34 @@ def test_transfer_ratio_and_resonance_reject():
         k.resonance_eps(INF)
 
 
-def test_finite_results_for_finite_extreme_input():
-    for name in ("pi3", "trapezoidal", "newmark"):
-        k = getattr(kernels, name)
+def _bounded_at_infinity(name) -> bool:
+    """Every entry of the exact A and B (dt = 1, xi = 5) has a finite limit as Omega -> oo
+    (not so for linear acceleration, whose A[1,0] grows like Omega**2)."""
+    for which in ("A", "B"):
+        for e in registry_cases.matrix(name, which, dt=1, xi=5):
+            if not sp.limit(e, S.Omega, sp.oo).is_finite:
+                return False
+    return True
+
+
+@pytest.mark.parametrize("name", registry_cases.names())
+def test_finite_results_for_finite_extreme_input(name):
+    k = getattr(kernels, name)
+    if _bounded_at_infinity(name):
         Om = np.array([0.0, 5e-324, 1e-300, 1e-100, 1e100, 1e150])
-        for dt in (1e-6, 1e3):
-            assert np.all(np.isfinite(k.amplification(Om, dt, xi=5.0)))
-            assert np.all(np.isfinite(k.load_matrix(Om, dt, xi=5.0)))
-        t, u, v = k.integrate(np.array([0.0, 1e-3, 1e3, 1e8]), 1e-2, 1000, np.ones((1000, len(k.SAMPLES))))
-        assert np.all(np.isfinite(u)) and np.all(np.isfinite(v))
-        # a huge dt with a moderate omega: B ~ dt**2/Omega**2 = 1/omega**2 is finite, and so is every
-        # intermediate (dt and w = 1/Omega are applied together, as dt*w = 1/omega)
-        B = k.load_matrix(2.0 * 1e200, 1e200)
-        assert np.all(np.isfinite(B)) and abs(B[0, -1]) < 1.0
-        A = k.amplification(1e-200 * 1e150, 1e150)  # omega = 1e-200, Omega = 1e-50
-        assert np.all(np.isfinite(A))
+    else:
+        Om = np.array([0.0, 5e-324, 1e-300, 1e-100, 1.0, 1e2])
+    for dt in (1e-6, 1e3):
+        assert np.all(np.isfinite(k.amplification(Om, dt, xi=5.0)))
+        assert np.all(np.isfinite(k.load_matrix(Om, dt, xi=5.0)))
+    # undamped runs need Omega = omega dt below the stability limit
+    omega = np.array([0.0, 1e-3, 1e3, 1e8])
+    omega = omega[omega * 1e-2 < registry_cases.stability_limit(name)]
+    t, u, v = k.integrate(omega, 1e-2, 1000, np.ones((1000, len(k.SAMPLES))))
+    assert np.all(np.isfinite(u)) and np.all(np.isfinite(v))
+    # a huge dt with a moderate omega: B ~ dt**2/Omega**2 = 1/omega**2 is finite, and so is every
+    # intermediate (dt and w = 1/Omega are applied together, as dt*w = 1/omega)
+    B = k.load_matrix(2.0 * 1e200, 1e200)
+    assert np.all(np.isfinite(B)) and abs(B[0, -1]) < 1.0
+    A = k.amplification(1e-200 * 1e150, 1e150)  # omega = 1e-200, Omega = 1e-50
+    assert np.all(np.isfinite(A))

@@ -1,4 +1,5 @@
-"""``integrate`` (eq. 10) against a plain-Python recursion, and its behaviour (issue 4).
+"""``integrate`` (eq. 10) against a plain-Python recursion, and its behaviour, for every
+registered method (``registry_cases.cases``).
 
 The recursion uses the kernel's own A and B (``amplification``, ``load_matrix``):
 written in the order the kernels document (``lu = b0 r0 + b1 r1 + ...``,
@@ -10,15 +11,20 @@ the callable called once on the distinct sample times, complex forces,
 
 from __future__ import annotations
 
+from fractions import Fraction
+from math import lcm
+
 import numpy as np
 import pytest
+
+import registry_cases
 
 kernels = pytest.importorskip("postint_kernels")
 from postint_kernels import _native  # noqa: E402
 
 EPS = np.finfo(float).eps
-METHODS = [("pi3", {}), ("trapezoidal", {}), ("linear_acceleration", {}), ("newmark", {"beta": 0.3025, "gamma": 0.6})]
-IDS = [m for m, _ in METHODS]
+METHODS = registry_cases.cases()
+IDS = registry_cases.case_ids(METHODS)
 
 
 def kern(name):
@@ -50,9 +56,10 @@ def recursion(A, B, r, u0, v0, documented=True):
 
 
 def sample_times(name, dt, n):
-    """The distinct sample times as integrate documents them: t_n + (p dt)/q, t_n = n dt."""
+    """The sample times as integrate documents them: t_n + (p dt)/q, t_n = n dt, on the grid of
+    the samples' common denominator q (the floats in SAMPLES are exact fractions)."""
     S = kern(name).SAMPLES
-    q = 2 if 0.5 in S else 1
+    q = lcm(*(Fraction(c).denominator for c in S))
     k = np.arange(q * n + 1)
     t = (k // q) * dt + ((k % q) * dt) / q
     t[::q] = np.arange(n + 1) * dt
@@ -89,9 +96,10 @@ def test_modes_are_independent_oscillators(name, params):
     xi = np.array([0.0, 0.02, 0.5, 1.0, 3.0])
     u0 = rng.standard_normal(5)
     v0 = rng.standard_normal(5)
-    if name == "linear_acceleration":
-        omega = omega[omega * dt < 3.0]  # conditionally stable (Omega < sqrt(12))
-        xi, u0, v0 = xi[: omega.size], u0[: omega.size], v0[: omega.size]
+    # a conditionally stable method: only the modes well inside its stability limit
+    keep = omega * dt < 0.9 * registry_cases.stability_limit(name, params)
+    omega, xi, u0, v0 = omega[keep], xi[keep], u0[keep], v0[keep]
+    assert omega.size >= 2, f"{name}: stability limit {registry_cases.stability_limit(name, params)}"
     M = omega.size
     shared = rng.standard_normal((n, S))
     modal = rng.standard_normal((n, S, M))
@@ -128,7 +136,9 @@ def test_callable_force_once_on_distinct_times(name, params):
     tg, idx = sample_times(name, dt, n)
     assert np.array_equal(times, tg)
     assert np.all(np.diff(times) > 0)  # distinct: PI3's f_{n+1} is f at the next step's start
-    assert times.size == (2 * n + 1 if name == "pi3" else n + 1)
+    # exactly the distinct instants t_i + c dt (PI3: 2 n + 1, the Newmark family: n + 1)
+    distinct = {i + Fraction(c) for i in range(n) for c in kern(name).SAMPLES}
+    assert times.size == len(distinct)
     _, ua, va = k.integrate(w, dt, n, f.fn(tg)[idx], **params)
     assert np.array_equal(u, ua) and np.array_equal(v, va)
     # a callable with a modes axis: one load per mode

@@ -1,11 +1,16 @@
-"""Property-based tests (hypothesis) of the kernels' invariants (issue 7).
+"""Property-based tests (hypothesis) of the kernels' invariants, for every registered method.
 
-- det A = 1 to a few ulp for the members with gamma = 1/2, undamped (pi3,
-  trapezoidal, linear acceleration, Newmark with gamma = 1/2): the determinant
-  is taken exactly (rationals) of the float entries, so only the kernel's
-  rounding is measured;
+Which methods a property applies to is read from the derived records
+(``registry_cases``): the methods and parameter points of ``registry_cases.cases``
+whose exact undamped A has the property.
+
+- det A = 1 to a few ulp where the exact undamped det A is 1 (pi3, trapezoidal,
+  linear acceleration, Newmark with gamma = 1/2): the determinant is taken
+  exactly (rationals) of the float entries, so only the kernel's rounding is
+  measured;
 - A tends to I as Omega tends to 0, as I + Omega G + O(Omega^2) in the scaled
-  state (u, v/omega), G = [[0, 1], [-1, -2 xi]] (consistency, eq. 4);
+  state (u, v/omega), G = [[0, 1], [-1, -2 xi]] (consistency, eq. 4), for the
+  methods of order >= 2;
 - the transfer ratio |H_u|/|H_u*| (eqs. 25-27) tends to 1 as eps tends to 0,
   quadratically (it is even in eps);
 - results are linear in the load (and in the initial values): superposition to
@@ -21,10 +26,14 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+import sympy as sp
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-pytest.importorskip("postint_kernels.pi3")
+import registry_cases
+from postint.symbolic import symbols as S
+
+pytest.importorskip("postint_kernels")
 
 EPS = np.finfo(float).eps
 #: 60 examples per property keep the suite fast, drawn from a fixed seed so that CI is
@@ -47,12 +56,39 @@ def log_uniform(lo, hi):
     return st.floats(math.log10(lo), math.log10(hi)).map(lambda e: 10.0**e)
 
 
-#: (module, parameters) of members with gamma = 1/2 (det A = 1 undamped)
-CONSERVING = st.sampled_from(["pi3", "trapezoidal", "linear_acceleration", "newmark"]).flatmap(
-    lambda m: st.tuples(st.just(m), st.floats(0.25, 0.5).map(lambda b: {"beta": b, "gamma": 0.5}))
-    if m == "newmark"
-    else st.tuples(st.just(m), st.just({}))
-)
+#: every registered method (at its defaults)
+NAMES = st.sampled_from(registry_cases.names())
+
+
+def _zero(e) -> bool:
+    return sp.simplify(e) == 0
+
+
+def _undamped_A(name, params):
+    return registry_cases.matrix(name, "A", params, xi=0)
+
+
+def _conserving(name, params) -> bool:
+    """The exact undamped det A is 1 (no algorithmic damping)."""
+    A = _undamped_A(name, params)
+    return A.shape == (2, 2) and _zero(A.det() - 1)
+
+
+def _rotation(name, params) -> bool:
+    """The exact undamped A is a rotation of (u, v/omega): [[c, s], [-s, c]] (eqs. 12, 22)."""
+    A = _undamped_A(name, params)
+    w = S.Omega / S.dt
+    return _conserving(name, params) and _zero(A[0, 0] - A[1, 1]) and _zero(A[0, 1] * w + A[1, 0] / w)
+
+
+def _cases_where(prop):
+    cs = [c for c in registry_cases.cases() if prop(*c)]
+    assert cs, f"no registered method has the property {prop.__name__}"
+    return st.sampled_from(cs)
+
+
+#: (module, parameters) with det A = 1 undamped
+CONSERVING = _cases_where(_conserving)
 
 
 def _exact_det(A):
@@ -74,10 +110,12 @@ def test_det_is_one(mp, Omega, dt):
 
 
 @SETTINGS
-@given(st.sampled_from(["pi3", "trapezoidal"]), log_uniform(1e-6, 1e6), log_uniform(1e-6, 1e6))
-def test_energy_conserving_A_is_a_rotation_of_u_v_over_omega(m, Omega, dt):
-    """pi3, trapezoidal: in (u, v/omega) A = [[c, s], [-s, c]] (eqs. 12, 22), entries to ~1 ulp."""
-    A = kern(m).amplification(Omega, dt)
+@given(_cases_where(_rotation), log_uniform(1e-6, 1e6), log_uniform(1e-6, 1e6))
+def test_energy_conserving_A_is_a_rotation_of_u_v_over_omega(mp, Omega, dt):
+    """Where the exact A is a rotation (pi3, trapezoidal): in (u, v/omega) A = [[c, s], [-s, c]]
+    (eqs. 12, 22), entries to ~1 ulp."""
+    m, params = mp
+    A = kern(m).amplification(Omega, dt, **params)
     w = Omega / dt
     c1, s1, s2, c2 = A[0, 0], A[0, 1] * w, A[1, 0] / w, A[1, 1]
     # the scaling by omega rounds (1 ulp each) on top of ~1 ulp entries
@@ -86,18 +124,19 @@ def test_energy_conserving_A_is_a_rotation_of_u_v_over_omega(m, Omega, dt):
     assert abs(c1 * c1 + s1 * s1 - 1) <= 8 * EPS
 
 
-CONSISTENT = st.sampled_from(["pi3", "trapezoidal", "linear_acceleration", "newmark"]).flatmap(
-    lambda m: st.tuples(st.just(m), st.floats(0.25, 0.5).map(lambda b: {"beta": b, "gamma": 0.5}))
-    if m == "newmark"
-    else st.tuples(st.just(m), st.just({}))
-)
+def _second_order(name, params) -> bool:
+    return registry_cases.order(name, params) >= 2
+
+
+#: (module, parameters) of order >= 2
+CONSISTENT = _cases_where(_second_order)
 
 
 @SETTINGS
 @given(CONSISTENT, log_uniform(1e-8, 1e-2), st.floats(0.0, 10.0), log_uniform(1e-3, 1e3))
 def test_A_tends_to_identity(mp, Omega, xi, dt):
     """A -> I as Omega -> 0: in the scaled state, A = I + Omega G + Omega^2 G^2/2 + O(Omega^3)
-    for these second-order members, so |A - I - Omega G| <= |G^2|/2 Omega^2 (entries of G^2
+    for methods of order >= 2, so |A - I - Omega G| <= |G^2|/2 Omega^2 (entries of G^2
     are at most (1 + 2 xi)^2), a factor 2 for the O(Omega^3) tail, plus the rounding of
     entries near 1 (a few ulp)."""
     m, params = mp
@@ -114,7 +153,7 @@ def test_A_tends_to_identity(mp, Omega, xi, dt):
 
 
 @SETTINGS
-@given(st.sampled_from(["pi3", "trapezoidal", "linear_acceleration", "newmark"]), log_uniform(1e-3, 3.0),
+@given(NAMES, log_uniform(1e-3, 3.0),
        log_uniform(1e-7, 1e-3))
 def test_transfer_ratio_tends_to_one(m, Omega, eps):
     """|H_u|/|H_u*| -> 1 as eps -> 0 (the static response is exact), quadratically: dividing
@@ -152,7 +191,7 @@ def _error_bound(k, w, dt, xi, f, u, v):
 
 @SETTINGS
 @given(
-    st.sampled_from(["pi3", "trapezoidal", "linear_acceleration", "newmark"]),
+    NAMES,
     log_uniform(1e-3, 1e3),
     st.floats(0.0, 2.0),
     st.integers(1, 30),
@@ -185,7 +224,7 @@ def test_linear_in_the_load(m, Omega, xi, n, seed, a, b):
 
 @SETTINGS
 @given(
-    st.sampled_from(["pi3", "trapezoidal", "linear_acceleration", "newmark"]),
+    NAMES,
     log_uniform(1e-3, 1e3),
     st.integers(1, 30),
     st.integers(0, 2**32 - 1),
@@ -204,7 +243,7 @@ def test_power_of_two_scaling_is_exact(m, Omega, n, seed, e):
 
 
 @SETTINGS
-@given(st.sampled_from(["pi3", "trapezoidal", "linear_acceleration", "newmark"]), log_uniform(1e-3, 1e3),
+@given(NAMES, log_uniform(1e-3, 1e3),
        st.integers(1, 30), st.integers(0, 2**32 - 1), st.floats(-10, 10), st.floats(-10, 10))
 def test_superposition_of_load_and_initial_values(m, Omega, n, seed, u0, v0):
     k = kern(m)
