@@ -10,7 +10,9 @@ defaults) and, for a method with parameters, more points of its admissible
 range: one generic point (the generic order, ``record["order"]``) and one on
 each solution of ``record["order_conditions"]`` (a raised order), each chosen
 where the record's stability conditions hold, from a fixed seed. Parameter
-values are multiples of 1/64, exact in float and in SymPy.
+values are multiples of 1/64, exact in float and in SymPy. :func:`generic_cases`
+gives one point per method where the record's generic leading terms are the
+leading terms (for the analysis tests).
 """
 
 from __future__ import annotations
@@ -149,19 +151,39 @@ def _draw(name: str, constraint: dict, rng: random.Random, tries: int = 400) -> 
 
 
 @lru_cache(maxsize=None)
-def parameter_points(name: str) -> tuple:
-    """Points of a method's parameter range besides its defaults (see the module docstring)."""
+def _points(name: str) -> tuple:
+    """(generic point or None, the points on the order conditions' solutions)."""
     rec = record(name)
     if not rec["parameters"]:
-        return ()
+        return None, ()
     rng = random.Random(f"registry_cases:{name}")  # a str seed hashes with sha512: no PYTHONHASHSEED dependence
-    constraints = [{}] + [sol for c in rec.get("order_conditions") or [] for sol in c["solutions"] if sol]
-    points = []
-    for c in constraints:
+    generic = _draw(name, {}, rng)
+    special = []
+    for c in [sol for c in rec.get("order_conditions") or [] for sol in c["solutions"] if sol]:
         point = _draw(name, c, rng)
-        if point is not None and point not in points and point != defaults(name):
-            points.append(point)
-    return tuple(points)
+        if point is not None and point not in special and point != generic:
+            special.append(point)
+    return generic, tuple(special)
+
+
+def parameter_points(name: str) -> tuple:
+    """Points of a method's parameter range besides its defaults (see the module docstring)."""
+    generic, special = _points(name)
+    return tuple(p for p in ((generic,) if generic else ()) + special if p != defaults(name))
+
+
+def generic_cases() -> list[tuple[str, dict]]:
+    """``(name, params)`` at which the record's generic leading terms (``order``, LTE, adr, rpe)
+    are the leading terms: ``{}`` for a method without parameters, its generic point otherwise
+    (at a method's defaults a generic coefficient may vanish, as Newmark's adr at gamma = 1/2)."""
+    out = []
+    for name in names():
+        generic, _ = _points(name)
+        if not record(name)["parameters"]:
+            out.append((name, {}))
+        elif generic is not None:
+            out.append((name, dict(generic)))
+    return out
 
 
 def cases() -> list[tuple[str, dict]]:

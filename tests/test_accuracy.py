@@ -18,6 +18,7 @@ from postint.symbolic.analysis import accuracy
 
 from postint.reference import paper
 from postint.symbolic import symbols as S
+import registry_cases
 from derived_schemes import derived, zero
 from postint.symbolic.taylor import Taylor, coefficient_field, trig_series
 
@@ -238,11 +239,21 @@ def test_pi3_phase_is_pade_22():
     assert zero(phase - (o - o**5 / 720))  # Omegabar = Omega (1 - Omega**4/720): rpe = Omega**4/720
 
 
-@pytest.mark.parametrize("name", ["pi3", "trapezoidal", "linear_acceleration"])
-def test_rpe_against_eigenvalues(name):
+def _exact(name, params):
+    """Float parameter values of ``registry_cases`` as ``{symbol: exact}`` of the derivation's symbols."""
+    return {s: sp.Rational(params[s.name]) for s in derived(name).params if s.name in params} or None
+
+
+GENERIC = registry_cases.generic_cases()
+
+
+@pytest.mark.parametrize("name,params", GENERIC, ids=registry_cases.case_ids(GENERIC))
+def test_rpe_against_eigenvalues(name, params):
+    values = _exact(name, params)
     c, p = accuracy.rpe(derived(name))
+    c = c.subs(values or {})
     O = mpmath.mpf("1e-2")
-    _, _, phi = _eigen_measures(name, O)
+    _, _, phi = _eigen_measures(name, O, values=values)
     got = O / phi - 1  # Hughes 1987, section 9.3: lambda = exp(Obar (-xibar +- I)), Obar = arg(lambda)
     assert abs(got / O**p - float(c)) < 1e-2 * float(c)  # next term O(Omega**2) relative
 
@@ -261,9 +272,9 @@ def test_newmark_adr_rpe_against_eigenvalues():
     assert abs((O / phi - 1) / O**pr - float(cr.subs(vals))) < 1e-2 * abs(float(cr.subs(vals)))
 
 
-@pytest.mark.parametrize("name, values", [("pi3", None), ("trapezoidal", None), ("linear_acceleration", None),
-                                          ("newmark", {beta: sp.Rational(3, 10), gamma: sp.Rational(6, 10)})])
-def test_damped_adr_rpe_against_eigenvalues(name, values):
+@pytest.mark.parametrize("name,params", GENERIC, ids=registry_cases.case_ids(GENERIC))
+def test_damped_adr_rpe_against_eigenvalues(name, params):
+    values = _exact(name, params)
     d = derived(name)
     (ca, pa), (cr, pr) = accuracy.adr_damped(d), accuracy.rpe_damped(d)
     xiv = sp.Rational(1, 10)

@@ -1,4 +1,4 @@
-"""Issue 3: transfer functions and the spurious resonance (eqs. 25-33), checked by second routes."""
+"""Transfer functions and the spurious resonance (eqs. 25-33), checked by second routes."""
 
 
 import mpmath
@@ -9,6 +9,7 @@ from derivations.registry import METHODS
 from postint.symbolic.analysis import frequency
 from postint.symbolic import symbols as S
 from postint.reference.errata import ERRATA
+import registry_cases
 from derived_schemes import derived, zero
 
 Om, dt, eps, x = S.Omega, S.dt, S.eps, S.x
@@ -38,15 +39,18 @@ def test_newmark_resonance_polynomial_reduces_to_eq29():
     assert zero(b - bt) and zero(a - at)
 
 
-@pytest.mark.parametrize("name", ["pi3", "trapezoidal", "linear_acceleration"])
+@pytest.mark.parametrize("name", list(METHODS))
 def test_eps_is_a_root_of_the_resonance_polynomial(name):
-    # x = exp(I Omega eps) with eps = atan2(b, a)/Omega solves eqs. (28)-(29) (30 digits), b > 0 near 0
+    # x = exp(I Omega eps) with eps = atan2(b, a)/Omega solves eqs. (28)-(29) (30 digits), b > 0 near 0;
+    # a method with parameters at its defaults
     d = derived(name)
-    P = sp.lambdify((x, Om), frequency.resonance_polynomial(d), "mpmath")
-    e = sp.lambdify(Om, frequency.resonance_eps(d), "mpmath")
+    at = d.defaults()
+    P = sp.lambdify((x, Om), frequency.resonance_polynomial(d).subs(at), "mpmath")
+    e = sp.lambdify(Om, frequency.resonance_eps(d).subs(at), "mpmath")
     b, _ = frequency.resonance_eps_args(d)
-    assert b.subs(Om, sp.Rational(1, 100)) > 0
-    top = 3.4 if name == "linear_acceleration" else 50  # linear acceleration: real roots beyond 2 sqrt(3)
+    assert b.subs(at).subs(Om, sp.Rational(1, 100)) > 0
+    # up to Omega = 50, or just below the stability limit (linear acceleration: real roots beyond 2 sqrt(3))
+    top = min(50, 0.98 * registry_cases.stability_limit(name))
     with mpmath.workdps(30):
         for k in range(1, 60):
             O = mpmath.mpf(top) * k / 60
@@ -63,10 +67,15 @@ def test_pi3_eps_principal_value_beyond_sqrt12():
     assert abs(float(e.subs(Om, sp.sqrt(12))) * float(sp.sqrt(12)) - float(sp.pi)) < 1e-12  # x = -1
 
 
-@pytest.mark.parametrize("name", ["pi3", "trapezoidal"])
+SECOND_ORDER = [m for m in METHODS if registry_cases.order(m) >= 2]
+
+
+@pytest.mark.parametrize("name", SECOND_ORDER)
 def test_transfer_functions_tend_to_the_exact_ones(name):
-    # eq. (27) against eq. (25) as dt -> 0 at fixed omega, nu (H_u -> H_u*, H_v -> I nu H_u*)
-    Hu, Hv = frequency.transfer_functions(derived(name))
+    # eq. (27) against eq. (25) as dt -> 0 at fixed omega, nu (H_u -> H_u*, H_v -> I nu H_u*), for
+    # the methods of order >= 2 at their defaults
+    d = derived(name)
+    Hu, Hv = (H.subs(d.defaults()) for H in frequency.transfer_functions(d))
     Hs, Hvs = frequency.exact_transfer_functions()
     vals = {eps: sp.Rational(7, 10), dt: sp.Rational(1, 1)}
     for O in (sp.Rational(1, 10), sp.Rational(1, 100)):
@@ -75,11 +84,11 @@ def test_transfer_functions_tend_to_the_exact_ones(name):
         assert abs(ru - 1) < 2 * float(O) ** 2 and abs(rv - 1) < 2 * float(O) ** 2  # second order at worst
 
 
-def test_transfer_ratio_numerator_has_the_resonance_factor():
+@pytest.mark.parametrize("name", list(METHODS))
+def test_transfer_ratio_numerator_has_the_resonance_factor(name):
     # "the numerator of |H_u|/|H_u*| is equal to zero ... if eps = 1"
-    for name in ("pi3", "trapezoidal", "newmark"):
-        r = frequency.transfer_ratio(derived(name))
-        assert sp.simplify(r.subs(eps, 1)) == 0
+    r = frequency.transfer_ratio(derived(name))
+    assert sp.simplify(r.subs(eps, 1)) == 0
 
 
 def test_transfer_ratio_agrees_with_a_direct_numeric_solve():

@@ -1,5 +1,5 @@
-"""The kernels against ``lambdify`` of the same SymPy expressions (issue 4), and the
-C accelerator against the numpy fallback, bit for bit.
+"""The kernels of every registered method against ``lambdify`` of the same SymPy
+expressions, and the C accelerator against the numpy fallback, bit for bit.
 
 ``lambdify`` evaluates the record's expressions (``generated/derived``) naively
 in floats, so it is itself only accurate to the cancellation in them: the
@@ -19,12 +19,13 @@ import numpy as np
 import pytest
 import sympy as sp
 
+import registry_cases
 from postint.symbolic import symbols as S
 
 kernels = pytest.importorskip("postint_kernels")
 
 ROOT = Path(__file__).resolve().parent.parent
-METHODS = ("linear_acceleration", "newmark", "pi3", "trapezoidal")
+METHODS = registry_cases.names()
 N = 400
 #: lambdify evaluates the record's expanded forms naively: products such as 4*Omega**3*beta*xi
 #: and 2*Omega**3*gamma*xi cancel for Newmark's random (beta, gamma), losing up to ~2 digits
@@ -36,7 +37,17 @@ TOL = 1e-13
 def naive(name, which):
     rec = json.loads((ROOT / "generated" / "derived" / f"{name}.json").read_text())
     M = sp.Matrix([[S.parse(e) for e in row] for row in rec[which]])
-    return sp.lambdify((S.Omega, S.dt, S.xi, S.beta, S.gamma), M, modules="numpy")
+    return sp.lambdify((S.Omega, S.dt, S.xi, *(S.parse(p) for p in rec["params"])), M, modules="numpy")
+
+
+@lru_cache(maxsize=None)
+def _stable_region(name):
+    """The record's stability conditions on the parameters as one numpy predicate (or None)."""
+    rec = registry_cases.record(name)
+    if not rec.get("stability_conditions") or not rec.get("stability_conditions_exact"):
+        return None
+    conds = sp.And(*(S.parse(c) for c in rec["stability_conditions"]))
+    return sp.lambdify([S.parse(p) for p in rec["params"]], conds, modules="numpy")
 
 
 def random_inputs(name, seed):
@@ -45,8 +56,20 @@ def random_inputs(name, seed):
     dt = 10.0 ** rng.uniform(-3, 1, N)
     xi = np.where(rng.random(N) < 0.25, 0.0, rng.uniform(0, 2, N))
     params = {}
-    if name == "newmark":
-        params = {"beta": rng.uniform(0.0, 0.5, N), "gamma": rng.uniform(0.5, 1.0, N)}
+    rec = registry_cases.record(name)
+    if rec["parameters"]:
+        # uniform over the admissible box (default +- 1 where unbounded), kept where the
+        # record's stability conditions hold (Newmark: 1/2 <= gamma <= 2 beta)
+        draws = {}
+        for p in rec["parameters"]:
+            d = float(S.parse(p["default"]))
+            lo = d - 1 if p["low"] is None else float(S.parse(p["low"]))
+            hi = d + 1 if p["high"] is None else float(S.parse(p["high"]))
+            draws[p["name"]] = rng.uniform(lo, hi, 20 * N)
+        inside = _stable_region(name)
+        keep = np.ones(20 * N, bool) if inside is None else np.asarray(inside(*draws.values()), bool)
+        assert keep.sum() >= N, f"{name}: too few stable parameter draws"
+        params = {k: v[keep][:N] for k, v in draws.items()}
     return Om, dt, xi, params
 
 
@@ -68,8 +91,9 @@ def test_kernels_match_lambdify(name, which):
     Om, dt, xi, params = random_inputs(name, 7 + METHODS.index(name))
     got = (kern.amplification if which == "A" else kern.load_matrix)(Om, dt, xi=xi, **params)
     f = naive(name, which)
-    beta, gamma = params.get("beta", 0.25), params.get("gamma", 0.5)
-    want = np.moveaxis(np.array(f(Om, dt, xi, beta, gamma), dtype=float), -1, 0)
+    values = {**registry_cases.defaults(name), **params}
+    pvals = [values[p] for p in registry_cases.record(name)["params"]]
+    want = np.moveaxis(np.array(f(Om, dt, xi, *pvals), dtype=float), -1, 0)
     want = np.broadcast_to(want, got.shape) if want.shape != got.shape else want
     g, w = dimensionless(got, dt, which), dimensionless(want, dt, which)
     scale = np.abs(w).reshape(N, -1).max(axis=1)
@@ -90,6 +114,12 @@ def test_shapes_and_broadcasting(name):
     A = kern.amplification(Om, 0.1, xi=0.2)
     assert np.array_equal(A[1, 2], kern.amplification(Om[1, 2], 0.1, xi=0.2))
     assert kern.amplification(np.zeros((0,)), 0.1).shape == (0, 2, 2)
+
+
+@pytest.mark.parametrize("name", METHODS)
+def test_samples_are_the_records(name):
+    want = tuple(float(S.parse(c)) for c in registry_cases.record(name)["samples"])
+    assert getattr(kernels, name).SAMPLES == want
 
 
 def test_samples():
@@ -121,7 +151,7 @@ def test_c_and_numpy_fallback_agree_bitwise(name, monkeypatch):
     Om = np.concatenate([Om, [0.0, 1.0, np.nextafter(1.0, 2.0), 1e-100, 1e100, 1e-300]])
     dt = np.concatenate([dt, [1e-6, 1.0, 1.0, 1e3, 1e-6, 1.0]])
     xi = np.concatenate([xi, [0.0, 0.05, 1.0, 5.0, 0.0, 0.0]])
-    params = {k: np.concatenate([v, np.full(6, 0.3)]) for k, v in params.items()}
+    params = {k: np.concatenate([v, np.full(6, registry_cases.defaults(name)[k])]) for k, v in params.items()}
     c = [kern.amplification(Om, dt, xi=xi, **params), kern.load_matrix(Om, dt, xi=xi, **params)]
     monkeypatch.setenv("POSTINT_KERNELS_BACKEND", "numpy")
     assert _native.library(name) is None

@@ -19,7 +19,9 @@ from postint.numeric import mdof
 
 from postint.numeric import robustness
 
-pytest.importorskip("postint_kernels.pi3")
+pytest.importorskip("postint_kernels")
+
+import registry_cases  # noqa: E402
 
 EPS = np.finfo(float).eps
 
@@ -28,11 +30,11 @@ def small():
     return robustness.small_model()
 
 
-@pytest.mark.parametrize("method", ["pi3", "trapezoidal", "linear_acceleration"])
+@pytest.mark.parametrize("method", registry_cases.names())
 @pytest.mark.parametrize("rigid,damping", [(False, "rayleigh"), (False, "C"), (True, "C"), (True, "rayleigh")])
 def test_small_model_against_matrix_exponential(method, rigid, damping):
     r = robustness.mdof_small(method, rigid=rigid, damping=damping, dt=0.01, n_steps=100)
-    p = robustness.nominal_order(method)
+    p = registry_cases.order(method)  # the derived order at the defaults
     # dt and dt/2 with Omega_max <= 0.17: the asymptotic range, so the observed
     # order is the method's to within 0.3
     assert abs(r["order"] - p) <= 0.3, r
@@ -41,8 +43,8 @@ def test_small_model_against_matrix_exponential(method, rigid, damping):
     assert r["sum_of_modes"] <= 1e-13, r
     if rigid:
         assert r["omega"][0] == 0.0
-    if method == "pi3":
-        # fourth order at Omega_max ~ 0.17: the error is far below the second-order methods'
+    if p >= 4:
+        # fourth order (pi3) at Omega_max ~ 0.17: the error is far below the second-order methods'
         assert r["error_u"] < 1e-5, r
 
 
@@ -88,18 +90,18 @@ def test_one_dof_is_the_kernel_on_the_scaled_mode():
 def test_rigid_body_motion_under_constant_force():
     """Free-free chain, constant force on one mass: the centre of mass moves as F t^2 / (2 m_total).
 
-    PI3's cubic Hermite interpolant with Simpson's rule integrates the rigid mode
-    (q'' = const) exactly, and every elastic mode's static part is a fixed point."""
+    Every registered method integrates the rigid mode (q'' = const) exactly (the free-fall
+    check of the derivation), and every elastic mode's static part is a fixed point."""
     M, K = robustness.chain([0.0, 50.0, 80.0], [1.0, 2.0, 3.0])
     F = np.array([0.0, 6.0, 0.0])
     dt, N = 0.01, 300
-    for method in ("pi3", "trapezoidal"):
+    for method in registry_cases.names():
         t, u, v = mdof.solve_modal(M, K, load=lambda s: np.ones_like(s)[..., None] * F, dt=dt, n_steps=N,
                                    method=method)
         masses = np.diag(M)
         x_cm = u @ masses / masses.sum()
         want = F.sum() * t**2 / (2 * masses.sum())
-        # rounding only: the rigid mode is integrated exactly by both methods
+        # rounding only: the rigid mode is integrated exactly
         assert np.max(np.abs(x_cm - want)) <= 1e-12 * np.max(want), method
 
 

@@ -1,4 +1,4 @@
-"""The robustness cases of issue 7 (postint.numeric.robustness), at test sizes.
+"""The robustness cases (postint.numeric.robustness) for every registered method, at test sizes.
 
 The report scene runs them at full size (1e6 / 1e7 steps); here the same
 functions run with 2e4-2e5 steps so that the suite stays fast, and the
@@ -22,11 +22,13 @@ from postint.numeric import exact
 
 from postint.numeric import robustness as R
 
-pytest.importorskip("postint_kernels.pi3")
+pytest.importorskip("postint_kernels")
+
+import registry_cases  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 EPS = np.finfo(float).eps
-ALL = ("pi3", "trapezoidal", "linear_acceleration")
+ALL = registry_cases.names()
 
 
 # ------------------------------------------------------------ exact facts
@@ -42,12 +44,26 @@ def _A_exact(method):
     return sp, A, Omega, dt, omega
 
 
+def _conserves_energy(method) -> bool:
+    """A^T diag(1, 1/omega^2) A = diag(1, 1/omega^2) exactly (undamped, at the defaults)."""
+    sp, A, Omega, dt, omega = _A_exact(method)
+    if A.shape != (2, 2):
+        return False
+    values = registry_cases.defaults(method)
+    A = A.subs({s: sp.Rational(values[s.name]) for s in A.free_symbols if s.name in values})
+    D = sp.diag(1, dt**2 / Omega**2)  # 1/omega**2 with omega = Omega/dt
+    return sp.simplify(A.T * D * A - D) == sp.zeros(2, 2)
+
+
+#: the registered methods whose A conserves u^2 + (v/omega)^2 (pi3, trapezoidal; newmark at its defaults)
+CONSERVING = [m for m in ALL if _conserves_energy(m)]
+
+
 @pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
 def test_A_conserves_u2_plus_v_over_omega_squared_exactly(method):
-    """Issue 7's premise, in exact arithmetic: A^T diag(1, 1/omega^2) A = diag(1, 1/omega^2)."""
-    sp, A, Omega, dt, omega = _A_exact(method)
-    D = sp.diag(1, dt**2 / Omega**2)  # 1/omega**2 with omega = Omega/dt
-    assert sp.simplify(A.T * D * A - D) == sp.zeros(2, 2)
+    """The premise of the long runs, in exact arithmetic: A^T diag(1, 1/omega^2) A = diag(1, 1/omega^2)
+    (section 4: PI3's and the trapezoidal rule's spectral radius is 1 for every dt)."""
+    assert method in CONSERVING
 
 
 def test_linear_acceleration_conserves_another_form():
@@ -118,7 +134,7 @@ def test_used_matrix_is_the_amplification_matrix():
 # ------------------------------------------------------------- the cases
 
 
-@pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
+@pytest.mark.parametrize("method", CONSERVING)
 def test_free_vibration_energy(method):
     r = R.free_vibration(method, n_steps=20_000, chunk=7_000)
     assert r["passed"], r
@@ -149,7 +165,7 @@ def test_free_vibration_dissipative_newmark_decays():
         assert row["finite"] and row["det_minus_1"] < 0  # gamma > 1/2: det A < 1, numerical dissipation
 
 
-@pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
+@pytest.mark.parametrize("method", CONSERVING)
 @pytest.mark.parametrize("Omega", [1e-3, 2 * math.pi / 20, 10.0])
 def test_det_growth(method, Omega):
     r = R.det_growth(method, Omega, n_steps=200_000, chunk=100_000)
@@ -198,7 +214,7 @@ def test_scale_time(method):
 RATIOS = tuple(10.0**k for k in (-8, -4, -2, 0, 2, 4, 8, 16, 50, 100))
 
 
-@pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
+@pytest.mark.parametrize("method", CONSERVING)
 def test_scale_step(method):
     r = R.scale_step(method, ratios=RATIOS, n_steps=200)
     assert r["passed"], r
@@ -208,7 +224,7 @@ def test_scale_step(method):
         assert x["error_forced"] < 1e-2
 
 
-@pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
+@pytest.mark.parametrize("method", CONSERVING)
 def test_scale_step_huge(method):
     r = R.scale_step(method, ratios=(1e150,), n_steps=10)
     assert r["passed"], r
@@ -227,10 +243,10 @@ def test_scale_load(method):
         assert x["finite"]
 
 
-def test_mdof_cases():
-    for m in ("pi3", "trapezoidal"):
-        assert R.mdof_small(m, n_steps=100)["passed"]
-        assert R.mdof_decades(m, n_dof=5, decades=8.0, n_periods=1.0, dps=30)["passed"]
+@pytest.mark.parametrize("m", CONSERVING)
+def test_mdof_cases(m):
+    assert R.mdof_small(m, n_steps=100)["passed"]
+    assert R.mdof_decades(m, n_dof=5, decades=8.0, n_periods=1.0, dps=30)["passed"]
 
 
 def test_nominal_order_bad_method():
