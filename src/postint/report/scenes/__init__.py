@@ -11,6 +11,7 @@ import importlib
 MODULES = (
     "equations",
     "frequency",
+    "methods",
     "section5",
     "stability",
     "stiff",
