@@ -1,4 +1,4 @@
-"""Issue 3: stability, local truncation error, adr and rpe (section 4), checked by second routes.
+"""Stability, local truncation error, adr and rpe (section 4), checked by second routes.
 
 The exact results of ``postint.symbolic.analysis.accuracy`` against independent evidence:
 ``sympy.series`` for the truncated-series engine, 30-digit mpmath eigenvalues

@@ -207,7 +207,7 @@ def test_record_has_the_contract_keys(name):
             S.parse(rec[key][q]["coefficient"])
             if not rec["params"]:
                 # plain sympify reads it too; with beta, gamma it would make SymPy's beta and
-                # gamma functions, hence postint.symbolic.symbols.parse (CONTRACT.md names the symbols)
+                # gamma functions, hence postint.symbolic.symbols.parse (docs/interface.md names the symbols)
                 sp.sympify(rec[key][q]["coefficient"])
     for key in ("adr", "rpe"):
         assert set(rec[key]) == {"coefficient", "power"}

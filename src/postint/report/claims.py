@@ -1,4 +1,4 @@
-"""claims.json: one entry per checked item of the paper (CONTRACT.md).
+"""claims.json: one entry per checked item of the paper (docs/interface.md).
 
 Scenes emit claims with :func:`claim`; the runner gathers those of every
 stored scene result with :func:`collect` and writes them with
@@ -13,7 +13,7 @@ from typing import Any
 
 from postint.report.scene import STATUSES
 
-#: ids claims.json must cover (CONTRACT.md and issue 5): the equations the
+#: ids claims.json must cover (docs/interface.md): the equations the
 #: toolkit checks, the tables and the figures. The text's claims come on top.
 REQUIRED_IDS = (
     *(f"eq{n}" for n in (10, 11, 12, 13, 14, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34)),

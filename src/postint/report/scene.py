@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-#: claim statuses of CONTRACT.md (claims.json)
+#: claim statuses of claims.json (docs/interface.md)
 STATUSES = ("reproduced", "erratum", "not-reproduced")
 
 #: the repository root (src/postint/report/scene.py -> four levels up)

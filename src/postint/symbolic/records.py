@@ -1,6 +1,6 @@
 """Derived records: ``generated/derived/<method>.json`` and ``<method>.tex``.
 
-The JSON layout is fixed by ``CONTRACT.md``; every expression is a string that
+The JSON layout is documented in ``docs/interface.md``; every expression is a string that
 ``sympy.sympify`` (or :func:`postint.symbolic.symbols.parse`) reads back.
 """
 

@@ -1,7 +1,7 @@
 """Accuracy and frequency-domain analysis of a derived scheme: the record keys (issue 3).
 
 ``analyse(d)`` returns the keys of ``generated/derived/<method>.json`` beyond
-``A``, ``B`` and ``samples`` (CONTRACT.md), computed exactly by
+``A``, ``B`` and ``samples`` (docs/interface.md), computed exactly by
 :mod:`postint.symbolic.analysis.accuracy` (section 4, Tables 1-2) and :mod:`postint.symbolic.analysis.frequency`
 (eqs. 25-33); ``tex(d, results)`` their LaTeX. Every expression is written
 with :func:`postint.symbolic.records.expr_text` (``sympy.sstr``), deterministic.
@@ -55,7 +55,7 @@ from postint.symbolic.analysis import frequency
 from postint.symbolic import symbols as S
 from postint.symbolic.records import expr_text
 
-#: the keys CONTRACT.md fixes, in the order they are documented
+#: the keys of the public interface (docs/interface.md), in the order they are documented
 CONTRACT_KEYS = (
     "unconditionally_stable",
     "lte_homogeneous",
