@@ -439,7 +439,7 @@ def _entries_checked(spec: Spec, om, dt: float, xi_m: np.ndarray, pars: list, M:
 def integrate(spec: Spec, omega, dt, n_steps, force, u0, v0, xi, params, out=None):
     """The time advance scheme eq. (10) from t = 0; see the method module's docstring.
 
-    Every input is checked as CONTRACT.md asks; Python floats take a fast path (a
+    Every input is checked as docs/interface.md documents; Python floats take a fast path (a
     comparison each) and the other inputs the general checks. With the C
     accelerator, A, B, their finiteness, the recursion and the finiteness of the
     last state are one call (``postint_<method>_integrate1`` or ``_modes``); when
