@@ -42,7 +42,10 @@ def names() -> tuple[str, ...]:
 @lru_cache(maxsize=None)
 def record(name: str) -> dict:
     """The derived record of ``name`` (written by ``make derive``)."""
-    return json.loads((DERIVED / f"{name}.json").read_text())
+    path = DERIVED / f"{name}.json"
+    if not path.exists():
+        raise FileNotFoundError(f"{path} is missing: the registered method {name!r} is not derived (make derive)")
+    return json.loads(path.read_text())
 
 
 def _expr(text: str) -> sp.Expr:
