@@ -1,4 +1,6 @@
-"""Each erratum of the printed paper, asserted (issue 2 and later)."""
+"""The errata list is well formed, and the erratum of eq. (12) holds: the printed A[2,2] against the
+derivation (det, spectral radius, consistency). The other entries are asserted in test_tables.py
+(the LTE sign) and test_frequency.py (the numerator's zeros)."""
 
 import sympy as sp
 

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from postint.numeric import exact
+from postint.numeric.workprecision.measures import local_orders
 
 kernels = pytest.importorskip("postint_kernels")
 
@@ -48,7 +49,7 @@ def errors(name, params):
 )
 def test_observed_order(name, params, order):
     e = errors(name, params)
-    p = np.log2(e[:-1] / e[1:])
+    p = local_orders(PERIOD / np.asarray(STEPS_PER_PERIOD, dtype=float), e)
     # at T/160 -> T/320 the next term of the error expansion is below a few percent
     assert abs(p[-1] - order) < 0.05, f"{name} {params}: observed orders {p}"
     assert np.all(np.abs(p - order) < 0.1), f"{name} {params}: observed orders {p}"

@@ -15,9 +15,7 @@ import pytest
 
 from postint.numeric import exact
 
-from postint.numeric import mdof
-
-from postint.numeric import robustness
+from postint.numeric import mdof, models, robustness
 
 pytest.importorskip("postint_kernels.pi3")
 
@@ -53,11 +51,10 @@ def test_small_model_against_solve_ivp():
     m = small()
     C = m["rayleigh"][0] * m["M"] + m["rayleigh"][1] * m["K"]
     n = 3
-    Mi = np.linalg.inv(m["M"])
-    J = np.block([[np.zeros((n, n)), np.eye(n)], [-Mi @ m["K"], -Mi @ C]])
+    J, g = models.first_order(m["M"], m["K"], C, m["F"])
 
     def rhs(t, y):
-        return J @ y + np.concatenate([np.zeros(n), Mi @ m["F"] * math.sin(m["nu"] * t)])
+        return J @ y + g * math.sin(m["nu"] * t)
 
     dt, N = 0.005, 400
     t_eval = np.arange(N + 1) * dt
@@ -90,7 +87,7 @@ def test_rigid_body_motion_under_constant_force():
 
     PI3's cubic Hermite interpolant with Simpson's rule integrates the rigid mode
     (q'' = const) exactly, and every elastic mode's static part is a fixed point."""
-    M, K = robustness.chain([0.0, 50.0, 80.0], [1.0, 2.0, 3.0])
+    M, K = models.chain([0.0, 50.0, 80.0], [1.0, 2.0, 3.0])
     F = np.array([0.0, 6.0, 0.0])
     dt, N = 0.01, 300
     for method in ("pi3", "trapezoidal"):
@@ -225,7 +222,7 @@ def test_bad_input_names_the_parameter(over, exc, word):
 
 
 def test_damped_rigid_mode_is_refused():
-    M, K = robustness.chain([0.0, 10.0], [1.0, 1.0])
+    M, K = models.chain([0.0, 10.0], [1.0, 1.0])
     with pytest.raises(ValueError, match="rigid-body mode"):
         mdof.modal_decomposition(M, K, rayleigh=(0.1, 0.0))
     with pytest.raises(ValueError, match="rigid-body mode"):

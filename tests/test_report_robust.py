@@ -1,4 +1,4 @@
-"""Nothing lost (issue 7): atomic report files; a failing scene leaves the previous report
+"""Nothing lost: atomic report files; a failing scene leaves the previous report
 intact and says which scene failed and why; bad input to scenes and to the command line.
 
 Scenes here are small stand-ins run in a temporary folder; the real scenes are

@@ -1,4 +1,4 @@
-"""Work-precision machinery (issue 6): orders from a small sweep, floors, fits, norms, tables. No test asserts a time."""
+"""Work-precision machinery: orders from a small sweep, floors, fits, norms, tables. No test asserts a time."""
 
 from __future__ import annotations
 

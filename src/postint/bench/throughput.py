@@ -30,7 +30,7 @@ CASES = (
     ("256 modes", 256, 20_000, False),
     ("256 modes, a load per mode", 256, 20_000, True),
 )
-TARGET = 1.5  # issue 4: integrate within 1.5x of the C loop
+TARGET = 1.5  # the goal: integrate within 1.5x of the C loop
 
 _REFERENCE = r"""
 /* the time advance scheme y' = A y + B r (eq. 10), plainly: S samples per step */
@@ -238,7 +238,7 @@ def main(argv=()) -> int:
             )
         print(
             "ratio: integrate / C warm and / C fresh (both allocate new outputs); out=: integrate(out=...) / C warm.\n"
-            f"target (issue 4): within {TARGET}x of the C loop; worst like-for-like ratio here {worst:.2f}"
+            f"target: within {TARGET}x of the C loop; worst like-for-like ratio here {worst:.2f}"
         )
     fc = fixed_cost(kern, params)
     print(

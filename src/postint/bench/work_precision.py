@@ -1,4 +1,4 @@
-"""Error against run time (issue 6): the full work-precision sweep, bigger than the report scene's.
+"""Error against run time: the full work-precision sweep, bigger than the report scene's.
 
 Half-octave dt sweeps up to 2**23 steps (the round-off floors show), tolerance
 sweeps at two per decade down to 1e-13, more timing repeats. Writes the CSV,

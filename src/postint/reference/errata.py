@@ -4,24 +4,24 @@ derivation is right.
 Each entry names the item (``eq12``, ``table1``, ...), what is printed, what
 is right and the evidence, established by a check independent of the
 derivation being compared (spectral radius, consistency, a second derivation
-route). ``tests/test_errata.py`` asserts every entry; the report lists them.
+route). A test asserts each entry's evidence (``tests/test_errata.py``,
+``test_tables.py``, ``test_frequency.py``); the report lists them.
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 
 @dataclass(frozen=True)
 class Erratum:
+    """One printed item the derivation shows wrong: ``item`` names it as a claim id does (``eq12``)."""
+
     id: str
     item: str
     printed: str
     correct: str
     evidence: str
-
-    def as_dict(self) -> dict:
-        return asdict(self)
 
 
 ERRATA: tuple[Erratum, ...] = (
@@ -87,4 +87,5 @@ ERRATA: tuple[Erratum, ...] = (
 
 
 def by_item(item: str) -> list[Erratum]:
+    """The errata of one printed item (a claim id such as ``eq12``)."""
     return [e for e in ERRATA if e.item == item]

@@ -35,18 +35,11 @@ STYLE = {
     "path.simplify": False,  # keep every sample of an error history
 }
 
-#: per method: label, colour, line style (paper: solid = higher order, dashed = trapezoidal)
-METHOD_STYLE = {
-    "pi3": {"label": "PI3 (higher order)", "color": "C0", "linestyle": "-"},
-    "trapezoidal": {"label": "trapezoidal rule", "color": "C3", "linestyle": "--"},
-    "linear_acceleration": {"label": "linear acceleration", "color": "C2", "linestyle": "-."},
-    "newmark": {"label": "Newmark", "color": "C4", "linestyle": ":"},
-}
-
-
 def method_style(method: str) -> dict:
-    """Keyword arguments for ``ax.plot`` that draw ``method`` as in the paper's figures."""
-    return dict(METHOD_STYLE.get(method, {"label": method}))
+    """Keyword arguments for ``ax.plot`` that draw ``method`` as in the paper's figures (:func:`postint.report.styles.plot`)."""
+    from postint.report import styles
+
+    return styles.plot(method)
 
 
 def figure(nrows: int = 1, ncols: int = 1, *, figsize=(7.0, 4.2), sharex=False, sharey=False):

@@ -44,10 +44,13 @@ GENERATED = ROOT / "generated"
 #: and the REPORT.md writer (``document``) are not: they only assemble stored results.
 FRAMEWORK_MODULES = (
     "postint.numeric.exact",
+    "postint.numeric.expressions",
+    "postint.numeric.method_facts",
     "postint.report.claims",
     "postint.report.markdown",
     "postint.report.plots",
     "postint.report.scene",
+    "postint.report.styles",
 )
 
 

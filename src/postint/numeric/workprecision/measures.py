@@ -1,7 +1,11 @@
 """What a work-precision run measures: error norms, wall time, observed order, round-off floor.
 
 Each function here is independent of the methods and problems: it takes arrays
-(errors, step counts) or a callable (for timing) and returns numbers.
+(errors, step counts) or a callable (for timing) and returns numbers. The
+observed order of convergence is computed here for the whole run side (the
+report's scenes and the robustness cases too): :func:`local_orders` between
+successive runs, :func:`fitted_order` by least squares over given runs, and
+:func:`observed_order` on the asymptotic range of a sweep.
 """
 
 from __future__ import annotations
@@ -183,6 +187,39 @@ def roundoff_floor(n_steps, err, *, gain: float = 2.0) -> Floor:
     return Floor(True, int(n[i]), float(e[i]))
 
 
+def local_orders(dt, err) -> np.ndarray:
+    """Observed orders between successive runs: ``p_i = log(err_i / err_{i+1}) / log(dt_i / dt_{i+1})``.
+
+    Parameters
+    ----------
+    dt : array-like, shape (k,)
+        Step sizes (or any quantity the error scales with as ``err ~ C dt**p``), any order.
+    err : array-like, shape (k,)
+        Errors (> 0; a zero error gives an infinite order).
+
+    Returns
+    -------
+    ndarray, shape (k - 1,)
+    """
+    h = np.asarray(dt, dtype=float)
+    e = np.asarray(err, dtype=float)
+    if h.shape != e.shape or h.ndim != 1:
+        raise ValueError(f"dt and err must be 1-D of the same length, got {h.shape} and {e.shape}")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.log(e[:-1] / e[1:]) / np.log(h[:-1] / h[1:])
+
+
+def fitted_order(dt, err) -> tuple[float, float]:
+    """Least-squares fit ``log10 err = log10 C + p log10 dt`` over every given run.
+
+    Returns
+    -------
+    (p, log10 C)
+    """
+    p, c = np.polyfit(np.log10(np.asarray(dt, dtype=float)), np.log10(np.asarray(err, dtype=float)), 1)
+    return float(p), float(c)
+
+
 @dataclass(frozen=True)
 class OrderFit:
     """Least-squares fit ``log err = log C + p log dt`` on the asymptotic range.
@@ -258,17 +295,17 @@ def observed_order(
         idx = max(reversed(runs), key=len)  # the finest of equally long runs
     if len(idx) < min_points:
         return OrderFit(math.nan, math.nan, math.nan, math.nan, int(len(idx)))
-    x, y = np.log10(h[idx]), np.log10(e[idx])
-    local = np.diff(y) / np.diff(x)
+    h, e = h[idx], e[idx]
+    local = local_orders(h, e)
     best = None  # (length, start, p, c)
-    for i in range(len(x)):
-        for j in range(i + min_points, len(x) + 1):
-            p, c = np.polyfit(x[i:j], y[i:j], 1)
+    for i in range(len(h)):
+        for j in range(i + min_points, len(h) + 1):
+            p, c = fitted_order(h[i:j], e[i:j])
             if np.all(np.abs(local[i:j - 1] - p) <= slope_tol):
                 if best is None or (j - i, i) >= (best[0], best[1]):
                     best = (j - i, i, p, c)
     if best is None:
         return OrderFit(math.nan, math.nan, math.nan, math.nan, 0)
     n, i, p, c = best
-    x = x[i:i + n]
-    return OrderFit(float(p), float(c), float(10 ** x.min()), float(10 ** x.max()), int(len(x)))
+    h = h[i:i + n]
+    return OrderFit(p, c, float(h.min()), float(h.max()), int(len(h)))

@@ -31,6 +31,7 @@ from typing import Callable
 
 import numpy as np
 
+from postint.numeric import models
 from postint.numeric.workprecision.problems import Problem
 
 KERNEL = "kernel"
@@ -44,8 +45,8 @@ class Method:
     Attributes
     ----------
     name : the method's id in tables, CSV and figures (``"pi3"``,
-        ``"newmark_dissipative"``, ``"DOP853"``, ...).
-    label : legend text.
+        ``"newmark_dissipative"``, ``"DOP853"``, ...); its label and plot style
+        are :func:`postint.report.styles.style` of it.
     kind : ``"kernel"`` (fixed dt) or ``"ivp"`` (adaptive, tolerance-driven).
     module : the kernel module (``postint_kernels.<module>``) or the
         ``solve_ivp`` method name.
@@ -53,10 +54,16 @@ class Method:
     """
 
     name: str
-    label: str
     kind: str
     module: str
     params: dict = field(default_factory=dict)
+
+    @property
+    def label(self) -> str:
+        """Legend and table text (:func:`postint.report.styles.label`)."""
+        from postint.report import styles
+
+        return styles.label(self.name)
 
     @property
     def setting(self) -> str:
@@ -64,24 +71,22 @@ class Method:
         return "n_steps" if self.kind == KERNEL else "rtol"
 
 
-#: the fixed-step methods, in the order of the issue
+#: the fixed-step methods: the Newmark members, then PI3
 KERNEL_METHODS: tuple[Method, ...] = (
-    Method("trapezoidal", "trapezoidal rule", KERNEL, "trapezoidal"),
-    Method("linear_acceleration", "linear acceleration", KERNEL, "linear_acceleration"),
+    Method("trapezoidal", KERNEL, "trapezoidal"),
+    Method("linear_acceleration", KERNEL, "linear_acceleration"),
     # dissipative Newmark: gamma > 1/2 damps high frequencies, first order
-    Method("newmark_dissipative", "Newmark (gamma 0.6, beta 0.3025)", KERNEL, "newmark",
-           {"beta": 0.3025, "gamma": 0.6}),
+    Method("newmark_dissipative", KERNEL, "newmark", {"beta": 0.3025, "gamma": 0.6}),
     # Fox-Goodwin: beta = 1/12 makes the period error fourth order
-    Method("fox_goodwin", "Fox-Goodwin (beta 1/12)", KERNEL, "newmark",
-           {"beta": 1.0 / 12.0, "gamma": 0.5}),
-    Method("pi3", "PI3", KERNEL, "pi3"),
+    Method("fox_goodwin", KERNEL, "newmark", {"beta": 1.0 / 12.0, "gamma": 0.5}),
+    Method("pi3", KERNEL, "pi3"),
 )
 
 #: the general-purpose solvers users would pick instead
 IVP_METHODS: tuple[Method, ...] = (
-    Method("DOP853", "solve_ivp DOP853", IVP, "DOP853"),
-    Method("RK45", "solve_ivp RK45", IVP, "RK45"),
-    Method("Radau", "solve_ivp Radau (Jacobian)", IVP, "Radau"),
+    Method("DOP853", IVP, "DOP853"),
+    Method("RK45", IVP, "RK45"),
+    Method("Radau", IVP, "Radau"),
 )
 
 METHODS: dict[str, Method] = {m.name: m for m in KERNEL_METHODS + IVP_METHODS}
@@ -90,6 +95,18 @@ METHODS: dict[str, Method] = {m.name: m for m in KERNEL_METHODS + IVP_METHODS}
 def kernel_modules(methods) -> tuple[str, ...]:
     """The distinct kernel modules the given methods use, sorted (a scene's ``methods``)."""
     return tuple(sorted({m.module for m in methods if m.kind == KERNEL}))
+
+
+def kernel_for(method: Method, kernels: dict | None = None):
+    """The module ``postint_kernels.<method.module>``: from ``kernels`` (module name -> module, e.g. a
+    scene's ``ctx.kernel``), else imported."""
+    return (kernels or {}).get(method.module) or importlib.import_module(f"postint_kernels.{method.module}")
+
+
+def load_evaluations(kernel, n_steps: int) -> int:
+    """The distinct load sample times of ``n_steps`` steps, ``n_steps * (len(SAMPLES) - 1) + 1``
+    (consecutive steps share their end and start samples, eqs. 14 and 24)."""
+    return n_steps * (len(getattr(kernel, "SAMPLES", (0.0, 1.0))) - 1) + 1
 
 
 @dataclass
@@ -129,8 +146,7 @@ def kernel_run(problem: Problem, method: Method, n_steps: int, kernel_module=Non
     if isinstance(n_steps, bool) or not isinstance(n_steps, (int, np.integer)) or n_steps < 1:
         raise ValueError(f"n_steps must be a positive integer, got {n_steps!r}")
     n_steps = int(n_steps)
-    mod = kernel_module if kernel_module is not None else importlib.import_module(
-        f"postint_kernels.{method.module}")
+    mod = kernel_module if kernel_module is not None else kernel_for(method)
     dt = problem.t_f / n_steps
     nu = problem.nu
     params = dict(method.params)
@@ -162,7 +178,7 @@ def kernel_run(problem: Problem, method: Method, n_steps: int, kernel_module=Non
 
 
 def first_order(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
-    """The first-order form ``y' = J y + g s(t)`` of the problem, ``y = [u, v]``.
+    """The first-order form ``y' = J y + g s(t)`` of the problem, ``y = [u, v]`` (:func:`postint.numeric.models.first_order`).
 
     Returns
     -------
@@ -171,14 +187,7 @@ def first_order(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
     g : ndarray, shape (2 n_dof,)
         ``[0, M^-1 p]``.
     """
-    n = problem.n_dof
-    Minv = np.linalg.inv(problem.mass)
-    J = np.zeros((2 * n, 2 * n))
-    J[:n, n:] = np.eye(n)
-    J[n:, :n] = -Minv @ problem.stiffness
-    J[n:, n:] = -Minv @ problem.damping
-    g = np.concatenate([np.zeros(n), Minv @ problem.load])
-    return J, g
+    return models.first_order(problem.mass, problem.stiffness, problem.damping, problem.load)
 
 
 def ivp_run(problem: Problem, method: Method, rtol: float) -> Run:

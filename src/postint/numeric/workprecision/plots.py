@@ -12,42 +12,23 @@ import math
 
 import numpy as np
 
-from postint.report import plots
+from postint.report import plots, styles
 
 from postint.numeric.workprecision.methods import IVP, KERNEL, METHODS
-from postint.numeric.workprecision.sweep import TARGETS, MethodFit, Point
-
-#: colour and marker per method: kernels solid with filled markers, solve_ivp dashed with open ones
-STYLE = {
-    "pi3": {"color": "C0", "marker": "o"},
-    "trapezoidal": {"color": "C3", "marker": "s"},
-    "linear_acceleration": {"color": "C2", "marker": "^"},
-    "newmark_dissipative": {"color": "C4", "marker": "v"},
-    "fox_goodwin": {"color": "C1", "marker": "D"},
-    "DOP853": {"color": "k", "marker": "o"},
-    "RK45": {"color": "C7", "marker": "s"},
-    "Radau": {"color": "C5", "marker": "^"},
-}
-
-
-#: short names for the fitted-order legends inside the panels
-SHORT = {"pi3": "PI3", "trapezoidal": "trap.", "linear_acceleration": "lin. acc.",
-         "newmark_dissipative": "Newmark 0.6", "fox_goodwin": "Fox-Goodwin"}
-
-
-def _short(method: str) -> str:
-    return SHORT.get(method, method)
+from postint.numeric.workprecision.results import TARGETS, MethodFit
+from postint.numeric.workprecision.sweep import Point
 
 
 def _style(method: str) -> dict:
-    m = METHODS[method]
-    st = dict(STYLE.get(method, {}))
-    st.update(label=m.label, markersize=4, linewidth=1.2)
-    if m.kind == IVP:
-        st.update(linestyle="--", markerfacecolor="none")
+    """The method's colour, marker and label (:mod:`postint.report.styles`); kernels solid with filled
+    markers, solve_ivp dashed with open ones."""
+    st = styles.style(method)
+    out = {"label": st.label, "color": st.color, "marker": st.marker, "markersize": 4, "linewidth": 1.2}
+    if METHODS[method].kind == IVP:
+        out.update(linestyle="--", markerfacecolor="none")
     else:
-        st.update(linestyle="-")
-    return st
+        out.update(linestyle="-")
+    return out
 
 
 #: points with a larger error are off the plots (a diverged or unstable run; axes end at this)
@@ -127,7 +108,7 @@ def error_dt_figure(points: list[Point], method_fits: list[MethodFit], titles: d
     Parameters
     ----------
     points : the measured runs.
-    method_fits : :func:`postint.numeric.workprecision.sweep.fits` of them; each
+    method_fits : :func:`postint.numeric.workprecision.results.fits` of them; each
         fitted line is drawn as a pale band over the range it was fitted on,
         and the fitted orders are listed in the panel's corner.
     titles : problem name -> panel title.
@@ -160,8 +141,9 @@ def error_dt_figure(points: list[Point], method_fits: list[MethodFit], titles: d
                 orders.append((m, "-"))
             ax.loglog([p.dt / T for p in pts], [p.err_max for p in pts], **st)
         for i, (m, text) in enumerate(orders):
-            ax.text(0.98, 0.03 + 0.075 * i, f"{_short(m)}: {text}", transform=ax.transAxes, ha="right",
-                    va="bottom", fontsize=8, color=STYLE.get(m, {}).get("color", "k"))
+            st = styles.style(m)
+            ax.text(0.98, 0.03 + 0.075 * i, f"{st.short}: {text}", transform=ax.transAxes, ha="right",
+                    va="bottom", fontsize=8, color=st.color)
         ax.set_title((titles or {}).get(prob, prob))
         ax.set_xlabel("dt / T")
         ax.set_ylabel("max |u - u_exact| / max |u_exact|")

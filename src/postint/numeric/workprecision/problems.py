@@ -24,7 +24,7 @@ from typing import Callable
 
 import numpy as np
 
-from postint.numeric import exact
+from postint.numeric import exact, models
 
 
 @dataclass(frozen=True, eq=False)
@@ -229,14 +229,7 @@ def shear_building(
     if n < 2:
         raise ValueError(f"n_storeys must be >= 2, got {n_storeys!r}")
     k = (1.0 / (2.0 * math.sin(math.pi / (2 * (2 * n + 1))))) ** 2
-    M = np.eye(n)
-    K = np.zeros((n, n))
-    for i in range(n):  # storey i joins floor i to floor i - 1 (the ground for i = 0)
-        K[i, i] += k
-        if i > 0:
-            K[i - 1, i - 1] += k
-            K[i - 1, i] -= k
-            K[i, i - 1] -= k
+    M, K = models.chain(np.full(n, k), np.ones(n))  # storey i joins floor i to floor i - 1 (the ground for i = 0)
     w = np.sqrt(np.linalg.eigvalsh(K))[:2]
     a0 = 2.0 * xi * w[0] * w[1] / (w[0] + w[1])
     a1 = 2.0 * xi / (w[0] + w[1])
@@ -284,7 +277,7 @@ def from_spec(spec: dict) -> Problem:
 
 
 def standard_problems(*, building_storeys: int = 20) -> list[Problem]:
-    """The issue's problems: eps = 0.5, 0.9, 0.99, 1; damped eps = 0.9 (xi = 0.05); the shear building."""
+    """The comparison's problems: eps = 0.5, 0.9, 0.99, 1; damped eps = 0.9 (xi = 0.05); the shear building."""
     return [
         section5(0.5),
         section5(0.9),

@@ -13,8 +13,10 @@ from typing import Callable
 from postint.numeric.workprecision import tables
 from postint.numeric.workprecision.methods import METHODS
 from postint.numeric.workprecision.problems import Problem, from_spec
-from postint.numeric.workprecision.sweep import (BASELINE, TARGETS, MethodFit, Point, SweepSpec, cost_per_step, csv_text, fits, goal_comparison,
-                    run_sweep, target_table)
+from postint.numeric.workprecision.goal import cost_per_step, goal_comparison
+from postint.numeric.workprecision.results import BASELINE, TARGETS, MethodFit, fits, target_table
+from postint.numeric.workprecision.sweep import Point, SweepSpec, run_sweep
+from postint.numeric.workprecision.tables import csv_text
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,8 @@ import math
 from postint.report.markdown import table
 
 from postint.numeric.workprecision.methods import METHODS
-from postint.numeric.workprecision.sweep import MethodFit
+from postint.numeric.workprecision.results import MethodFit
+from postint.numeric.workprecision.sweep import COLUMNS, Point
 
 
 def number(x, digits: int = 3) -> str:
@@ -40,7 +41,7 @@ def problems_table(problems) -> str:
 
 
 def goal_table(goal: dict, fast: str, reference: str, required: float) -> str:
-    """Both methods of :func:`postint.numeric.workprecision.sweep.goal_comparison` and their time ratio."""
+    """Both methods of :func:`postint.numeric.workprecision.goal.goal_comparison` and their time ratio."""
     gf, gr = goal[fast], goal[reference]
     rows = [[METHODS[m].label, setting(m, g["setting"]), g["nfev"], number(g["err_max"]), duration(g["seconds"])]
             for m, g in ((fast, gf), (reference, gr))]
@@ -56,7 +57,7 @@ def goal_table(goal: dict, fast: str, reference: str, required: float) -> str:
 
 
 def targets_table(rows: list[dict], titles: dict, baseline: str) -> str:
-    """:func:`postint.numeric.workprecision.sweep.target_table` as markdown."""
+    """:func:`postint.numeric.workprecision.results.target_table` as markdown."""
     body = []
     for r in rows:
         sp = r["speedup"]
@@ -99,4 +100,21 @@ def fits_csv(fits: list[MethodFit], periods: dict) -> str:
         lines.append(",".join([f.problem, f.method, f"{f.fit.order:.4f}", f"{f.fit.dt_min / T:.6g}",
                                f"{f.fit.dt_max / T:.6g}", str(f.fit.n_points), str(f.floor_reached).lower(),
                                str(f.floor_n_steps), f"{f.floor_error:.6g}"]))
+    return "\n".join(lines) + "\n"
+
+
+def csv_text(points: list[Point]) -> str:
+    """The points as CSV (one header line, LF endings; floats in ``%.6g``, settings in ``repr``)."""
+    lines = [",".join(COLUMNS)]
+    for p in points:
+        row = []
+        for c in COLUMNS:
+            v = getattr(p, c)
+            if isinstance(v, float):
+                row.append(repr(v) if c == "setting" else f"{v:.6g}")
+            elif isinstance(v, str):
+                row.append('"' + v.replace('"', "'") + '"' if ("," in v or '"' in v) else v)
+            else:
+                row.append(str(v))
+        lines.append(",".join(row))
     return "\n".join(lines) + "\n"

@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from postint.numeric.workprecision.measures import local_orders
 from postint.report.claims import claim
 from postint.report.markdown import table
 from postint.report.scene import Result, Scene
 
-SOURCES = ("postint.reference.paper", "postint.reference.errata", "postint.symbolic.symbols")
+SOURCES = ("postint.reference.paper", "postint.reference.errata", "postint.symbolic.symbols",
+           "postint.numeric.workprecision.measures")
 
 
 # ------------------------------------------------------------------ helpers
@@ -242,7 +244,7 @@ def run_equations(ctx):
     for m in ("pi3", "trapezoidal"):
         k = ctx.kernel(m)
         dev = [abs(float(np.asarray(k.transfer_ratio(np.array([0.5]), o))[0]) - 1.0) for o in Om]
-        conv[m] = {"deviation": dev, "order": [float(np.log2(a / b)) for a, b in zip(dev, dev[1:])]}
+        conv[m] = {"deviation": dev, "order": [float(o) for o in local_orders(Om, dev)]}
     ok25 = abs(conv["pi3"]["order"][-1] - 4) < 0.1 and abs(conv["trapezoidal"]["order"][-1] - 2) < 0.1
     claims.append(claim(
         "eq25", ok25,
@@ -295,7 +297,7 @@ def run_equations(ctx):
                 L = np.asarray(k.load_matrix(h, h)) @ np.exp(1j * 0.7 * c * h)
                 taus.append(np.abs(np.array([u, v]) + sign * L))  # y(0) = 0: A y(t_n) drops out
             taus = np.array(taus)
-            slopes[f"{m} {lab}"] = [float(np.log2(taus[-2, q] / taus[-1, q])) for q in (0, 1)]
+            slopes[f"{m} {lab}"] = [float(local_orders(dts[-2:], taus[-2:, q])[0]) for q in (0, 1)]
     from postint.reference.errata import by_item
 
     errs = by_item("lte_definition")
@@ -370,7 +372,7 @@ def run_equations(ctx):
         ppow = sp.Poly(sp.expand(pexpr - 1), S.Omega).terms()[-1][0][0]
         o1, o2 = (0.02, 0.04) if ppow == 4 else (0.002, 0.004)
         d1, d2 = (1 - float(np.asarray(ctx.kernel(m).resonance_eps(o))) for o in (o1, o2))
-        slope = float(np.log(d2 / d1) / np.log(o2 / o1))
+        slope = float(local_orders([o1, o2], [d1, d2])[0])
         c_est = d1 / o1**ppow
         num_ok = abs(slope - ppow) < 0.01 and abs(c_est / float(lead) - 1) < 1e-2
         num_txt = (f"From the kernel: 1 - ε(Ω) has slope {slope:.4f} in log-log between Ω = {o1} and {o2} and "

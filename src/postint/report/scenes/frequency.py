@@ -10,23 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from postint.numeric.workprecision.measures import fitted_order
+from postint.reference import paper
 from postint.report.claims import claim
 from postint.report.scene import Result, Scene
 
 METHODS = ("pi3", "trapezoidal")
-
-
-def eq30_printed(Omega):
-    """Eq. (30) as printed (PI3): eps = atan2(144 Omega - 12 Omega**3, 144 - 60 Omega**2 + Omega**4)/Omega."""
-    return np.arctan2(144 * Omega - 12 * Omega**3, 144 - 60 * Omega**2 + Omega**4) / Omega
-
-
-def eq31_printed(Omega):
-    """Eq. (31) as printed (trapezoidal rule): eps = atan2(4 Omega, 4 - Omega**2)/Omega."""
-    return np.arctan2(4 * Omega, 4 - Omega**2) / Omega
-
-
-PRINTED = {"pi3": (eq30_printed, "eq. (30)"), "trapezoidal": (eq31_printed, "eq. (31)")}
 
 
 def golden_min(f, a: float, b: float) -> float:
@@ -94,7 +83,7 @@ def _curves(ctx):
         k = ctx.kernel(m)
         ratio = lambda e, k=k: np.asarray(k.transfer_ratio(e, Omega), dtype=float)  # noqa: E731
         peak = find_peak(ratio, p["search"][0], p["search"][1])
-        printed_fn, printed_name = PRINTED[m]
+        printed_name, printed_fn = paper.RESONANCE_EPS[m]
         out[m] = {
             "ratio": ratio,
             "peak": peak,
@@ -263,7 +252,7 @@ SCENES = [
         outputs=("peak_eps", "ratio_zeros"),
         run=run_fig1,
         order=10,
-        sources=("postint.reference.errata",),
+        sources=("postint.reference.errata", "postint.reference.paper"),
     ),
     Scene(
         name="fig2",
@@ -274,6 +263,7 @@ SCENES = [
         outputs=("peak_eps", "width"),
         run=run_fig2,
         order=20,
+        sources=("postint.reference.paper",),
     ),
 ]
 
@@ -296,7 +286,12 @@ def run_resonance_shift(ctx):
 
     p = ctx.params
     Om = np.geomspace(p["Omega_range"][0], p["Omega_range"][1], p["n"])
-    series = {"pi3": (4, 1 / 720, "eq. (32): Ω⁴/720"), "trapezoidal": (2, 1 / 12, "eq. (33): Ω²/12")}
+    series = {}
+    for m in METHODS:  # the leading term c Omega**p of 1 - eps in eqs. (32)-(33)
+        eq, terms, _ = paper.EPS_SERIES[m]
+        pw, c = paper.shift_leading_term(terms)
+        power = str(pw).translate(str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹"))
+        series[m] = (pw, float(c), f"{eq}: Ω{power}/{c.denominator}" if c.numerator == 1 else f"{eq}: {c} Ω{power}")
     fig, ax = plots.figure(figsize=(6.6, 4.4))
     below, slopes, coef, lte, rpe, claims = {}, {}, {}, {}, {}, []
     for i, m in enumerate(METHODS):
@@ -308,8 +303,7 @@ def run_resonance_shift(ctx):
         k = len(good) if good.all() else int(np.argmin(good))
         below[m] = float(Om[k - 1]) if k > 0 else None
         small = Om <= p["fit_below"][m]
-        sl, ic = np.polyfit(np.log(Om[small]), np.log(shift[small]), 1)
-        slopes[m] = float(sl)
+        slopes[m] = fitted_order(Om[small], shift[small])[0]
         pw, c, lab = series[m]
         coef[m] = float(shift[0] / Om[0] ** pw)
         st = plots.method_style(m)
@@ -388,4 +382,5 @@ SCENES.append(Scene(
     outputs=("slope", "below_one_up_to"),
     run=run_resonance_shift,
     order=25,
+    sources=("postint.numeric.workprecision.measures", "postint.reference.paper"),
 ))

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from postint.numeric.workprecision.measures import local_orders
 from postint.report.claims import claim
 from postint.report.markdown import table
 from postint.report.scene import Result, Scene
@@ -390,8 +391,7 @@ def run_convergence(ctx):
             errs[m].append(float(np.max(np.abs(r["eu"]))))
             i += 1
     ctx.progress(n, n, "done")
-    orders = {m: [float(np.log(a / b) / np.log(l2 / l1))
-                  for a, b, l1, l2 in zip(errs[m], errs[m][1:], levels, levels[1:])] for m in BOTH}
+    orders = {m: [float(o) for o in local_orders(1.0 / np.asarray(levels, dtype=float), errs[m])] for m in BOTH}
     fig, ax = plots.figure(figsize=(6.0, 4.4))
     T = 2 * np.pi * e / p["nu"]
     dts = T / np.array(levels, dtype=float)
@@ -455,5 +455,6 @@ SCENES = [
           ("max_error", "ratio", "rate"), run_section5, order=70),
     Scene("convergence", "Observed order of convergence (section 4.1)", BOTH,
           {**SECTION5, "eps_compare": 0.9, "steps_per_period_levels": [20, 40, 80, 160]},
-          ("observed_order", "max_error"), run_convergence, order=75),
+          ("observed_order", "max_error"), run_convergence, order=75,
+          sources=("postint.numeric.workprecision.measures",)),
 ]

@@ -9,24 +9,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from postint.numeric import method_facts
+from postint.numeric.amplification import spectral_radius as rho
+from postint.numeric.workprecision.measures import local_orders
+from postint.reference import paper
 from postint.report.claims import claim
 from postint.report.scene import Result, Scene
 
 
-def rho(A) -> np.ndarray:
-    """Spectral radius of a stack of 2x2 matrices, shape (..., 2, 2) -> (...)."""
-    return np.max(np.abs(np.linalg.eigvals(np.asarray(A))), axis=-1)
-
-
 def eq12_printed(Omega, beta, gamma, dt=1.0):
-    """Eq. (12) as printed (with its A[2,2] sign erratum), d = 1 + beta Omega**2."""
-    d = 1 + beta * Omega**2
-    A = np.empty(np.shape(Omega) + (2, 2))
-    A[..., 0, 0] = 0.5 * (2 - Omega**2 + 2 * Omega**2 * beta) / d
-    A[..., 0, 1] = dt / d
-    A[..., 1, 0] = -(Omega**2) * (-gamma * Omega**2 + 2 + 2 * beta * Omega**2) / (2 * dt) / d
-    A[..., 1, 1] = (gamma * Omega**2 + 1 + Omega**2 * beta) / d
-    return A
+    """Eq. (12) as printed (with its A[2,2] sign erratum), shape ``Omega.shape + (2, 2)``."""
+    return paper.matrix(paper.eq12_A(np.asarray(Omega, dtype=float), dt, beta, gamma))
 
 
 def run_stability(ctx):
@@ -84,7 +77,7 @@ def run_stability(ctx):
             dt = 10.0 / n
             t, u, v = nm.integrate(1.0, dt, n, np.zeros((n, 2)), u0=1.0, beta=beta, gamma=gamma)
             errs.append(float(np.max(np.abs(np.asarray(u) - np.cos(np.asarray(t))))))
-        orders[f"beta={beta},gamma={gamma}"] = float(np.log2(errs[-2] / errs[-1]))
+        orders[f"beta={beta},gamma={gamma}"] = float(local_orders(10.0 / np.asarray(p["order_steps"]), errs)[-1])
     want = {f"beta={b},gamma={g}": (2 if g == 0.5 else 1) for b, g in p["newmark_order"]}
     oko = all(abs(orders[k] - want[k]) < 0.1 for k in orders)
     claims.append(claim(
@@ -106,8 +99,9 @@ def run_stability(ctx):
     ax.semilogx(Om, radii["linear_acceleration"], **plots.method_style("linear_acceleration"))
     ax.semilogx(Om, printed, color="k", linestyle=":", linewidth=1.4,
                 label="eq. (12) as printed, β = 1/4, γ = 1/2 (erratum)")
+    la_limit = method_facts.stability_limit(ctx.record("linear_acceleration"))  # 2 sqrt 3, section 4.1
     if la_crit:
-        ax.axvline(2 * np.sqrt(3.0), color="C2", linewidth=0.7, linestyle="--")
+        ax.axvline(la_limit, color=plots.method_style("linear_acceleration")["color"], linewidth=0.7, linestyle="--")
     ax.set_ylim(0.0, 3.0)
     ax.set_xlim(Om[0], Om[-1])
     ax.set_xlabel("Ω = ωΔt (-)")
@@ -125,7 +119,7 @@ def run_stability(ctx):
     stem = "stability_spectral_radius"
     return Result(data=data, figures={stem: fig}, claims=claims, captions={
         stem: "ρ(A) against Ω: PI3 and the trapezoidal rule stay at 1 (they overlap); the linear acceleration method "
-              f"leaves the unit circle at Ω = {la_crit:.4g} (2√3 = {2 * np.sqrt(3):.4f}); eq. (12) as printed would "
+              f"leaves the unit circle at Ω = {la_crit:.4g} (its derived stability limit: {la_limit:.4f}); eq. (12) as printed would "
               f"give ρ = {at1:.4f} at Ω = 1 (see the errata)." if la_crit else "ρ(A) against Ω."})
 
 
@@ -144,5 +138,6 @@ SCENES = [
         outputs=("max_abs_rho_minus_1", "printed_eq12_rho_at_1", "linear_acceleration_critical_Omega"),
         run=run_stability,
         order=80,
+        sources=("postint.numeric.amplification", "postint.numeric.workprecision.measures", "postint.reference.paper"),
     ),
 ]

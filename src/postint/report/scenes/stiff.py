@@ -1,4 +1,4 @@
-"""Stiff, extreme and long: the robustness cases of issue 7 as one table.
+"""Stiff, extreme and long: the robustness cases of the kernels as one table.
 
 Every case is a function of :mod:`postint.numeric.robustness` that measures numbers
 and judges them by a stated criterion; this scene runs them at full size
@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import math
 
+from postint.numeric import robustness
+from postint.report import styles
 from postint.report.claims import claim
 from postint.report.markdown import table
 from postint.report.scene import Result, Scene
@@ -67,9 +69,7 @@ def _clean(obj):
 
 
 def _label(method: str) -> str:
-    if method == "newmark":
-        return f"newmark (beta={NEWMARK['beta']}, gamma={NEWMARK['gamma']})"
-    return method
+    return styles.label(method, NEWMARK if method == "newmark" else None) if method != "-" else method
 
 
 def _params(method: str, p: dict) -> dict:
@@ -77,8 +77,7 @@ def _params(method: str, p: dict) -> dict:
 
 
 def run(ctx) -> Result:
-    from postint.numeric import robustness as R
-
+    R = robustness
     p = ctx.params
     kernels = {m: ctx.kernel(m) for m in METHODS}
     rows = []  # the summary table: case, method, measured, criterion, verdict
@@ -291,6 +290,6 @@ SCENES = [
         outputs=("cases", "mdof", "free", "det", "resonance", "damping", "scale"),
         run=run,
         order=900,
-        sources=("postint.numeric.robustness", "postint.numeric.mdof"),
+        sources=robustness.MODULES,
     )
 ]

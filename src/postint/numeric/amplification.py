@@ -1,0 +1,52 @@
+"""Numeric facts of amplification matrices A (eq. 10): the spectral radius and the Jury stability test.
+
+The run side's one spectral radius: the stability figure, the damping cases
+and any other check that reads ``rho(A)`` off a kernel's ``amplification``
+take it from here. (The derive side computes ``rho(A)`` exactly in
+``postint.symbolic.analysis``; the generated runtime has its own copy, since
+the kernels import numpy only.)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+EPS = float(np.finfo(float).eps)
+
+
+def spectral_radius(A) -> np.ndarray:
+    """``rho(A) = max |lambda_i(A)|`` of a stack of square matrices.
+
+    Parameters
+    ----------
+    A : array_like, shape (..., n, n)
+
+    Returns
+    -------
+    ndarray, shape (...): dimensionless.
+    """
+    return np.max(np.abs(np.linalg.eigvals(np.asarray(A, dtype=float))), axis=-1)
+
+
+def jury_stable(A) -> np.ndarray:
+    """Stability of ``y -> A y`` for 2x2 matrices by the Jury conditions ``|det A| <= 1``, ``|tr A| <= 1 + det A``.
+
+    Unlike ``rho(A) <= 1`` from rounded eigenvalues, the test stays reliable
+    where the eigenvalues are near-defective (a double root on the unit circle
+    moves by sqrt(eps) under rounding, its trace and determinant by eps).
+
+    Parameters
+    ----------
+    A : array_like, shape (..., 2, 2)
+
+    Returns
+    -------
+    ndarray of bool, shape (...).
+    """
+    A = np.asarray(A, dtype=float)
+    if A.shape[-2:] != (2, 2):
+        raise ValueError(f"A must have shape (..., 2, 2), got {A.shape}")
+    tr = np.trace(A, axis1=-2, axis2=-1)
+    det = A[..., 0, 0] * A[..., 1, 1] - A[..., 0, 1] * A[..., 1, 0]
+    tol = 8 * EPS  # rounding of the entries (a few ulp) and of tr and det
+    return (np.abs(det) <= 1 + tol) & (np.abs(tr) <= 1 + det + tol)

@@ -1,0 +1,146 @@
+"""What the derived records say about a method, read without SymPy.
+
+A method's order of accuracy, whether it dissipates, its stability limit and
+its description are results of the derivation and live in its record
+(``generated/derived/<method>.json``, written by ``make derive``); the run side
+reads them here instead of keeping a table per method name, so a method new
+to the registry is judged by its own record. Parameters a record keeps
+symbolic (``beta``, ``gamma`` of ``newmark``) take the caller's values, or the
+defaults the record lists. Expression strings are evaluated by
+:func:`postint.numeric.expressions.evaluate` (exact rationals, no SymPy).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from postint.numeric.expressions import evaluate, same_value
+
+#: where ``make derive`` writes the records (src/postint/numeric/ -> the repository root)
+DERIVED = Path(__file__).resolve().parents[3] / "generated" / "derived"
+
+
+def record(method, derived_dir: Path | None = None) -> dict:
+    """The derived record of ``method`` (a name, a kernel module, or a record itself).
+
+    Raises
+    ------
+    ValueError
+        No record for that method (naming it and the command that writes records).
+    """
+    if isinstance(method, dict):
+        return method
+    name = method if isinstance(method, str) else getattr(method, "__name__", "").rsplit(".", 1)[-1]
+    path = Path(derived_dir or DERIVED) / f"{name}.json"
+    if not name or not path.is_file():
+        raise ValueError(f"method {name or method!r}: no derived record {path} (run `make derive`)")
+    return json.loads(path.read_text())
+
+
+def known(method, derived_dir: Path | None = None) -> bool:
+    """Whether ``method`` has a derived record."""
+    try:
+        record(method, derived_dir)
+    except ValueError:
+        return False
+    return True
+
+
+def parameters(method, params: dict | None = None) -> dict:
+    """The method's parameters: the record's defaults, overridden by ``params``.
+
+    Raises
+    ------
+    ValueError
+        A name in ``params`` that the method does not have.
+    """
+    rec = record(method)
+    names = [p["name"] for p in rec.get("parameters", [])]
+    out = {p["name"]: evaluate(p["default"]) for p in rec.get("parameters", []) if p.get("default") is not None}
+    for k, v in (params or {}).items():
+        if k not in names:
+            raise ValueError(f"method {rec['method']!r} has no parameter {k!r} (it has: {', '.join(names) or 'none'})")
+        out[k] = v
+    return out
+
+
+def description(method) -> str:
+    """The record's one-line description of the method."""
+    return str(record(method).get("description") or record(method)["method"])
+
+
+def order(method, params: dict | None = None) -> int:
+    """The order of accuracy k (the local truncation error is O(dt**(k+1))) at ``params``.
+
+    The record's ``order`` holds for every parameter value; ``order_conditions``
+    (where the record has them) list the values that reach a higher order,
+    e.g. Newmark's second order at ``gamma = 1/2`` (section 4.1).
+    """
+    rec = record(method)
+    best = int(rec["order"])
+    conditions = rec.get("order_conditions") or []
+    if not conditions:
+        return best
+    p = parameters(rec, params)
+    for cond in conditions:  # cumulative: the solutions of order k satisfy every lower order
+        if any(all(k in p and same_value(p[k], evaluate(v, p)) for k, v in sol.items()) for sol in cond["solutions"]):
+            best = max(best, int(cond["order"]))
+    return best
+
+
+def unconditionally_stable(method, params: dict | None = None) -> bool | None:
+    """Whether ``rho(A) <= 1`` for every ``Omega`` (undamped) at ``params``; None if the record does not say.
+
+    A record with parameters lists ``stability_conditions`` (all must hold); a
+    record without, ``unconditionally_stable``.
+    """
+    rec = record(method)
+    conditions = rec.get("stability_conditions")
+    if rec.get("parameters") and conditions:
+        p = parameters(rec, params)
+        try:
+            return all(bool(evaluate(c, p)) for c in conditions)
+        except ValueError:
+            return None
+    flag = rec.get("unconditionally_stable")
+    return None if flag is None else bool(flag)
+
+
+def stability_limit(method, params: dict | None = None) -> float | None:
+    """The largest ``Omega*`` such that every ``Omega <= Omega*`` is stable (undamped).
+
+    ``inf`` for an unconditionally stable method; None where the record gives
+    no number at ``params`` (e.g. a limit that depends on ``Omega`` symbolically).
+    """
+    rec = record(method)
+    if unconditionally_stable(rec, params):
+        return math.inf
+    text = rec.get("stability_limit")
+    if text is None:
+        return None
+    try:
+        return float(evaluate(text, parameters(rec, params)))
+    except ValueError:
+        return None
+
+
+def conserves_energy(method, params: dict | None = None) -> bool:
+    """Whether ``rho(A) = 1`` for every ``Omega`` (undamped) at ``params``: no numerical dissipation, no growth.
+
+    Then ``det A = 1`` with ``|tr A| <= 2``, so ``A`` conserves the quadratic form
+    ``y^T Q y`` of :func:`postint.numeric.robustness.long_runs.invariant_form`
+    exactly; for PI3 and the trapezoidal rule (eqs. 22 and 12) that form is the
+    energy ``u**2 + (v/omega)**2``. Read from the record's ``spectral_radius``,
+    which must evaluate to exactly 1 with no ``Omega`` left; False where the
+    record does not show it.
+    """
+    rec = record(method)
+    text = rec.get("spectral_radius")
+    if text is None:
+        return False
+    try:
+        return evaluate(text, parameters(rec, params)) == 1
+    except ValueError:
+        return False
