@@ -69,6 +69,23 @@ def test_small_model_against_solve_ivp():
     assert t.shape == (N + 1,) and u.shape == (N + 1, n) and v.shape == (N + 1, n)
 
 
+def test_first_order_form_in_floats_and_in_mpmath():
+    """One builder of y' = J y + g s(t): the float and the 40-digit forms agree, and J y is M^-1 applied to the
+    equation of motion."""
+    import mpmath as mp
+
+    m = small()
+    C = m["rayleigh"][0] * m["M"] + m["rayleigh"][1] * m["K"]
+    J, g = models.first_order(m["M"], m["K"], C, m["F"])
+    Jm, gm = models.first_order(m["M"], m["K"], C, m["F"], dps=40)
+    assert isinstance(Jm, mp.matrix) and (Jm.rows, Jm.cols, gm.rows) == (6, 6, 6)
+    np.testing.assert_allclose(np.array(Jm.tolist(), dtype=float), J, rtol=4 * EPS, atol=0)  # M^-1 rounded once
+    np.testing.assert_allclose(np.array(gm.tolist(), dtype=float).ravel(), g, rtol=4 * EPS, atol=0)
+    u, v = np.array([0.3, -0.1, 0.2]), np.array([1.0, 0.5, -2.0])
+    a = np.linalg.solve(m["M"], m["F"] - C @ v - m["K"] @ u)
+    np.testing.assert_allclose(J @ np.concatenate([u, v]) + g, np.concatenate([v, a]), rtol=1e-14)
+
+
 def test_one_dof_is_the_kernel_on_the_scaled_mode():
     """M = [[m]], K = [[k]]: omega = sqrt(k/m), phi = 1/sqrt(m); against postint.numeric.exact."""
     M, K = np.array([[4.0]]), np.array([[16.0]])

@@ -97,7 +97,8 @@ def _eval(node, names: dict):
                 return False
             left = right
         return True
-    if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in _FUNCTIONS and not node.keywords:
+    if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in _FUNCTIONS \
+            and not node.keywords:
         if len(node.args) != 1:
             raise ValueError(f"{node.func.id} takes one argument")
         return _FUNCTIONS[node.func.id](_eval(node.args[0], names))

@@ -74,7 +74,8 @@ def eq25(omega, nu):
 
 def eq28(x, Omega):
     """eq. (28), PI3's resonance polynomial in x = exp(I Omega eps)."""
-    return x**2 * (Omega**4 + 12 * Omega**2 + 144) + x * (120 * Omega**2 - 2 * Omega**4 - 288) + Omega**4 + 12 * Omega**2 + 144
+    return (x**2 * (Omega**4 + 12 * Omega**2 + 144) + x * (120 * Omega**2 - 2 * Omega**4 - 288)
+            + Omega**4 + 12 * Omega**2 + 144)
 
 
 def eq29(x, Omega):

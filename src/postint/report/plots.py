@@ -36,7 +36,7 @@ STYLE = {
 }
 
 def method_style(method: str) -> dict:
-    """Keyword arguments for ``ax.plot`` that draw ``method`` as in the paper's figures (:func:`postint.report.styles.plot`)."""
+    """Keyword arguments for ``ax.plot`` that draw ``method`` as in the paper's figures (:mod:`postint.report.styles`)."""
     from postint.report import styles
 
     return styles.plot(method)

@@ -32,7 +32,8 @@ from postint.numeric.robustness.structures import (decades_model, eigen_accuracy
                                                    mdof_decades, mdof_small, small_model)
 
 #: the modules whose code decides a case's result (a scene's ``sources``)
-MODULES = tuple(f"{__name__}.{m}" for m in ("common", "damping", "extremes", "long_runs", "resonance", "structures")) + (
+MODULES = tuple(f"{__name__}.{m}" for m in ("common", "damping", "extremes", "long_runs", "resonance",
+                                            "structures")) + (
     __name__, "postint.numeric.amplification", "postint.numeric.expressions", "postint.numeric.mdof",
     "postint.numeric.method_facts", "postint.numeric.models", "postint.numeric.workprecision.measures")
 

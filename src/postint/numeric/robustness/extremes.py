@@ -83,7 +83,8 @@ def scale_step(kern, *, ratios=tuple(10.0**k for k in (-8, -4, -2, 0, 2, 4, 8, 1
         try:
             t, u, v = kern.integrate(1.0, dt, n_steps, zero_force, u0=1.0, v0=0.5, **params)
             Q = invariant_form(used_matrix(kern, 1.0, dt, **params))
-            with np.errstate(over="ignore", invalid="ignore"):  # an unstable method's growth past 1e154: inf is the truth
+            # an unstable method's growth past 1e154 overflows: inf is the truth
+            with np.errstate(over="ignore", invalid="ignore"):
                 e = quadratic(Q, u, v)
             e0 = quadratic(Q, 1.0, 0.5)
             row["finite_free"] = finite(u, v)

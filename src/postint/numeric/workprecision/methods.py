@@ -178,7 +178,9 @@ def kernel_run(problem: Problem, method: Method, n_steps: int, kernel_module=Non
 
 
 def first_order(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
-    """The first-order form ``y' = J y + g s(t)`` of the problem, ``y = [u, v]`` (:func:`postint.numeric.models.first_order`).
+    """The first-order form ``y' = J y + g s(t)`` of the problem, ``y = [u, v]``.
+
+    Built by :func:`postint.numeric.models.first_order`.
 
     Returns
     -------

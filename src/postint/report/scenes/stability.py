@@ -119,7 +119,8 @@ def run_stability(ctx):
     stem = "stability_spectral_radius"
     return Result(data=data, figures={stem: fig}, claims=claims, captions={
         stem: "ρ(A) against Ω: PI3 and the trapezoidal rule stay at 1 (they overlap); the linear acceleration method "
-              f"leaves the unit circle at Ω = {la_crit:.4g} (its derived stability limit: {la_limit:.4f}); eq. (12) as printed would "
+              f"leaves the unit circle at Ω = {la_crit:.4g} (its derived stability limit: {la_limit:.4f}); "
+              "eq. (12) as printed would "
               f"give ρ = {at1:.4f} at Ω = 1 (see the errata)." if la_crit else "ρ(A) against Ω."})
 
 

@@ -226,7 +226,7 @@ def _free_table(free: list) -> str:
         m = _label(r["method"])
         out.append([m, "drift u^2+(v/omega)^2"] + [_g(by[o]["drift_energy"], 2) if o in by else "-" for o in Oms])
         out.append([m, "drift invariant"] + [_g(by[o]["drift_invariant"], 2) if o in by else "-" for o in Oms])
-        out.append([m, "det A_f - 1 (eps)"] + [_g(by[o]["det_minus_1"] / 2.220446049250313e-16, 2) if o in by
+        out.append([m, "det A_f - 1 (eps)"] + [_g(by[o]["det_minus_1"] / robustness.EPS, 2) if o in by
                                                else "-" for o in Oms])
     note = ("Largest relative drift over every step of the free vibration from (u, v/omega) = (1, 0.5), "
             "dt = 1, omega = Omega. The invariant is the quadratic form the method's matrix conserves "

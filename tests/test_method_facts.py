@@ -1,0 +1,76 @@
+"""Method facts read from the derived records without SymPy (postint.numeric.method_facts, .expressions).
+
+The expected values are the paper's statements (section 4.1, Table 1), independent
+of the records they are read from.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from fractions import Fraction
+
+import pytest
+
+from postint.numeric import method_facts as F
+from postint.numeric.expressions import evaluate, same_value
+
+
+@pytest.mark.parametrize(
+    "method,params,order",
+    [
+        ("pi3", {}, 4),  # Table 1: the LTE is O(dt**5)
+        ("trapezoidal", {}, 2),
+        ("linear_acceleration", {}, 2),
+        ("newmark", {}, 2),  # the defaults are the trapezoidal rule
+        ("newmark", {"beta": 0.3025, "gamma": 0.6}, 1),  # section 4.1: second order only for gamma = 1/2
+        ("newmark", {"beta": 1 / 12, "gamma": 0.5}, 2),
+    ],
+)
+def test_order(method, params, order):
+    assert F.order(method, params) == order
+
+
+def test_stability():
+    assert F.stability_limit("pi3") == math.inf and F.stability_limit("trapezoidal") == math.inf
+    # section 4.1: the linear acceleration method is stable for Omega <= 2 sqrt 3
+    assert same_value(F.stability_limit("linear_acceleration"), 2 * math.sqrt(3))
+    assert F.unconditionally_stable("linear_acceleration") is False
+    # 1/2 <= gamma <= 2 beta: unconditionally stable, at the boundary too (exact rational arithmetic)
+    assert F.unconditionally_stable("newmark", {"beta": 0.25, "gamma": 0.5}) is True
+    assert F.unconditionally_stable("newmark", {"beta": 0.3025, "gamma": 0.6}) is True
+    assert F.unconditionally_stable("newmark", {"beta": 1 / 12, "gamma": 0.5}) is False
+
+
+def test_energy():
+    # section 4.1: PI3 and the trapezoidal rule have spectral radius 1 for every dt
+    assert F.conserves_energy("pi3") and F.conserves_energy("trapezoidal")
+    assert not F.conserves_energy("linear_acceleration")  # rho > 1 beyond 2 sqrt 3
+    assert not F.conserves_energy("newmark", {"beta": 0.3025, "gamma": 0.6})  # gamma > 1/2 dissipates
+
+
+def test_unknown_method_and_parameter_are_named():
+    with pytest.raises(ValueError, match="method 'rk4'.*make derive"):
+        F.order("rk4")
+    with pytest.raises(ValueError, match="no parameter 'alpha'"):
+        F.order("newmark", {"alpha": 0.1})
+
+
+def test_a_new_record_is_read_by_its_own_facts(tmp_path):
+    rec = {"method": "mine", "description": "my method", "order": 3, "parameters": [],
+           "unconditionally_stable": False, "stability_limit": "sqrt(8)", "spectral_radius": "Abs(1)"}
+    (tmp_path / "mine.json").write_text(json.dumps(rec))
+    r = F.record("mine", tmp_path)
+    assert F.order(r) == 3 and F.description(r) == "my method"
+    assert same_value(F.stability_limit(r), math.sqrt(8)) and F.conserves_energy(r)
+
+
+def test_evaluate():
+    assert evaluate("2*beta - gamma >= 0", {"beta": 0.25, "gamma": 0.5}) is True
+    assert evaluate("2*beta - gamma >= 0", {"beta": 0.25, "gamma": 0.5 + 2**-52}) is False  # exact, no rounding
+    assert evaluate("(2*gamma - 1)/4", {"gamma": Fraction(1, 2)}) == 0
+    assert evaluate("sqrt(9/4)") == Fraction(3, 2) and isinstance(evaluate("2*sqrt(3)"), float)
+    assert evaluate("oo") == math.inf and evaluate("-x**-2", {"x": 2}) == Fraction(-1, 4)
+    for bad in ("Piecewise((1, Omega <= 2), (2, True))", "Omega + 1", "__import__('os')", "1 +", "2**(1/2) if x else 0"):
+        with pytest.raises(ValueError):
+            evaluate(bad, {"x": 1})
