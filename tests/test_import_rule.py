@@ -4,7 +4,7 @@ The run side is ``src/postint/numeric``, ``src/postint/report``, ``src/postint/b
 and ``src/postint/mdof.py``. None of its modules may import ``sympy``,
 ``postint.symbolic`` or ``postint.symbols`` (the public name of
 ``postint.symbolic.symbols``), neither directly nor through another module of
-``postint`` that imports them when it is imported itself. The one exception is
+``postint`` or ``derivations`` that imports them when it is imported itself. The one exception is
 a scene module (``postint.report.scenes.*``) that declares ``needs_sympy=True``:
 it may import them inside its functions, so that SymPy loads only when such a
 scene runs. The check reads each module's syntax tree, so an import hidden in a
@@ -16,7 +16,8 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-SRC = Path(__file__).resolve().parent.parent / "src"
+ROOT = Path(__file__).resolve().parent.parent
+SRC = ROOT / "src"
 RUN_SIDE = ("postint.numeric", "postint.report", "postint.bench", "postint.mdof")
 SCENES = "postint.report.scenes"
 
@@ -30,11 +31,14 @@ def _in(module: str, packages) -> bool:
     return any(module == p or module.startswith(p + ".") for p in packages)
 
 
-def module_sources(src: Path = SRC) -> dict[str, str]:
-    """Dotted module name -> source text, for every module under ``src/postint``."""
+def module_sources() -> dict[str, str]:
+    """Dotted module name -> source text, for every module under ``src/postint`` and ``derivations``
+    (the registry imports the derive side: a run-side import of it counts)."""
     out = {}
-    for path in sorted((src / "postint").rglob("*.py")):
-        parts = list(path.relative_to(src).with_suffix("").parts)
+    paths = [(SRC, p) for p in (SRC / "postint").rglob("*.py")]
+    paths += [(ROOT, p) for p in (ROOT / "derivations").rglob("*.py")]
+    for base, path in sorted(paths):
+        parts = list(path.relative_to(base).with_suffix("").parts)
         if parts[-1] == "__init__":
             parts.pop()
         out[".".join(parts)] = path.read_text(encoding="utf-8")
@@ -160,6 +164,8 @@ def test_the_check_catches_every_route():
         "postint.report.scenes": "",
         "postint.helper": "import sympy\n",
         "postint.clean": "import numpy\n",
+        "derivations": "",
+        "derivations.registry": "from postint.symbolic.methods import postintegration\n",
     }
     cases = {
         # module level, even in a declared scene
@@ -175,6 +181,8 @@ def test_the_check_catches_every_route():
         "import importlib\ndef run(ctx):\n    importlib.import_module('postint.symbols')\n": True,
         # the public shim
         "from postint.symbols import parse\n": True,
+        # the registry, which imports the derive side
+        "def run(ctx):\n    from derivations.registry import METHODS\n": True,
         # a class body runs at import time
         "class A:\n    import sympy\n": True,
         # allowed: lazily, in a scene that declares it
