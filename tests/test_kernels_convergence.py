@@ -17,6 +17,7 @@ import pytest
 
 import registry_cases
 from postint.numeric import exact
+from postint.numeric.convergence import local_orders
 
 kernels = pytest.importorskip("postint_kernels")
 
@@ -47,7 +48,7 @@ def test_observed_order(name, params):
     # the coarsest step must be stable: Omega = omega T/40
     assert W * PERIOD / STEPS_PER_PERIOD[0] < registry_cases.stability_limit(name, params)
     e = errors(name, params)
-    p = np.log2(e[:-1] / e[1:])
+    p = local_orders(PERIOD / np.asarray(STEPS_PER_PERIOD, dtype=float), e)
     # at T/160 -> T/320 the next term of the error expansion is below a few percent
     assert abs(p[-1] - order) < 0.05, f"{name} {params}: observed orders {p}"
     assert np.all(np.abs(p - order) < 0.1), f"{name} {params}: observed orders {p}"

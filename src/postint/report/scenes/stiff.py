@@ -1,4 +1,4 @@
-"""Stiff, extreme and long: the robustness cases of issue 7 as one table.
+"""Stiff, extreme and long: the robustness cases of the kernels as one table.
 
 Every case is a function of :mod:`postint.numeric.robustness` that measures numbers
 and judges them by a stated criterion; this scene runs them at full size
@@ -13,9 +13,11 @@ from __future__ import annotations
 
 import math
 
-from ..claims import claim
-from ..markdown import table
-from ..scene import Result, Scene
+from postint.numeric import robustness
+from postint.report import styles
+from postint.report.claims import claim
+from postint.report.markdown import table
+from postint.report.scene import Result, Scene
 
 METHODS = ("linear_acceleration", "newmark", "pi3", "trapezoidal")
 #: the Newmark member shown: dissipative (gamma > 1/2, beta = (gamma + 1/2)**2/4),
@@ -67,9 +69,7 @@ def _clean(obj):
 
 
 def _label(method: str) -> str:
-    if method == "newmark":
-        return f"newmark (beta={NEWMARK['beta']}, gamma={NEWMARK['gamma']})"
-    return method
+    return styles.label(method, NEWMARK if method == "newmark" else None) if method != "-" else method
 
 
 def _params(method: str, p: dict) -> dict:
@@ -77,8 +77,7 @@ def _params(method: str, p: dict) -> dict:
 
 
 def run(ctx) -> Result:
-    from postint.numeric import robustness as R
-
+    R = robustness
     p = ctx.params
     kernels = {m: ctx.kernel(m) for m in METHODS}
     rows = []  # the summary table: case, method, measured, criterion, verdict
@@ -227,7 +226,7 @@ def _free_table(free: list) -> str:
         m = _label(r["method"])
         out.append([m, "drift u^2+(v/omega)^2"] + [_g(by[o]["drift_energy"], 2) if o in by else "-" for o in Oms])
         out.append([m, "drift invariant"] + [_g(by[o]["drift_invariant"], 2) if o in by else "-" for o in Oms])
-        out.append([m, "det A_f - 1 (eps)"] + [_g(by[o]["det_minus_1"] / 2.220446049250313e-16, 2) if o in by
+        out.append([m, "det A_f - 1 (eps)"] + [_g(by[o]["det_minus_1"] / robustness.EPS, 2) if o in by
                                                else "-" for o in Oms])
     note = ("Largest relative drift over every step of the free vibration from (u, v/omega) = (1, 0.5), "
             "dt = 1, omega = Omega. The invariant is the quadratic form the method's matrix conserves "
@@ -328,7 +327,7 @@ SCENES = [
         outputs=("cases", "mdof", "free", "det", "resonance", "damping", "scale"),
         run=run,
         order=900,
-        sources=("postint.numeric.robustness", "postint.numeric.mdof", "postint.report.scenes.stability"),
+        sources=robustness.MODULES + ("postint.report.scenes.stability",),
         needs_sympy=True,  # the stability limits of the derived records
     )
 ]
