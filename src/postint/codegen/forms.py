@@ -5,9 +5,12 @@ Every entry of A and B (eqs. 10-11) is a rational function. Codegen writes it as
     e = dt**k * Omega**m * N(Omega) / d(Omega),
 
 where ``N`` and ``d`` are polynomials in Omega whose coefficients are
-polynomials with integer coefficients in xi and the method's parameters (so
-that parameter combinations such as ``2*beta - gamma`` are formed before they
-multiply a power of Omega), and ``N(0)``, ``d(0)`` do not vanish identically.
+polynomials in xi and the method's parameters (so that parameter combinations
+such as ``2*beta - gamma`` are formed before they multiply a power of Omega),
+and ``N(0)``, ``d(0)`` do not vanish identically. Their numbers are integers,
+the rational ones scaled by a common denominator, or algebraic numbers
+(``sqrt(3)``, the roots of a Legendre polynomial), which :mod:`.program`
+emits as constants rounded once.
 For ``Omega > 1`` the same entry is
 
     e = dt**k * Omega**(m + deg N - deg d) * N~(w) / d~(w),   w = 1/Omega,
@@ -76,13 +79,43 @@ def _strip_low(coeffs: list) -> tuple:
     return i, coeffs[i:]
 
 
+def is_zero(expr) -> bool:
+    """Exactly: ``expr`` (a rational function over the algebraic numbers) is zero.
+
+    Cancelling decides it for rational coefficients; with algebraic numbers
+    (where cancelling may leave, e.g., ``sqrt(2)*sqrt(3) - sqrt(6)``) every
+    coefficient of the numerator is decided by its minimal polynomial."""
+    e = sp.cancel(sp.together(sp.sympify(expr)))
+    if e == 0:
+        return True
+    num = sp.expand(sp.fraction(sp.together(e))[0])
+    if num == 0:
+        return True
+    syms = sorted(num.free_symbols, key=lambda s: s.name)
+    coeffs = sp.Poly(num, *syms).coeffs() if syms else [num]
+    z = sp.Dummy("z")
+    return all(c == 0 or (not c.is_Rational and sp.minimal_polynomial(c, z) == z) for c in coeffs)
+
+
+def _numbers(c, gens: tuple) -> list:
+    """The numeric coefficients of ``c``, a polynomial in ``gens``."""
+    return sp.Poly(c, *gens).coeffs() if gens and not sp.sympify(c).is_number else [sp.sympify(c)]
+
+
 def _denominator_lcm(coeffs: list, gens: tuple) -> int:
+    """The least common denominator of the rational numbers of ``coeffs`` (and of the
+    integer denominators of the algebraic ones, ``sqrt(3)/6`` -> 6)."""
     dens = [1]
     for c in coeffs:
         if c == 0:
             continue
-        for q in sp.Poly(c, *gens, domain="QQ").coeffs() if gens else [sp.Rational(c)]:
-            dens.append(int(sp.Rational(q).q))
+        for q in _numbers(c, gens):
+            if q.is_Rational:
+                dens.append(int(q.q))
+            else:
+                den = sp.fraction(sp.together(q))[1]
+                if den.is_Integer:
+                    dens.append(abs(int(den)))
     return reduce(sp.ilcm, dens, 1)
 
 
@@ -112,6 +145,6 @@ def rational_form(expr, Omega: sp.Symbol, dt: sp.Symbol, gens: tuple, what: str)
         num = tuple(sp.factor(-c) for c in num)
         den = tuple(sp.factor(-c) for c in den)
     form = Form(int(kn - kd), int(mn - md), num, den)
-    if sp.cancel(form.expr(Omega, dt) - expr) != 0:
+    if not is_zero(form.expr(Omega, dt) - expr):
         raise CodegenError(f"{what}: internal error, the form does not reproduce {expr}")
     return form

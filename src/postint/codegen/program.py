@@ -10,18 +10,25 @@ together as one (``dt*w = 1/omega``, ``Omega/dt = omega``, ...), the rest one
 factor at a time, so that no intermediate overflows where the entry does not. Every operation is double-word (``_dd.py``);
 each entry is rounded to a double once, at the end.
 
-The same program is printed as numpy (``emit.python``) and as C
-(``emit.c``), and before anything is printed it is interpreted exactly, with
-SymPy, and compared with the entry it stands for (:func:`verify`).
+Constants: integers are exact doubles; any other number in a coefficient (an
+algebraic number such as ``36*sqrt(3) + 108`` or a root of a Legendre
+polynomial) is one double-word constant, its exact value rounded once to the
+nearest double ``hi`` and the rest ``lo`` rounded once (:func:`double_word`).
+
+The same program is printed as numpy (:mod:`.python`) and as C (:mod:`.c`),
+with the one expression printer :func:`render`; before anything is printed it
+is interpreted exactly, with SymPy, constants as their exact values, and
+compared with the entry it stands for (:func:`verify`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from fractions import Fraction
 
 import sympy as sp
 
-from postint.codegen.forms import CodegenError, Form
+from postint.codegen.forms import CodegenError, Form, is_zero
 
 D, DD = "d", "dd"  # a node is a double or a double-word
 
@@ -44,6 +51,40 @@ def const(n) -> Node:
     if abs(n) >= 2**53:
         raise CodegenError(f"integer constant {n} is not exact in double precision")
     return Node("const", (n,), D)
+
+
+#: the precisions (decimal digits) at which a constant is evaluated; all must round alike
+_DIGITS = (60, 100)
+
+
+def correctly_rounded(c) -> float:
+    """The double nearest to the exact number ``c`` (rational or algebraic).
+
+    A rational converts exactly (``Fraction`` to ``float`` rounds correctly); any
+    other number is evaluated at each of :data:`_DIGITS` digits and must round to
+    the same double at all of them (an evaluation too close to a rounding
+    boundary to decide raises :class:`CodegenError`)."""
+    c = sp.nsimplify(c) if isinstance(c, float) else sp.sympify(c)
+    if c.is_Rational:
+        return float(Fraction(int(c.p), int(c.q)))
+    if not (c.is_number and c.is_real):
+        raise CodegenError(f"constant {c} is not a real number")
+    vals = {float(sp.N(c, n)) for n in _DIGITS}
+    if len(vals) != 1:
+        raise CodegenError(f"constant {c}: {_DIGITS} digits round to different doubles {sorted(vals)}")
+    return vals.pop()
+
+
+def double_word(c) -> tuple:
+    """``(hi, lo)``: ``hi`` the double nearest to ``c``, ``lo`` the double nearest to ``c - hi``."""
+    hi = correctly_rounded(c)
+    return hi, correctly_rounded(sp.sympify(c) - sp.Rational(Fraction(hi)))
+
+
+def const_dd(c) -> Node:
+    """The number ``c`` (not an integer) as a double-word constant; ``args`` = (hi, lo, c exact)."""
+    hi, lo = double_word(c)
+    return Node("const_dd", (hi, lo, sp.sympify(c)), DD)
 
 
 def var(name: str, kind: str) -> Node:
@@ -121,19 +162,24 @@ def _sort(args):
 class _Translator:
     """SymPy polynomial expressions (integer coefficients) -> nodes."""
 
-    def __init__(self, inputs: tuple):
+    def __init__(self, inputs: tuple, constants: dict | None = None):
         self.inputs = set(inputs)
         self.kinds: dict[str, str] = {}
+        self.constants = constants or {}  # placeholder name -> const_dd node (see _Constants)
 
     def node(self, e: sp.Expr) -> Node:
         if e.is_Symbol:
             if e.name in self.inputs:
                 return inp(e.name)
+            if e.name in self.constants:
+                return self.constants[e.name]
             if e.name in self.kinds:
                 return var(e.name, self.kinds[e.name])
             raise CodegenError(f"unknown symbol {e.name} in a coefficient")
         if e.is_Integer:
             return const(e)
+        if e.is_number:
+            return const_dd(e)
         if e.is_Add:
             terms = [self.node(a) for a in _sort(e.args)]
             acc = terms[0]
@@ -174,6 +220,48 @@ def _trivial(e: sp.Expr) -> bool:
     return bool(e.is_Symbol or e.is_Integer)
 
 
+def _has_constant(e: sp.Expr) -> bool:
+    """``e`` holds a number other than an integer (a rational, a radical, ...)."""
+    return any(a.is_number and not a.is_Integer for a in sp.preorder_traversal(e))
+
+
+class _Constants:
+    """Every number of a coefficient that is not an integer becomes one placeholder
+    symbol ``_k0, _k1, ...`` (one per distinct exact value), so that canonical CSE
+    keeps it whole: it is then one double-word constant, rounded once."""
+
+    def __init__(self):
+        self.names: dict = {}  # exact value -> placeholder symbol
+        self.nodes: dict[str, Node] = {}
+
+    def symbol(self, c: sp.Expr) -> sp.Symbol:
+        c = sp.nsimplify(c) if c.is_Float else c
+        for known, sym in self.names.items():
+            if is_zero(known - c):
+                return sym
+        sym = sp.Symbol(f"_k{len(self.names)}")
+        self.names[c] = sym
+        self.nodes[sym.name] = const_dd(c)
+        return sym
+
+    def atomize(self, e: sp.Expr) -> sp.Expr:
+        """``e`` with its numbers (a product's or a sum's numeric part taken together) replaced."""
+        if not _has_constant(e):
+            return e
+        if e.is_number:
+            return e if e.is_Integer else self.symbol(e)
+        if e.is_Add or e.is_Mul:
+            nums = [a for a in e.args if a.is_number]
+            rest = [self.atomize(a) for a in e.args if not a.is_number]
+            op = sp.Add if e.is_Add else sp.Mul
+            if nums:
+                rest.append(self.atomize(op(*nums)))
+            return op(*rest)
+        if e.is_Pow:
+            return self.atomize(e.base) ** e.exp
+        raise CodegenError(f"cannot emit {e!r} ({type(e).__name__}) in a coefficient")
+
+
 def build(forms: list, labels: list, inputs: tuple, large_forms: list | None = None) -> Program:
     """The double-word program of ``forms`` (one per output, in order).
 
@@ -182,11 +270,12 @@ def build(forms: list, labels: list, inputs: tuple, large_forms: list | None = N
     powers of Omega), for outputs only defined up to a common positive factor.
     """
     syms = {n: sp.Symbol(n) for n in inputs}
-    tr = _Translator(inputs)
+    constants = _Constants()
+    tr = _Translator(inputs, constants.nodes)
 
-    def plain(c):  # assumption-free symbols named like the inputs
+    def plain(c):  # assumption-free symbols named like the inputs; numbers as placeholders
         c = sp.sympify(c)
-        return c.xreplace({s: syms[s.name] for s in c.free_symbols})
+        return constants.atomize(c.xreplace({s: syms[s.name] for s in c.free_symbols}))
 
     forms = [Form(f.k, f.m, tuple(plain(c) for c in f.num), tuple(plain(c) for c in f.den)) for f in forms]
     large_forms = forms if large_forms is None else [
@@ -299,9 +388,26 @@ def _pair(br: Branch, dt_up: bool, z_up: bool, w: Node) -> Node:
     return var(name, DD)
 
 
+def render(n: Node, call: str, dd_literal) -> str:
+    """One node as an expression of double-word calls ``{call}{op}(...)`` (``_dd.`` in
+    Python, ``dd_`` in C); ``dd_literal(hi, lo)`` prints a double-word constant."""
+    op, a = n.op, n.args
+    if op in ("in", "var"):
+        return a[0]
+    if op == "const":
+        return f"{float(a[0])!r}"
+    if op == "const_dd":
+        return dd_literal(a[0], a[1])
+    if op == "negd":
+        return f"(-{render(a[0], call, dd_literal)})"
+    return f"{call}{op}({', '.join(render(x, call, dd_literal) for x in a)})"
+
+
 def _name(n: Node) -> str:
     if n.op == "const":
         return str(n.args[0])
+    if n.op == "const_dd":
+        return f"({sp.sstr(n.args[2])})"
     return n.args[0] if n.op in ("var", "in") else "?"
 
 
@@ -328,6 +434,8 @@ def _interpret(node: Node, env: dict):
         return env[a[0]]
     if op == "const":
         return sp.Integer(a[0])
+    if op == "const_dd":
+        return a[2]  # the exact value the double-word constant stands for
     x = [_interpret(n, env) for n in a]
     if op in ("two_sum", "add", "add_d"):
         return x[0] + x[1]
@@ -360,5 +468,5 @@ def verify(prog: Program, exprs: list, symbols: dict, large_exprs: list | None =
         want = exprs if (br is prog.small or large_exprs is None) else large_exprs
         for label, out, e in zip(prog.labels, br.outputs, want):
             got = sp.Integer(0) if out is None else benv[out]
-            if sp.cancel(sp.together(got - e)) != 0:
+            if not is_zero(got - e):
                 raise CodegenError(f"{label} ({br.condition} Omega branch): the emitted program gives {got}, not {e}")

@@ -1,0 +1,352 @@
+"""The numpy printer: ``postint_kernels/<name>.py`` of one method.
+
+The module holds the entry kernels (the double-word programs of
+:mod:`.program`, one statement per line, ``_dd`` calls in the same order as
+the C printer's ``dd_`` calls, so that the numpy fallback and the C
+accelerator round identically), the method's ``_SPEC`` for the runtime, and
+the public functions of CONTRACT.md with their docstrings.
+"""
+
+from __future__ import annotations
+
+from postint.codegen.method import UNITS, Kernels, banner
+from postint.codegen.program import Program, render
+
+
+def _py_dd(hi: float, lo: float) -> str:
+    return f"({hi!r}, {lo!r})"
+
+
+def py_node(n) -> str:
+    return render(n, "_dd.", _py_dd)
+
+
+def function(name: str, prog: Program, doc: str) -> str:
+    """``def name(Omega, dt, ..., small)`` returning the entries (doubles) as a tuple."""
+    args = ", ".join(prog.inputs)
+    out = [f"def {name}({args}, small):", f'    """{doc}"""']
+    if prog.coeffs:
+        out.append("    # intermediate terms: the coefficient polynomials (canonical CSE)")
+        out += [f"    {s.name} = {py_node(s.node)}" for s in prog.coeffs]
+    for br in prog.branches():
+        ind = "        " if br.condition == "small" else "    "
+        if br.condition == "small":
+            out.append("    if small:")
+            out.append(f"{ind}# Omega <= 1: Horner in Omega")
+        else:
+            out.append(f"{ind}# Omega > 1: Horner in w = 1/Omega")
+        for s in br.stmts:
+            if s.comment:
+                out.append(f"{ind}# {s.comment}")
+            out.append(f"{ind}{s.name} = {py_node(s.node)}")
+        vals = [f"{o}[0]" if o else "0.0 * Omega" for o in br.outputs]
+        out.append(f"{ind}return ({', '.join(vals)}{',' if len(vals) == 1 else ''})")
+    return "\n".join(out) + "\n"
+
+
+# ---------------------------------------------------------------- templates
+
+_MODULE_DOC = '''"""{title}.
+
+Kernels of the time advance scheme ``y_{{n+1}} = A y_n + B r_n`` (eqs. 10-11) for
+``u'' + 2 xi omega u' + omega**2 u = f(t)`` (eq. 4), generated from the exact
+derivation; at ``xi = 0`` A is {eqA} and B {eqB}. The state is ``y = {ystate}``
+(``STATES``).
+{erratum}
+``SAMPLES`` are the forcing sample times within a step, fractions of ``dt``
+({eqS}){rounded}. Entries of A and B are evaluated in double-word arithmetic from
+overflow-free forms (Horner in ``Omega`` for ``Omega <= 1`` and in ``1/Omega``
+above), then rounded once: about one ulp for every ``Omega >= 0``.
+``integrate`` runs the recursion in C (compiled on first use, see ``_native``)
+or, without a compiler, in numpy.
+"""
+'''
+
+_AMPLIFICATION = '''def amplification(Omega, dt, *, xi=0.0{kw}, **unknown):
+    """The amplification matrix A of eq. (10); {eqA} at xi = 0.
+
+    Parameters
+    ----------
+    Omega : array_like
+        ``omega * dt`` (dimensionless), finite, >= 0.
+    dt : array_like
+        Step size (s), finite, > 0; broadcast with ``Omega``.
+    xi : array_like, optional
+        Damping ratio, >= 0 (default 0); broadcast with ``Omega``.
+{pdoc}
+    Returns
+    -------
+    ndarray, shape ``broadcast(Omega, dt, xi{pshape}) + ({n}, {n})``
+        {arows} acting on ``{yunits}``.
+
+    Raises
+    ------
+    ValueError, TypeError
+        Bad input or a parameter outside its range, naming it; a non-finite result
+        (overflow); an unknown keyword (TypeError).
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "amplification", unknown)
+    return _step.matrix(_SPEC, "A", Omega, dt, xi, ({pcall}))
+'''
+
+_LOAD = '''def load_matrix(Omega, dt, *, xi=0.0{kw}, **unknown):
+    """The load matrix B of eq. (11), ``L_n = B r_n``; {eqB} at xi = 0.
+
+    ``r_n`` holds the force per unit mass at ``t_n + SAMPLES * dt`` ({eqS}).
+
+    Parameters
+    ----------
+    Omega, dt, xi{pnames} : array_like
+        As for :func:`amplification`.
+
+    Returns
+    -------
+    ndarray, shape ``broadcast(Omega, dt, xi{pshape}) + ({n}, {nS})``
+        {brows}
+
+    Raises
+    ------
+    ValueError, TypeError
+        Bad input or a parameter outside its range, naming it; a non-finite result
+        (overflow); an unknown keyword (TypeError).
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "load_matrix", unknown)
+    return _step.matrix(_SPEC, "B", Omega, dt, xi, ({pcall}))
+'''
+
+_INTEGRATE = '''def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0{kw}, out=None, **unknown):
+    """Advance ``y_{{n+1}} = A y_n + B r_n`` (eq. 10) from ``t = 0``, ``y_0 = {y0}``.
+{y0doc}
+    Parameters
+    ----------
+    omega : float or array_like, shape (n_modes,)
+        Natural frequency (rad/s), finite, >= 0: one oscillator, or one per mode.
+    dt : float
+        Step size (s), finite, > 0.
+    n_steps : int
+        Number of steps, >= 0.
+    force : callable or array_like
+        Force per unit mass (m/s**2). A callable ``f(t)`` takes an array of
+        times (s) and returns that shape (the same load on every mode) or that
+        shape plus a trailing modes axis; it is called once, on the distinct
+        sample times (``t_n + SAMPLES * dt``, shared between neighbouring steps).
+        Or samples, shape ``(n_steps, {nS})``, or ``(n_steps, {nS}, n_modes)``
+        (one load per mode). A complex force gives complex ``u``, ``v``.
+    u0, v0 : float or array_like, shape (n_modes,), optional
+        Initial displacement (m) and velocity (m/s), eqs. (5)-(6); default 0.
+    xi : float or array_like, shape (n_modes,), optional
+        Damping ratio, >= 0 (default 0).
+{pdoc_int}    out : tuple (t, u, v) of float64 arrays, optional
+        C-contiguous arrays of the result's shapes to write into.
+
+    Returns
+    -------
+    t : ndarray, shape (n_steps + 1,)
+        ``t_n = n * dt`` (s).
+    u, v : ndarray, shape (n_steps + 1,) for a float omega, (n_steps + 1, n_modes) otherwise
+        Displacement (m) and velocity (m/s).
+
+    Raises
+    ------
+    ValueError, TypeError
+        Bad input, naming the parameter (``dt``, ``omega``, ``n_steps``, ``force``,
+        ``u0``, ``v0``, ``xi``{pnames_quoted}), or a parameter outside its range; an
+        unknown keyword (TypeError); a solution that overflows (an unstable step, or
+        a force too large for float64).
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "integrate", unknown)
+    return _step.integrate(_SPEC, omega, dt, n_steps, force, u0, v0, xi, ({pcall}), out)
+'''
+
+_TRANSFER = '''def transfer_ratio(eps, Omega{kw_pos}, **unknown):
+    """``|H_u| / |H_u*|``, eqs. (25)-(27), undamped: the numerical over the exact transfer function.
+
+    Parameters
+    ----------
+    eps : array_like
+        ``nu / omega``, forcing over natural frequency, finite.
+    Omega : array_like
+        ``omega * dt``, finite, > 0 (broadcast with ``eps``; one value in the paper's figures).
+{pdoc}
+    Returns
+    -------
+    ndarray, shape ``broadcast(eps, Omega{pshape})``
+        The ratio (dimensionless): 0 at ``eps = 1``, a vertical asymptote at the
+        spurious resonance (:func:`resonance_eps`).
+
+    Raises
+    ------
+    ValueError, TypeError
+        Bad input or a parameter outside its range, naming it; ``eps`` exactly at
+        the spurious resonance; an unknown keyword (TypeError).
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "transfer_ratio", unknown)
+    return _frequency.transfer_ratio(_SPEC, eps, Omega, ({pcall}))
+'''
+
+_RESONANCE = '''def resonance_eps(Omega{kw_pos}, **unknown):
+    """``eps`` of the spurious resonance, {eqE}: {eps_how}.
+
+    Parameters
+    ----------
+    Omega : array_like
+        ``omega * dt``, finite, > 0.
+{pdoc}
+    Returns
+    -------
+    ndarray, shape ``broadcast(Omega{pshape})``
+        ``eps = nu / omega`` where ``|H_u| / |H_u*|`` has its vertical asymptote
+        {eps_range}.
+
+    Raises
+    ------
+    ValueError, TypeError
+        Bad input or a parameter outside its range, naming it; an ``Omega`` where
+        the resonance polynomial has real roots (no spurious resonance); an
+        unknown keyword (TypeError).
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "resonance_eps", unknown)
+    return _frequency.resonance_eps(_SPEC, Omega, ({pcall}))
+'''
+
+_EPS_CLOSED = ("``atan2(b, a) / Omega``, principal value", "(``-pi < atan2 <= pi``, as in the paper)")
+_EPS_NUMERIC = (
+    "``arg(x) / Omega``, ``x`` the principal root\n    of A (undamped), computed numerically",
+    "(``x`` is the eigenvalue of A at ``xi = 0`` with positive imaginary part, the\n"
+    "        one that tends to ``exp(i Omega)`` as ``Omega -> 0``, from ``numpy.linalg.eigvals``:\n"
+    "        ``0 < arg(x) < pi``, absolute accuracy about ``1e-16 / Omega``; {why})",
+)
+
+
+def _states_text(states) -> tuple:
+    """``(y, y with units)`` as docstring text."""
+    y = "[" + ", ".join(states) + "]"
+    yunits = "[" + ", ".join(f"{s} ({UNITS[s]})" for s in states) + "]"
+    return y, yunits
+
+
+def _rows_text(k: Kernels) -> tuple:
+    if k.n == 2:
+        arows = "``[[A_uu, A_uv], [A_vu, A_vv]]``"
+    else:
+        arows = "``A[i, j]`` (row i: the new state i) over the states"
+    units = {"u": "s**2", "v": "s", "a": "dimensionless"}
+    what = {"u": "displacement", "v": "velocity", "a": "acceleration"}
+    parts = [f"row {i} ({what[s]}) in {units[s]}" if units[s] != "dimensionless" else f"row {i} ({what[s]}) dimensionless"
+             for i, s in enumerate(k.states)]
+    brows = "Per unit force per unit mass: " + ", ".join(parts) + "."
+    return arows, brows
+
+
+def module(k: Kernels, origin: str) -> str:
+    """The numpy module of method ``k``."""
+    params = k.param_names
+    eqs = k.equations
+    nS = len(k.samples)
+    defaults = {p.name: p.default for p in k.params}
+    kw = "".join(f", {pn}={defaults[pn]}" for pn in params)
+    kw_pos = (", *" + kw) if params else ""
+    pcall = "".join(f"{pn}, " for pn in params)
+    pshape = "".join(f", {pn}" for pn in params)
+    pnames = "".join(f", {pn}" for pn in params)
+    pnames_quoted = "".join(f", ``{pn}``" for pn in params)
+
+    def pdoc_of(kind):
+        out = []
+        for p in k.params:
+            doc = p.doc or f"the parameter {p.name} of {k.name}"
+            out.append(f"    {p.name} : {kind}, optional\n        {doc}; in {p.text} (default {p.default}).\n")
+        return "".join(out)
+
+    ystate, yunits = _states_text(k.states)
+    arows, brows = _rows_text(k)
+    if k.n == 2:
+        y0, y0doc = "[u0, v0]", ""
+    else:
+        y0 = "[u0, v0, a0]"
+        y0doc = (
+            "\n    ``a0 = f(0) - 2 xi omega v0 - omega**2 u0``: equilibrium at ``t = 0`` (``f(0)`` is the\n"
+            "    force sample at 0 of the first step). The acceleration is carried, not returned.\n"
+        )
+    if k.resonance is not None:
+        eps_how, eps_range = _EPS_CLOSED
+    else:
+        eps_how, eps_range = _EPS_NUMERIC
+        eps_range = eps_range.format(why=k.resonance_why)
+    fmt = dict(
+        kw=kw, kw_pos=kw_pos, pcall=pcall, pshape=pshape, pnames=pnames, pnames_quoted=pnames_quoted,
+        pdoc=pdoc_of("array_like"), pdoc_int=pdoc_of("float"), nS=nS, n=k.n, eqA=eqs["A"], eqB=eqs["B"],
+        eqS=eqs["samples"], eqE=eqs["eps"], arows=arows, brows=brows, yunits=yunits, y0=y0, y0doc=y0doc,
+        eps_how=eps_how, eps_range=eps_range,
+    )
+    out = [banner(origin)]
+    out.append(
+        _MODULE_DOC.format(
+            title=k.description[:1].upper() + k.description[1:],
+            eqA=eqs["A"],
+            eqB=eqs["B"],
+            eqS=eqs["samples"],
+            erratum=k.note,
+            ystate=ystate,
+            rounded="" if k.samples_exact else ", each the double nearest to the exact fraction",
+        )
+    )
+    out.append("from __future__ import annotations\n\nfrom . import _checks, _dd, _frequency, _step\n")
+    out.append(
+        '__all__ = ["STATES", "SAMPLES", "PARAMS", "amplification", "load_matrix", "integrate", "transfer_ratio", '
+        '"resonance_eps"]\n'
+    )
+    out.append("#: the state labels: displacement, velocity (and acceleration)")
+    out.append(f"STATES = ({', '.join(repr(s) for s in k.states)})")
+    out.append(f"#: forcing sample times within a step, fractions of dt ({eqs['samples']})")
+    out.append(f"SAMPLES = ({', '.join(k.samples)}{',' if nS == 1 else ''})")
+    out.append("#: the method's parameters and their defaults")
+    out.append("PARAMS = {" + ", ".join(f'"{pn}": {defaults[pn]}' for pn in params) + "}")
+    out.append("")
+    out.append("")
+    out.append(function("_A", k.A, f"Entries of A (eq. 10), row-major ({k.n} x {k.n}), at 1-D float inputs; ``small``: all Omega <= 1."))
+    out.append("")
+    out.append(function("_B", k.B, f"Entries of B (eq. 11), row-major ({k.n} x {nS}); as :func:`_A`."))
+    if k.resonance is not None:
+        out.append("")
+        out.append(function("_resonance", k.resonance, f"``(s, R, a)``, ``b = s*sqrt(R)``, of {eqs['eps']}; times w**K for Omega > 1."))
+    out.append("")
+    out.append(_spec(k))
+    for tpl in (_AMPLIFICATION, _LOAD, _INTEGRATE, _TRANSFER, _RESONANCE):
+        out.append("")
+        out.append(tpl.format(**fmt))
+    return "\n".join(out).rstrip("\n") + "\n"
+
+
+def _tuple(items) -> str:
+    items = list(items)
+    return "(" + ", ".join(items) + ("," if len(items) == 1 else "") + ")"
+
+
+def _spec(k: Kernels) -> str:
+    """``_SPEC``: what the runtime needs, see ``_step.Spec``."""
+    params = [
+        f'_checks.Param("{p.name}", {p.default}, {p.lo}, {p.lo_strict}, {p.hi}, {p.hi_strict}, "{p.text}")'
+        for p in k.params
+    ]
+    lines = [
+        "#: the block of distinct sample times per step, the samples' offsets in it, the",
+        "#: parameters' admissible ranges (see _step.Spec)",
+        "_SPEC = _step.Spec(",
+        f'    "{k.name}",',
+        "    STATES,",
+        "    SAMPLES,",
+        f"    {_tuple(_tuple(t) for t in k.times)},",
+        f"    {_tuple(str(o) for o in k.offsets)},",
+        f"    {_tuple(params)},",
+        "    _A,",
+        "    _B,",
+        f"    {'_resonance' if k.resonance is not None else 'None'},",
+        ")",
+    ]
+    return "\n".join(lines) + "\n"
