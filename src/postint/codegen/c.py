@@ -29,6 +29,10 @@ def function(method: str, which: str, prog: Program, doc: str) -> str:
     pargs = ", ".join(f"double {x}" for x in prog.inputs)
     point = f"{method}_{which}_point"
     out = [f"/* {doc} */", f"static void {point}({pargs}, double *out)", "{"]
+    if prog.constants:
+        out.append("    /* double-word constants {hi, lo}: each exact value rounded once")
+        out += [f"     *   {text} = {{{hi!r}, {lo!r}}}" for text, hi, lo in prog.constants]
+        out.append("     */")
     for s in prog.coeffs:
         out.append(f"    const {'dd' if s.node.kind == DD else 'double'} {s.name} = {c_node(s.node)};")
     for br in prog.branches():

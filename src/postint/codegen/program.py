@@ -147,6 +147,7 @@ class Program:
     large: Branch
     labels: tuple  # per output, e.g. "A[0,1]"
     forms: tuple
+    constants: tuple = ()  # (exact value as text, hi, lo) of each double-word constant
 
     def branches(self):
         return (self.small, self.large)
@@ -165,7 +166,7 @@ class _Translator:
     def __init__(self, inputs: tuple, constants: dict | None = None):
         self.inputs = set(inputs)
         self.kinds: dict[str, str] = {}
-        self.constants = constants or {}  # placeholder name -> const_dd node (see _Constants)
+        self.constants = {} if constants is None else constants  # placeholder name -> const_dd node (see _Constants)
 
     def node(self, e: sp.Expr) -> Node:
         if e.is_Symbol:
@@ -361,7 +362,8 @@ def build(forms: list, labels: list, inputs: tuple, large_forms: list | None = N
             name = f"_e{idx}"
             br.stmts.append(Stmt(name, q, comment=_describe(label, f, br is small, _name(N), _name(Dn))))
             br.outputs.append(name)
-    return Program(tuple(inputs), coeffs, small, large, tuple(labels), tuple(forms))
+    consts = tuple((sp.sstr(c), *constants.nodes[sym.name].args[:2]) for c, sym in constants.names.items())
+    return Program(tuple(inputs), coeffs, small, large, tuple(labels), tuple(forms), consts)
 
 
 _PAIRS = {  # (dt up, Omega up) -> (name, what it is)

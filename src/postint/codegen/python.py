@@ -25,6 +25,9 @@ def function(name: str, prog: Program, doc: str) -> str:
     """``def name(Omega, dt, ..., small)`` returning the entries (doubles) as a tuple."""
     args = ", ".join(prog.inputs)
     out = [f"def {name}({args}, small):", f'    """{doc}"""']
+    if prog.constants:
+        out.append("    # double-word constants (hi, lo): each exact value rounded once")
+        out += [f"    #   {text} = ({hi!r}, {lo!r})" for text, hi, lo in prog.constants]
     if prog.coeffs:
         out.append("    # intermediate terms: the coefficient polynomials (canonical CSE)")
         out += [f"    {s.name} = {py_node(s.node)}" for s in prog.coeffs]
