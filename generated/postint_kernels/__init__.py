@@ -2,7 +2,7 @@
 # Do not modify by hand: change the derivation or postint.codegen and run `make derive`.
 """postint_kernels: numeric kernels generated from the postint derivations.
 
-One module per method (``linear_acceleration``, ``newmark``, ``pi3``, ``trapezoidal``), each with ``SAMPLES``, ``amplification``,
+One module per method (``linear_acceleration``, ``newmark``, ``pi3``, ``trapezoidal``), each with ``STATES``, ``SAMPLES``, ``amplification``,
 ``load_matrix``, ``integrate``, ``transfer_ratio`` and ``resonance_eps`` (see
 CONTRACT.md). Needs numpy only; ``integrate`` and the matrices use a small C
 accelerator compiled on first use (``_native``), numpy without a compiler.

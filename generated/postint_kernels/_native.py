@@ -138,13 +138,6 @@ def _build(name: str):
 
 
 def _declare(so, name: str):
-    import ctypes
-
-    P, L, I, D = ctypes.c_void_p, ctypes.c_long, ctypes.c_int, ctypes.c_double
-    so.postint_advance1.argtypes = [L, I, P, P, P, L, P, D, D, D, P, P, P]
-    so.postint_advance1.restype = None
-    so.postint_advance_modes.argtypes = [L, L, I, P, P, P, L, P, I, D, P, P, P]
-    so.postint_advance_modes.restype = None
     for which in ("A", "B"):
         fn = getattr(so, f"postint_{name}_{which}")
         fn.restype = None  # argtypes: bind(), which knows the number of parameters
@@ -193,13 +186,15 @@ def ptr(a) -> int:
 class Functions:
     """A method's C entry points with their ctypes signatures (see :func:`bind`)."""
 
-    __slots__ = ("A", "B", "A1", "B1", "integrate1", "integrate_modes", "grid_times")
+    __slots__ = ("A", "B", "A1", "B1", "integrate1", "integrate_modes", "times")
 
 
-def bind(so, name: str, n_params: int) -> Functions:
+def bind(so, name: str, n_params: int, n_states: int = 2) -> Functions:
     """The entry points of method ``name`` in ``so`` (from :func:`library`), with
     ``argtypes`` and ``restype`` declared once: ctypes then converts Python floats
-    and ints directly, instead of every call building ``c_long``/``c_void_p`` objects."""
+    and ints directly, instead of every call building ``c_long``/``c_void_p`` objects.
+    A three-state method's ``integrate1`` takes ``a0`` after ``u0, v0``, and its
+    ``integrate_modes`` an array of the accelerations, carried in place."""
     import ctypes
 
     P, L, I, D = ctypes.c_void_p, ctypes.c_long, ctypes.c_int, ctypes.c_double
@@ -214,15 +209,17 @@ def bind(so, name: str, n_params: int) -> Functions:
         one.restype = I
         setattr(fns, which, loop)
         setattr(fns, which + "1", one)
+    extra = n_states - 2
     fn = getattr(so, f"postint_{name}_integrate1")
-    fn.argtypes = [L, D, D, D] + [D] * n_params + [P, L, I, D, D, P, P, P]
+    fn.argtypes = [L, D, D, D] + [D] * n_params + [P, L, I, D, D] + [D] * extra + [P, P, P]
     fn.restype = I
     fns.integrate1 = fn
     fn = getattr(so, f"postint_{name}_integrate_modes")
-    fn.argtypes = [L, L, P, D, P] + [D] * n_params + [P, L, I, I, P, P, P]
+    fn.argtypes = [L, L, P, D, P] + [D] * n_params + [P, L, I, I, P, P, P] + [P] * extra
     fn.restype = I
     fns.integrate_modes = fn
-    so.postint_grid_times.argtypes = [L, L, D, P]
-    so.postint_grid_times.restype = None
-    fns.grid_times = so.postint_grid_times
+    fn = getattr(so, f"postint_{name}_times")
+    fn.argtypes = [L, D, P]
+    fn.restype = None
+    fns.times = fn
     return fns

@@ -2,12 +2,13 @@
  * Do not modify by hand: change the derivation or postint.codegen and run `make derive`.
  */
 /* The C accelerator of postint_kernels: double-word arithmetic for the entries
- * of A and B, and the time advance scheme y_{n+1} = A y_n + B r_n (eq. 10).
+ * of A and B, and the time advance scheme y_{n+1} = A y_n + B r_n (eq. 10)
+ * for N = 2 states (u, v) or 3 (u, v, a).
  *
  * Included by every method's source (<method>.c). Compiled on first use with
  * `cc -O3 -shared -fPIC -ffp-contract=off` (no -ffast-math, no -march=native):
  * every operation rounds as in IEEE 754, in the same order as the numpy
- * fallback in _dd.py and _api.py, so both give the same bits.
+ * fallback in _dd.py and _step.py, so both give the same bits.
  */
 
 #include <stddef.h>
@@ -89,99 +90,97 @@ static inline dd dd_recip_d(double b) { dd one = {1.0, 0.0}; return dd_div_d(one
 /* ---- the time advance scheme, eq. (10) ----
  *
  * Forcing sample j of step i (of mode m) is f[i*sn + off[j] (+ m)]: this one
- * layout covers sample arrays (n, S) and (n, S, M) and the grid of distinct
- * sample times a callable force is evaluated on. Per step, in this order:
- *   lu = ((b0[0] r0 + b0[1] r1) + b0[2] r2) ...,  u' = (a00 u + a01 v) + lu,
- *   lv = ((b1[0] r0 + ...) ...,                   v' = (a10 u + a11 v) + lv,
- * and t[i] = i * dt.
+ * layout covers sample arrays (n, S) and (n, S, M) and the blocks of distinct
+ * sample times a callable force is evaluated on. Per step, in this order, for
+ * each state k (y = [u, v] or [u, v, a]):
+ *   l_k = ((B_k0 r0 + B_k1 r1) + B_k2 r2) ...,
+ *   y'_k = ((A_k0 u + A_k1 v) + A_k2 a) + l_k,
+ * and t[i] = i * dt. N (states) and S (samples) are constants of each method's
+ * call, so that the compiler unrolls these loops and keeps A, B and y in registers.
  */
 
 #define POSTINT_INLINE static inline __attribute__((always_inline))
 
-POSTINT_INLINE void advance1_impl(const int S, long n, const double *a, const double *b,
+/* One oscillator: a = A row-major (N x N), b = B row-major (N x S), S <= 8; y0 the
+ * initial state (N values). U and V receive u and v; a three-state method's
+ * acceleration is carried, not stored. */
+POSTINT_INLINE void advance1_impl(const int N, const int S, long n, const double *a, const double *b,
                                   const double *restrict f, long sn, const long *off, double dt,
-                                  double u, double v, double *restrict t, double *restrict U,
+                                  const double *y0, double *restrict t, double *restrict U,
                                   double *restrict V) {
-    const double a00 = a[0], a01 = a[1], a10 = a[2], a11 = a[3];
-    double b0[8], b1[8];
+    double A[9], Bm[3][8], y[3];
     long o[8];
-    for (int j = 0; j < S; j++) { b0[j] = b[j]; b1[j] = b[S + j]; o[j] = off[j]; }
-    t[0] = 0.0; U[0] = u; V[0] = v;
+    for (int k = 0; k < N * N; k++) A[k] = a[k];
+    for (int k = 0; k < N; k++)
+        for (int j = 0; j < S; j++) Bm[k][j] = b[k * S + j];
+    for (int j = 0; j < S; j++) o[j] = off[j];
+    for (int k = 0; k < N; k++) y[k] = y0[k];
+    t[0] = 0.0; U[0] = y[0]; V[0] = y[1];
     for (long i = 0; i < n; i++) {
         const double *fi = f + i * sn;
+        double l[3], yn[3];
         double r = fi[o[0]];
-        double lu = b0[0] * r, lv = b1[0] * r;
+        for (int k = 0; k < N; k++) l[k] = Bm[k][0] * r;
         for (int j = 1; j < S; j++) {
             r = fi[o[j]];
-            lu = lu + b0[j] * r;
-            lv = lv + b1[j] * r;
+            for (int k = 0; k < N; k++) l[k] = l[k] + Bm[k][j] * r;
         }
-        const double un = (a00 * u + a01 * v) + lu;
-        const double vn = (a10 * u + a11 * v) + lv;
-        u = un; v = vn;
+        for (int k = 0; k < N; k++) {
+            double s = A[k * N] * y[0] + A[k * N + 1] * y[1];
+            for (int c = 2; c < N; c++) s = s + A[k * N + c] * y[c];
+            yn[k] = s + l[k];
+        }
+        for (int k = 0; k < N; k++) y[k] = yn[k];
         t[i + 1] = (double)(i + 1) * dt;
-        U[i + 1] = u; V[i + 1] = v;
+        U[i + 1] = y[0]; V[i + 1] = y[1];
     }
 }
 
-/* One oscillator: a = [a00, a01, a10, a11], b = B row-major (2 x S), S <= 8. */
-void postint_advance1(long n, int S, const double *a, const double *b, const double *f, long sn,
-                      const long *off, double dt, double u0, double v0, double *t, double *U,
-                      double *V) {
-    switch (S) { /* a constant S lets the compiler unroll the sample loop */
-    case 2: advance1_impl(2, n, a, b, f, sn, off, dt, u0, v0, t, U, V); break;
-    case 3: advance1_impl(3, n, a, b, f, sn, off, dt, u0, v0, t, U, V); break;
-    default: advance1_impl(S, n, a, b, f, sn, off, dt, u0, v0, t, U, V); break;
-    }
-}
-
-POSTINT_INLINE void advance_modes_impl(const int S, const int modal, long n, long M,
+/* M modes: a (N*N x M) and b (N*S x M) coefficient-major (row k*N + c of a is A[k, c]
+ * of every mode); U, V (n + 1) x M with row 0 the initial state; Y2 (M) the initial
+ * accelerations of a three-state method, updated in place; modal = 0: one load for
+ * every mode. */
+POSTINT_INLINE void advance_modes_impl(const int N, const int S, const int modal, long n, long M,
                                        const double *a, const double *b, const double *f, long sn,
                                        const long *off, double dt, double *t, double *U,
-                                       double *V) {
-    const double *restrict a00 = a, *restrict a01 = a + M, *restrict a10 = a + 2 * M,
-                           *restrict a11 = a + 3 * M;
-    const double *restrict b0[8], *restrict b1[8];
+                                       double *V, double *restrict Y2) {
+    const double *restrict ak[9], *restrict bk[3][8];
     long o[8];
-    for (int j = 0; j < S; j++) { b0[j] = b + j * M; b1[j] = b + (S + j) * M; o[j] = off[j]; }
+    for (int k = 0; k < N * N; k++) ak[k] = a + k * M;
+    for (int k = 0; k < N; k++)
+        for (int j = 0; j < S; j++) bk[k][j] = b + (k * S + j) * M;
+    for (int j = 0; j < S; j++) o[j] = off[j];
     t[0] = 0.0;
     for (long i = 0; i < n; i++) {
         const double *restrict fi = f + i * sn;
         const double *restrict Ui = U + i * M, *restrict Vi = V + i * M;
         double *restrict Un = U + (i + 1) * M, *restrict Vn = V + (i + 1) * M;
-        if (modal) {
-            const double *restrict r[8];
-            for (int j = 0; j < S; j++) r[j] = fi + o[j];
-            for (long m = 0; m < M; m++) {
-                double lu = b0[0][m] * r[0][m], lv = b1[0][m] * r[0][m];
-                for (int j = 1; j < S; j++) {
-                    lu = lu + b0[j][m] * r[j][m];
-                    lv = lv + b1[j][m] * r[j][m];
-                }
-                const double u = Ui[m], v = Vi[m];
-                Un[m] = (a00[m] * u + a01[m] * v) + lu;
-                Vn[m] = (a10[m] * u + a11[m] * v) + lv;
+        const double *restrict rp[8];
+        double rv[8];
+        for (int j = 0; j < S; j++) {
+            rp[j] = fi + o[j];
+            rv[j] = modal ? 0.0 : fi[o[j]];
+        }
+        for (long m = 0; m < M; m++) {
+            double l[3], yn[3];
+            const double y[3] = {Ui[m], Vi[m], N > 2 ? Y2[m] : 0.0};
+            for (int k = 0; k < N; k++) l[k] = bk[k][0][m] * (modal ? rp[0][m] : rv[0]);
+            for (int j = 1; j < S; j++)
+                for (int k = 0; k < N; k++) l[k] = l[k] + bk[k][j][m] * (modal ? rp[j][m] : rv[j]);
+            for (int k = 0; k < N; k++) {
+                double s = ak[k * N][m] * y[0] + ak[k * N + 1][m] * y[1];
+                for (int c = 2; c < N; c++) s = s + ak[k * N + c][m] * y[c];
+                yn[k] = s + l[k];
             }
-        } else {
-            double r[8];
-            for (int j = 0; j < S; j++) r[j] = fi[o[j]];
-            for (long m = 0; m < M; m++) {
-                double lu = b0[0][m] * r[0], lv = b1[0][m] * r[0];
-                for (int j = 1; j < S; j++) {
-                    lu = lu + b0[j][m] * r[j];
-                    lv = lv + b1[j][m] * r[j];
-                }
-                const double u = Ui[m], v = Vi[m];
-                Un[m] = (a00[m] * u + a01[m] * v) + lu;
-                Vn[m] = (a10[m] * u + a11[m] * v) + lv;
-            }
+            Un[m] = yn[0]; Vn[m] = yn[1];
+            if (N > 2) Y2[m] = yn[2];
         }
         t[i + 1] = (double)(i + 1) * dt;
     }
 }
 
-/* One load per mode with two or three samples, the common cases, written out: GCC
- * compiles these about 10% faster than the sample loop above. */
+/* Two states, one load per mode with two or three samples, the common cases, written
+ * out: GCC compiles these about 10% faster than the general loop above. */
 static void advance_modal_3(long n, long M, const double *a, const double *b, const double *f,
                             long sn, const long *off, double dt, double *t, double *U, double *V) {
     const double *restrict a00 = a, *restrict a01 = a + M, *restrict a10 = a + 2 * M,
@@ -230,23 +229,16 @@ static void advance_modal_2(long n, long M, const double *a, const double *b, co
     }
 }
 
-/* M modes: a (4 x M) = rows a00, a01, a10, a11; b (2S x M) = rows B[0, j], then B[1, j];
- * U, V (n + 1) x M with row 0 the initial state; modal = 0: one load for every mode. */
-void postint_advance_modes(long n, long M, int S, const double *a, const double *b,
-                           const double *f, long sn, const long *off, int modal, double dt,
-                           double *t, double *U, double *V) {
+POSTINT_INLINE void advance_modes(const int N, const int S, long n, long M, const double *a,
+                                  const double *b, const double *f, long sn, const long *off,
+                                  int modal, double dt, double *t, double *U, double *V,
+                                  double *Y2) {
     if (modal) {
-        switch (S) {
-        case 2: advance_modal_2(n, M, a, b, f, sn, off, dt, t, U, V); break;
-        case 3: advance_modal_3(n, M, a, b, f, sn, off, dt, t, U, V); break;
-        default: advance_modes_impl(S, 1, n, M, a, b, f, sn, off, dt, t, U, V); break;
-        }
+        if (N == 2 && S == 2) advance_modal_2(n, M, a, b, f, sn, off, dt, t, U, V);
+        else if (N == 2 && S == 3) advance_modal_3(n, M, a, b, f, sn, off, dt, t, U, V);
+        else advance_modes_impl(N, S, 1, n, M, a, b, f, sn, off, dt, t, U, V, Y2);
     } else {
-        switch (S) {
-        case 2: advance_modes_impl(2, 0, n, M, a, b, f, sn, off, dt, t, U, V); break;
-        case 3: advance_modes_impl(3, 0, n, M, a, b, f, sn, off, dt, t, U, V); break;
-        default: advance_modes_impl(S, 0, n, M, a, b, f, sn, off, dt, t, U, V); break;
-        }
+        advance_modes_impl(N, S, 0, n, M, a, b, f, sn, off, dt, t, U, V, Y2);
     }
 }
 
@@ -257,7 +249,7 @@ void postint_advance_modes(long n, long M, int S, const double *a, const double 
  * entry points do in C, in one call, what integrate did in several (A, B,
  * their finiteness, the recursion, the finiteness of the last state), with the
  * same operations in the same order, hence the same bits. A method's source
- * (<method>.c) wraps them with its point functions and parameters.
+ * (<method>.c) wraps them with its point functions, parameters, N and S.
  *
  * Return value: 0 when everything is finite, 1 when an entry of A is not, 2
  * when one of B is not (the recursion is then not run), 3 when the last state
@@ -276,53 +268,61 @@ POSTINT_INLINE int postint_all_finite(const double *x, long k) {
     return 1;
 }
 
-/* The distinct sample times of a callable force, as _api._grid_times:
- * t[q i] = i dt, t[q i + p] = i dt + (p dt) / q for 0 < p < q. */
-void postint_grid_times(long n, long q, double dt, double *t) {
+/* The distinct sample times of a callable force, as _step.sample_times: block i
+ * holds, for each position k, t_i + (num[k] dt) / den[k] (t_i itself for num = 0),
+ * or t_i + num[k] dt for den = 0 (an irrational fraction); then t_n when closed. */
+POSTINT_INLINE void postint_sample_times(long n, const int K, const double *num, const double *den,
+                                         const int closed, double dt, double *t) {
     for (long i = 0; i < n; i++) {
         const double tn = (double)i * dt;
-        t[q * i] = tn;
-        for (long p = 1; p < q; p++) t[q * i + p] = tn + ((double)p * dt) / (double)q;
+        for (int k = 0; k < K; k++) {
+            if (den[k] == 0.0) t[K * i + k] = tn + num[k] * dt;
+            else if (num[k] == 0.0) t[K * i + k] = tn;
+            else t[K * i + k] = tn + (num[k] * dt) / den[k];
+        }
     }
-    t[q * n] = (double)n * dt;
+    if (closed) t[K * n] = (double)n * dt;
 }
 
-/* One oscillator; x = [Omega, dt, xi, params...] the point's inputs (Omega = omega*dt).
- * Sample j of step i is f[i*sn + off_j] with off_j = grid[j] (on_grid) or j. */
-POSTINT_INLINE int postint_integrate1(postint_ab_fn ab, const int S, const long *grid, const double *x,
-                                      long n, const double *f, long sn, int on_grid, double u0,
-                                      double v0, double *t, double *U, double *V) {
-    double a[4], b[16];
+/* One oscillator; x = [Omega, dt, xi, params...] the point's inputs (Omega = omega*dt),
+ * y0 the initial state. Sample j of step i is f[i*sn + off_j] with off_j = grid[j]
+ * (on_grid) or j. */
+POSTINT_INLINE int postint_integrate1(postint_ab_fn ab, const int N, const int S, const long *grid,
+                                      const double *x, long n, const double *f, long sn, int on_grid,
+                                      const double *y0, double *t, double *U, double *V) {
+    double a[9], b[24];
     long off[8];
     ab(x, a, b);
-    if (!postint_all_finite(a, 4)) return 1;
-    if (!postint_all_finite(b, 2 * S)) return 2;
+    if (!postint_all_finite(a, N * N)) return 1;
+    if (!postint_all_finite(b, N * S)) return 2;
     for (int j = 0; j < S; j++) off[j] = on_grid ? grid[j] : j;
-    postint_advance1(n, S, a, b, f, sn, off, x[1], u0, v0, t, U, V);
+    advance1_impl(N, S, n, a, b, f, sn, off, x[1], y0, t, U, V);
     return (__builtin_isfinite(U[n]) && __builtin_isfinite(V[n])) ? 0 : 3;
 }
 
 /* M modes: x[1] = dt and x[3...] the parameters are set by the caller; x[0] and x[2]
  * are set here per mode (omega[m]*dt and xi[m]). Row 0 of U and V holds the initial
- * state. The offsets are those of postint_integrate1 times M for one load per mode. */
-POSTINT_INLINE int postint_integrate_modes(postint_ab_fn ab, const int S, const long *grid, double *x,
-                                           long n, long M, const double *omega, const double *xi,
-                                           const double *f, long sn, int on_grid, int modal,
-                                           double *t, double *U, double *V) {
+ * state, Y2 a three-state method's initial accelerations (updated in place; NULL for
+ * two states). The offsets are those of postint_integrate1 times M for one load per mode. */
+POSTINT_INLINE int postint_integrate_modes(postint_ab_fn ab, const int N, const int S, const long *grid,
+                                           double *x, long n, long M, const double *omega,
+                                           const double *xi, const double *f, long sn, int on_grid,
+                                           int modal, double *t, double *U, double *V, double *Y2) {
     const double dt = x[1];
-    double a[4], b[16];
+    double a[9], b[24];
     long off[8];
     int bad_a = 0, bad_b = 0, status = 0;
-    double *coef = (double *)malloc(sizeof(double) * (size_t)((4 + 2 * S) * M + 1));
+    const long na = N * N, nb = N * S;
+    double *coef = (double *)malloc(sizeof(double) * (size_t)((na + nb) * M + 1));
     if (coef == NULL) return -1;
     for (long m = 0; m < M; m++) { /* coefficient-major, so that the loop over modes is contiguous */
         x[0] = omega[m] * dt;
         x[2] = xi[m];
         ab(x, a, b);
-        bad_a |= !postint_all_finite(a, 4);
-        bad_b |= !postint_all_finite(b, 2 * S);
-        for (int k = 0; k < 4; k++) coef[k * M + m] = a[k];
-        for (int k = 0; k < 2 * S; k++) coef[(4 + k) * M + m] = b[k];
+        bad_a |= !postint_all_finite(a, na);
+        bad_b |= !postint_all_finite(b, nb);
+        for (long k = 0; k < na; k++) coef[k * M + m] = a[k];
+        for (long k = 0; k < nb; k++) coef[(na + k) * M + m] = b[k];
     }
     if (bad_a) {
         status = 1;
@@ -330,7 +330,7 @@ POSTINT_INLINE int postint_integrate_modes(postint_ab_fn ab, const int S, const 
         status = 2;
     } else {
         for (int j = 0; j < S; j++) off[j] = (on_grid ? grid[j] : j) * (modal ? M : 1);
-        postint_advance_modes(n, M, S, coef, coef + 4 * M, f, sn, off, modal, dt, t, U, V);
+        advance_modes(N, S, n, M, coef, coef + na * M, f, sn, off, modal, dt, t, U, V, Y2);
         for (long m = 0; m < M; m++)
             if (!__builtin_isfinite(U[n * M + m]) || !__builtin_isfinite(V[n * M + m])) { status = 3; break; }
     }

@@ -190,9 +190,17 @@ int postint_newmark_B1(double Omega, double dt, double xi, double beta, double g
     return postint_all_finite(out, 4);
 }
 
-/* integrate (eq. 10) in one call, see _runtime.c; sample j of a step on the grid of
- * distinct sample times (a callable force) is number newmark_grid[j] of 1 per step */
+/* integrate (eq. 10) in one call, see _runtime.c. A step's block of distinct sample
+ * times (a callable force) has 1 position(s): t_n + (num dt) / den, t_n + num dt for
+ * den = 0; sample j of a step is number newmark_grid[j] of its block (1: the next block's first). */
+static const double newmark_tnum[1] = {0.0};
+static const double newmark_tden[1] = {1.0};
 static const long newmark_grid[2] = {0, 1};
+
+void postint_newmark_times(long n, double dt, double *t)
+{
+    postint_sample_times(n, 1, newmark_tnum, newmark_tden, 1, dt, t);
+}
 
 static void newmark_AB_point(const double *x, double *a, double *b)
 {
@@ -204,12 +212,14 @@ int postint_newmark_integrate1(long n, double omega, double dt, double xi, doubl
         int on_grid, double u0, double v0, double *t, double *U, double *V)
 {
     const double x[5] = {omega * dt, dt, xi, beta, gamma};
-    return postint_integrate1(newmark_AB_point, 2, newmark_grid, x, n, f, sn, on_grid, u0, v0, t, U, V);
+    const double y0[2] = {u0, v0};
+    return postint_integrate1(newmark_AB_point, 2, 2, newmark_grid, x, n, f, sn, on_grid, y0, t, U, V);
 }
 
 int postint_newmark_integrate_modes(long n, long M, const double *omega, double dt, const double *xi, double beta, double gamma,
         const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V)
 {
     double x[5] = {0.0, dt, 0.0, beta, gamma};
-    return postint_integrate_modes(newmark_AB_point, 2, newmark_grid, x, n, M, omega, xi, f, sn, on_grid, modal, t, U, V);
+    return postint_integrate_modes(newmark_AB_point, 2, 2, newmark_grid, x, n, M, omega, xi, f, sn, on_grid, modal,
+                                   t, U, V, NULL);
 }

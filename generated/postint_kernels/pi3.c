@@ -217,9 +217,17 @@ int postint_pi3_B1(double Omega, double dt, double xi, double *out)
     return postint_all_finite(out, 6);
 }
 
-/* integrate (eq. 10) in one call, see _runtime.c; sample j of a step on the grid of
- * distinct sample times (a callable force) is number pi3_grid[j] of 2 per step */
+/* integrate (eq. 10) in one call, see _runtime.c. A step's block of distinct sample
+ * times (a callable force) has 2 position(s): t_n + (num dt) / den, t_n + num dt for
+ * den = 0; sample j of a step is number pi3_grid[j] of its block (2: the next block's first). */
+static const double pi3_tnum[2] = {0.0, 1.0};
+static const double pi3_tden[2] = {2.0, 2.0};
 static const long pi3_grid[3] = {0, 1, 2};
+
+void postint_pi3_times(long n, double dt, double *t)
+{
+    postint_sample_times(n, 2, pi3_tnum, pi3_tden, 1, dt, t);
+}
 
 static void pi3_AB_point(const double *x, double *a, double *b)
 {
@@ -231,12 +239,14 @@ int postint_pi3_integrate1(long n, double omega, double dt, double xi, const dou
         int on_grid, double u0, double v0, double *t, double *U, double *V)
 {
     const double x[3] = {omega * dt, dt, xi};
-    return postint_integrate1(pi3_AB_point, 3, pi3_grid, x, n, f, sn, on_grid, u0, v0, t, U, V);
+    const double y0[2] = {u0, v0};
+    return postint_integrate1(pi3_AB_point, 2, 3, pi3_grid, x, n, f, sn, on_grid, y0, t, U, V);
 }
 
 int postint_pi3_integrate_modes(long n, long M, const double *omega, double dt, const double *xi,
         const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V)
 {
     double x[3] = {0.0, dt, 0.0};
-    return postint_integrate_modes(pi3_AB_point, 3, pi3_grid, x, n, M, omega, xi, f, sn, on_grid, modal, t, U, V);
+    return postint_integrate_modes(pi3_AB_point, 2, 3, pi3_grid, x, n, M, omega, xi, f, sn, on_grid, modal,
+                                   t, U, V, NULL);
 }

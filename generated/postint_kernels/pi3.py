@@ -5,7 +5,8 @@
 
 Kernels of the time advance scheme ``y_{n+1} = A y_n + B r_n`` (eqs. 10-11) for
 ``u'' + 2 xi omega u' + omega**2 u = f(t)`` (eq. 4), generated from the exact
-derivation; at ``xi = 0`` A is eq. (22) and B eq. (23).
+derivation; at ``xi = 0`` A is eq. (22) and B eq. (23). The state is ``y = [u, v]``
+(``STATES``).
 
 ``SAMPLES`` are the forcing sample times within a step, fractions of ``dt``
 (eq. 24). Entries of A and B are evaluated in double-word arithmetic from
@@ -17,10 +18,12 @@ or, without a compiler, in numpy.
 
 from __future__ import annotations
 
-from . import _api, _dd
+from . import _checks, _dd, _frequency, _step
 
-__all__ = ["SAMPLES", "PARAMS", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
+__all__ = ["STATES", "SAMPLES", "PARAMS", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
 
+#: the state labels: displacement, velocity (and acceleration)
+STATES = ('u', 'v')
 #: forcing sample times within a step, fractions of dt (eq. 24)
 SAMPLES = (0.0, 0.5, 1.0)
 #: the method's parameters and their defaults
@@ -28,7 +31,7 @@ PARAMS = {}
 
 
 def _A(Omega, dt, xi, small):
-    """Entries of A (eq. 10), row-major, at 1-D float inputs; ``small``: all Omega <= 1."""
+    """Entries of A (eq. 10), row-major (2 x 2), at 1-D float inputs; ``small``: all Omega <= 1."""
     # intermediate terms: the coefficient polynomials (canonical CSE)
     _tmp0 = _dd.two_prod(144.0, xi)
     _tmp1 = _dd.mul_d(_dd.two_prod(48.0, xi), xi)
@@ -233,10 +236,22 @@ def _resonance(Omega, small):
     return (_e0[0], _e1[0], _e2[0])
 
 
-_SPEC = _api.Spec("pi3", SAMPLES, (2, (0, 1, 2)), (), _A, _B, _resonance, '')
+#: the block of distinct sample times per step, the samples' offsets in it, the
+#: parameters' admissible ranges (see _step.Spec)
+_SPEC = _step.Spec(
+    "pi3",
+    STATES,
+    SAMPLES,
+    ((0.0, 2.0), (1.0, 2.0)),
+    (0, 1, 2),
+    (),
+    _A,
+    _B,
+    _resonance,
+)
 
 
-def amplification(Omega, dt, *, xi=0.0):
+def amplification(Omega, dt, *, xi=0.0, **unknown):
     """The amplification matrix A of eq. (10); eq. (22) at xi = 0.
 
     Parameters
@@ -256,12 +271,15 @@ def amplification(Omega, dt, *, xi=0.0):
     Raises
     ------
     ValueError, TypeError
-        Bad input, naming the parameter; a non-finite result (overflow).
+        Bad input or a parameter outside its range, naming it; a non-finite result
+        (overflow); an unknown keyword (TypeError).
     """
-    return _api.matrix(_SPEC, "A", Omega, dt, xi, ())
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "amplification", unknown)
+    return _step.matrix(_SPEC, "A", Omega, dt, xi, ())
 
 
-def load_matrix(Omega, dt, *, xi=0.0):
+def load_matrix(Omega, dt, *, xi=0.0, **unknown):
     """The load matrix B of eq. (11), ``L_n = B r_n``; eq. (23) at xi = 0.
 
     ``r_n`` holds the force per unit mass at ``t_n + SAMPLES * dt`` (eq. 24).
@@ -274,17 +292,20 @@ def load_matrix(Omega, dt, *, xi=0.0):
     Returns
     -------
     ndarray, shape ``broadcast(Omega, dt, xi) + (2, 3)``
-        Row 0 in s**2 (displacement per unit force per unit mass), row 1 in s.
+        Per unit force per unit mass: row 0 (displacement) in s**2, row 1 (velocity) in s.
 
     Raises
     ------
     ValueError, TypeError
-        Bad input, naming the parameter; a non-finite result (overflow).
+        Bad input or a parameter outside its range, naming it; a non-finite result
+        (overflow); an unknown keyword (TypeError).
     """
-    return _api.matrix(_SPEC, "B", Omega, dt, xi, ())
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "load_matrix", unknown)
+    return _step.matrix(_SPEC, "B", Omega, dt, xi, ())
 
 
-def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0, out=None):
+def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0, out=None, **unknown):
     """Advance ``y_{n+1} = A y_n + B r_n`` (eq. 10) from ``t = 0``, ``y_0 = [u0, v0]``.
 
     Parameters
@@ -320,13 +341,16 @@ def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0, out=None):
     ------
     ValueError, TypeError
         Bad input, naming the parameter (``dt``, ``omega``, ``n_steps``, ``force``,
-        ``u0``, ``v0``, ``xi``); a solution that overflows (an
-        unstable step, or a force too large for float64).
+        ``u0``, ``v0``, ``xi``), or a parameter outside its range; an
+        unknown keyword (TypeError); a solution that overflows (an unstable step, or
+        a force too large for float64).
     """
-    return _api.integrate(_SPEC, omega, dt, n_steps, force, u0, v0, xi, (), out)
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "integrate", unknown)
+    return _step.integrate(_SPEC, omega, dt, n_steps, force, u0, v0, xi, (), out)
 
 
-def transfer_ratio(eps, Omega):
+def transfer_ratio(eps, Omega, **unknown):
     """``|H_u| / |H_u*|``, eqs. (25)-(27), undamped: the numerical over the exact transfer function.
 
     Parameters
@@ -345,12 +369,15 @@ def transfer_ratio(eps, Omega):
     Raises
     ------
     ValueError, TypeError
-        Bad input, naming the parameter; ``eps`` exactly at the spurious resonance.
+        Bad input or a parameter outside its range, naming it; ``eps`` exactly at
+        the spurious resonance; an unknown keyword (TypeError).
     """
-    return _api.transfer_ratio(_SPEC, eps, Omega, ())
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "transfer_ratio", unknown)
+    return _frequency.transfer_ratio(_SPEC, eps, Omega, ())
 
 
-def resonance_eps(Omega):
+def resonance_eps(Omega, **unknown):
     """``eps`` of the spurious resonance, eq. (30): ``atan2(b, a) / Omega``, principal value.
 
     Parameters
@@ -363,5 +390,14 @@ def resonance_eps(Omega):
     ndarray, shape ``broadcast(Omega)``
         ``eps = nu / omega`` where ``|H_u| / |H_u*|`` has its vertical asymptote
         (``-pi < atan2 <= pi``, as in the paper).
+
+    Raises
+    ------
+    ValueError, TypeError
+        Bad input or a parameter outside its range, naming it; an ``Omega`` where
+        the resonance polynomial has real roots (no spurious resonance); an
+        unknown keyword (TypeError).
     """
-    return _api.resonance_eps(_SPEC, Omega, ())
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "resonance_eps", unknown)
+    return _frequency.resonance_eps(_SPEC, Omega, ())

@@ -132,9 +132,17 @@ int postint_trapezoidal_B1(double Omega, double dt, double xi, double *out)
     return postint_all_finite(out, 4);
 }
 
-/* integrate (eq. 10) in one call, see _runtime.c; sample j of a step on the grid of
- * distinct sample times (a callable force) is number trapezoidal_grid[j] of 1 per step */
+/* integrate (eq. 10) in one call, see _runtime.c. A step's block of distinct sample
+ * times (a callable force) has 1 position(s): t_n + (num dt) / den, t_n + num dt for
+ * den = 0; sample j of a step is number trapezoidal_grid[j] of its block (1: the next block's first). */
+static const double trapezoidal_tnum[1] = {0.0};
+static const double trapezoidal_tden[1] = {1.0};
 static const long trapezoidal_grid[2] = {0, 1};
+
+void postint_trapezoidal_times(long n, double dt, double *t)
+{
+    postint_sample_times(n, 1, trapezoidal_tnum, trapezoidal_tden, 1, dt, t);
+}
 
 static void trapezoidal_AB_point(const double *x, double *a, double *b)
 {
@@ -146,12 +154,14 @@ int postint_trapezoidal_integrate1(long n, double omega, double dt, double xi, c
         int on_grid, double u0, double v0, double *t, double *U, double *V)
 {
     const double x[3] = {omega * dt, dt, xi};
-    return postint_integrate1(trapezoidal_AB_point, 2, trapezoidal_grid, x, n, f, sn, on_grid, u0, v0, t, U, V);
+    const double y0[2] = {u0, v0};
+    return postint_integrate1(trapezoidal_AB_point, 2, 2, trapezoidal_grid, x, n, f, sn, on_grid, y0, t, U, V);
 }
 
 int postint_trapezoidal_integrate_modes(long n, long M, const double *omega, double dt, const double *xi,
         const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V)
 {
     double x[3] = {0.0, dt, 0.0};
-    return postint_integrate_modes(trapezoidal_AB_point, 2, trapezoidal_grid, x, n, M, omega, xi, f, sn, on_grid, modal, t, U, V);
+    return postint_integrate_modes(trapezoidal_AB_point, 2, 2, trapezoidal_grid, x, n, M, omega, xi, f, sn, on_grid, modal,
+                                   t, U, V, NULL);
 }

@@ -1,5 +1,8 @@
 """Throughput of ``integrate`` (eq. 10) against a plain C -O3 loop of the same recursion.
 
+Two-state methods (``y = [u, v]``) and three-state ones (``y = [u, v, a]``, the
+acceleration carried from ``a_0 = f(0)`` at rest) each have their reference loop.
+
 The reference is compiled in the same run with the accelerator's flags
 (``postint_kernels._native.FLAGS``) and computes the same operations in the
 same order, so its results are compared bit for bit with ``integrate``'s.
@@ -30,7 +33,7 @@ CASES = (
     ("256 modes", 256, 20_000, False),
     ("256 modes, a load per mode", 256, 20_000, True),
 )
-TARGET = 1.5  # issue 4: integrate within 1.5x of the C loop
+TARGET = 1.5  # the kernels' goal: integrate within 1.5x of the C loop
 
 _REFERENCE = r"""
 /* the time advance scheme y' = A y + B r (eq. 10), plainly: S samples per step */
@@ -98,12 +101,78 @@ void ref_modes(long n, long M, int S, const double *a, const double *b, const do
         t[i + 1] = (double)(i + 1) * dt;
     }
 }
+
+/* three states y = [u, v, a]: a is 3 x 3, b is 3 x S (S = 2 or 3), w the initial acceleration */
+void ref_one3(long n, int S, const double *a, const double *b, const double *f, double dt,
+              double u, double v, double w, double *t, double *U, double *V) {
+    const double a00 = a[0], a01 = a[1], a02 = a[2], a10 = a[3], a11 = a[4], a12 = a[5],
+                 a20 = a[6], a21 = a[7], a22 = a[8];
+    t[0] = 0.0; U[0] = u; V[0] = v;
+    if (S == 3) {
+        const double b00 = b[0], b01 = b[1], b02 = b[2], b10 = b[3], b11 = b[4], b12 = b[5],
+                     b20 = b[6], b21 = b[7], b22 = b[8];
+        for (long i = 0; i < n; i++) {
+            const double *r = f + 3 * i;
+            const double l0 = (b00 * r[0] + b01 * r[1]) + b02 * r[2];
+            const double l1 = (b10 * r[0] + b11 * r[1]) + b12 * r[2];
+            const double l2 = (b20 * r[0] + b21 * r[1]) + b22 * r[2];
+            const double un = ((a00 * u + a01 * v) + a02 * w) + l0;
+            const double vn = ((a10 * u + a11 * v) + a12 * w) + l1;
+            const double wn = ((a20 * u + a21 * v) + a22 * w) + l2;
+            u = un; v = vn; w = wn;
+            t[i + 1] = (double)(i + 1) * dt; U[i + 1] = u; V[i + 1] = v;
+        }
+    } else {
+        const double b00 = b[0], b01 = b[1], b10 = b[2], b11 = b[3], b20 = b[4], b21 = b[5];
+        for (long i = 0; i < n; i++) {
+            const double *r = f + 2 * i;
+            const double l0 = b00 * r[0] + b01 * r[1], l1 = b10 * r[0] + b11 * r[1], l2 = b20 * r[0] + b21 * r[1];
+            const double un = ((a00 * u + a01 * v) + a02 * w) + l0;
+            const double vn = ((a10 * u + a11 * v) + a12 * w) + l1;
+            const double wn = ((a20 * u + a21 * v) + a22 * w) + l2;
+            u = un; v = vn; w = wn;
+            t[i + 1] = (double)(i + 1) * dt; U[i + 1] = u; V[i + 1] = v;
+        }
+    }
+}
+
+/* M modes, three states: a 9 x M, b 3S x M (coefficient-major); W (M) the accelerations, in place */
+static inline __attribute__((always_inline)) void modes3(const int S, long n, long M, const double *a,
+        const double *b, const double *f, int modal, double dt, double *t, double *U, double *V,
+        double *W) {
+    t[0] = 0.0;
+    for (long i = 0; i < n; i++) {
+        const double *Ui = U + i * M, *Vi = V + i * M;
+        double *Un = U + (i + 1) * M, *Vn = V + (i + 1) * M;
+        const double *fi = f + (modal ? S * M * i : S * i);
+        for (long m = 0; m < M; m++) {
+            double r[3], l[3];
+            for (int j = 0; j < S; j++) r[j] = modal ? fi[j * M + m] : fi[j];
+            for (int k = 0; k < 3; k++) {
+                l[k] = b[(k * S) * M + m] * r[0];
+                for (int j = 1; j < S; j++) l[k] = l[k] + b[(k * S + j) * M + m] * r[j];
+            }
+            const double u = Ui[m], v = Vi[m], w = W[m];
+            const double un = ((a[m] * u + a[M + m] * v) + a[2 * M + m] * w) + l[0];
+            const double vn = ((a[3 * M + m] * u + a[4 * M + m] * v) + a[5 * M + m] * w) + l[1];
+            const double wn = ((a[6 * M + m] * u + a[7 * M + m] * v) + a[8 * M + m] * w) + l[2];
+            Un[m] = un; Vn[m] = vn; W[m] = wn;
+        }
+        t[i + 1] = (double)(i + 1) * dt;
+    }
+}
+
+void ref_modes3(long n, long M, int S, const double *a, const double *b, const double *f, int modal,
+                double dt, double *t, double *U, double *V, double *W) {
+    if (S == 3) modes3(3, n, M, a, b, f, modal, dt, t, U, V, W);
+    else modes3(2, n, M, a, b, f, modal, dt, t, U, V, W);
+}
 """
 
 
 def compile_reference(folder: Path, flags) -> ctypes.CDLL:
     """The reference loops, compiled with ``flags`` (those of the accelerator)."""
-    from postint_kernels import _native
+    from postint_kernels import _native  # its compiler lookup, the same for every kernel package
 
     src = folder / "reference.c"
     src.write_text(_REFERENCE)
@@ -118,6 +187,10 @@ def compile_reference(folder: Path, flags) -> ctypes.CDLL:
     lib.ref_one.restype = None
     lib.ref_modes.argtypes = [L, L, I, P, P, P, I, D, P, P, P]
     lib.ref_modes.restype = None
+    lib.ref_one3.argtypes = [L, I, P, P, P, D, D, D, D, P, P, P]
+    lib.ref_one3.restype = None
+    lib.ref_modes3.argtypes = [L, L, I, P, P, P, I, D, P, P, P, P]
+    lib.ref_modes3.restype = None
     return lib
 
 
@@ -138,24 +211,36 @@ def run_case(kern, lib, n_modes, n_steps: int, per_mode: bool, repeat: int, para
     shape = (n_steps, S) if not per_mode else (n_steps, S, M)
     F = np.ascontiguousarray(rng.standard_normal(shape))
     Om = np.reshape(omega, -1) * dt
-    A = kern.amplification(Om, dt, **params).reshape(M, 4)
-    B = kern.load_matrix(Om, dt, **params).reshape(M, 2 * S)
+    N = len(getattr(kern, "STATES", ("u", "v")))
+    if N not in (2, 3) or S > 3:
+        raise ValueError(f"make bench: the reference loops cover 2 or 3 states and at most 3 samples, not {N} and {S}")
+    A = kern.amplification(Om, dt, **params).reshape(M, N * N)
+    B = kern.load_matrix(Om, dt, **params).reshape(M, N * S)
     p = lambda x: x.ctypes.data  # noqa: E731
     rows = (n_steps + 1,) if n_modes is None else (n_steps + 1, M)
     warm = [np.zeros(n_steps + 1), np.zeros(rows), np.zeros(rows)]
     out = (np.zeros(n_steps + 1), np.zeros(rows), np.zeros(rows))
+    # a three-state method at rest starts with a_0 = f(0), the first step's sample at 0
+    f0 = (F[0, 0, :] if per_mode else np.full(M, F[0, 0])) if n_steps else np.zeros(M)
     if n_modes is None:
         a, b = np.ascontiguousarray(A[0]), np.ascontiguousarray(B[0])
 
         def ref(bufs):
-            lib.ref_one(n_steps, S, p(a), p(b), p(F), dt, 0.0, 0.0, p(bufs[0]), p(bufs[1]), p(bufs[2]))
+            if N == 2:
+                lib.ref_one(n_steps, S, p(a), p(b), p(F), dt, 0.0, 0.0, p(bufs[0]), p(bufs[1]), p(bufs[2]))
+            else:
+                lib.ref_one3(n_steps, S, p(a), p(b), p(F), dt, 0.0, 0.0, float(f0[0]), p(bufs[0]), p(bufs[1]), p(bufs[2]))
     else:
         a, b = np.ascontiguousarray(A.T), np.ascontiguousarray(B.T)
 
         def ref(bufs):
             bufs[1][0] = 0.0
             bufs[2][0] = 0.0
-            lib.ref_modes(n_steps, M, S, p(a), p(b), p(F), int(per_mode), dt, p(bufs[0]), p(bufs[1]), p(bufs[2]))
+            if N == 2:
+                lib.ref_modes(n_steps, M, S, p(a), p(b), p(F), int(per_mode), dt, p(bufs[0]), p(bufs[1]), p(bufs[2]))
+            else:
+                W = np.array(f0)  # the accelerations, carried in place (a copy per run, as integrate makes)
+                lib.ref_modes3(n_steps, M, S, p(a), p(b), p(F), int(per_mode), dt, p(bufs[0]), p(bufs[1]), p(bufs[2]), p(W))
 
     def ref_fresh():
         ref([np.empty(n_steps + 1), np.empty(rows), np.empty(rows)])
@@ -203,12 +288,12 @@ def fixed_cost(kern, params: dict, calls: int = FIXED_CALLS) -> dict:
 def main(argv=()) -> int:
     ap = argparse.ArgumentParser(prog="python -m postint.bench throughput", description=DESCRIPTION)
     ap.add_argument("--method", default="pi3", help="kernel module (default pi3)")
+    ap.add_argument("--package", default="postint_kernels", help="kernel package (default postint_kernels)")
     ap.add_argument("--repeat", type=int, default=7, help="interleaved repetitions (best of)")
     ap.add_argument("--scale", type=float, default=1.0, help="multiply the step counts (for a quick look)")
     args, _ = ap.parse_known_args(list(argv))  # the dispatcher passes the same arguments to every benchmark
-    from postint_kernels import _native
-
-    kern = importlib.import_module(f"postint_kernels.{args.method}")
+    _native = importlib.import_module(f"{args.package}._native")
+    kern = importlib.import_module(f"{args.package}.{args.method}")
     if _native.library(args.method) is None:
         print("make bench: the C accelerator is not available; integrate runs on the numpy fallback")
     params = {}
@@ -238,7 +323,7 @@ def main(argv=()) -> int:
             )
         print(
             "ratio: integrate / C warm and / C fresh (both allocate new outputs); out=: integrate(out=...) / C warm.\n"
-            f"target (issue 4): within {TARGET}x of the C loop; worst like-for-like ratio here {worst:.2f}"
+            f"target: within {TARGET}x of the C loop; worst like-for-like ratio here {worst:.2f}"
         )
     fc = fixed_cost(kern, params)
     print(
