@@ -178,8 +178,8 @@ def _matrix_program(d, M, which: str, inputs: tuple, gens: tuple, symbols: dict)
 
 
 def _check_resonance_args(d, b, a) -> None:
-    """The closed form's ``atan2(b, a)`` is the argument of an eigenvalue of A (undamped):
-    checked in 30 digits at two small Omega, parameters at their defaults."""
+    """The closed form's ``atan2(b, a)`` is positive and the argument of an eigenvalue of A
+    (undamped): checked in 30 digits at two small Omega, parameters at their defaults."""
     subs = {**d.defaults(), S.xi: 0, S.dt: 1}
     for Om in (sp.Rational(1, 10), sp.Rational(1, 3)):
         at = {**subs, S.Omega: Om}
@@ -188,6 +188,11 @@ def _check_resonance_args(d, b, a) -> None:
             if abs(bv.imag) > 1e-25 or abs(av.imag) > 1e-25:
                 raise CodegenError(f"{d.name}: resonance_eps_args gives a complex (b, a) = ({bv}, {av}) at Omega = {Om}")
             theta = mpmath.atan2(sp.N(b.subs(at), 30), sp.N(a.subs(at), 30))
+            if theta <= 0:
+                raise CodegenError(
+                    f"{d.name}: resonance_eps_args: atan2(b, a) = {mpmath.nstr(theta, 12)} <= 0 at Omega = {Om}; "
+                    "eqs. (30)-(31) take the root with positive argument for small Omega"
+                )
             Am = mpmath.matrix([[sp.N(d.A[i, j].subs(at), 30) for j in range(d.n_states)] for i in range(d.n_states)])
             lam = mpmath.eig(Am, left=False, right=False)
             if min(abs(mpmath.arg(x) - theta) for x in lam) > mpmath.mpf(10) ** -20:
