@@ -1,4 +1,4 @@
-"""The committed ``generated/`` tree is what ``make derive`` writes now (issue 4).
+"""The committed ``generated/`` tree is what ``make derive`` writes now.
 
 Regenerates everything into a temporary folder, with another PYTHONHASHSEED,
 and compares the file list and every file's bytes with ``generated/`` (except

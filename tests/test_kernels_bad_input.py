@@ -1,18 +1,26 @@
-"""Bad input to the kernels (CONTRACT.md, issue 7): every public function of every
-method module raises ValueError or TypeError whose message names the parameter,
-and no result silently carries NaN or inf that the input did not."""
+"""Bad input to the kernels (CONTRACT.md): every public function of every registered
+method module raises ValueError or TypeError whose message names the parameter (a
+method parameter outside its admissible range: naming the range too; an unknown
+keyword: naming the method's parameters), and no result silently carries NaN or inf
+that the input did not."""
 
 from __future__ import annotations
 
 import importlib
+import json
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-pytest.importorskip("postint_kernels.pi3")
+from derivations.registry import METHODS
+from postint.symbolic import symbols as S
 
-METHODS = ("pi3", "trapezoidal", "linear_acceleration", "newmark")
+pytest.importorskip("postint_kernels")
+
+ROOT = Path(__file__).resolve().parent.parent
 NAN, INF = float("nan"), float("inf")
+FUNCTIONS = ("amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps")
 
 
 def kern(m):
@@ -21,6 +29,72 @@ def kern(m):
 
 def _force(k, n=3):
     return np.zeros((n, len(k.SAMPLES)))
+
+
+def record(m):
+    return json.loads((ROOT / "generated" / "derived" / f"{m}.json").read_text())
+
+
+def call(k, fn, **kw):
+    """One good call of ``fn`` (with the keywords ``kw``)."""
+    args = {"amplification": (1.0, 0.1), "load_matrix": (1.0, 0.1), "integrate": (1.0, 0.1, 3, _force(k)),
+            "transfer_ratio": (np.array([0.5]), 1.0), "resonance_eps": (0.5,)}[fn]
+    return getattr(k, fn)(*args, **kw)
+
+
+def outside(p) -> list:
+    """Values just outside a record parameter's range (exact bounds, as floats)."""
+    out = []
+    if p["low"] is not None:
+        lo = float(S.parse(p["low"]))
+        out.append(lo if p["low_open"] else np.nextafter(lo, -INF) if lo != 0 else -1e-300)
+    if p["high"] is not None:
+        hi = float(S.parse(p["high"]))
+        out.append(hi if p["high_open"] else np.nextafter(hi, INF))
+    return out
+
+
+PARAM_CASES = [(m, p["name"], v, p["range"]) for m in METHODS for p in record(m)["parameters"] for v in outside(p)]
+
+
+@pytest.mark.parametrize("fn", FUNCTIONS)
+@pytest.mark.parametrize("m,name,value,rng", PARAM_CASES, ids=[f"{c[0]}-{c[1]}={c[2]:.17g}" for c in PARAM_CASES])
+def test_parameter_outside_its_range(m, name, value, rng, fn):
+    k = kern(m)
+    for v in (value, np.array([k.PARAMS[name], value])):
+        if fn == "integrate" and np.ndim(v):
+            continue  # integrate takes one value per parameter
+        with pytest.raises(ValueError) as info:
+            call(k, fn, **{name: v})
+        assert name in str(info.value) and rng in str(info.value), str(info.value)
+
+
+@pytest.mark.parametrize("fn", FUNCTIONS)
+@pytest.mark.parametrize("m,name", [(m, name) for m in METHODS for name in record(m)["params"]])
+def test_parameter_none_is_not_a_number(m, name, fn):
+    with pytest.raises(TypeError, match=rf"{name}: .*None \(not a number\)"):
+        call(kern(m), fn, **{name: None})
+
+
+@pytest.mark.parametrize("fn", ["amplification", "load_matrix", "integrate"])  # the frequency functions are undamped
+@pytest.mark.parametrize("m", METHODS)
+def test_xi_none_is_not_a_number(m, fn):
+    with pytest.raises(TypeError, match=r"xi: .*None \(not a number\)"):
+        call(kern(m), fn, xi=None)
+
+
+@pytest.mark.parametrize("fn", FUNCTIONS)
+@pytest.mark.parametrize("m", METHODS)
+def test_unknown_keyword_names_the_method_parameters(m, fn):
+    k = kern(m)
+    with pytest.raises(TypeError) as info:
+        call(k, fn, not_a_parameter=0.3)
+    msg = str(info.value)
+    assert "not_a_parameter" in msg and m in msg
+    if k.PARAMS:
+        assert all(name in msg for name in k.PARAMS), msg
+    else:
+        assert "no parameters" in msg
 
 
 INTEGRATE_BAD = [
@@ -98,19 +172,19 @@ def test_matrices_bad_input(fn, m, args, kw, exc, word):
     assert word in str(info.value)
 
 
-@pytest.mark.parametrize("fn", ["amplification", "load_matrix", "integrate", "transfer_ratio"])
-@pytest.mark.parametrize("name,value", [("beta", NAN), ("gamma", INF), ("beta", "x")])
-def test_newmark_parameters(fn, name, value):
-    k = kern("newmark")
-    args = {"amplification": (1.0, 0.1), "load_matrix": (1.0, 0.1), "integrate": (1.0, 0.1, 3, _force(k)),
-            "transfer_ratio": (np.array([0.5]), 1.0)}[fn]
+NON_FINITE = [(m, name, v) for m in METHODS for name in record(m)["params"] for v in (NAN, INF, "x")]
+
+
+@pytest.mark.parametrize("fn", FUNCTIONS)
+@pytest.mark.parametrize("m,name,value", NON_FINITE)
+def test_parameters_not_finite_or_not_numbers(m, name, value, fn):
     with pytest.raises((ValueError, TypeError)) as info:
-        getattr(k, fn)(*args, **{name: value})
+        call(kern(m), fn, **{name: value})
     assert name in str(info.value)
 
 
-@pytest.mark.parametrize("m", ["pi3", "trapezoidal", "linear_acceleration"])
-def test_fixed_members_take_no_newmark_parameters(m):
+@pytest.mark.parametrize("m", [m for m in METHODS if not record(m)["params"]])
+def test_methods_without_parameters_refuse_newmarks(m):
     with pytest.raises(TypeError, match="beta"):
         kern(m).integrate(1.0, 0.1, 3, _force(kern(m)), beta=0.3)
 

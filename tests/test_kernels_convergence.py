@@ -1,4 +1,4 @@
-"""Observed order of convergence of the damped kernels against the exact damped solution (issue 4).
+"""Observed order of convergence of the damped kernels against the exact damped solution.
 
 ``u'' + 2 xi omega u' + omega**2 u = sin(nu t)`` with ``xi = 0.05``, ``u0 = 1``,
 ``v0 = 0.5`` (eq. 4 with damping, the paper's forcing of eq. 34), over three

@@ -1,4 +1,4 @@
-"""Importing ``postint_kernels`` needs numpy only (issue 4, CONTRACT.md).
+"""Importing ``postint_kernels`` needs numpy only (CONTRACT.md).
 
 A fresh interpreter imports the package and every kernel module and lists
 ``sys.modules``: nothing of sympy, mpmath, matplotlib, scipy or ``postint``;
@@ -14,6 +14,8 @@ import sys
 
 import pytest
 
+from derivations.registry import METHODS
+
 pytest.importorskip("postint_kernels")
 
 CODE = """
@@ -23,7 +25,7 @@ from postint_kernels import _native
 mods = [m for m in postint_kernels.METHODS]
 for m in mods:
     k = getattr(postint_kernels, m)
-    assert callable(k.integrate) and isinstance(k.SAMPLES, tuple)
+    assert callable(k.integrate) and isinstance(k.SAMPLES, tuple) and k.STATES[:2] == ("u", "v")
 print(json.dumps({"modules": sorted(sys.modules), "methods": mods, "built": sorted(_native._LIBS)}))
 """
 
@@ -39,7 +41,7 @@ def test_import_needs_numpy_only():
         hits = [m for m in mods if m == banned or m.startswith(banned + ".")]
         assert not hits, f"importing postint_kernels imported {hits}"
     assert "numpy" in mods
-    assert out["methods"] == sorted(["linear_acceleration", "newmark", "pi3", "trapezoidal"])
+    assert out["methods"] == sorted(METHODS)  # one module per registered method
     assert out["built"] == []  # no compiler run at import
 
 

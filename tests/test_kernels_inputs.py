@@ -1,4 +1,4 @@
-"""Bad input raises ValueError or TypeError naming the parameter (CONTRACT.md, issue 4);
+"""Bad input raises ValueError or TypeError naming the parameter (CONTRACT.md);
 a result never carries NaN or inf that the input did not."""
 
 from __future__ import annotations
@@ -146,11 +146,11 @@ def test_matrices_reject(fn, args, kw, exc, name):
         getattr(kernels.pi3, fn)(*args, **kw)
 
 
-def test_singular_newmark_step_names_beta():
-    # 1 + beta Omega**2 = 0 at beta = -1, Omega = 1: the implicit step is singular
-    with pytest.raises(ValueError, match=r"\bbeta\b"):
+def test_newmark_beta_outside_its_range_names_it():
+    # beta = -1 is outside [0, 1/2] (where 1 + beta Omega**2 would vanish at Omega = 1)
+    with pytest.raises(ValueError, match=r"\bbeta\b: must be in "):
         kernels.newmark.amplification(1.0, 0.1, beta=-1.0)
-    with pytest.raises(ValueError, match=r"\bbeta\b"):
+    with pytest.raises(ValueError, match=r"\bbeta\b: must be in "):
         kernels.newmark.integrate(10.0, 0.1, 5, np.zeros((5, 2)), beta=-1.0)
 
 

@@ -1,63 +1,115 @@
-"""``integrate`` (eq. 10) against a plain-Python recursion, and its behaviour (issue 4).
+"""``integrate`` (eq. 10) against a plain-Python recursion, and its behaviour, for every
+registered method (``derivations.registry.METHODS``; parameters at their defaults, Newmark
+also at (0.3025, 0.6)).
 
 The recursion uses the kernel's own A and B (``amplification``, ``load_matrix``):
-written in the order the kernels document (``lu = b0 r0 + b1 r1 + ...``,
-``u' = (a00 u + a01 v) + lu``) it must agree bit for bit; written naively it
-agrees to round-off. Also: modes against single oscillators, both force forms,
-the callable called once on the distinct sample times, complex forces,
+written in the order the kernels document (``l_k = B_k0 r0 + B_k1 r1 + ...``,
+``y'_k = (A_k0 u + A_k1 v) + A_k2 a + l_k``, a three-state method from
+``a_0 = f(0) - 2 xi omega v_0 - omega**2 u_0``) it must agree bit for bit; written
+naively it agrees to round-off. Also: modes against single oscillators, both force
+forms, the callable called once on the distinct sample times, complex forces,
 ``out=``, the numpy fallback, and the bench's plain C loop.
 """
 
 from __future__ import annotations
 
+import json
+import math
+from pathlib import Path
+
 import numpy as np
 import pytest
+import sympy as sp
+
+from derivations.registry import METHODS as REGISTRY
+from postint.symbolic import symbols as S
 
 kernels = pytest.importorskip("postint_kernels")
 from postint_kernels import _native  # noqa: E402
 
+ROOT = Path(__file__).resolve().parent.parent
 EPS = np.finfo(float).eps
-METHODS = [("pi3", {}), ("trapezoidal", {}), ("linear_acceleration", {}), ("newmark", {"beta": 0.3025, "gamma": 0.6})]
-IDS = [m for m, _ in METHODS]
+
+
+def record(name):
+    return json.loads((ROOT / "generated" / "derived" / f"{name}.json").read_text())
+
+
+def _cases():
+    out = []
+    for name in REGISTRY:
+        prm = record(name)["parameters"]
+        out.append((name, {p["name"]: float(S.parse(p["default"])) for p in prm}))
+        if name == "newmark":  # 2 beta - gamma small, gamma != 1/2: the damped, first-order member
+            out.append((name, {"beta": 0.3025, "gamma": 0.6}))
+    return out
+
+
+METHODS = _cases()
+IDS = [n + "".join(f"-{k}={v:g}" for k, v in p.items()) for n, p in METHODS]
 
 
 def kern(name):
     return getattr(kernels, name)
 
 
-def recursion(A, B, r, u0, v0, documented=True):
-    """y_{n+1} = A y_n + B r_n in Python floats; r has shape (n, S)."""
-    a = [float(x) for x in np.ravel(A)]
-    b = np.asarray(B, dtype=float)
-    S = b.shape[1]
-    u, v = float(u0), float(v0)
-    us, vs = [u], [v]
+def stable(k, Om, params) -> np.ndarray:
+    """Where the undamped step is stable: spectral radius of A within rounding of 1."""
+    A = k.amplification(np.atleast_1d(Om), 1.0, **params)
+    return np.max(np.abs(np.linalg.eigvals(A)), axis=-1) <= 1 + 1e-12
+
+
+def initial_state(k, F0, w, xi, u0, v0):
+    """(u0, v0) or, with the acceleration as a state, (u0, v0, a0): equilibrium at t = 0."""
+    if len(k.STATES) == 2:
+        return (u0, v0)
+    return (u0, v0, (F0 - ((2.0 * xi) * w) * v0) - (w * w) * u0)
+
+
+def recursion(A, B, r, y0, documented=True):
+    """y_{n+1} = A y_n + B r_n in Python floats; r has shape (n, S); returns u, v."""
+    a, b = np.asarray(A, dtype=float), np.asarray(B, dtype=float)
+    N, S_ = b.shape
+    y = [float(x) for x in y0]
+    us, vs = [y[0]], [y[1]]
     for rn in np.asarray(r, dtype=float).tolist():
         if documented:
-            lu, lv = b[0, 0] * rn[0], b[1, 0] * rn[0]
-            for j in range(1, S):
-                lu = lu + b[0, j] * rn[j]
-                lv = lv + b[1, j] * rn[j]
-            u, v = (a[0] * u + a[1] * v) + lu, (a[2] * u + a[3] * v) + lv
+            lk = [b[k, 0] * rn[0] for k in range(N)]
+            for j in range(1, S_):
+                lk = [lk[k] + b[k, j] * rn[j] for k in range(N)]
+            yn = []
+            for k in range(N):
+                s_ = a[k, 0] * y[0] + a[k, 1] * y[1]
+                for c in range(2, N):
+                    s_ = s_ + a[k, c] * y[c]
+                yn.append(s_ + lk[k])
         else:
-            u, v = (
-                a[0] * u + a[1] * v + sum(b[0, j] * rn[j] for j in range(S)),
-                a[2] * u + a[3] * v + sum(b[1, j] * rn[j] for j in range(S)),
-            )
-        us.append(u)
-        vs.append(v)
+            yn = [sum(a[k, c] * y[c] for c in range(N)) + sum(b[k, j] * rn[j] for j in range(S_)) for k in range(N)]
+        y = yn
+        us.append(y[0])
+        vs.append(y[1])
     return np.array(us), np.array(vs)
 
 
 def sample_times(name, dt, n):
-    """The distinct sample times as integrate documents them: t_n + (p dt)/q, t_n = n dt."""
-    S = kern(name).SAMPLES
-    q = 2 if 0.5 in S else 1
-    k = np.arange(q * n + 1)
-    t = (k // q) * dt + ((k % q) * dt) / q
-    t[::q] = np.arange(n + 1) * dt
-    idx = np.array([[q * i + round(c * q) for c in S] for i in range(n)]) if n else np.zeros((0, len(S)), int)
-    return t, idx
+    """The distinct sample times as integrate documents them: per step, the sample fractions
+    below 1 (and 0 when 1 is one), rationals as t_n + (p dt)/q on their common grid q,
+    irrationals as t_n + c dt; then t_n when 1 is a sample. Returns the times and, per step
+    and sample, the index of its time."""
+    fr = [S.parse(c) for c in record(name)["samples"]]
+    q = math.lcm(*(int(c.q) for c in fr if c.is_Rational))
+    pos = sorted({c for c in fr if c != 1} | ({sp.Integer(0)} if 1 in fr else set()), key=float)
+    tn = np.arange(n + 1) * dt
+
+    def at(i, c):
+        if c == 0:
+            return tn[i]
+        return tn[i] + (float(c * q) * dt) / q if c.is_Rational else tn[i] + float(sp.N(c, 30)) * dt
+
+    t = [at(i, c) for i in range(n) for c in pos] + ([tn[n]] if 1 in fr else [])
+    K = len(pos)
+    idx = np.array([[K * i + (K if c == 1 else pos.index(c)) for c in fr] for i in range(n)], dtype=int)
+    return np.array(t), idx.reshape(n, len(fr))
 
 
 @pytest.mark.parametrize("name,params", METHODS, ids=IDS)
@@ -69,10 +121,11 @@ def test_one_mode_matches_the_plain_recursion(name, params):
     t, u, v = k.integrate(w, dt, n, F, u0=0.5, v0=-1.25, xi=xi, **params)
     A = k.amplification(w * dt, dt, xi=xi, **params)
     B = k.load_matrix(w * dt, dt, xi=xi, **params)
-    ur, vr = recursion(A, B, F, 0.5, -1.25)
+    y0 = initial_state(k, F[0, 0], w, xi, 0.5, -1.25)
+    ur, vr = recursion(A, B, F, y0)
     assert np.array_equal(u, ur) and np.array_equal(v, vr)
     assert np.array_equal(t, np.arange(n + 1) * dt)
-    un, vn = recursion(A, B, F, 0.5, -1.25, documented=False)
+    un, vn = recursion(A, B, F, y0, documented=False)
     # another summation order: a few eps of the state per step, at most linear growth (stable)
     tol = 8 * n * EPS
     assert np.max(np.abs(u - un)) <= tol * np.max(np.abs(un))
@@ -83,18 +136,18 @@ def test_one_mode_matches_the_plain_recursion(name, params):
 def test_modes_are_independent_oscillators(name, params):
     rng = np.random.default_rng(5)
     k = kern(name)
-    S = len(k.SAMPLES)
+    S_ = len(k.SAMPLES)
     n, dt = 120, 0.05
     omega = np.array([0.0, 0.5, 3.0, 20.0, 60.0])
     xi = np.array([0.0, 0.02, 0.5, 1.0, 3.0])
     u0 = rng.standard_normal(5)
     v0 = rng.standard_normal(5)
-    if name == "linear_acceleration":
-        omega = omega[omega * dt < 3.0]  # conditionally stable (Omega < sqrt(12))
-        xi, u0, v0 = xi[: omega.size], u0[: omega.size], v0[: omega.size]
+    keep = stable(k, omega * dt, params)  # a conditionally stable method: its stable modes
+    omega, xi, u0, v0 = omega[keep], xi[keep], u0[keep], v0[keep]
     M = omega.size
-    shared = rng.standard_normal((n, S))
-    modal = rng.standard_normal((n, S, M))
+    assert M >= 3
+    shared = rng.standard_normal((n, S_))
+    modal = rng.standard_normal((n, S_, M))
     for F in (shared, modal):
         t, u, v = k.integrate(omega, dt, n, F, u0=u0, v0=v0, xi=xi, **params)
         assert t.shape == (n + 1,) and u.shape == v.shape == (n + 1, M)
@@ -127,8 +180,7 @@ def test_callable_force_once_on_distinct_times(name, params):
     times = f.calls[0]
     tg, idx = sample_times(name, dt, n)
     assert np.array_equal(times, tg)
-    assert np.all(np.diff(times) > 0)  # distinct: PI3's f_{n+1} is f at the next step's start
-    assert times.size == (2 * n + 1 if name == "pi3" else n + 1)
+    assert np.all(np.diff(times) > 0)  # distinct: a step's f_{n+1} is f at the next step's start
     _, ua, va = k.integrate(w, dt, n, f.fn(tg)[idx], **params)
     assert np.array_equal(u, ua) and np.array_equal(v, va)
     # a callable with a modes axis: one load per mode
@@ -167,13 +219,25 @@ def test_zero_steps_and_out_buffers():
     assert all(np.array_equal(a, b) for a, b in zip(res, ref))
 
 
+def _dyadic(name, params) -> bool:
+    """A and B at Omega = 0 (dt = 1/8) have only dyadic entries: the rigid mode is then exact in floats."""
+    rec = record(name)
+    at = {S.Omega: 0, S.dt: sp.Rational(1, 8), S.xi: 0, **{S.parse(k): sp.nsimplify(v) for k, v in params.items()}}
+    vals = [S.parse(e).subs(at) for which in ("A", "B") for row in rec[which] for e in row]
+    return all(v.is_Rational and (int(v.q) & (int(v.q) - 1)) == 0 for v in (sp.nsimplify(x) for x in vals))
+
+
 @pytest.mark.parametrize("name,params", METHODS, ids=IDS)
 def test_rigid_mode_integrates_a_constant_force_exactly(name, params):
     """omega = 0: u'' = F, u = F t**2/2, v = F t; every member integrates it exactly."""
     k = kern(name)
     n, dt, F = 64, 0.125, 3.0  # dyadic, so that the exact values are floats
     t, u, v = k.integrate(0.0, dt, n, np.full((n, len(k.SAMPLES)), F), **params)
-    assert np.array_equal(u, F * t**2 / 2) and np.array_equal(v, F * t)
+    if _dyadic(name, params):
+        assert np.array_equal(u, F * t**2 / 2) and np.array_equal(v, F * t)
+    else:  # irrational or non-dyadic weights: a few ulp of the state per step
+        assert np.allclose(u, F * t**2 / 2, rtol=0, atol=8 * n * EPS * F * t[-1] ** 2)
+        assert np.allclose(v, F * t, rtol=0, atol=8 * n * EPS * F * t[-1])
 
 
 @pytest.mark.parametrize("name,params", METHODS, ids=IDS)
@@ -206,6 +270,10 @@ def test_the_bench_reference_loop_gives_the_same_bits(tmp_path):
     if _native._compiler() is None:
         pytest.skip("no C compiler")
     lib = throughput.compile_reference(tmp_path, _native.FLAGS)
-    for label, n_modes, _, per_mode in throughput.CASES:
-        r = throughput.run_case(kernels.pi3, lib, n_modes, 500, per_mode, 1, {})
-        assert r["same_bits"], label
+    for name, params in METHODS:
+        k = kern(name)
+        if len(k.SAMPLES) > 3:
+            continue  # the reference loops are written for 2 and 3 samples
+        for label, n_modes, _, per_mode in throughput.CASES:
+            r = throughput.run_case(k, lib, n_modes, 500, per_mode, 1, params)
+            assert r["same_bits"], (name, label)

@@ -1,4 +1,4 @@
-"""The C accelerator's build and cache, and the numpy fallback without a compiler (issue 4).
+"""The C accelerator's build and cache, and the numpy fallback without a compiler.
 
 The library is compiled on first use into a per-user cache, under a name keyed by
 the sha256 of the sources and the compile command, through an atomic rename;

@@ -1,4 +1,4 @@
-"""The kernels at xi = 0 against the paper's closed forms (issue 4).
+"""The kernels at xi = 0 against the paper's closed forms.
 
 PI3: eqs. (22)-(23); the trapezoidal rule and the Newmark family: eqs. (12)-(13)
 (``postint.reference.paper``, as printed) with A[1,1] as corrected by erratum eq12-A22;

@@ -1,4 +1,4 @@
-"""Property-based tests (hypothesis) of the kernels' invariants (issue 7).
+"""Property-based tests (hypothesis) of the kernels' invariants.
 
 - det A = 1 to a few ulp for the members with gamma = 1/2, undamped (pi3,
   trapezoidal, linear acceleration, Newmark with gamma = 1/2): the determinant

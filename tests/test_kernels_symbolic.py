@@ -1,4 +1,4 @@
-"""The kernels against ``lambdify`` of the same SymPy expressions (issue 4), and the
+"""The kernels against ``lambdify`` of the same SymPy expressions, and the
 C accelerator against the numpy fallback, bit for bit.
 
 ``lambdify`` evaluates the record's expressions (``generated/derived``) naively
@@ -19,12 +19,13 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from derivations.registry import METHODS as REGISTRY
 from postint.symbolic import symbols as S
 
 kernels = pytest.importorskip("postint_kernels")
 
 ROOT = Path(__file__).resolve().parent.parent
-METHODS = ("linear_acceleration", "newmark", "pi3", "trapezoidal")
+METHODS = tuple(sorted(REGISTRY))
 N = 400
 #: lambdify evaluates the record's expanded forms naively: products such as 4*Omega**3*beta*xi
 #: and 2*Omega**3*gamma*xi cancel for Newmark's random (beta, gamma), losing up to ~2 digits
@@ -33,10 +34,31 @@ TOL = 1e-13
 
 
 @lru_cache(maxsize=None)
+def record(name):
+    return json.loads((ROOT / "generated" / "derived" / f"{name}.json").read_text())
+
+
+@lru_cache(maxsize=None)
 def naive(name, which):
-    rec = json.loads((ROOT / "generated" / "derived" / f"{name}.json").read_text())
+    rec = record(name)
     M = sp.Matrix([[S.parse(e) for e in row] for row in rec[which]])
-    return sp.lambdify((S.Omega, S.dt, S.xi, S.beta, S.gamma), M, modules="numpy")
+    return sp.lambdify((S.Omega, S.dt, S.xi, *(S.parse(p) for p in rec["params"])), M, modules="numpy")
+
+
+def random_params(name, rng, n):
+    """Each parameter uniform over its bounded range (Newmark's gamma from 1/2, where the
+    family is of practical use), else at its default."""
+    out = {}
+    for p in record(name)["parameters"]:
+        lo, hi = p["low"], p["high"]
+        if lo is not None and hi is not None:
+            lo, hi = float(S.parse(lo)), float(S.parse(hi))
+            if name == "newmark" and p["name"] == "gamma":
+                lo = 0.5
+            out[p["name"]] = rng.uniform(lo, hi, n)
+        else:
+            out[p["name"]] = np.full(n, float(S.parse(p["default"])))
+    return out
 
 
 def random_inputs(name, seed):
@@ -44,20 +66,19 @@ def random_inputs(name, seed):
     Om = 10.0 ** rng.uniform(-3, 3, N)
     dt = 10.0 ** rng.uniform(-3, 1, N)
     xi = np.where(rng.random(N) < 0.25, 0.0, rng.uniform(0, 2, N))
-    params = {}
-    if name == "newmark":
-        params = {"beta": rng.uniform(0.0, 0.5, N), "gamma": rng.uniform(0.5, 1.0, N)}
-    return Om, dt, xi, params
+    return Om, dt, xi, random_params(name, rng, N)
 
 
 def dimensionless(M, dt, which):
+    """D A D^-1 or D B / dt**2, D = diag(1, dt, dt**2, ...)."""
     M = M.copy()
-    if which == "A":
-        M[:, 0, 1] /= dt
-        M[:, 1, 0] *= dt
-    else:
-        M[:, 0, :] /= dt[:, None] ** 2
-        M[:, 1, :] /= dt[:, None]
+    n = M.shape[1]
+    for i in range(n):
+        if which == "A":
+            for j in range(M.shape[2]):
+                M[:, i, j] *= dt ** (i - j)
+        else:
+            M[:, i, :] *= (dt ** (i - 2.0))[:, None]
     return M
 
 
@@ -68,8 +89,8 @@ def test_kernels_match_lambdify(name, which):
     Om, dt, xi, params = random_inputs(name, 7 + METHODS.index(name))
     got = (kern.amplification if which == "A" else kern.load_matrix)(Om, dt, xi=xi, **params)
     f = naive(name, which)
-    beta, gamma = params.get("beta", 0.25), params.get("gamma", 0.5)
-    want = np.moveaxis(np.array(f(Om, dt, xi, beta, gamma), dtype=float), -1, 0)
+    args = [np.broadcast_to(x, Om.shape) for x in (Om, dt, xi, *params.values())]
+    want = np.moveaxis(np.array(f(*args), dtype=float), -1, 0)
     want = np.broadcast_to(want, got.shape) if want.shape != got.shape else want
     g, w = dimensionless(got, dt, which), dimensionless(want, dt, which)
     scale = np.abs(w).reshape(N, -1).max(axis=1)
@@ -81,15 +102,16 @@ def test_kernels_match_lambdify(name, which):
 def test_shapes_and_broadcasting(name):
     kern = getattr(kernels, name)
     S_ = len(kern.SAMPLES)
-    assert kern.amplification(0.3, 0.1).shape == (2, 2)
-    assert kern.load_matrix(0.3, 0.1).shape == (2, S_)
+    n = len(kern.STATES)
+    assert kern.amplification(0.3, 0.1).shape == (n, n)
+    assert kern.load_matrix(0.3, 0.1).shape == (n, S_)
     Om = np.linspace(0.0, 3.0, 12).reshape(3, 4)
-    assert kern.amplification(Om, 0.1).shape == (3, 4, 2, 2)
-    assert kern.load_matrix(Om, 0.1, xi=np.array([0.0, 0.1, 0.2, 0.3])).shape == (3, 4, 2, S_)
+    assert kern.amplification(Om, 0.1).shape == (3, 4, n, n)
+    assert kern.load_matrix(Om, 0.1, xi=np.array([0.0, 0.1, 0.2, 0.3])).shape == (3, 4, n, S_)
     # element k of a batch is the scalar call at element k
     A = kern.amplification(Om, 0.1, xi=0.2)
     assert np.array_equal(A[1, 2], kern.amplification(Om[1, 2], 0.1, xi=0.2))
-    assert kern.amplification(np.zeros((0,)), 0.1).shape == (0, 2, 2)
+    assert kern.amplification(np.zeros((0,)), 0.1).shape == (0, n, n)
 
 
 def test_samples():
@@ -121,7 +143,7 @@ def test_c_and_numpy_fallback_agree_bitwise(name, monkeypatch):
     Om = np.concatenate([Om, [0.0, 1.0, np.nextafter(1.0, 2.0), 1e-100, 1e100, 1e-300]])
     dt = np.concatenate([dt, [1e-6, 1.0, 1.0, 1e3, 1e-6, 1.0]])
     xi = np.concatenate([xi, [0.0, 0.05, 1.0, 5.0, 0.0, 0.0]])
-    params = {k: np.concatenate([v, np.full(6, 0.3)]) for k, v in params.items()}
+    params = {k: np.concatenate([v, np.full(6, kern.PARAMS[k])]) for k, v in params.items()}
     c = [kern.amplification(Om, dt, xi=xi, **params), kern.load_matrix(Om, dt, xi=xi, **params)]
     monkeypatch.setenv("POSTINT_KERNELS_BACKEND", "numpy")
     assert _native.library(name) is None

@@ -117,6 +117,23 @@ def _closed_form_eps(spec, flat, names):
     return np.arctan2(b, a) / flat[0]
 
 
+def _balanced(A, Om):
+    """``D A D^-1`` with ``D = diag(1, 1/Omega, 1/Omega**2, ...)`` (dt = 1): the state
+    ``[u, v/omega, a/omega**2]`` in which A tends to a rotation as Omega -> 0, instead of a
+    Jordan block whose eigenvalues move by the square root of a rounding error. Entry
+    ``(k, c)`` is multiplied ``c - k`` times by Omega (divided for ``c < k``), one factor at a
+    time; where that is not finite the unscaled entries are kept."""
+    out = A.copy()
+    N = A.shape[1]
+    for k in range(N):
+        for c in range(N):
+            for _ in range(abs(c - k)):
+                out[:, k, c] = out[:, k, c] * Om if c > k else out[:, k, c] / Om
+    bad = ~np.isfinite(out).all(axis=(1, 2))
+    out[bad] = A[bad]
+    return out
+
+
 def principal_eps(spec, Om, pars, names):
     """eps from the principal root of A (undamped, dt = 1): ``arg(x) / Omega``.
 
@@ -124,12 +141,14 @@ def principal_eps(spec, Om, pars, names):
     to ``exp(i Omega)`` as ``Omega -> 0`` (of several such, the nearest to it); its
     argument is in (0, pi), so eps in (0, pi/Omega), whereas a closed form
     ``atan2(b, a)`` follows the root's analytic branch and may turn negative. The
-    eigenvalues come from ``numpy.linalg.eigvals`` of the rounded A: about
-    ``1e-16 / Omega`` absolute in eps. ValueError where every eigenvalue is real.
+    eigenvalues come from ``numpy.linalg.eigvals`` of the rounded A in the state
+    ``[u, v/omega, a/omega**2]`` (:func:`_balanced`): about ``1e-16 / Omega`` absolute
+    in eps. ValueError where every eigenvalue is real.
     """
     (A,) = _matrices(spec, Om, pars, ("A",))
     N = spec.n
-    lam = np.linalg.eigvals(A.reshape(-1, N, N)) if Om.size else np.zeros((0, N), dtype=complex)
+    A = _balanced(A.reshape(-1, N, N), Om)
+    lam = np.linalg.eigvals(A) if Om.size else np.zeros((0, N), dtype=complex)
     lam = np.asarray(lam, dtype=complex)
     upper = lam.imag > 0
     none = ~upper.any(axis=1)
