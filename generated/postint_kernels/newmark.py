@@ -223,7 +223,10 @@ _SPEC = _step.Spec(
     SAMPLES,
     ((0.0, 1.0),),
     (0, 1),
-    (_checks.Param("beta", 0.25, 0.0, False, 0.5, False, "[0, 1/2]"), _checks.Param("gamma", 0.5, 0.0, False, 1.0, False, "[0, 1]")),
+    (
+        _checks.Param("beta", 0.25, 0.0, False, 0.5, False, "[0, 1/2]"),
+        _checks.Param("gamma", 0.5, 0.0, False, 1.0, False, "[0, 1]"),
+    ),
     _A,
     _B,
     _resonance,

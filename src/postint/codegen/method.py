@@ -207,9 +207,9 @@ def _resonance_args(d):
     try:
         args = frequency.resonance_eps_args(d)
     except (NotImplementedError, ValueError) as exc:
-        return None, f"the analysis gives no closed form ({exc})"
+        return None, f"no closed form from the analysis: {exc}"
     if args is None:
-        return None, "the analysis gives no closed form"
+        return None, "no closed form from the analysis"
     b, a = (sp.sympify(x) for x in args)
     _check_resonance_args(d, b, a)
     return (b, a), ""

@@ -26,6 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 
+import mpmath
 import sympy as sp
 
 from postint.codegen.forms import CodegenError, Form, is_zero
@@ -64,12 +65,17 @@ def correctly_rounded(c) -> float:
     other number is evaluated at each of :data:`_DIGITS` digits and must round to
     the same double at all of them (an evaluation too close to a rounding
     boundary to decide raises :class:`CodegenError`)."""
-    c = sp.nsimplify(c) if isinstance(c, float) else sp.sympify(c)
+    c = sp.sympify(c)
+    if c.has(sp.Float):
+        raise CodegenError(f"constant {c} holds a float: the derivation must be exact")
     if c.is_Rational:
         return float(Fraction(int(c.p), int(c.q)))
     if not (c.is_number and c.is_real):
         raise CodegenError(f"constant {c} is not a real number")
-    vals = {float(sp.N(c, n)) for n in _DIGITS}
+    vals = set()
+    for n in _DIGITS:
+        with mpmath.workdps(n + 10):
+            vals.add(float(mpmath.mpf(sp.N(c, n))))  # mpf -> float rounds to nearest
     if len(vals) != 1:
         raise CodegenError(f"constant {c}: {_DIGITS} digits round to different doubles {sorted(vals)}")
     return vals.pop()
@@ -236,7 +242,6 @@ class _Constants:
         self.nodes: dict[str, Node] = {}
 
     def symbol(self, c: sp.Expr) -> sp.Symbol:
-        c = sp.nsimplify(c) if c.is_Float else c
         for known, sym in self.names.items():
             if is_zero(known - c):
                 return sym

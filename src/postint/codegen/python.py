@@ -80,7 +80,7 @@ _AMPLIFICATION = '''def amplification(Omega, dt, *, xi=0.0{kw}, **unknown):
     Returns
     -------
     ndarray, shape ``broadcast(Omega, dt, xi{pshape}) + ({n}, {n})``
-        {arows} acting on ``{yunits}``.
+        {arows}{acting} ``{yunits}``.
 
     Raises
     ------
@@ -219,7 +219,7 @@ _RESONANCE = '''def resonance_eps(Omega{kw_pos}, **unknown):
 
 _EPS_CLOSED = ("``atan2(b, a) / Omega``, principal value", "(``-pi < atan2 <= pi``, as in the paper)")
 _EPS_NUMERIC = (
-    "``arg(x) / Omega``, ``x`` the principal root\n    of A (undamped), computed numerically",
+    "``arg(x) / Omega``, x the principal root of A",
     "(``x`` is the eigenvalue of A at ``xi = 0`` with positive imaginary part, the\n"
     "        one that tends to ``exp(i Omega)`` as ``Omega -> 0``, from ``numpy.linalg.eigvals``:\n"
     "        ``0 < arg(x) < pi``, absolute accuracy about ``1e-16 / Omega``; {why})",
@@ -237,7 +237,7 @@ def _rows_text(k: Kernels) -> tuple:
     if k.n == 2:
         arows = "``[[A_uu, A_uv], [A_vu, A_vv]]``"
     else:
-        arows = "``A[i, j]`` (row i: the new state i) over the states"
+        arows = "``A[i, j]``, the new state i per unit of state j, over the states"
     units = {"u": "s**2", "v": "s", "a": "dimensionless"}
     what = {"u": "displacement", "v": "velocity", "a": "acceleration"}
     parts = [f"row {i} ({what[s]}) in {units[s]}" if units[s] != "dimensionless" else f"row {i} ({what[s]}) dimensionless"
@@ -285,6 +285,7 @@ def module(k: Kernels, origin: str) -> str:
         kw=kw, kw_pos=kw_pos, pcall=pcall, pshape=pshape, pnames=pnames, pnames_quoted=pnames_quoted,
         pdoc=pdoc_of("array_like"), pdoc_int=pdoc_of("float"), nS=nS, n=k.n, eqA=eqs["A"], eqB=eqs["B"],
         eqS=eqs["samples"], eqE=eqs["eps"], arows=arows, brows=brows, yunits=yunits, y0=y0, y0doc=y0doc,
+        acting=" acting on" if k.n == 2 else "",
         eps_how=eps_how, eps_range=eps_range,
     )
     out = [banner(origin)]
@@ -346,7 +347,7 @@ def _spec(k: Kernels) -> str:
         "    SAMPLES,",
         f"    {_tuple(_tuple(t) for t in k.times)},",
         f"    {_tuple(str(o) for o in k.offsets)},",
-        f"    {_tuple(params)},",
+        *(["    ("] + [f"        {x}," for x in params] + ["    ),"] if params else ["    (),"]),
         "    _A,",
         "    _B,",
         f"    {'_resonance' if k.resonance is not None else 'None'},",

@@ -20,6 +20,8 @@ import numpy as np
 from . import _checks as C
 from . import _native
 
+_as_float = C.as_float  # on every call's fast path: a global, not a module attribute
+
 _MAX_SAMPLES = 8  # the C loop keeps B and the sample offsets of a step in registers
 _MAX_STATES = 3
 _INF = float("inf")
@@ -114,7 +116,7 @@ def matrix(spec: Spec, which: str, Omega, dt, xi, params) -> np.ndarray:
     """A (eq. 10) or B (eq. 11), shape ``broadcast(Omega, dt, xi, params) + (n, n or S)``."""
     fns = c_functions(spec)
     if fns is not None:  # scalar inputs: one call with the values, no arrays to check or pass
-        x = [C.as_float(Omega), C.as_float(dt), C.as_float(xi), *(C.as_float(p) for p in params)]
+        x = [_as_float(Omega), _as_float(dt), _as_float(xi), *(_as_float(p) for p in params)]
         if (
             x[0] is not None and 0.0 <= x[0] < _INF
             and x[1] is not None and 0.0 < x[1] < _INF
@@ -347,9 +349,9 @@ def integrate(spec: Spec, omega, dt, n_steps, force, u0, v0, xi, params, out=Non
     that call reports a non-finite value the error is rebuilt with the general
     code, so that the messages are those of the numpy fallback.
     """
-    d = C.as_float(dt)
+    d = _as_float(dt)
     dt = d if (d is not None and 0.0 < d < _INF) else C.scalar(C.positive(dt, "dt"), "dt")
-    w = C.as_float(omega)
+    w = _as_float(omega)
     if w is not None and 0.0 <= w < _INF:
         om, n_modes = w, None
     else:
