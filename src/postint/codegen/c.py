@@ -111,7 +111,7 @@ def _integrate(k: Kernels) -> str:
     y0_decl = ", double a0" if N > 2 else ""
     y0_vals = "u0, v0, a0" if N > 2 else "u0, v0"
     lines = [
-        f"/* integrate (eq. 10) in one call, see _runtime.c. A step's block of distinct sample",
+        "/* integrate (eq. 10) in one call, see _runtime.c. A step's block of distinct sample",
         f" * times (a callable force) has {K} position(s): t_n + (num dt) / den, t_n + num dt for",
         f" * den = 0; sample j of a step is number {name}_grid[j] of its block ({K}: the next block's first). */",
         f"static const double {name}_tnum[{K}] = {{{', '.join(t[0] for t in k.times)}}};",
@@ -138,7 +138,7 @@ def _integrate(k: Kernels) -> str:
         "}",
         "",
         f"int postint_{name}_integrate_modes(long n, long M, const double *omega, double dt, const double *xi{pdecl},",
-        f"        const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V"
+        "        const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V"
         + (", double *a0)" if N > 2 else ")"),
         "{",
         f"    double x[{nx}] = {{{xm}}};",
