@@ -136,7 +136,7 @@ SCENES = [
         methods=("linear_acceleration", "newmark", "pi3", "trapezoidal"),
         params={
             "Omega_range": [1e-6, 1e6], "n": 1201, "round_off": 1e-12, "plot_range": [1e-2, 1e3],
-            "newmark_inside": [[0.25, 0.5], [0.3025, 0.6], [0.5, 0.5], [1.0, 0.9]],
+            "newmark_inside": [[0.25, 0.5], [0.3025, 0.6], [0.5, 0.5], [0.5, 0.9]],
             "newmark_outside": [[0.25, 0.45], [0.2, 0.5], [1 / 6, 0.5]],
             "newmark_order": [[0.25, 0.5], [0.3, 0.5], [0.3025, 0.6]],
             "order_steps": [200, 400, 800],
