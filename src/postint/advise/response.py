@@ -159,13 +159,16 @@ def drift_samples(f, c: np.ndarray, n_steps: float):
 
 
 def _sampled_max(vals, pts):
-    """Largest of ``vals`` along the last axis: (value, point, bracket low, bracket high)."""
+    """Largest of ``vals`` along the last axis: (value, point, bracket low, bracket high).
+
+    The bracket is the nearest distinct points on either side (points may repeat)."""
     i = np.argmax(vals, axis=-1)[..., None]
-    last = vals.shape[-1] - 1
     best = np.take_along_axis(vals, i, -1)[..., 0]
     at = np.take_along_axis(pts, i, -1)[..., 0]
-    lo = np.take_along_axis(pts, np.maximum(i - 1, 0), -1)[..., 0]
-    hi = np.take_along_axis(pts, np.minimum(i + 1, last), -1)[..., 0]
+    below = np.where(pts < at[..., None], pts, -np.inf).max(axis=-1)
+    above = np.where(pts > at[..., None], pts, np.inf).min(axis=-1)
+    lo = np.where(np.isfinite(below), below, at)
+    hi = np.where(np.isfinite(above), above, at)
     return best, at, lo, hi
 
 
