@@ -531,3 +531,14 @@ def test_run_side_needs_no_sympy():
             "print('sympy' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_structure_rigid_body_modes_are_left_out():
+    """A free-free chain: its rigid-body mode (omega = 0) is not a mode to resolve; a cut-off below every
+    elastic mode is an error naming it."""
+    K = np.array([[1.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 1.0]])
+    r = advise(modes=(np.eye(3), K, np.inf), load=(0.1, 0.2), xi=0.02, duration=10.0, tol=1e-3,
+               methods=["pi3"], timing=False)
+    assert r["inputs"]["modes"]["omega"] == pytest.approx([1.0, math.sqrt(3.0)])
+    with pytest.raises(ValueError, match="modes: no elastic mode of .* cutoff = 0.5"):
+        advise(modes=(np.eye(3), K, 0.5), load=(0.1, 0.2), xi=0.02, duration=10.0, tol=1e-3, methods=["pi3"])

@@ -57,12 +57,23 @@ of A, i.e. at ``nu = (arg(lambda) + 2 pi k)/dt``: the resonance condition solved
 for every root (principal and spurious, so any number of states). Each mode's
 load frequencies are a grid over the band plus these points and points at
 fixed multiples of the peak's half-width ``-log|lambda|/dt`` around them; the
-largest is refined by golden sections. A band of modes is a geometric grid
+largest is refined between its neighbours. A band of modes is a geometric grid
 (8 per octave) plus, at each step, the modes where the bound peaks: the load
 band's edges, the modes whose numerical resonance sits on an edge (solved by
-fixed-point iteration) and the first modes outside the resonant zone. No
-narrow peak can slip between grid points, since the points are where the
-peaks are.
+fixed-point iteration) and the first modes outside the resonant zone; at the
+advised step the worst mode is refined between its neighbours too. No narrow
+peak can slip between grid points, since the points are where the peaks are.
+
+How tight the bound is
+----------------------
+Each part is reached on its own: where the steady state binds, the simulated
+response at the worst mode and load is the bound; where the transient binds,
+the worst mode's simulated free vibration is. Their sum is a bound, not an
+estimate, for a response from rest: the two parts peak at different times, and
+for a mode well above the load the switch-on transient and the steady state
+are of equal size, so the transient's drift is half the response's peak error.
+The simulated response error is then about half the tolerance at the advised
+step, and a second-order method reaches it only at about 1.4 times the step.
 """
 
 from postint.advise.advice import NoStepError, advise

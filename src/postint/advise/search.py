@@ -26,6 +26,8 @@ PRECISION = 1e-5
 OMEGA_FLOOR = 1e-6
 #: steps below the advice checked once more (fractions of it)
 CHECKS = (0.85, 0.6, 0.35, 0.15)
+#: refinement of a band's worst mode at the advised step: rounds of modes between its neighbours
+REFINE_ROUNDS, REFINE_POINTS = 2, 9
 #: fixed-point iterations for a mode whose numerical resonance sits on a band edge
 _EDGE_ITERATIONS = 3
 
@@ -50,12 +52,29 @@ class Evaluator:
         self.method = method
         self.problem = problem
         self.calls = 0
+        self.extra = np.empty(0)  # modes added by refine_band
 
     def modes(self, dt: float) -> np.ndarray:
         p = self.problem
         if p.band is None:
             return p.omega
-        return np.unique(np.concatenate([p.omega, self.special_modes(dt)]))
+        return np.unique(np.concatenate([p.omega, self.extra, self.special_modes(dt)]))
+
+    def refine_band(self, at: StepErrors) -> bool:
+        """Add modes around the worst one of ``at`` (a band's grid: between its neighbours), as
+        :data:`REFINE_ROUNDS` rounds of :data:`REFINE_POINTS`; True if the worst bound grew."""
+        if self.problem.band is None:
+            return False
+        before = at.error
+        for _ in range(REFINE_ROUNDS):
+            om = at.omega
+            w = at.worst
+            lo, hi = om[max(w - 1, 0)], om[min(w + 1, om.size - 1)]
+            if hi <= lo:
+                break
+            self.extra = np.unique(np.concatenate([self.extra, np.geomspace(lo, hi, REFINE_POINTS)]))
+            at = self(at.dt)
+        return at.error > before
 
     def special_modes(self, dt: float) -> np.ndarray:
         """Modes of the band where the bound peaks at step ``dt`` (see the module doc)."""
@@ -174,8 +193,15 @@ def largest_step(method, problem) -> Search:
     if hi is None:  # the whole duration in one step meets the tolerance
         return Search(dt=lo, binding=binding_of(seen[lo], seen[lo]), at=seen[lo], beyond=seen[lo],
                       closest=None, evaluations=ev.calls, capped=True)
-    for _ in range(len(CHECKS) + 1):
+    for _ in range(len(CHECKS) + 2):
         lo, hi = _close_in(E, lo, hi, tol)
+        if ev.refine_band(seen[lo]):  # a band: the worst mode between grid modes may be worse still
+            seen.clear()
+            if E(lo) > tol:
+                hi, lo = lo, _below(E, lo, tol, dt_min)
+                if lo is None:
+                    return _no_step(ev, seen, dt_min, dt_max)
+                continue
         bad = [lo * f for f in CHECKS if E(lo * f) > tol]
         if not bad:
             break
@@ -185,6 +211,16 @@ def largest_step(method, problem) -> Search:
         lo, hi = max(below), min(bad)
     return Search(dt=lo, binding=binding_of(seen[hi], seen[lo]), at=seen[lo], beyond=seen[hi],
                   closest=None, evaluations=ev.calls)
+
+
+def _below(E, dt, tol, dt_min):
+    """A step below ``dt`` that meets ``tol`` (shrinking by 1 %, then faster), or None."""
+    f = 0.99
+    while dt * f > dt_min:
+        if E(dt * f) <= tol:
+            return dt * f
+        f *= f
+    return None
 
 
 def _close_in(E, lo, hi, tol):
