@@ -15,9 +15,7 @@ import pytest
 
 from postint.numeric import exact
 
-from postint.numeric import mdof
-
-from postint.numeric import robustness
+from postint.numeric import mdof, models, robustness
 
 pytest.importorskip("postint_kernels")
 
@@ -55,11 +53,10 @@ def test_small_model_against_solve_ivp():
     m = small()
     C = m["rayleigh"][0] * m["M"] + m["rayleigh"][1] * m["K"]
     n = 3
-    Mi = np.linalg.inv(m["M"])
-    J = np.block([[np.zeros((n, n)), np.eye(n)], [-Mi @ m["K"], -Mi @ C]])
+    J, g = models.first_order(m["M"], m["K"], C, m["F"])
 
     def rhs(t, y):
-        return J @ y + np.concatenate([np.zeros(n), Mi @ m["F"] * math.sin(m["nu"] * t)])
+        return J @ y + g * math.sin(m["nu"] * t)
 
     dt, N = 0.005, 400
     t_eval = np.arange(N + 1) * dt
@@ -72,6 +69,23 @@ def test_small_model_against_solve_ivp():
     # Omega = 0.17 above); the ODE solve at rtol 1e-12 is far tighter
     assert np.max(np.abs(u - ur)) / np.max(np.abs(ur)) < 1e-7
     assert t.shape == (N + 1,) and u.shape == (N + 1, n) and v.shape == (N + 1, n)
+
+
+def test_first_order_form_in_floats_and_in_mpmath():
+    """One builder of y' = J y + g s(t): the float and the 40-digit forms agree, and J y is M^-1 applied to the
+    equation of motion."""
+    import mpmath as mp
+
+    m = small()
+    C = m["rayleigh"][0] * m["M"] + m["rayleigh"][1] * m["K"]
+    J, g = models.first_order(m["M"], m["K"], C, m["F"])
+    Jm, gm = models.first_order(m["M"], m["K"], C, m["F"], dps=40)
+    assert isinstance(Jm, mp.matrix) and (Jm.rows, Jm.cols, gm.rows) == (6, 6, 6)
+    np.testing.assert_allclose(np.array(Jm.tolist(), dtype=float), J, rtol=4 * EPS, atol=0)  # M^-1 rounded once
+    np.testing.assert_allclose(np.array(gm.tolist(), dtype=float).ravel(), g, rtol=4 * EPS, atol=0)
+    u, v = np.array([0.3, -0.1, 0.2]), np.array([1.0, 0.5, -2.0])
+    a = np.linalg.solve(m["M"], m["F"] - C @ v - m["K"] @ u)
+    np.testing.assert_allclose(J @ np.concatenate([u, v]) + g, np.concatenate([v, a]), rtol=1e-14)
 
 
 def test_one_dof_is_the_kernel_on_the_scaled_mode():
@@ -92,7 +106,7 @@ def test_rigid_body_motion_under_constant_force():
 
     Every registered method integrates the rigid mode (q'' = const) exactly (the free-fall
     check of the derivation), and every elastic mode's static part is a fixed point."""
-    M, K = robustness.chain([0.0, 50.0, 80.0], [1.0, 2.0, 3.0])
+    M, K = models.chain([0.0, 50.0, 80.0], [1.0, 2.0, 3.0])
     F = np.array([0.0, 6.0, 0.0])
     dt, N = 0.01, 300
     for method in registry_cases.names():
@@ -227,7 +241,7 @@ def test_bad_input_names_the_parameter(over, exc, word):
 
 
 def test_damped_rigid_mode_is_refused():
-    M, K = robustness.chain([0.0, 10.0], [1.0, 1.0])
+    M, K = models.chain([0.0, 10.0], [1.0, 1.0])
     with pytest.raises(ValueError, match="rigid-body mode"):
         mdof.modal_decomposition(M, K, rayleigh=(0.1, 0.0))
     with pytest.raises(ValueError, match="rigid-body mode"):

@@ -12,13 +12,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..claims import claim
-from ..scene import Result, Scene
+from postint.numeric.amplification import jury_stable
+from postint.numeric.amplification import spectral_radius as rho
+from postint.numeric.convergence import local_orders
+from postint.reference import paper
+from postint.report.claims import claim
+from postint.report.scene import Result, Scene
 
-
-def rho(A) -> np.ndarray:
-    """Spectral radius of a stack of 2x2 matrices, shape (..., 2, 2) -> (...)."""
-    return np.max(np.abs(np.linalg.eigvals(np.asarray(A))), axis=-1)
 
 
 def stability_limit(record: dict, params: dict | None = None) -> tuple[str, float | None]:
@@ -47,17 +47,6 @@ def stability_limit(record: dict, params: dict | None = None) -> tuple[str, floa
     return str(text), float("inf") if value == sp.oo else float(value)
 
 
-def jury_stable(A, tol: float = 8 * np.finfo(float).eps) -> np.ndarray:
-    """Whether ``y -> A y`` is stable, per 2x2 matrix of a stack ``(..., 2, 2)``: the Jury
-    conditions ``|det A| <= 1`` and ``|tr A| <= 1 + det A`` (``tol``: a few ulp of the
-    entries). Unlike the eigenvalues, they are well conditioned where the two eigenvalues
-    meet, which is where a stability limit lies."""
-    A = np.asarray(A, dtype=float)
-    tr = A[..., 0, 0] + A[..., 1, 1]
-    det = A[..., 0, 0] * A[..., 1, 1] - A[..., 0, 1] * A[..., 1, 0]
-    return (np.abs(det) <= 1 + tol) & (np.abs(tr) <= 1 + det + tol)
-
-
 def kernel_agrees(kernel, limit: float, rel: float = 1e-6, **kw) -> bool:
     """The kernel's A is stable at ``limit * (1 - rel)`` and unstable at ``limit * (1 + rel)``
     (``kw``: ``xi`` and the method's parameters)."""
@@ -67,14 +56,8 @@ def kernel_agrees(kernel, limit: float, rel: float = 1e-6, **kw) -> bool:
 
 
 def eq12_printed(Omega, beta, gamma, dt=1.0):
-    """Eq. (12) as printed (with its A[2,2] sign erratum), d = 1 + beta Omega**2."""
-    d = 1 + beta * Omega**2
-    A = np.empty(np.shape(Omega) + (2, 2))
-    A[..., 0, 0] = 0.5 * (2 - Omega**2 + 2 * Omega**2 * beta) / d
-    A[..., 0, 1] = dt / d
-    A[..., 1, 0] = -(Omega**2) * (-gamma * Omega**2 + 2 + 2 * beta * Omega**2) / (2 * dt) / d
-    A[..., 1, 1] = (gamma * Omega**2 + 1 + Omega**2 * beta) / d
-    return A
+    """Eq. (12) as printed (with its A[2,2] sign erratum), shape ``Omega.shape + (2, 2)``."""
+    return paper.matrix(paper.eq12_A(np.asarray(Omega, dtype=float), dt, beta, gamma))
 
 
 def run_stability(ctx):
@@ -133,7 +116,7 @@ def run_stability(ctx):
             dt = 10.0 / n
             t, u, v = nm.integrate(1.0, dt, n, np.zeros((n, 2)), u0=1.0, beta=beta, gamma=gamma)
             errs.append(float(np.max(np.abs(np.asarray(u) - np.cos(np.asarray(t))))))
-        orders[f"beta={beta},gamma={gamma}"] = float(np.log2(errs[-2] / errs[-1]))
+        orders[f"beta={beta},gamma={gamma}"] = float(local_orders(10.0 / np.asarray(p["order_steps"]), errs)[-1])
     want = {f"beta={b},gamma={g}": (2 if g == 0.5 else 1) for b, g in p["newmark_order"]}
     oko = all(abs(orders[k] - want[k]) < 0.1 for k in orders)
     claims.append(claim(
@@ -216,6 +199,7 @@ SCENES = [
         outputs=("max_abs_rho_minus_1", "printed_eq12_rho_at_1", "linear_acceleration_critical_Omega"),
         run=run_stability,
         order=80,
+        sources=("postint.numeric.amplification", "postint.numeric.convergence", "postint.reference.paper"),
         needs_sympy=True,  # the stability limit of the derived record
     ),
 ]
