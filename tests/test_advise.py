@@ -197,6 +197,17 @@ def test_which_source_binds():
         assert advice(name, STEADY_BOUND)["binding"] == "steady"
 
 
+@pytest.mark.parametrize("name", METHODS)
+def test_search_uses_the_order_of_the_record(name):
+    """The bound falls as dt**k at small steps, k the record's order at the method's parameters."""
+    m = method(name)
+    ev = Evaluator(m, inputs.problem(**EXAMPLE))
+    dt = advice(name, EXAMPLE)["dt"]
+    slope = math.log(ev(dt / 4).error / ev(dt / 8).error) / math.log(2)
+    # the drift term dominates: its leading power is the order; the next term is O(dt) smaller
+    assert slope == pytest.approx(m.order, abs=0.05)
+
+
 def _shear_building(n=20, k=400.0):
     K = np.zeros((n, n))
     for i in range(n):
@@ -274,24 +285,13 @@ def test_spurious_resonance_entering_the_band_is_refused():
 # ----------------------------------------------------------------- stability
 
 
-def _record_limit(name):
-    rec = json.loads((ROOT / "generated" / "derived" / f"{name}.json").read_text())
-    text = rec.get("stability_limit")
-    if text is None:
-        return None
-    import sympy
-
-    v = sympy.sympify(text)
-    return math.inf if v == sympy.oo else float(v)
-
-
 @pytest.mark.parametrize("name", METHODS)
 def test_stability_check_agrees_with_the_record(name):
-    """The spectral radius test (what the search uses) flips at the record's exact stability_limit."""
-    limit = _record_limit(name)
-    if limit is None:
-        pytest.skip(f"{name}: the record's limit depends on the parameters")
+    """The spectral radius test (what the search uses) flips at the record's stability limit (read by
+    postint.numeric.method_facts at the method's parameters)."""
     m = method(name)
+    limit = m.stability_limit
+    assert limit is not None, f"{name}: the record gives no stability limit at its defaults"
     dt = 0.01
     if math.isinf(limit):
         for xi in (0.0, 0.05):
@@ -301,6 +301,18 @@ def test_stability_check_agrees_with_the_record(name):
     below = response.step_errors(m, np.array([limit * (1 - 1e-6) / dt]), np.zeros(1), dt, (0.0, 1.0), 1.0)
     above = response.step_errors(m, np.array([limit * (1 + 1e-6) / dt]), np.zeros(1), dt, (0.0, 1.0), 1.0)
     assert below.stable and not above.stable
+
+
+def test_stability_check_where_the_record_is_silent():
+    """newmark at beta = 1/6, gamma = 1/2: its record has no number for the limit (the family's limit depends
+    on the parameters), yet the spectral radius flips at the limit of linear_acceleration, the same method."""
+    m = inputs.methods_from([("newmark", {"beta": 1 / 6, "gamma": 0.5})])[0]
+    assert m.stability_limit is None
+    limit = method("linear_acceleration").stability_limit
+    assert 3 < limit < 4  # 2 sqrt(3), read from that record
+    dt = 0.01
+    assert response.step_errors(m, np.array([limit * (1 - 1e-6) / dt]), np.zeros(1), dt, (0.0, 1.0), 1.0).stable
+    assert not response.step_errors(m, np.array([limit * (1 + 1e-6) / dt]), np.zeros(1), dt, (0.0, 1.0), 1.0).stable
 
 
 def _wrapped(name, base, amplification=None, integrate=None):

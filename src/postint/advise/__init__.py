@@ -33,9 +33,12 @@ it: ``"steady"``, ``"transient"``, or one of the two hard limits below.
 Stability and the spurious resonance
 ------------------------------------
 - Stability: every mode's spectral radius of A at its own Omega and damping
-  must be <= 1 (numerically, from ``amplification``; this is more robust than
-  parsing the records' ``stability_limit``, which is undamped, and ``null`` for a
-  family whose limit depends on its parameters, such as ``newmark``).
+  must be <= 1 (numerically, from ``amplification``). This is more robust than
+  the records' ``stability_limit``: that is undamped (damping can shrink an
+  explicit method's region) and ``null`` for a family whose limit depends on its
+  parameters (``newmark``); the result reports it beside the search's
+  ``Omega_max`` (read by :mod:`postint.numeric.method_facts`), and the tests
+  check that the spectral radius flips where it says.
 - Spurious resonance: the numerical natural frequency of a mode,
   ``arg(lambda)/dt`` (``= eps(Omega) omega`` of eqs. 30-31 when undamped), is where
   the numerical response peaks. A step that puts it inside the load band is

@@ -38,7 +38,8 @@ def _entry(method, search: Search, problem, timing: bool) -> dict:
         "states": len(np.asarray(method.amplification(np.array([0.1]), 1.0, np.array([0.0])))[0]),
         "order": method.order,
         "stability_limit": rec.get("stability_limit"),
-        "unconditionally_stable": rec.get("unconditionally_stable"),
+        "stability_limit_Omega": _f(method.stability_limit),  # None: unconditionally stable, or no number
+        "unconditionally_stable": method.stability_limit == math.inf if method.stability_limit is not None else None,
         "samples_per_step": len(method.samples),
         "new_samples_per_step": method.new_samples_per_step,
         "dt": _f(search.dt),

@@ -7,17 +7,14 @@ argument (``modes``, ``load``, ``tol``, ``duration``, ``xi``, ``rayleigh``, ``me
 from __future__ import annotations
 
 import importlib
-import json
 import math
 import numbers
 from dataclasses import dataclass, field
-from pathlib import Path
 from types import ModuleType
 
 import numpy as np
 
-#: where ``make derive`` writes the derived records (src/postint/advise/ -> the repository root)
-DERIVED = Path(__file__).resolve().parents[3] / "generated" / "derived"
+from postint.numeric import method_facts
 
 
 # ------------------------------------------------------------------ methods
@@ -51,10 +48,18 @@ class Method:
 
     @property
     def order(self) -> int | None:
-        """The order of accuracy from the derived record (None without a record)."""
-        if self.record is None or not isinstance(self.record.get("order"), int):
+        """The order of accuracy at these parameters, from the derived record (None without one)."""
+        if self.record is None or self.record.get("order") is None:
             return None
-        return int(self.record["order"])
+        return method_facts.order(self.record, self.params)
+
+    @property
+    def stability_limit(self) -> float | None:
+        """The record's undamped stability limit Omega* at these parameters (inf: unconditionally stable;
+        None without a record or a number). The search itself tests the spectral radius of A."""
+        if self.record is None:
+            return None
+        return method_facts.stability_limit(self.record, self.params)
 
     def amplification(self, Omega, dt, xi):
         return self.module.amplification(Omega, dt, xi=xi, **self.params)
@@ -74,10 +79,7 @@ def registered() -> tuple[str, ...]:
 
 
 def _record(name: str) -> dict | None:
-    path = DERIVED / f"{name}.json"
-    if not path.is_file():
-        return None
-    return json.loads(path.read_text())
+    return method_facts.record(name) if method_facts.known(name) else None
 
 
 def parse_method_text(text: str):

@@ -174,7 +174,8 @@ SCENES = [
         run=run_advise,
         order=200,
         sources=("postint.advise.advice", "postint.advise.cost", "postint.advise.figure", "postint.advise.inputs",
-                 "postint.advise.response", "postint.advise.search", "postint.advise.simulate"),
+                 "postint.advise.response", "postint.advise.search", "postint.advise.simulate",
+                 "postint.numeric.mdof", "postint.numeric.method_facts"),
         machine_dependent=True,
     ),
 ]
