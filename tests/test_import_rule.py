@@ -1,6 +1,6 @@
 """The run side never imports SymPy: the one-way split of the two flows, checked on the source.
 
-The run side is ``src/postint/numeric``, ``src/postint/report``, ``src/postint/bench``
+The run side is ``src/postint/numeric``, ``src/postint/report``, ``src/postint/bench``, ``src/postint/advise``
 and ``src/postint/mdof.py``. None of its modules may import ``sympy``,
 ``postint.symbolic`` or ``postint.symbols`` (the public name of
 ``postint.symbolic.symbols``), neither directly nor through another module of
@@ -18,7 +18,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 SRC = ROOT / "src"
-RUN_SIDE = ("postint.numeric", "postint.report", "postint.bench", "postint.mdof")
+RUN_SIDE = ("postint.numeric", "postint.report", "postint.bench", "postint.advise", "postint.mdof")
 SCENES = "postint.report.scenes"
 
 
