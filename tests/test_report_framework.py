@@ -31,7 +31,8 @@ def _run_ok(ctx):
         data=data,
         figures={f"{ctx.scene.name}_plot": fig},
         tables={"A table": "| a |\n|---|\n| 1 |\n"},
-        claims=[claim(f"{ctx.scene.name}_claim", True, "measured 1.0", {"x": 1.0})],
+        claims=[claim(f"{ctx.scene.name}_claim", True, "measured 1.0", {"x": 1.0}, criterion="x >= 1",
+                      control="a case with x = 0: 0 < 1.", control_fails=True)],
         files={f"{ctx.scene.name}.csv": "a,b\n1,2\n"},
     )
 
@@ -88,7 +89,9 @@ def test_outputs_are_declared_and_stored(tmp_path):
     assert st["data"] == {"value": 4.0, "series": [0.0, 1 / 49, 2 / 49]}
     assert st["figures"] == ["demo_plot"] and st["files"] == ["demo.csv"]
     claims = json.loads((tmp_path / "report" / "claims.json").read_text())
-    assert claims == [{"id": "demo_claim", "status": "reproduced", "detail": "measured 1.0", "measured": {"x": 1.0}}]
+    assert claims == [{"id": "demo_claim", "status": "reproduced", "detail": "measured 1.0", "criterion": "x >= 1",
+                       "control": "a case with x = 0: 0 < 1. The criterion fails there, as it should.",
+                       "check": "demo_claim", "measured": {"x": 1.0}}]
     md = (tmp_path / "report" / "REPORT.md").read_text()
     assert "![demo_plot](demo_plot.png)" in md and "demo_claim" in md
 

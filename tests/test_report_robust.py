@@ -35,7 +35,8 @@ def _good(ctx):
         data={"value": float(ctx.params["v"])},
         figures={f"{ctx.scene.name}_fig": fig},
         tables={"Numbers": f"| v |\n|---|\n| {ctx.params['v']} |\n"},
-        claims=[claim(f"{ctx.scene.name}_ok", True, f"measured {ctx.params['v']}")],
+        claims=[claim(f"{ctx.scene.name}_ok", True, f"measured {ctx.params['v']}", criterion="v is measured",
+                      control="none: a demonstration scene", control_fails=None)],
         files={f"{ctx.scene.name}.csv": f"v\n{ctx.params['v']}\n"},
     )
 

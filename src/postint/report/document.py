@@ -6,12 +6,13 @@ scene order; the same stored results give the same bytes.
 
 from __future__ import annotations
 
-from .claims import missing
+from .claims import checks, missing
 from .markdown import cell, inline, table
 
 TITLE = 'Reproduction of "Spurious resonances in numerical time integration methods for linear dynamics"'
 
-_BADGE = {"reproduced": "reproduced", "erratum": "ERRATUM", "not-reproduced": "NOT REPRODUCED"}
+_BADGE = {"reproduced": "reproduced", "interpreted": "interpreted", "erratum": "ERRATUM",
+          "not-reproduced": "NOT REPRODUCED"}
 
 
 def report_md(scenes: list, stored: dict, claims: list[dict], errata: list, problems: list[str]) -> str:
@@ -33,11 +34,20 @@ def report_md(scenes: list, stored: dict, claims: list[dict], errata: list, prob
         "except in the columns labelled *paper*. Machine-readable: [`claims.json`](claims.json)."
     )
     out.append("")
+    groups = checks(claims)
     out.append(
-        f"**{len(claims)} claims: {counts['reproduced']} reproduced, {counts['erratum']} errata in the "
-        f"printed paper, {counts['not-reproduced']} not reproduced.**"
+        f"**{len(claims)} claims resting on {len(groups)} distinct checks: {counts['reproduced']} reproduced, "
+        f"{counts['interpreted']} interpreted (reproduced under a stated reading of an ambiguous sentence), "
+        f"{counts['erratum']} errata in the printed paper, {counts['not-reproduced']} not reproduced.**"
     )
     out.append("")
+    shared = {k: v for k, v in groups.items() if len(v) > 1}
+    if shared:
+        out.append(
+            "Claims resting on the same measurement count as one check: "
+            + "; ".join(f"`{k}` ({', '.join(v)})" for k, v in sorted(shared.items())) + "."
+        )
+        out.append("")
     if problems:
         out.append("> **Problems in this run:**")
         for p in problems:
@@ -56,7 +66,14 @@ def report_md(scenes: list, stored: dict, claims: list[dict], errata: list, prob
     out.append("")
 
     out += ["## Claims", ""]
-    out.append(table(["id", "status", "evidence"], [[c["id"], _BADGE[c["status"]], c["detail"]] for c in claims]))
+    out.append(
+        "Each claim states its criterion (what would make it fail) and its negative control: the same "
+        "criterion applied to a method or case where the claim should not hold, which must fail there."
+    )
+    out.append("")
+    out.append(table(["id", "status", "evidence", "criterion", "negative control", "check"],
+                     [[c["id"], _BADGE[c["status"]], c["detail"], c.get("criterion", ""), c.get("control", ""),
+                       c.get("check", c["id"])] for c in claims]))
 
     out += ["## Errata", ""]
     if errata:

@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 #: claim statuses of CONTRACT.md (claims.json)
-STATUSES = ("reproduced", "erratum", "not-reproduced")
+STATUSES = ("reproduced", "interpreted", "erratum", "not-reproduced")
 
 #: the repository root (src/postint/report/scene.py -> four levels up)
 ROOT = Path(__file__).resolve().parents[3]
@@ -110,8 +110,9 @@ class Result:
     figures : file stem -> matplotlib Figure, saved as ``<stem>.png``
         (deterministic bytes, see :func:`postint.report.plots.png_bytes`).
     tables : heading -> markdown snippet for REPORT.md.
-    claims : ``{"id", "status", "detail"}`` (optionally ``"measured"``: a dict
-        of numbers) for claims.json; ``status`` one of :data:`STATUSES`.
+    claims : entries of claims.json, made by :func:`postint.report.claims.claim`
+        (``id``, ``status`` one of :data:`STATUSES`, ``detail``, ``criterion``,
+        ``control``, ``check``; optionally ``measured``, a dict of numbers).
     files : extra text files (e.g. CSV), name -> content.
     captions : figure stem -> caption printed under it in REPORT.md.
     """

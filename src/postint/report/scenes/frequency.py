@@ -85,6 +85,41 @@ def lobe_width(eps, ratio, peak: float, tol: float) -> tuple[float, float]:
     return float(eps[lo]), float(eps[hi])
 
 
+def curve_error(kern_ratio, printed_ratio, eps, eps_res) -> np.ndarray:
+    """Relative difference of a kernel's |H_u|/|H_u*| from the printed eq. (27), times min(1, |eps - eps_res|).
+
+    Near the spurious resonance (a simple pole) the ratio's condition number
+    grows as 1/|eps - eps_res|, so double precision loses that much there; the
+    factor makes one tolerance hold on the whole curve. At eps = 1 both are 0.
+    """
+    k, r = np.asarray(kern_ratio, dtype=float), np.asarray(printed_ratio, dtype=float)
+    rel = np.where(r > 0, np.abs(k - r) / np.where(r > 0, r, 1.0), np.abs(k))
+    return rel * np.minimum(1.0, np.abs(np.asarray(eps) - eps_res))
+
+
+def curve_grid(lo: float, hi: float, n: int, poles) -> np.ndarray:
+    """A uniform grid plus points within 1e-9 ... 1e-2 of each pole (the spike)."""
+    return _plot_grid(lo, hi, n, poles)
+
+
+def lobe_ends(ratio, lo_hi: tuple[float, float], step: float, level: float) -> tuple[float, float]:
+    """The ends of a lobe where ``ratio`` crosses ``level``, refined by bisection from its grid ends
+    ``lo_hi`` (the outermost grid points above ``level``, grid spacing ``step``)."""
+    def cross(inside: float, outside: float) -> float:
+        for _ in range(60):
+            mid = 0.5 * (inside + outside)
+            if mid in (inside, outside):
+                break
+            if float(ratio(np.array([mid]))[0]) > level:
+                inside = mid
+            else:
+                outside = mid
+        return 0.5 * (inside + outside)
+
+    a, b = lo_hi
+    return cross(a, a - step), cross(b, b + step)
+
+
 def _curves(ctx):
     p = ctx.params
     Omega = 2 * np.pi * p["Omega_over_2pi"]
@@ -154,23 +189,38 @@ def _result(ctx, which):
             m: {"numerical": curves[m]["peak"], "printed": curves[m]["printed"], "kernel": curves[m]["kernel"]}
             for m in METHODS
         }
-    err = {m: abs(curves[m]["peak"] - curves[m]["printed"]) for m in METHODS}
-    tol = p["peak_tol"]
     if which == "fig1":
         lo_z, hi_z = p["zero_scan"]
         zeros = {m: find_zeros(curves[m]["ratio"], lo_z, hi_z, 40001, 1e-9) for m in METHODS}
         if ctx.wants("ratio_zeros"):
             data["ratio_zeros"] = {m: [[e, v] for e, v in zeros[m]] for m in METHODS}
-        ok = all(err[m] <= tol for m in METHODS)
+        from . import printed
+
+        CURVE_TOL = 1e-12  # double precision, with the pole's condition number factored out (curve_error)
+        cerr, cctl, cn = {}, {}, 0
+        for m in METHODS:
+            other = [o for o in METHODS if o != m][0]
+            e = curve_grid(lo, hi, 201, [curves[m]["kernel"]])
+            cn += e.size
+            cerr[m] = float(np.max(curve_error(curves[m]["ratio"](e), printed.transfer_ratio(m, e, Omega), e,
+                                               curves[m]["kernel"])))
+            # control: this kernel's curve against the other method's printed eq. (27)
+            cctl[m] = float(np.max(curve_error(curves[m]["ratio"](e), printed.transfer_ratio(other, e, Omega), e,
+                                               curves[m]["kernel"])))
         claims.append(claim(
-            "fig1", ok,
-            "Spurious peak of |H_u|/|H_u*| at Ω/2π = 0.2 located numerically on the kernels' transfer ratio: "
-            + "; ".join(f"{m} at ε = {curves[m]['peak']:.10f}, {curves[m]['printed_name']} prints "
-                        f"{curves[m]['printed']:.10f} (|Δ| = {err[m]:.1e})" for m in METHODS)
-            + f"; tolerance {tol:g}.",
-            {"peak_eps": {m: curves[m]["peak"] for m in METHODS},
-             "printed_eps": {m: curves[m]["printed"] for m in METHODS}},
-        ))
+            "fig1", all(v <= CURVE_TOL for v in cerr.values()),
+            "Figure 1, |H_u|/|H_u*| against ε at Ω/2π = 0.2: the kernels' transfer_ratio against eq. (27) solved in "
+            f"30-digit mpmath from the printed A and B (eqs. 22-23; 12-13 with erratum eq12-A22), on ε in [{lo}, {hi}] "
+            f"(201 uniform points plus 120 within 1e-9 ... 1e-2 of each spurious peak; {cn} in all): max relative "
+            "difference times min(1, |ε - ε_res|) " + ", ".join(f"{m} {v:.1e}" for m, v in cerr.items())
+            + ". The peaks sit at " + ", ".join(f"{m} ε = {curves[m]['peak']:.10f}" for m in METHODS)
+            + " (numerical maxima; their position is the claim of eqs. 30-31).",
+            {"curve_error": cerr, "control": cctl, "peak_eps": {m: curves[m]["peak"] for m in METHODS}},
+            criterion=f"relative difference from the printed eq. (27), times min(1, |ε - ε_res|), <= {CURVE_TOL:g} at "
+                      "every point of both curves",
+            control="each kernel's curve against the other method's printed eq. (27): "
+                    + ", ".join(f"{m} {v:.2g}" for m, v in cctl.items()) + ".",
+            control_fails=all(v > CURVE_TOL for v in cctl.values())))
         # Section 4.2: "the numerator of |H_u|/|H_u*| is equal to zero only if eps = 1"
         alias = np.pi / Omega  # Omega*eps = pi: beyond it the samples alias
         extra = {m: [e for e, _ in zeros[m] if abs(e - 1.0) > 1e-6] for m in METHODS}
@@ -184,9 +234,17 @@ def _result(ctx, which):
             + (" for both." if not any(below_alias.values()) else ": NOT so, " + str(below_alias) + ".")
         )
         only_one = all(at_one[m] for m in METHODS) and not any(extra.values())
+        tn_kw = dict(
+            criterion="the print holds if the refined local minima of the ratio with value < 1e-9 over ε in "
+                      f"[{lo_z:g}, {hi_z:g}] are ε = 1 alone; it is an erratum if there are others, all beyond the "
+                      "aliasing limit Ωε = π (a zero near the resonance would make it not reproduced)",
+            control=f"the same scan restricted to Ωε < π (ε < {alias:.4f}): zeros other than ε = 1: "
+                    + (", ".join(f"{m} {below_alias[m]}" for m in METHODS) if any(below_alias.values()) else "none")
+                    + ", so the printed statement holds there.",
+            control_fails=not any(below_alias.values()) if not only_one else None)
         if only_one:
             claims.append(claim("transfer_numerator", True, "Section 4.2: the numerator of |H_u|/|H_u*| vanishes "
-                                "only at ε = 1. " + measured, {"zeros": data.get("ratio_zeros")}))
+                                "only at ε = 1. " + measured, {"zeros": data.get("ratio_zeros")}, **tn_kw))
         else:
             from postint.errata import by_item
 
@@ -197,7 +255,7 @@ def _result(ctx, which):
                 "Section 4.2: \"the numerator of |H_u|/|H_u*| is equal to zero only if ε = 1\". " + measured
                 + (" " + ev if errs else " No erratum recorded."),
                 {"zeros": {m: [e for e, _ in zeros[m]] for m in METHODS}, "aliasing_eps": alias},
-                erratum=bool(errs) and not any(below_alias.values()),
+                erratum=bool(errs) and not any(below_alias.values()), **tn_kw,
             ))
     else:
         grid = np.linspace(0.0, 2.0, 200001)
@@ -207,28 +265,72 @@ def _result(ctx, which):
         if ctx.wants("width"):
             data["width"] = {m: {t: {"from": a, "to": b, "width": b - a} for t, (a, b) in lobes[m].items()}
                              for m in METHODS}
-        ok = all(err[m] <= tol for m in METHODS)
+        from . import printed
+
+        # the lobe shape: the curve in the enlarged window, and the ends of each lobe, against the printed eq. (27)
+        CURVE_TOL, END_TOL = 1e-12, 1e-10  # as Figure 1; ends: where the ratio's slope is >= 1, 1e-10 is ~1e3 ulp
+        step = float(grid[1] - grid[0])
+        cerr, ends, ends_p, ctl_ends = {}, {}, {}, {}
+        for m in METHODS:
+            other = [o for o in METHODS if o != m][0]
+            e = curve_grid(lo, hi, 171, [curves[m]["kernel"]])
+            cerr[m] = float(np.max(curve_error(curves[m]["ratio"](e), printed.transfer_ratio(m, e, Omega), e,
+                                               curves[m]["kernel"])))
+            pr = lambda x, m=m: printed.transfer_ratio(m, x, Omega)  # noqa: E731
+            po = lambda x, o=other: printed.transfer_ratio(o, x, Omega)  # noqa: E731
+            ends[m], ends_p[m], ctl_ends[m] = {}, {}, {}
+            for t in lobes[m]:
+                ends[m][t] = lobe_ends(curves[m]["ratio"], lobes[m][t], step, 1 + float(t))
+                ends_p[m][t] = lobe_ends(pr, lobes[m][t], step, 1 + float(t))
+                ctl_ends[m][t] = lobe_ends(po, lobes[other][t], step, 1 + float(t))
+        end_err = max(abs(a - b) for m in METHODS for t in ends[m] for a, b in zip(ends[m][t], ends_p[m][t]))
+        ctl_err = min(max(abs(a - b) for a, b in zip(ends[m][t], ctl_ends[m][t])) for m in METHODS for t in ends[m])
+        ok2 = all(v <= CURVE_TOL for v in cerr.values()) and end_err <= END_TOL
         claims.append(claim(
-            "fig2", ok,
-            "Enlargement around the spurious peaks, ε in "
-            f"[{lo}, {hi}]: peaks at " + ", ".join(f"{m} ε = {curves[m]['peak']:.12f}" for m in METHODS)
-            + " coincide with the asymptotes of eqs. (30)-(31) (|Δ| "
-            + ", ".join(f"{err[m]:.1e}" for m in METHODS) + f"; tolerance {tol:g}).",
-            {"peak_eps": {m: curves[m]["peak"] for m in METHODS}},
-        ))
+            "fig2", ok2,
+            f"Figure 2, the enlargement ε in [{lo}, {hi}]: the lobe of each spurious peak against eq. (27) solved in "
+            "30-digit mpmath from the printed A and B. Curve: max relative difference times min(1, |ε - ε_res|) "
+            + ", ".join(f"{m} {v:.1e}" for m, v in cerr.items()) + ". Lobe ends (where the ratio crosses 1 + tol, "
+            "bisection from the 1e-5 grid): " + "; ".join(
+                f"{m} tol {float(t):g}: [{ends[m][t][0]:.9f}, {ends[m][t][1]:.9f}]" for m in METHODS for t in ends[m])
+            + f"; max |kernel - printed| {end_err:.1e}.",
+            {"curve_error": cerr, "lobe_ends": {m: {t: list(v) for t, v in ends[m].items()} for m in METHODS},
+             "max_end_error": end_err},
+            criterion=f"curve error (as Figure 1) <= {CURVE_TOL:g} in the window and every lobe end within "
+                      f"{END_TOL:g} of the printed eq. (27)'s",
+            control="each kernel's lobe ends against the other method's printed lobe: closest "
+                    f"{ctl_err:.3g}.", control_fails=ctl_err > END_TOL))
+        la = ctx.kernel("linear_acceleration")
+        la_ratio = lambda e: np.asarray(la.transfer_ratio(e, Omega), dtype=float)  # noqa: E731
+        la_peak = find_peak(la_ratio, p["search"][0], p["search"][1])
+        la_on_grid = la_ratio(grid)
+        la_w = {}
+        for t in lobes["pi3"]:
+            a, b = lobe_width(grid, la_on_grid, la_peak, float(t))
+            la_w[t] = b - a
         ratio_w = {t: widths["trapezoidal"][t] / widths["pi3"][t] for t in widths["pi3"]}
-        okw = all(ratio_w[t] > 1.0 for t in ratio_w)
+        ctl_w = {t: widths["trapezoidal"][t] / la_w[t] for t in la_w}
+        G, gt = p["greatly"], [str(t) for t in p["greatly_tols"]]
+
+        def greatly(r):
+            return all(r[t] >= G for t in gt)
+
         claims.append(claim(
-            "pi3_narrower_disturbance", okw,
+            "pi3_narrower_disturbance", greatly(ratio_w),
             "Section 4.2: the width of the disturbance is greatly reduced for PI3. Measured at Ω/2π = 0.2 as the "
             "width of the lobe around the spurious peak where |H_u|/|H_u*| exceeds 1 + tol (grid step 1e-5): "
             + "; ".join(f"tol {float(t):g}: PI3 [{lobes['pi3'][t][0]:.5f}, {lobes['pi3'][t][1]:.5f}] "
                         f"(width {widths['pi3'][t]:.5f}), trapezoidal [{lobes['trapezoidal'][t][0]:.5f}, "
                         f"{lobes['trapezoidal'][t][1]:.5f}] (width {widths['trapezoidal'][t]:.5f}): "
-                        f"{ratio_w[t]:.1f}x narrower" for t in widths["pi3"])
-            + " (criterion: narrower at every tolerance; the factors quantify 'greatly').",
-            {"width": widths, "trapezoidal_over_pi3": ratio_w},
-        ))
+                        f"{ratio_w[t]:.1f}x narrower" for t in widths["pi3"]) + ".",
+            {"width": widths, "trapezoidal_over_pi3": ratio_w, "control_trapezoidal_over_linear_acceleration": ctl_w},
+            reading=f"'greatly reduced' as at least {G:g} times narrower where the ratio exceeds 1 + tol for tol = "
+                    + " and ".join(gt) + " (a 10% and a 100% amplification); where it exceeds 1.01 PI3's lobe takes in "
+                    f"a broad shoulder and the factor is {ratio_w.get('0.01', float('nan')):.1f}",
+            criterion=f"trapezoidal width / PI3 width >= {G:g} at tol = " + " and ".join(gt),
+            control="the linear acceleration method, a second Newmark member, in place of PI3: trapezoidal width / "
+                    "its width = " + ", ".join(f"{ctl_w[t]:.2f} (tol {float(t):g})" for t in ctl_w) + ".",
+            control_fails=not greatly(ctl_w)))
     fig_stem = "fig1_transfer_ratio" if which == "fig1" else "fig2_transfer_ratio_enlarged"
     if which == "fig1":
         caption = ("|H_u|/|H_u*| against ε = ν/ω for PI3 (solid) and the trapezoidal rule (dashed) at Ω/2π = 0.2; "
@@ -251,7 +353,7 @@ def run_fig2(ctx):
     return _result(ctx, "fig2")
 
 
-COMMON = {"Omega_over_2pi": 0.2, "search": [0.0, 2.0], "peak_tol": 1e-10}
+COMMON = {"Omega_over_2pi": 0.2, "search": [0.0, 2.0]}
 
 SCENES = [
     Scene(
@@ -263,17 +365,20 @@ SCENES = [
         outputs=("peak_eps", "ratio_zeros"),
         run=run_fig1,
         order=10,
-        sources=("postint.errata",),
+        needs_sympy=True,
+        sources=("postint.errata", "postint.paper", "postint.report.scenes.printed"),
     ),
     Scene(
         name="fig2",
         title="Figure 2: enlargement of the spurious peaks",
-        methods=METHODS,
+        methods=METHODS + ("linear_acceleration",),  # the last: the negative control of the width claim
         params={**COMMON, "eps_range": [0.85, 1.02], "ylim": [0.01, 1000.0], "log_y": True,
-                "legend": "lower left", "width_tols": [0.1, 0.01]},
+                "legend": "lower left", "width_tols": [0.1, 1.0, 0.01], "greatly": 5.0, "greatly_tols": [0.1, 1.0]},
         outputs=("peak_eps", "width"),
         run=run_fig2,
         order=20,
+        needs_sympy=True,
+        sources=("postint.paper", "postint.report.scenes.printed"),
     ),
 ]
 
@@ -337,15 +442,31 @@ def run_resonance_shift(ctx):
     stem = "resonance_shift"
     wrap = 2 * np.sqrt(3.0)
     okb = all(below[m] is not None and below[m] >= p["small_Omega"] for m in METHODS)
+    # negative controls from the Newmark family: the central difference method (beta = 0) resonates above
+    # eps = 1; the Fox-Goodwin method (beta = 1/12) is second order with a fourth-order shift
+    nm = ctx.kernel("newmark")
+    cd = p["control_below"]
+    cd_Om = Om[Om < cd["Omega_max"]]
+    cd_eps = np.asarray(nm.resonance_eps(cd_Om, beta=cd["beta"], gamma=cd["gamma"]), dtype=float)
+    cd_good = (cd_eps > 0) & (cd_eps < 1)
+    cd_below = float(cd_Om[int(np.argmin(cd_good)) - 1]) if cd_good.all() or cd_good[0] else None
     claims.append(claim(
         "resonance_below_one", okb,
         "Section 4.2: the spurious resonance lies at ε < 1 for small ωΔt. Kernels' resonance_eps on "
         f"{p['n']} values of Ω in [{p['Omega_range'][0]:g}, {p['Omega_range'][1]:g}]: 0 < ε < 1 from the smallest Ω "
         f"up to Ω = {below['trapezoidal']:.4g} for the trapezoidal rule, up to Ω = {below['pi3']:.4g} for PI3 (beyond "
-        f"2√3 = {wrap:.4f}, where 144Ω - 12Ω³ changes sign, eq. (30)'s principal value of atan2 wraps to ε < 0) "
-        f"(criterion: ε < 1 at least up to Ω = {p['small_Omega']}).",
-        {"eps_below_one_up_to": below},
-    ))
+        f"2√3 = {wrap:.4f}, where 144Ω - 12Ω³ changes sign, eq. (30)'s principal value of atan2 wraps to ε < 0).",
+        {"eps_below_one_up_to": below, "control_eps_min": float(cd_eps.min())},
+        criterion=f"0 < ε < 1 at every Ω from {p['Omega_range'][0]:g} up to at least Ω = {p['small_Omega']}, "
+                  "both methods",
+        control=f"the central difference method (Newmark β = {cd['beta']}, γ = {cd['gamma']}) on the same Ω < "
+                f"{cd['Omega_max']} (its stability limit): ε between {cd_eps.min():.6f} and {cd_eps.max():.4f}, above 1 "
+                + ("from the smallest Ω." if not cd_good[0] else f"only beyond Ω = {cd_below}."),
+        control_fails=not bool(cd_good.all())))
+    fg = p["control_order"]
+    fg_small = Om <= fg["fit_below"]
+    fg_eps = np.asarray(nm.resonance_eps(Om[fg_small], beta=fg["beta"], gamma=fg["gamma"]), dtype=float)
+    fg_slope = float(np.polyfit(np.log(Om[fg_small]), np.log(np.abs(1.0 - fg_eps)), 1)[0])
     okp, parts = True, []
     for m in METHODS:
         pw = series[m][0]
@@ -362,13 +483,25 @@ def run_resonance_shift(ctx):
         okp &= okm
         parts.append(f"{m}: 1 - ε ~ Ω^{slopes[m]:.3f} (fit for Ω <= {p['fit_below'][m]}), (1 - ε)/Ω^{pw} = "
                      f"{coef[m]:.6g} at Ω = {Om[0]:g}; {lte_txt}")
+    literal = {m: abs(slopes[m] - (lte[m] or 0)) < 0.02 for m in METHODS}
+    fg_k = fg["order"]
     claims.append(claim(
         "resonance_shift_order_of_lte", okp,
         "Section 4.2, after eq. (33): the shift of the spurious resonance has the order of the local truncation "
-        "error. Read as the order of accuracy k (the LTE is O(Δt^(k+1)) per step): " + "; ".join(parts)
-        + " (criterion: slope within 0.02 of k and LTE power k + 1).",
-        {"slope": slopes, "coefficient": coef, "lte_power": lte},
-    ))
+        "error. " + "; ".join(parts) + ". What the shift follows is the relative period error (rpe), whose "
+        "leading term it shares.",
+        {"slope": slopes, "coefficient": coef, "lte_power": lte, "control_fox_goodwin_slope": fg_slope},
+        reading="'the order of the local truncation error' as the order of accuracy k (the LTE is O(Δt^(k+1)) "
+                "per step); read literally as the power k + 1 of the LTE, the shift's power (4 for PI3, 2 for the "
+                "trapezoidal rule) is one less",
+        criterion="the log-log slope of 1 - ε(Ω) for small Ω within 0.02 of k, and the derived LTE power k + 1, "
+                  "for both methods",
+        control=f"the literal reading (slope = LTE power): " + ", ".join(
+            f"{m} {slopes[m]:.3f} vs {lte[m]}" for m in METHODS) + " -> " + ("holds" if any(literal.values()) else
+                                                                            "fails") + f"; and the Fox-Goodwin "
+                f"method (Newmark β = 1/12, γ = 1/2, order k = {fg_k}): |1 - ε| ~ Ω^{fg_slope:.3f}, not Ω^{fg_k}: the "
+                "coincidence is not a law of the family.",
+        control_fails=not any(literal.values()) and abs(fg_slope - fg_k) >= 0.02))
     data = {}
     if ctx.wants("slope"):
         data["slope"] = slopes
@@ -382,9 +515,11 @@ def run_resonance_shift(ctx):
 SCENES.append(Scene(
     name="resonance_shift",
     title="The shift of the spurious resonance, eqs. (30)-(33)",
-    methods=METHODS,
+    methods=METHODS + ("newmark",),  # newmark: the negative controls (central difference, Fox-Goodwin)
     params={"Omega_range": [1e-2, 10.0], "n": 600, "small_Omega": 1.0,
-            "fit_below": {"pi3": 0.1, "trapezoidal": 0.1}},
+            "fit_below": {"pi3": 0.1, "trapezoidal": 0.1},
+            "control_below": {"beta": 0.0, "gamma": 0.5, "Omega_max": 2.0},
+            "control_order": {"beta": 1 / 12, "gamma": 0.5, "order": 2, "fit_below": 0.1}},
     outputs=("slope", "below_one_up_to"),
     run=run_resonance_shift,
     order=25,

@@ -18,6 +18,10 @@ from ..markdown import table
 from ..scene import Result, Scene
 
 BOTH = ("trapezoidal", "pi3")
+#: the negative control of the error-ratio claims: a second Newmark member, of the trapezoidal rule's order
+CONTROL = "linear_acceleration"
+#: the paper's "at least two orders of magnitude"
+TWO_ORDERS = 100.0
 SECTION5 = {"nu": 1.0, "steps_per_period": 20, "periods": 20}
 PANEL = "abcdefgh"
 
@@ -133,39 +137,41 @@ def _single_method_figure(ctx, method, fignum):
         data["rate"] = {str(e): summ[str(e)]["rate_u"] for e in eps_list}
     rates = [summ[str(e)]["rate_u"] for e in eps_list]
     growth = [summ[str(e)]["growth_u"] for e in eps_list]
-    grows = all(g > 1 for g in growth)
-    faster = all(a < b for a, b in zip(rates, rates[1:]))
     rel = [summ[str(e)]["max_abs_error_u"] / summ[str(e)]["max_abs_exact_u"] for e in eps_list]
-    ratios = [float(np.max(np.abs(runs[(other, e)]["eu"]))) / summ[str(e)]["max_abs_error_u"] for e in eps_list]
+    rel_other = [float(np.max(np.abs(runs[(other, e)]["eu"]))) / summ[str(e)]["max_abs_exact_u"] for e in eps_list]
     per_eps = "; ".join(
         f"ε = {e}: max |e_u| = {_fmt(summ[str(e)]['max_abs_error_u'])} m ({rel[k]:.2%} of max |u|), "
         f"envelope last/first period = {growth[k]:.0f}, accumulation rate {_fmt(rates[k])} m/s"
         for k, e in enumerate(eps_list)
     )
     stem = f"fig{fignum}_{method}_displacement_error"
+    other_rel = ", ".join(f"{r:.2%} (ε = {e})" for r, e in zip(rel_other, eps_list))
     if method == "trapezoidal":
+        LARGE = 0.1
         c = claim(
-            "fig3", grows and faster,
-            "Trapezoidal rule, displacement error histories: the error accumulates at every ε and faster as "
-            f"resonance is approached (rates increase with ε). {per_eps}. Relative to the exact response's max |u| "
-            "(which grows as 1/(1 - ε²)) the rates are "
-            + ", ".join(f"{rates[k] / summ[str(e)]['max_abs_exact_u']:.2g} 1/s (ε = {e})" for k, e in enumerate(eps_list))
-            + ".",
-            {"max_error": data.get("max_error"), "rate": dict(zip(map(str, eps_list), rates)),
+            "fig3", all(r >= LARGE for r in rel),
+            f"Trapezoidal rule, displacement error histories (Figure 3). {per_eps}. The error is as large at ε = 0.5 "
+            "as near the resonance: at Δt = T/20 the rule's period error accumulates over the 20 periods everywhere.",
+            {"relative_max_error": dict(zip(map(str, eps_list), rel)), "rate": dict(zip(map(str, eps_list), rates)),
              "growth": dict(zip(map(str, eps_list), growth))},
-        )
+            reading=f"'the unsatisfactory behaviour of the Newmark methods' as a displacement error of at least "
+                    f"{LARGE:.0%} of the response's max |u| at every ε of the figure",
+            criterion=f"max |e_u| >= {LARGE:.0%} of max |u| over [0, 20T] at ε = " + ", ".join(map(str, eps_list)),
+            control=f"PI3 on the same runs (Figure 4): {other_rel}.",
+            control_fails=not all(r >= LARGE for r in rel_other), check="trapezoidal_relative_error")
         caption = ("Trapezoidal rule: displacement error at ε = " + ", ".join(map(str, eps_list))
                    + " (Δt = T/20, t_f = 20T). The paper's Figure 3.")
     else:
-        two = all(r >= 100 for r in ratios[1:])
+        SMALL = 0.01
         c = claim(
-            "fig4", grows and two,
-            "PI3, displacement error histories: small at ε = 0.5 and accumulating slowly at 0.9 and 0.99. "
-            f"{per_eps}. Trapezoidal max error / PI3 max error = "
-            + ", ".join(f"{r:.0f} (ε = {e})" for r, e in zip(ratios, eps_list)) + " (>= 100 at ε = 0.9, 0.99).",
-            {"max_error": data.get("max_error"), "rate": dict(zip(map(str, eps_list), rates)),
-             "trapezoidal_over_pi3": dict(zip(map(str, eps_list), ratios))},
-        )
+            "fig4", all(r <= SMALL for r in rel),
+            f"PI3, displacement error histories (Figure 4). {per_eps}.",
+            {"relative_max_error": dict(zip(map(str, eps_list), rel)), "rate": dict(zip(map(str, eps_list), rates))},
+            reading=f"'the errors are small' (ε = 0.5) and stay so at 0.9 and 0.99 as a max |e_u| below {SMALL:.0%} "
+                    "of the response's max |u| at every ε of the figure",
+            criterion=f"max |e_u| <= {SMALL:.0%} of max |u| over [0, 20T] at ε = " + ", ".join(map(str, eps_list)),
+            control=f"the trapezoidal rule on the same runs (Figure 3): {other_rel}.",
+            control_fails=not all(r <= SMALL for r in rel_other), check="pi3_relative_error")
         caption = ("PI3: displacement error at ε = " + ", ".join(map(str, eps_list))
                    + " (Δt = T/20, t_f = 20T); note the scale, about 600 times below Figure 3. The paper's Figure 4.")
     return Result(data=data, figures={stem: fig}, claims=[c], captions={stem: caption})
@@ -202,6 +208,8 @@ def _comparison(ctx, quantity, fignum):
     ratio = mx["trapezoidal"] / mx["pi3"]
     env = {m: runs[(m, e)]["env_" + quantity] for m in BOTH}
     env_ratio = env["trapezoidal"] / env["pi3"]
+    ctl = simulate(ctx, CONTROL, e)
+    ctl_ratio = env["trapezoidal"] / ctl["env_" + quantity]
     data = {}
     if ctx.wants("max_error"):
         data["max_error"] = mx
@@ -209,13 +217,17 @@ def _comparison(ctx, quantity, fignum):
         data["envelope"] = env
     stem = f"fig{fignum}_{what}_errors_eps{str(e).replace('.', '')}"
     c = claim(
-        f"fig{fignum}", ratio >= 100,
-        f"{what.capitalize()} errors at ε = {e}: max |e_{quantity}| trapezoidal {_fmt(mx['trapezoidal'])} {unit}, "
-        f"PI3 {_fmt(mx['pi3'])} {unit}, ratio {ratio:.0f}; per-period envelope ratio between "
-        f"{env_ratio.min():.0f} and {env_ratio.max():.0f} over the 20 periods.",
+        f"fig{fignum}", bool(env_ratio.min() >= TWO_ORDERS),
+        f"{what.capitalize()} errors at ε = {e} (Figure {fignum}): max |e_{quantity}| trapezoidal "
+        f"{_fmt(mx['trapezoidal'])} {unit}, PI3 {_fmt(mx['pi3'])} {unit}, ratio {ratio:.0f}; per-period envelope ratio "
+        f"between {env_ratio.min():.0f} and {env_ratio.max():.0f} over the 20 periods.",
         {"max_error": mx, "ratio": ratio, "envelope_ratio_min": float(env_ratio.min()),
          "envelope_ratio_max": float(env_ratio.max())},
-    )
+        criterion=f"the trapezoidal rule's per-period max |e_{quantity}| over PI3's >= {TWO_ORDERS:g} in every one "
+                  "of the 20 periods (the 'higher accuracy' the figure shows, at section 5's two orders)",
+        control=f"the linear acceleration method in place of PI3: ratio between {ctl_ratio.min():.2f} and "
+                f"{ctl_ratio.max():.2f}.",
+        control_fails=bool(ctl_ratio.min() < TWO_ORDERS), check="section5_error_ratio")
     caption = (f"{what.capitalize()} errors of both methods at ε = {e}: solid PI3, dashed trapezoidal rule "
                f"(the paper's Figure {fignum}); (b) shows the PI3 error that (a) cannot resolve.")
     return Result(data=data, figures={stem: fig}, claims=[c], captions={stem: caption})
@@ -268,8 +280,11 @@ def run_eps1(ctx):
         data["max_error"] = {m: {"u": summ[m]["max_abs_error_u"], "v": summ[m]["max_abs_error_v"]} for m in BOTH}
     if ctx.wants("exact_peak"):
         data["exact_peak"] = summ[BOTH[0]]["max_abs_exact_u"]
+    la = summary(simulate(ctx, CONTROL, 1.0))
+    la_u = summ["trapezoidal"]["max_abs_error_u"] / la["max_abs_error_u"]
+    la_v = summ["trapezoidal"]["max_abs_error_v"] / la["max_abs_error_v"]
     c = claim(
-        "eps1_exact_resonance", finite and ratio_u >= 100 and ratio_v >= 100,
+        "eps1_exact_resonance", finite and ratio_u >= TWO_ORDERS and ratio_v >= TWO_ORDERS,
         "Not in the paper (extension of section 5 to ε = 1): the exact solution is the limit of eq. (34), "
         "u = (sin ωt - ωt cos ωt)/(2ω²), growing linearly (max |u| = "
         f"{_fmt(summ[BOTH[0]]['max_abs_exact_u'])} m over 20T). Max |e_u|: trapezoidal "
@@ -277,6 +292,10 @@ def run_eps1(ctx):
         f"(ratio {ratio_u:.0f}); max |e_v|: trapezoidal {_fmt(summ['trapezoidal']['max_abs_error_v'])} m/s, "
         f"PI3 {_fmt(summ['pi3']['max_abs_error_v'])} m/s (ratio {ratio_v:.0f}): PI3's advantage holds at resonance.",
         {"ratio_u": ratio_u, "ratio_v": ratio_v, "max_abs_exact_u": summ[BOTH[0]]["max_abs_exact_u"]},
+        criterion=f"the exact solution finite and the trapezoidal rule's max |e_u| and max |e_v| over PI3's both "
+                  f">= {TWO_ORDERS:g}",
+        control=f"the linear acceleration method in place of PI3: ratios u {la_u:.2f}, v {la_v:.2f}.",
+        control_fails=min(la_u, la_v) < TWO_ORDERS, check="section5_error_ratio",
     )
     stem = "eps1_exact_resonance"
     return Result(data=data, figures={stem: fig}, claims=[c], captions={
@@ -309,56 +328,102 @@ def run_section5(ctx):
         rows,
     )
     paper_eps = [e for e in ctx.params["two_orders_eps"]]
-    two_ok = all(ratios[str(e)]["u"] >= 100 and ratios[str(e)]["v"] >= 100 for e in paper_eps)
+    la = {e: summary(simulate(ctx, CONTROL, e)) for e in paper_eps}
+    la_ratio = {str(e): {"u": summ[("trapezoidal", e)]["max_abs_error_u"] / la[e]["max_abs_error_u"],
+                         "v": summ[("trapezoidal", e)]["max_abs_error_v"] / la[e]["max_abs_error_v"]} for e in paper_eps}
+
+    def two_orders(r):
+        return all(r[str(e)]["u"] >= TWO_ORDERS and r[str(e)]["v"] >= TWO_ORDERS for e in paper_eps)
+
+    la_txt = "; ".join(f"ε = {e}: u {la_ratio[str(e)]['u']:.2f}, v {la_ratio[str(e)]['v']:.2f}" for e in paper_eps)
     claims = [
         claim(
-            "errors_two_orders_lower", two_ok,
+            "errors_two_orders_lower", two_orders(ratios),
             "Section 5 (and the introduction): at ε = 0.9 and 0.99 PI3's errors are at least two orders of magnitude "
             "below the trapezoidal rule's. Max-error ratios trapezoidal/PI3: "
-            + "; ".join(f"ε = {e}: u {ratios[str(e)]['u']:.0f}, v {ratios[str(e)]['v']:.0f}" for e in eps_list)
-            + " (criterion: >= 100 for u and v at ε = " + ", ".join(map(str, paper_eps)) + ").",
-            {"ratios": ratios},
+            + "; ".join(f"ε = {e}: u {ratios[str(e)]['u']:.0f}, v {ratios[str(e)]['v']:.0f}" for e in eps_list) + ".",
+            {"ratios": ratios, "control": la_ratio},
+            criterion=f"max |e| of the trapezoidal rule over PI3's >= {TWO_ORDERS:g} for u and v at ε = "
+                      + ", ".join(map(str, paper_eps)),
+            control=f"the linear acceleration method in place of PI3: {la_txt}.",
+            control_fails=not two_orders(la_ratio), check="section5_error_ratio",
         )
     ]
     e_in = [e for e in eps_list if e < 1.0]
     rates = {m: [summ[(m, e)]["rate_u"] for e in e_in] for m in BOTH}
-    growth = {m: [summ[(m, e)]["growth_u"] for e in e_in] for m in BOTH}
-    tr_rates, tr_growth = rates["trapezoidal"], growth["trapezoidal"]
-    ok = all(a < b for a, b in zip(tr_rates, tr_rates[1:])) and all(a < b for a, b in zip(tr_growth, tr_growth[1:]))
+    peak = {m: [summ[(m, e)]["max_abs_exact_u"] for e in e_in] for m in BOTH}
+    tr_rates = rates["trapezoidal"]
+
+    def increasing(x):
+        return all(a < b for a, b in zip(x, x[1:]))
+
+    # control: the same rates for the load scaled by (1 - eps**2), which holds the response's size fixed
+    scaled = [r * (1 - e**2) for r, e in zip(tr_rates, e_in)]
     claims.append(claim(
-        "error_accumulation_faster_near_resonance", ok,
+        "error_accumulation_faster_near_resonance", increasing(tr_rates),
         "Section 5 (Figure 3): the trapezoidal rule's error accumulation is slow at ε = 0.5 and faster as the "
         "resonance is approached. Slope of the per-period max |e_u| against t: "
         + ", ".join(f"{_fmt(r)} m/s (ε = {e})" for r, e in zip(tr_rates, e_in))
-        + "; envelope of the last period over the first: "
-        + ", ".join(f"{g:.0f} (ε = {e})" for g, e in zip(tr_growth, e_in)) + " (criterion: both increase with ε).",
-        {"rate_u": dict(zip(map(str, e_in), tr_rates)), "growth_u": dict(zip(map(str, e_in), tr_growth))},
+        + ". PI3 meets the same criterion (" + ", ".join(f"{_fmt(r)}" for r in rates["pi3"]) + " m/s), and relative "
+        "to max |u| the rates are flat for both (trapezoidal " + ", ".join(
+            f"{r / u:.2g}" for r, u in zip(tr_rates, peak["trapezoidal"])) + " 1/s; PI3 " + ", ".join(
+            f"{r / u:.2g}" for r, u in zip(rates["pi3"], peak["pi3"])) + " 1/s): the speed-up is the forced "
+        "response's growth (as 1/(1 - ε²), and linearly in t near ε = 1), not a property of the trapezoidal rule.",
+        {"rate_u": dict(zip(map(str, e_in), tr_rates)), "rate_u_pi3": dict(zip(map(str, e_in), rates["pi3"])),
+         "rate_over_max_u": dict(zip(map(str, e_in), [r / u for r, u in zip(tr_rates, peak["trapezoidal"])]))},
+        reading="'error accumulation' as the absolute accumulation rate that Figure 3 plots (the slope of the "
+                "per-period max |e_u|), not the rate relative to the response",
+        criterion="the slope increases strictly with ε = " + ", ".join(map(str, e_in)),
+        control="the same slopes with the load scaled by (1 - ε²), which holds the size of the response fixed: "
+                + ", ".join(f"{_fmt(r)} m/s" for r in scaled) + ".",
+        control_fails=not increasing(scaled), check="trapezoidal_accumulation_rate",
     ))
     slow = {str(e): rates["trapezoidal"][k] / rates["pi3"][k] for k, e in enumerate(e_in)}
+    la_rate = {str(e): summ[("trapezoidal", e)]["rate_u"] / la[e]["rate_u"] for e in paper_eps}
     claims.append(claim(
-        "pi3_error_accumulation_slow", all(slow[str(e)] >= 100 for e in paper_eps),
+        "pi3_error_accumulation_slow", all(slow[str(e)] >= TWO_ORDERS for e in paper_eps),
         "Section 5 (Figure 4): even at ε = 0.9 and 0.99 PI3's error accumulation is quite slow. Slope of the "
         "per-period max |e_u| against t, PI3: " + ", ".join(f"{_fmt(r)} m/s (ε = {e})" for r, e in zip(rates["pi3"], e_in))
-        + "; the trapezoidal rule's slope over PI3's: " + ", ".join(f"{slow[str(e)]:.0f} (ε = {e})" for e in e_in)
-        + " (criterion: >= 100 at ε = " + ", ".join(map(str, paper_eps)) + ").",
+        + "; the trapezoidal rule's slope over PI3's: " + ", ".join(f"{slow[str(e)]:.0f} (ε = {e})" for e in e_in) + ".",
         {"rate_u_pi3": dict(zip(map(str, e_in), rates["pi3"])), "trapezoidal_over_pi3": slow},
+        reading="'quite slow' as the paper's own gloss after the colon: at least two orders of magnitude below the "
+                "trapezoidal rule's accumulation (slope of the per-period max |e_u|)",
+        criterion=f"trapezoidal slope / PI3 slope >= {TWO_ORDERS:g} at ε = " + ", ".join(map(str, paper_eps)),
+        control="the linear acceleration method in place of PI3: " + ", ".join(
+            f"{r:.2f} (ε = {e})" for e, r in la_rate.items()) + ".",
+        control_fails=not all(r >= TWO_ORDERS for r in la_rate.values()), check="section5_error_ratio",
     ))
     # "the velocity error time evolutions are very similar to the displacement error" (trapezoidal)
-    sim = {}
+    FACTOR = 2.0
+    sim, ctl_pi3, ctl_flat = {}, {}, {}
     for e in eps_list:
         r = runs[("trapezoidal", e)]
-        corr = float(np.corrcoef(r["env_u"], r["env_v"])[0, 1])
-        scaled = r["env_v"] / (r["omega"] * r["env_u"])
-        sim[str(e)] = {"corr": corr, "min": float(scaled.min()), "max": float(scaled.max())}
-    ok = all(s["corr"] >= 0.99 for s in sim.values())
+        ref = r["omega"] * r["env_u"]  # v ~ omega u for an error oscillating at ~omega
+        scaled_v = r["env_v"] / ref
+        sim[str(e)] = {"min": float(scaled_v.min()), "max": float(scaled_v.max())}
+        q = runs[("pi3", e)]["env_v"] / ref
+        ctl_pi3[str(e)] = {"min": float(q.min()), "max": float(q.max())}
+        q = np.full_like(ref, ref.mean()) / ref  # an envelope of the right size that does not grow
+        ctl_flat[str(e)] = {"min": float(q.min()), "max": float(q.max())}
+
+    def similar(d):
+        return all(1 / FACTOR <= x["min"] and x["max"] <= FACTOR for x in d.values())
+
     claims.append(claim(
-        "velocity_errors_similar", ok,
-        "Section 5: for the trapezoidal rule the velocity error evolves like the displacement error. Correlation "
-        "of the per-period envelopes of e_v and e_u: "
-        + ", ".join(f"{s['corr']:.4f} (ε = {e})" for e, s in sim.items())
-        + "; envelope of e_v over ω times that of e_u between "
-        + ", ".join(f"{s['min']:.2f}-{s['max']:.2f}" for s in sim.values()) + " (criterion: correlation >= 0.99).",
-        {"similarity": sim},
+        "velocity_errors_similar", similar(sim),
+        "Section 5: for the trapezoidal rule the velocity error evolves like the displacement error. Per-period max "
+        "|e_v| over ω times the per-period max |e_u|, over the 20 periods: "
+        + ", ".join(f"{s['min']:.2f}-{s['max']:.2f} (ε = {e})" for e, s in sim.items()) + ".",
+        {"similarity": sim, "control_pi3": ctl_pi3, "control_flat": ctl_flat},
+        reading=f"'very similar time evolutions' as the per-period envelope of e_v equal to ω times that of e_u "
+                f"within a factor {FACTOR:g}, period by period (ω: the units of v against u for an error oscillating "
+                "near ω)",
+        criterion=f"1/{FACTOR:g} <= max|e_v| / (ω max|e_u|) <= {FACTOR:g} in each of the 20 periods, at every ε",
+        control="PI3's velocity error envelope against the trapezoidal ω e_u envelope: "
+                + ", ".join(f"{s['min']:.2g}-{s['max']:.2g}" for s in ctl_pi3.values())
+                + "; a constant envelope of the same mean (right size, no growth): "
+                + ", ".join(f"{s['min']:.2f}-{s['max']:.2f}" for s in ctl_flat.values()) + ".",
+        control_fails=not similar(ctl_pi3) and not similar(ctl_flat),
     ))
     data = {}
     if ctx.wants("max_error"):
@@ -416,6 +481,7 @@ def run_convergence(ctx):
     claims = []
     for m, want in (("pi3", 4), ("trapezoidal", 2)):
         last = orders[m][-1]
+        other = "trapezoidal" if m == "pi3" else "pi3"
         lte_txt = (f"derived LTE of the homogeneous solution O(Δt^{lte[m]['u']}) (u), O(Δt^{lte[m]['v']}) (v)"
                    if lte[m] else "derived LTE not in the record")
         lte_ok = lte[m] is not None and lte[m]["u"] == want + 1 and lte[m]["v"] == want + 1
@@ -424,9 +490,13 @@ def run_convergence(ctx):
             cid, abs(last - want) <= 0.1 and lte_ok,
             f"Section 4.1: {'PI3 is fourth' if m == 'pi3' else 'Newmark with γ = 1/2 (trapezoidal) is second'} "
             f"order accurate. {lte_txt}; observed global order of max |e_u| at ε = {e} over [0, 20T] between "
-            f"Δt = T/{levels[0]} and T/{levels[-1]}: " + ", ".join(f"{o:.3f}" for o in orders[m])
-            + f" (criterion: last within 0.1 of {want}).",
+            f"Δt = T/{levels[0]} and T/{levels[-1]}: " + ", ".join(f"{o:.3f}" for o in orders[m]) + ".",
             {"max_error": dict(zip(map(str, levels), errs[m])), "observed_order": orders[m], "lte_power": lte[m]},
+            criterion=f"the observed order between the two finest steps within 0.1 of {want}, and the derived LTE "
+                      f"power {want + 1} for u and v",
+            control=f"the {other} kernel under the same criterion: observed order {orders[other][-1]:.3f}, derived "
+                    f"LTE power {lte[other]['u'] if lte[other] else '-'}.",
+            control_fails=abs(orders[other][-1] - want) > 0.1 or not (lte[other] and lte[other]["u"] == want + 1),
         ))
     data = {}
     if ctx.wants("observed_order"):
@@ -444,13 +514,13 @@ SCENES = [
           {**SECTION5, "eps": [0.5, 0.9, 0.99]}, ("max_error", "envelope", "rate"), run_fig3, order=30),
     Scene("fig4", "Figure 4: displacement error, PI3", BOTH,
           {**SECTION5, "eps": [0.5, 0.9, 0.99]}, ("max_error", "envelope", "rate"), run_fig4, order=40),
-    Scene("fig5", "Figure 5: displacement errors of both methods, ε = 0.9", BOTH,
+    Scene("fig5", "Figure 5: displacement errors of both methods, ε = 0.9", BOTH + (CONTROL,),
           {**SECTION5, "eps_compare": 0.9}, ("max_error", "envelope"), run_fig5, order=50),
-    Scene("fig6", "Figure 6: velocity errors of both methods, ε = 0.9", BOTH,
+    Scene("fig6", "Figure 6: velocity errors of both methods, ε = 0.9", BOTH + (CONTROL,),
           {**SECTION5, "eps_compare": 0.9}, ("max_error", "envelope"), run_fig6, order=60),
-    Scene("eps1", "Exact resonance ε = 1 (beyond the paper)", BOTH,
+    Scene("eps1", "Exact resonance ε = 1 (beyond the paper)", BOTH + (CONTROL,),
           {**SECTION5}, ("max_error", "exact_peak"), run_eps1, order=65),
-    Scene("section5", "Section 5: maximum errors and the claims of the numerical tests", BOTH,
+    Scene("section5", "Section 5: maximum errors and the claims of the numerical tests", BOTH + (CONTROL,),
           {**SECTION5, "eps": [0.5, 0.9, 0.99, 1.0], "two_orders_eps": [0.9, 0.99]},
           ("max_error", "ratio", "rate"), run_section5, order=70),
     Scene("convergence", "Observed order of convergence (section 4.1)", BOTH,

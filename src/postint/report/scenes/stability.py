@@ -50,13 +50,23 @@ def run_stability(ctx):
         except (KeyError, FileNotFoundError):
             rec_flags[m] = None
     ok = dev["pi3"] <= p["round_off"] and rec_flags["pi3"] is True
+    try:
+        la_flag = bool(ctx.record("linear_acceleration")["unconditionally_stable"])
+    except (KeyError, FileNotFoundError):
+        la_flag = None
+    la_dev = float(np.max(np.abs(radii["linear_acceleration"] - 1.0)))
     claims.append(claim(
         "pi3_unconditionally_stable", ok,
         "Section 4.1: PI3 is unconditionally stable with spectral radius 1 for all Δt. max |ρ(A) - 1| over "
         f"{p['n']} values of Ω in [{p['Omega_range'][0]:g}, {p['Omega_range'][1]:g}] (eigenvalues of the kernel's A): "
-        f"{dev['pi3']:.1e} (criterion {p['round_off']:g}, round-off); derived record unconditionally_stable = "
+        f"{dev['pi3']:.1e}; derived record unconditionally_stable = "
         f"{rec_flags['pi3']}. Trapezoidal rule: {dev['trapezoidal']:.1e}, record {rec_flags['trapezoidal']}.",
         {"max_abs_rho_minus_1": dev, "record_unconditionally_stable": rec_flags},
+        criterion=f"max |ρ(A) - 1| <= {p['round_off']:g} (round-off) over the Ω grid, and the derived record's "
+                  "exact stability analysis says unconditionally stable",
+        control=f"the linear acceleration method (conditionally stable, Ω < 2√3): max |ρ(A) - 1| = {la_dev:.3g}, "
+                f"record unconditionally_stable = {la_flag}.",
+        control_fails=not (la_dev <= p["round_off"] and la_flag is True),
     ))
     # Newmark: 1/2 <= gamma <= 2 beta unconditionally stable; outside, rho > 1 somewhere
     ctx.progress(3, 4, "newmark")
@@ -66,15 +76,17 @@ def run_stability(ctx):
         inside[f"beta={beta},gamma={gamma}"] = float(np.max(rho(nm.amplification(Om, 1.0, beta=beta, gamma=gamma))))
     for beta, gamma in p["newmark_outside"]:
         outside[f"beta={beta},gamma={gamma}"] = float(np.max(rho(nm.amplification(Om, 1.0, beta=beta, gamma=gamma))))
-    okn = all(v <= 1 + p["round_off"] for v in inside.values()) and all(v > 1 + 1e-6 for v in outside.values())
+    okn = all(v <= 1 + p["round_off"] for v in inside.values())
     claims.append(claim(
         "newmark_stability_conditions", okn,
         "Section 4.1: Newmark methods with 1/2 <= γ <= 2β are unconditionally stable. Max ρ(A) over Ω in "
         f"[{p['Omega_range'][0]:g}, {p['Omega_range'][1]:g}] from the newmark kernel: inside the region "
-        + ", ".join(f"({k}) {v:.15f}" for k, v in inside.items()) + "; outside "
-        + ", ".join(f"({k}) {v:.4g}" for k, v in outside.items())
-        + " (criterion: <= 1 + 1e-12 inside, > 1 + 1e-6 outside).",
+        + ", ".join(f"({k}) {v:.15f}" for k, v in inside.items()) + ".",
         {"max_rho_inside": inside, "max_rho_outside": outside},
+        criterion=f"max ρ(A) <= 1 + {p['round_off']:g} over the Ω grid at every (β, γ) inside the region",
+        control="the same test at (β, γ) outside the region: "
+                + ", ".join(f"({k}) max ρ = {v:.4g}" for k, v in outside.items()) + ".",
+        control_fails=all(v > 1 + p["round_off"] for v in outside.values()),
     ))
     # second order for gamma = 1/2 (first order otherwise): free vibration u0 = 1, omega = 1, t in [0, 10]
     orders = {}
@@ -85,15 +97,17 @@ def run_stability(ctx):
             t, u, v = nm.integrate(1.0, dt, n, np.zeros((n, 2)), u0=1.0, beta=beta, gamma=gamma)
             errs.append(float(np.max(np.abs(np.asarray(u) - np.cos(np.asarray(t))))))
         orders[f"beta={beta},gamma={gamma}"] = float(np.log2(errs[-2] / errs[-1]))
-    want = {f"beta={b},gamma={g}": (2 if g == 0.5 else 1) for b, g in p["newmark_order"]}
-    oko = all(abs(orders[k] - want[k]) < 0.1 for k in orders)
+    half = {k: v for k, v in orders.items() if k.endswith("gamma=0.5")}
+    other = {k: v for k, v in orders.items() if k not in half}
     claims.append(claim(
-        "newmark_second_order_for_gamma_half", oko,
+        "newmark_second_order_for_gamma_half", all(abs(v - 2) < 0.1 for v in half.values()),
         "Section 4.1: Newmark methods are second order accurate for γ = 1/2. Observed order of the max displacement "
         f"error, free vibration ω = 1 rad/s, u0 = 1 m, t in [0, 10] s, between {p['order_steps'][-2]} and "
-        f"{p['order_steps'][-1]} steps: " + ", ".join(f"({k}) {v:.3f}" for k, v in orders.items())
-        + " (criterion: within 0.1 of 2 for γ = 1/2 and of 1 otherwise).",
+        f"{p['order_steps'][-1]} steps: " + ", ".join(f"({k}) {v:.3f}" for k, v in half.items()) + ".",
         {"observed_order": orders},
+        criterion="observed order within 0.1 of 2 at every (β, γ = 1/2) tried",
+        control="the same test with γ ≠ 1/2: " + ", ".join(f"({k}) {v:.3f}" for k, v in other.items()) + ".",
+        control_fails=bool(other) and all(abs(v - 2) >= 0.1 for v in other.values()),
     ))
     ctx.progress(4, 4, "done")
 

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..claims import claim
 from ..markdown import table
 from ..scene import Result, Scene
@@ -202,7 +204,7 @@ def run(ctx) -> Result:
     tables["Growth from det A != 1 in floating point"] = _det_table(detail["det"])
     tables["Damping: observed orders"] = _damping_table(detail["damping"])
 
-    claims = _claims(results, detail)
+    claims = _claims(results, detail, kernels)
     data = {}
     if ctx.wants("cases"):
         data["cases"] = results
@@ -267,17 +269,63 @@ def _damping_table(damp: list) -> str:
                          "observed orders (v)", "nominal", "stable", "first unstable Omega"], out)
 
 
-def _claims(results: list, detail: dict) -> list:
+def decoupled_nonproportional(kern, *, dt: float = 0.01, n_steps: int = 200, dashpot: float = 2.0) -> dict:
+    """The negative control of the modal decomposition: a damping that the modes do not diagonalise.
+
+    :func:`postint.robustness.small_model` with a dashpot of ``dashpot`` N s/m between the
+    ground and the first mass on top of its Rayleigh damping; each mode of ``(M, K)`` is
+    advanced alone with the diagonal of ``phi^T C phi`` (the coupling dropped), at ``dt`` and
+    ``dt/2``, against the 30-digit matrix exponential of the coupled first-order system.
+
+    Returns
+    -------
+    dict : ``error_u`` at ``dt`` and ``dt/2`` (relative to the reference's max), ``order``.
+    """
+    from postint import mdof
+    from postint import robustness as R
+
+    m = R.small_model()
+    a0, a1 = m["rayleigh"]
+    C = a0 * m["M"] + a1 * m["K"]
+    C[0, 0] += dashpot
+    modes = mdof.modal_decomposition(m["M"], m["K"])
+    phi = modes.phi
+    xi = np.diag(phi.T @ C @ phi) / (2 * modes.omega)
+    q0, p0, Fm = phi.T @ (m["M"] @ m["u0"]), phi.T @ (m["M"] @ m["v0"]), phi.T @ m["F"]
+    ur, _ = R.first_order_reference(m["M"], m["K"], C, m["F"], m["nu"], m["u0"], m["v0"], dt, n_steps, 30)
+    errs = []
+    for h, n, stride in ((dt, n_steps, 1), (dt / 2, 2 * n_steps, 2)):
+        _, q, _ = kern.integrate(modes.omega, h, n, lambda t: np.sin(m["nu"] * np.asarray(t))[..., None] * Fm,
+                                 u0=q0, v0=p0, xi=xi)
+        u = np.asarray(q).reshape(n + 1, -1) @ phi.T
+        errs.append(float(np.max(np.abs(u[::stride] - ur)) / np.max(np.abs(ur))))
+    return {"error_u": errs, "order": math.log2(errs[0] / errs[1])}
+
+
+def _claims(results: list, detail: dict, kernels: dict) -> list:
     out = []
     md = [r for r in results if r["case"].startswith("MDOF")]
     if md:
         ok = all(r["passed"] for r in md)
+        ctl = decoupled_nonproportional(kernels["pi3"])
+        small = [r for r in detail["mdof"] if "order" in r and "nominal_order" in r]
+        orders = ", ".join(f"{r['method']} {r['order']:.2f}" for r in small)
         out.append(claim(
             "modal_decomposition", ok,
             "Section 2: with proportional damping the modal decomposition decouples eqs. (1)-(3). "
             f"solve_modal against the 40-digit matrix exponential of the first-order system: "
-            f"{sum(r['passed'] for r in md)} of {len(md)} MDOF cases pass (order, single-mode sum, decades model).",
-            {"passed": sum(r["passed"] for r in md), "cases": len(md)},
+            f"{sum(r['passed'] for r in md)} of {len(md)} MDOF cases pass (observed orders of the 3-DOF models: "
+            f"{orders}).",
+            {"passed": sum(r["passed"] for r in md), "cases": len(md), "control": ctl},
+            criterion="every MDOF case meets its criterion in the table above: the error against the first-order "
+                      "system's matrix exponential converges at the method's nominal order (within 0.3), the sum "
+                      "of single-mode runs equals solve_modal (1e-13), and the decades model stays within the sum "
+                      "of its single-mode errors",
+            control="a non-proportional damping (a 2 N s/m dashpot at the first mass of the 3-DOF model) solved by "
+                    "the modes of (M, K) with the coupling of φᵀCφ dropped, PI3: error against the coupled reference "
+                    f"{ctl['error_u'][0]:.3g} at Δt = 0.01 s and {ctl['error_u'][1]:.3g} at 0.005 s, observed order "
+                    f"{ctl['order']:.2f} instead of 4 (solve_modal itself refuses such a C).",
+            control_fails=abs(ctl["order"] - 4) > 0.3,
         ))
     return out
 

@@ -42,41 +42,94 @@ STUDY = st.Study(
 TARGET = 1e-6  # the accuracy of section 6's claim as measured here
 
 
-def _claims(out: st.Outcome) -> list[dict]:
+#: "more suitable when high accuracy is required", read as this factor in run time to the target error
+FASTER = 10.0
+
+
+def work_per_step(kern) -> dict:
+    """Machine-independent work of one step of ``y_{n+1} = A y_n + B r_n`` (eqs. 10-11).
+
+    ``force``: new load evaluations per step (samples at ``t_n + c dt``; the one at
+    ``c = 0`` is the previous step's ``c = 1``); ``madds``: multiply-adds of the
+    recursion, ``n (n + len(SAMPLES))`` for ``n`` states.
+    """
+    c = tuple(float(x) for x in kern.SAMPLES)
+    n = len(getattr(kern, "STATES", ("u", "v")))
+    new = len(c) - (1 if (0.0 in c and 1.0 in c) else 0)
+    return {"force": new, "madds": n * (n + len(c))}
+
+
+def _claims(out: st.Outcome, kernels: dict) -> list[dict]:
     titles = out.titles
     claims = []
     acc = {r["problem"]: r["per_method"] for r in out.targets if r["target"] == TARGET}
     near = [p.name for p in out.problems if p.spec.get("kind") == "section5" and p.spec.get("xi") == 0]
-    ratios, pi3_only = {}, []
-    for n in near:
-        tp, tt = acc.get(n, {}).get("pi3", math.nan), acc.get(n, {}).get("trapezoidal", math.nan)
-        if math.isfinite(tp) and math.isfinite(tt):
-            ratios[n] = tt / tp
-        elif math.isfinite(tp):
-            pi3_only.append(n)
-    ok = bool(near) and all((n in ratios and ratios[n] > 1) or n in pi3_only for n in near)
+
+    def time_ratios(slow: str, fast: str):
+        ratios, fast_only = {}, []
+        for n in near:
+            ts, tf = acc.get(n, {}).get(slow), acc.get(n, {}).get(fast)
+            ts = math.nan if ts is None else ts
+            tf = math.nan if tf is None else tf
+            if math.isfinite(tf) and math.isfinite(ts):
+                ratios[n] = ts / tf
+            elif math.isfinite(tf):
+                fast_only.append(n)
+        return ratios, fast_only
+
+    def faster(ratios, fast_only):
+        return bool(near) and all((n in ratios and ratios[n] >= FASTER) or n in fast_only for n in near)
+
+    ratios, pi3_only = time_ratios("trapezoidal", "pi3")
+    ctl, ctl_only = time_ratios("trapezoidal", "linear_acceleration")
+    fg, _ = time_ratios("fox_goodwin", "pi3")
     claims.append(claim(
-        "higher_order_faster_at_high_accuracy", ok,
+        "higher_order_faster_at_high_accuracy", faster(ratios, pi3_only),
         "Section 6: higher order algorithms are more suitable than Newmark methods when high accuracy is required "
         f"near resonance. Measured: wall time to reach {TARGET:g} relative max error on section 5's problems "
         "(t_f = 20 T), trapezoidal rule / PI3: "
         + ", ".join(f"{titles[n]}: {r:.3g}x" for n, r in ratios.items())
         + ("; the trapezoidal rule does not reach it within the sweep for " + ", ".join(titles[n] for n in pi3_only)
            if pi3_only else "")
-        + ".",
-        {"target": TARGET, "time_ratio_trapezoidal_over_pi3": ratios, "trapezoidal_not_reached": pi3_only},
+        + ". Not every Newmark member is that far behind: Fox-Goodwin (β = 1/12, fourth-order phase) / PI3: "
+        + ", ".join(f"{titles[n]}: {r:.3g}x" for n, r in fg.items()) + ".",
+        {"target": TARGET, "time_ratio_trapezoidal_over_pi3": ratios, "trapezoidal_not_reached": pi3_only,
+         "control_trapezoidal_over_linear_acceleration": ctl, "fox_goodwin_over_pi3": fg},
+        reading=f"'more suitable when a high accuracy is required' as at least {FASTER:g} times less run time than "
+                f"the trapezoidal rule (the paper's Newmark method) to a {TARGET:g} relative max error",
+        criterion=f"trapezoidal time / PI3 time to {TARGET:g} >= {FASTER:g} on every section-5 problem (or only PI3 "
+                  "reaches it); times are minima over repeats",
+        control="the linear acceleration method, a second-order Newmark member, in place of PI3: "
+                + ", ".join(f"{titles[n]}: {r:.3g}x" for n, r in ctl.items()) + ".",
+        control_fails=not faster(ctl, ctl_only),
     ))
+    work = {m: work_per_step(kernels[m]) for m in ("pi3", "trapezoidal", "linear_acceleration") if m in kernels}
+
+    def costlier(a, b):
+        return work[a]["force"] >= work[b]["force"] and work[a]["madds"] >= work[b]["madds"] and work[a] != work[b]
+
+    timing = ""
     if out.cost is not None:
         sps = out.cost["seconds_per_step"]
-        r = sps["pi3"] / sps["trapezoidal"]
-        claims.append(claim(
-            "higher_order_costlier_per_step", r > 1,
-            "Section 6: higher order methods are more computationally expensive than traditional ones. Measured: "
-            f"wall time per step at {out.cost['n_steps']} steps on eps = 0.9, load evaluations included (PI3 "
-            f"samples f at 2 new times per step, the trapezoidal rule at 1): PI3 {sps['pi3'] * 1e9:.3g} ns, "
-            f"trapezoidal rule {sps['trapezoidal'] * 1e9:.3g} ns, ratio {r:.2f}.",
-            {"n_steps": out.cost["n_steps"], "ns_per_step": {m: s * 1e9 for m, s in sps.items()}, "ratio": r},
-        ))
+        timing = (f" Wall time per step at {out.cost['n_steps']} steps on eps = 0.9, load evaluations included, one "
+                  f"timing on a shared machine (not part of the criterion): PI3 {sps['pi3'] * 1e9:.3g} ns, trapezoidal "
+                  f"rule {sps['trapezoidal'] * 1e9:.3g} ns, ratio {sps['pi3'] / sps['trapezoidal']:.2f}.")
+    claims.append(claim(
+        "higher_order_costlier_per_step", costlier("pi3", "trapezoidal"),
+        "Section 6: higher order methods are more computationally expensive than traditional ones. Work per step "
+        "of the recursion: " + "; ".join(f"{m} {w['force']} new load evaluation(s), {w['madds']} multiply-adds"
+                                         for m, w in work.items()) + "." + timing,
+        {"work_per_step": work, **({"ns_per_step": {m: x * 1e9 for m, x in out.cost["seconds_per_step"].items()}}
+                                   if out.cost is not None else {})},
+        reading="'more computationally expensive' as more work per step, counted without a clock: new load "
+                "evaluations and multiply-adds of y_{n+1} = A y_n + B r_n",
+        criterion="PI3 needs at least as many load evaluations and multiply-adds per step as the trapezoidal rule, "
+                  "and more of one",
+        control="the linear acceleration method against the trapezoidal rule under the same criterion: "
+                + ("the same work per step." if work.get("linear_acceleration") == work["trapezoidal"]
+                   else f"{work.get('linear_acceleration')}."),
+        control_fails=not costlier("linear_acceleration", "trapezoidal"),
+    ))
     return claims
 
 
@@ -97,7 +150,7 @@ def run(ctx) -> Result:
                              "one for the building), with the fitted orders (pale bands: the fitted range). Where "
                              "a curve turns up at small dt, round-off has taken over.",
     }
-    return Result(data=data, figures=figures, tables=st.markdown_tables(study, out), claims=_claims(out),
+    return Result(data=data, figures=figures, tables=st.markdown_tables(study, out), claims=_claims(out, kernels),
                   files=st.csv_files(out), captions=captions)
 
 
