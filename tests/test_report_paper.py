@@ -1,6 +1,11 @@
-"""The report's paper scenes (issue 5): the figures' data carry the paper's content,
-section 5's error ratios, claims.json coverage, skip-if-unchanged on real scenes,
-deterministic figures."""
+"""The report's paper scenes: the figures' data carry the paper's content, section
+5's error ratios, claims.json coverage and form, skip-if-unchanged on real scenes,
+deterministic figures.
+
+No test here restates a scene's verdict: each asserts measured numbers (recomputed
+here from the kernels and the printed formulas where that is cheap, else the
+numbers the claim stores) against a criterion written in the test, with its reason.
+"""
 
 from __future__ import annotations
 
@@ -103,12 +108,103 @@ def test_section5_error_ratio_is_at_least_two_orders(report, eps):
     assert got["v"] == pytest.approx(tv / pv, rel=1e-8)
 
 
-def test_section5_claims(report):
+def _section5_run(method, eps, nu=1.0, spp=20, periods=20):
+    """Independent of the scenes: per-period envelopes of |e_u|, |e_v| and the max of the exact |u| (eq. 34)."""
+    import importlib
+
+    k = importlib.import_module(f"postint_kernels.{method}")
+    omega = nu / eps
+    dt = 2 * np.pi / omega / spp
+    t, u, v = k.integrate(omega, dt, spp * periods, lambda s: np.sin(nu * s))
+    ue = (-omega * np.sin(nu * t) + nu * np.sin(omega * t)) / (omega * (nu**2 - omega**2))  # eq. (34)
+    ve = nu * (np.cos(omega * t) - np.cos(nu * t)) / (nu**2 - omega**2)
+    env = lambda e: np.abs(e[1:]).reshape(periods, spp).max(axis=1)  # noqa: E731
+    T = 2 * np.pi / omega
+    rate = np.polyfit(T * np.arange(1, periods + 1), env(ue - u), 1)[0]
+    return {"env_u": env(ue - u), "env_v": env(ve - v), "omega": omega, "max_u": np.max(np.abs(ue)), "rate": rate}
+
+
+def test_velocity_error_envelope_is_omega_times_the_displacement_one():
+    # section 5: the trapezoidal rule's velocity errors evolve like its displacement errors. A phase error
+    # on a response oscillating near omega makes e_v ~ omega e_u period by period; a factor 2 allows for
+    # the two not peaking at the same step; PI3's velocity error, 600 times smaller, must not pass
+    for eps in (0.5, 0.9, 0.99):
+        tr, pi = _section5_run("trapezoidal", eps), _section5_run("pi3", eps)
+        ref = tr["omega"] * tr["env_u"]
+        assert np.all((tr["env_v"] / ref > 0.5) & (tr["env_v"] / ref < 2)), eps
+        assert np.all(pi["env_v"] / ref < 0.01), eps
+
+
+def test_error_accumulation_speeds_up_with_the_response_not_the_method():
+    # the absolute accumulation rate grows with eps for both methods (Figure 3's reading), while the rate
+    # relative to the response stays within a factor 2 across eps: the speed-up is the forced response's
+    rates = {m: [_section5_run(m, e)["rate"] for e in (0.5, 0.9, 0.99)] for m in ("trapezoidal", "pi3")}
+    rel = {m: [_section5_run(m, e)["rate"] / _section5_run(m, e)["max_u"] for e in (0.5, 0.9, 0.99)] for m in rates}
+    for m in rates:
+        assert rates[m][0] < rates[m][1] < rates[m][2], m
+        assert max(rel[m]) < 2 * min(rel[m]), m
+
+
+def test_section5_claims_carry_numbers_that_meet_the_papers_words(report):
     out, _, _ = report
-    claims = {c["id"]: c for c in json.loads((out / "claims.json").read_text())}
-    for cid in ("errors_two_orders_lower", "error_accumulation_faster_near_resonance", "pi3_error_accumulation_slow",
-                "velocity_errors_similar", "fig5", "fig6", "eps1_exact_resonance"):
-        assert claims[cid]["status"] == "reproduced", claims[cid]["detail"]
+    c = {x["id"]: x.get("measured", {}) for x in json.loads((out / "claims.json").read_text())}
+    # "at least two orders of magnitude" at eps = 0.9, 0.99, for u and v; the linear acceleration method,
+    # of the trapezoidal rule's order, is no control unless it stays far below that (a factor 2 here)
+    for e in ("0.9", "0.99"):
+        assert min(c["errors_two_orders_lower"]["ratios"][e].values()) >= 100
+        assert max(c["errors_two_orders_lower"]["control"][e].values()) < 10
+    # Figures 5-6: two orders in every period, not only at the maximum
+    for cid in ("fig5", "fig6"):
+        assert c[cid]["envelope_ratio_min"] >= 100
+    # Figure 3's trapezoidal error is a sizeable part of the response (>= 10%), Figure 4's PI3 error is not (<= 1%)
+    assert min(c["fig3"]["relative_max_error"].values()) >= 0.1
+    assert max(c["fig4"]["relative_max_error"].values()) <= 0.01
+    # the accumulation rates: trapezoidal over PI3 two orders apart at 0.9 and 0.99
+    for e in ("0.9", "0.99"):
+        assert c["pi3_error_accumulation_slow"]["trapezoidal_over_pi3"][e] >= 100
+    # eps = 1: the exact limit is finite and PI3's advantage holds
+    assert c["eps1_exact_resonance"]["ratio_u"] >= 100 and c["eps1_exact_resonance"]["ratio_v"] >= 100
+
+
+def test_equation_claims_rest_on_numbers_within_round_off(report):
+    out, _, _ = report
+    c = {x["id"]: x.get("measured", {}) for x in json.loads((out / "claims.json").read_text())}
+    # eq. (10): 200 steps of two floating-point evaluations of one recurrence differ by a few ulp per step;
+    # the methods swapped (the control) differ by the methods' difference, percent level at Omega = 0.27
+    for by_xi in c["eq10"]["max_rel_diff"].values():
+        assert max(by_xi.values()) < 1e-12
+    assert min(c["eq10"]["control"].values()) > 1e-3
+    # eqs. (26)-(27): the steady state from the printed H, 300 steps: round-off of the entries only
+    assert max(c["eq26"]["steady_state_deviation"].values()) < 1e-10
+    assert min(c["eq26"]["control"].values()) > 1e-3
+    # eq. (25): |ratio - 1| shrinks at the methods' orders (4, 2) as Omega halves
+    for m, k in (("pi3", 4), ("trapezoidal", 2)):
+        assert abs(c["eq25"]["convergence"][m]["order"][-1] - k) < 0.1
+    # the printed LTE sign: with +L_n the particular solution's error does not even vanish like dt**2
+    pw = c["lte_definition"]["observed_power"]
+    assert max(pw["pi3 printed +L_n"]) < 2.5 and min(pw["pi3 -L_n"]) > 4.9
+
+
+def test_frequency_claims_rest_on_numbers(report):
+    out, _, _ = report
+    c = {x["id"]: x.get("measured", {}) for x in json.loads((out / "claims.json").read_text())}
+    # Figures 1-2 against eq. (27) from the printed matrices in 30 digits: double precision, the pole's
+    # condition number factored out; the other method's print differs at the percent level or more
+    assert max(c["fig1"]["curve_error"].values()) < 1e-12 and min(c["fig1"]["control"].values()) > 1e-2
+    assert max(c["fig2"]["curve_error"].values()) < 1e-12 and c["fig2"]["max_end_error"] < 1e-10
+    # "greatly reduced": at least five times narrower at 10% and 100% amplification; a second Newmark
+    # member (the control) is within a factor 2 of the trapezoidal rule
+    w = c["pi3_narrower_disturbance"]
+    assert min(w["trapezoidal_over_pi3"][t] for t in ("0.1", "1.0")) >= 5
+    assert max(w["control_trapezoidal_over_linear_acceleration"].values()) < 2
+    # the shift: powers 4 and 2 (one below the LTE powers 5 and 3); Fox-Goodwin: 4 with order 2
+    rs = c["resonance_shift_order_of_lte"]
+    assert abs(rs["slope"]["pi3"] - 4) < 0.02 and abs(rs["slope"]["trapezoidal"] - 2) < 0.02
+    assert rs["lte_power"] == {"pi3": 5, "trapezoidal": 3}
+    assert abs(rs["control_fox_goodwin_slope"] - 4) < 0.02
+    # below 1 up to Omega = 1 at least; the central difference method resonates above 1
+    assert min(c["resonance_below_one"]["eps_below_one_up_to"].values()) >= 1.0
+    assert c["resonance_below_one"]["control_eps_min"] > 1.0
 
 
 def test_fig3_fig4_envelopes_grow_as_section5_says(report):
@@ -190,7 +286,7 @@ def test_transfer_ratio_peak_is_a_pole_of_eq27():
 # ------------------------------------------------------------------ claims.json
 
 
-def test_claims_json_covers_the_ids_with_allowed_statuses(report):
+def test_claims_json_covers_the_ids_in_the_contracts_form(report):
     out, _, _ = report
     claims = json.loads((out / "claims.json").read_text())
     ids = [c["id"] for c in claims]
@@ -198,18 +294,33 @@ def test_claims_json_covers_the_ids_with_allowed_statuses(report):
     missing = [i for i in REQUIRED_IDS if i not in ids]
     assert not missing
     for c in claims:
-        assert set(c) <= {"id", "status", "detail", "measured"}
+        assert set(c) <= {"id", "status", "detail", "criterion", "control", "check", "measured"}
         assert c["status"] in STATUSES
-        assert c["detail"]
-    # the errata are reported as such, with their evidence
-    by_id = {c["id"]: c for c in claims}
-    assert by_id["eq12"]["status"] == "erratum" and "1.2166" in by_id["eq12"]["detail"]
-    assert by_id["lte_definition"]["status"] == "erratum"
-    assert by_id["transfer_numerator"]["status"] == "erratum"
+        for key in ("detail", "criterion", "control", "check"):
+            assert c[key].strip(), (c["id"], key)
+        # an interpreted claim states its reading first
+        assert (c["status"] == "interpreted") == c["detail"].startswith("Reading: "), c["id"]
     # the text's claims are there too
     for cid in ("pi3_unconditionally_stable", "pi3_fourth_order", "resonance_below_one",
                 "resonance_shift_order_of_lte", "errors_two_orders_lower", "pi3_narrower_disturbance"):
         assert cid in ids
+    # claims resting on one measurement share a check, and the headline counts checks, not ids
+    n_checks = len({c["check"] for c in claims})
+    assert n_checks < len(claims)
+    md = (out / "REPORT.md").read_text()
+    assert f"**{len(claims)} claims resting on {n_checks} distinct checks:" in md
+
+
+def test_printed_eq12_is_unstable_where_the_erratum_says():
+    # independent of the scenes: eq. (12) as printed, beta = 1/4, gamma = 1/2, Omega = 1 (erratum eq12-A22)
+    import sympy as sp
+
+    from postint import paper
+    from postint.symbols import Omega, beta, dt, gamma
+
+    A = np.array(paper.EQ12_A.subs({beta: sp.Rational(1, 4), gamma: sp.Rational(1, 2), Omega: 1, dt: 1}),
+                 dtype=float)
+    assert abs(np.max(np.abs(np.linalg.eigvals(A))) - np.sqrt(1.48)) < 1e-12  # exact value sqrt(1.48), round-off
 
 
 def test_report_md_has_claims_errata_tables_and_figures(report):

@@ -1,17 +1,20 @@
-"""The robustness cases of issue 7 (postint.robustness), at test sizes.
+"""The robustness cases (postint.robustness), at test sizes.
 
 The report scene runs them at full size (1e6 / 1e7 steps); here the same
 functions run with 2e4-2e5 steps so that the suite stays fast, and the
 references they rely on are themselves checked: the invariant form of A in
 exact arithmetic (SymPy on the derived records), the Chebyshev power formula
 against repeated multiplication, the MDOF matrix-exponential reference against
-a closed form.
+a closed form. Each case's measured numbers are judged here, by criteria
+written in the test with their reasons, never by the case's own ``passed``;
+the orders expected are the derived records' ``order``.
 """
 
 from __future__ import annotations
 
 import json
 import math
+from fractions import Fraction
 from pathlib import Path
 
 import mpmath as mp
@@ -25,6 +28,21 @@ pytest.importorskip("postint_kernels.pi3")
 ROOT = Path(__file__).resolve().parent.parent
 EPS = np.finfo(float).eps
 ALL = ("pi3", "trapezoidal", "linear_acceleration")
+
+
+def record_order(method: str, **params) -> int:
+    """The order of accuracy from the derived record (for newmark: its order conditions at ``params``)."""
+    rec = json.loads((ROOT / "generated" / "derived" / f"{method}.json").read_text())
+    order = int(rec["order"])
+    for cond in rec.get("order_conditions", []):
+        for sol in cond["solutions"]:
+            if sol and all(abs(float(params.get(k, 0.5)) - float(Fraction(v))) == 0 for k, v in sol.items()):
+                order = max(order, int(cond["order"]))
+    return order
+
+
+#: the issue's figure for the energy-conserving methods: a drift below 1e-9 per 1e6 steps
+DRIFT_PER_STEP = 1e-15
 
 
 # ------------------------------------------------------------ exact facts
@@ -119,7 +137,6 @@ def test_used_matrix_is_the_amplification_matrix():
 @pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
 def test_free_vibration_energy(method):
     r = R.free_vibration(method, n_steps=20_000, chunk=7_000)
-    assert r["passed"], r
     for row in r["rows"]:
         assert row["finite"]
         # drift grows like n (det A_f - 1): 20 000 steps x ~2 eps, well below 1e-9
@@ -130,7 +147,6 @@ def test_free_vibration_linear_acceleration():
     """Conditionally stable: finite below Omega = sqrt(12) with its own invariant conserved;
     above, the run must not silently return inf (the kernel raises)."""
     r = R.free_vibration("linear_acceleration", Omegas=(1e-3, 0.1, 1.0, 10.0, 1e3), n_steps=5_000, chunk=2_000)
-    assert r["passed"], r
     rows = {x["Omega"]: x for x in r["rows"]}
     for om in (1e-3, 0.1, 1.0):
         assert rows[om]["finite"] and rows[om]["drift_invariant"] < 1e-11
@@ -142,16 +158,19 @@ def test_free_vibration_linear_acceleration():
 
 def test_free_vibration_dissipative_newmark_decays():
     r = R.free_vibration("newmark", Omegas=(0.1, 1.0, 10.0), n_steps=2_000, chunk=1_000, beta=0.3025, gamma=0.6)
-    assert r["passed"]
     for row in r["rows"]:
         assert row["finite"] and row["det_minus_1"] < 0  # gamma > 1/2: det A < 1, numerical dissipation
+        # dissipation, not growth: the energy only falls, so its drift is at most its whole size
+        assert row["drift_energy"] <= 1.0
 
 
 @pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
 @pytest.mark.parametrize("Omega", [1e-3, 2 * math.pi / 20, 10.0])
 def test_det_growth(method, Omega):
     r = R.det_growth(method, Omega, n_steps=200_000, chunk=100_000)
-    assert r["passed"], r
+    assert math.isfinite(r["growth_kernel"])
+    # the kernel's energy drift stays at the issue's rate over every step
+    assert r["max_drift_kernel_E"] <= DRIFT_PER_STEP * r["n_steps"], r
     # the growth the rounded matrix causes is exactly det^n - 1, confirmed in 30 digits
     assert abs(r["growth_exact_Af"] - r["predicted"]) <= 1e-12 * max(1.0, abs(r["predicted"])) + 1e-20
     # the kernels' entries are within ~1 ulp, so det A_f is within a few eps of 1
@@ -161,9 +180,13 @@ def test_det_growth(method, Omega):
 @pytest.mark.parametrize("method", ALL)
 def test_resonance(method):
     r = R.resonance(method)
-    assert r["passed"], r
     for row in r["rows"]:
+        assert row["finite"]
+        # the reference against 50-digit eq. (34) and its limit: terms of size omega t <= 40 pi, each
+        # rounded a few times, leave 1e-13 of the amplitude with a 100x margin
         assert row["ref_error_u"] <= 1e-13 and row["ref_error_v"] <= 1e-13
+    # a 1e-6 change of nu moves the error by ~1e-6 relative; 1e-3 allows for the error's slope in eps
+    assert r["continuity"] <= 1e-3
 
 
 def test_resonance_pi3_two_orders_below_trapezoidal():
@@ -178,19 +201,28 @@ def test_resonance_pi3_two_orders_below_trapezoidal():
 @pytest.mark.parametrize("method", ALL)
 def test_damping(method, xi):
     r = R.damping_case(method, xi, per_period=(40, 80, 160))
-    assert r["passed"], r
+    k = record_order(method)
+    # observed order at the finest pair, u and v, within 0.3 of the record's: the errors at 160 steps per
+    # period are far above rounding (>= 1e-12) and still in the asymptotic range
+    assert abs(r["orders"][-1] - k) <= 0.3 and abs(r["orders_v"][-1] - k) <= 0.3, r
     assert r["stable"]
+    assert all(map(math.isfinite, r["errors"] + r["errors_v"]))
 
 
 def test_damping_newmark_first_order():
     r = R.damping_case("newmark", 0.05, per_period=(40, 80, 160), beta=0.3025, gamma=0.6)
-    assert r["passed"] and abs(r["order"] - 1) <= 0.3
+    assert record_order("newmark", beta=0.3025, gamma=0.6) == 1  # gamma != 1/2
+    assert abs(r["order"] - 1) <= 0.3 and r["stable"]
 
 
 @pytest.mark.parametrize("method", ALL)
 def test_scale_time(method):
     r = R.scale_time(method, n_steps=100)
-    assert r["passed"], r
+    # the same dimensionless problem up to the rounding of Omega = omega dt and of the load (a few ulp
+    # each), amplified at most linearly over the steps
+    tol = 8 * r["n_steps"] * EPS
+    for row in r["rows"]:
+        assert row["finite"] and row["diff_u"] <= tol and row["diff_v"] <= tol, row
 
 
 RATIOS = tuple(10.0**k for k in (-8, -4, -2, 0, 2, 4, 8, 16, 50, 100))
@@ -199,7 +231,9 @@ RATIOS = tuple(10.0**k for k in (-8, -4, -2, 0, 2, 4, 8, 16, 50, 100))
 @pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
 def test_scale_step(method):
     r = R.scale_step(method, ratios=RATIOS, n_steps=200)
-    assert r["passed"], r
+    for x in r["rows"]:
+        # energy-conserving: finite at every dt, energy kept at the issue's rate per step
+        assert x["outcome"] == "finite" and x["drift"] <= DRIFT_PER_STEP * r["n_steps"], x
     small = [x for x in r["rows"] if x["ratio"] <= 1e-2]
     for x in small:
         # dt <= T/100 over 200 steps: the forced response is accurate (order 2 or 4)
@@ -209,26 +243,40 @@ def test_scale_step(method):
 @pytest.mark.parametrize("method", ["pi3", "trapezoidal"])
 def test_scale_step_huge(method):
     r = R.scale_step(method, ratios=(1e150,), n_steps=10)
-    assert r["passed"], r
+    (x,) = r["rows"]
+    assert x["outcome"] == "finite" and x["drift"] <= DRIFT_PER_STEP * r["n_steps"], x
 
 
 def test_scale_step_unstable_method_never_silently_non_finite():
     r = R.scale_step("linear_acceleration", n_steps=200)
-    assert r["passed"], r
+    for x in r["rows"]:
+        # beyond its stability limit the kernel raises rather than returning inf or NaN
+        assert x["outcome"] == "finite" or x["outcome"].startswith("raised"), x
 
 
 @pytest.mark.parametrize("method", ALL)
 def test_scale_load(method):
     r = R.scale_load(method, n_steps=200)
-    assert r["passed"], r
+    # the recurrence is linear: u/L equals the L = 1 run up to per-step rounding (an ulp or two of each
+    # term, L not a power of two), growing at most linearly
+    tol = 8 * r["n_steps"] * EPS
     for x in r["rows"]:
-        assert x["finite"]
+        assert x["finite"] and x["diff_u"] <= tol and x["diff_v"] <= tol, x
 
 
 def test_mdof_cases():
     for m in ("pi3", "trapezoidal"):
-        assert R.mdof_small(m, n_steps=100)["passed"]
-        assert R.mdof_decades(m, n_dof=5, decades=8.0, n_periods=1.0, dps=30)["passed"]
+        r = R.mdof_small(m, n_steps=100)
+        # dt and dt/2 in the asymptotic range (Omega_max <= 0.17): the record's order within 0.3
+        assert abs(r["order"] - record_order(m)) <= 0.3, r
+        # the sum of single-mode runs: the same per-mode arithmetic, only phi q rounds differently
+        assert r["sum_of_modes"] <= 1e-13, r
+        d = R.mdof_decades(m, n_dof=5, decades=8.0, n_periods=1.0, dps=30)
+        assert d["finite"]
+        # the modal error is sum_i phi_i e_i: within the sum of the single-mode errors (plus the
+        # reference's rounding, 64 ulp of the amplitude)
+        assert d["error_u"] <= d["bound_u"] * (1 + 1e-6) + 64 * EPS, d
+        assert d["error_v"] <= d["bound_v"] * (1 + 1e-6) + 64 * EPS, d
 
 
 def test_nominal_order_bad_method():
