@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: derive test report bench clean-venv
+.PHONY: derive test report bench mutate clean-venv
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -23,6 +23,10 @@ report: $(STAMP) derive
 
 bench: $(STAMP)
 	$(BIN)/python -m postint.bench $(BENCH)
+
+# deliberate bugs in a copy of the tree; reports which ones the suite misses (slow: one suite run each)
+mutate: $(STAMP)
+	$(BIN)/python tests/mutations.py $(if $(MUTATION),--only $(MUTATION))
 
 clean-venv:
 	rm -rf $(VENV)

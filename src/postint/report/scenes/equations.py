@@ -4,9 +4,15 @@ Symbolic items (eqs. 12-14, 22-24, 28-34, Tables 1-2) compare the derived
 record (``generated/derived/<m>.json``, parsed with SymPy) with what the paper
 prints (``postint.paper``): equal -> reproduced; different and listed in
 ``postint.errata`` -> erratum (its evidence quoted); different otherwise ->
-not reproduced, both shown. Numeric items (eqs. 10-11, 25-27) check the
-kernels against independent numpy computations of the same equations. Both
-scenes declare ``needs_sympy``; SymPy is imported inside ``run`` only.
+not reproduced, both shown. Numeric items rest on references independent of
+the kernels' own A and B: eqs. (10)-(11) on each method run one implicit step
+at a time (PI3 from eqs. 15-18, the trapezoidal rule as the textbook Newmark
+step), eqs. (26)-(27) on the steady state H solved in mpmath from the printed
+matrices, eq. (25) on the limit Omega -> 0. Every claim names its criterion and
+runs it on a negative control (the other method, a wrong formula). The
+kernels' agreement with themselves (integrate against their own A and B) is a
+consistency table, not a claim. Both scenes declare ``needs_sympy``; SymPy is
+imported inside ``run`` only.
 """
 
 from __future__ import annotations

@@ -1,9 +1,10 @@
 """Figures 1 and 2: |H_u|/|H_u*| against eps = nu/omega at Omega/2pi = 0.2 (section 4.2).
 
-The ratio comes from the kernels' ``transfer_ratio`` (eqs. 25-27). Its spurious
-peak is located numerically (grid maximum, then refined), independently of
-eqs. (30)-(31), and compared with the asymptote those equations print and with
-the kernels' ``resonance_eps``.
+The ratio comes from the kernels' ``transfer_ratio`` (eqs. 25-27); the claims
+compare the curves and the lobes around the spurious peaks with eq. (27)
+evaluated in mpmath from the printed matrices (:mod:`.printed`). The peak is
+located numerically (grid maximum, then refined) and drawn beside the asymptote
+eqs. (30)-(31) print; the position itself is the claim of eqs. (30)-(31).
 """
 
 from __future__ import annotations
