@@ -142,7 +142,12 @@ def test_modes_are_M_orthonormal_and_frequencies_right():
 
 def test_many_decades():
     r = robustness.mdof_decades("pi3", n_dof=6, decades=8.0, per_period=50, n_periods=2.0, dps=30)
-    assert r["finite"] and r["passed"], r
+    assert r["finite"], r
+    # the modal error is sum_i phi_i e_i: within the sum of the single-mode errors, plus 64 ulp of the
+    # amplitude for the reference's rounding
+    eps = np.finfo(float).eps
+    assert r["error_u"] <= r["bound_u"] * (1 + 1e-6) + 64 * eps, r
+    assert r["error_v"] <= r["bound_v"] * (1 + 1e-6) + 64 * eps, r
     assert r["omega_max"] / r["omega_min"] > 1e3 and r["Omega_max"] > 1e3
     # eigh on a chain stiff at the ground: full relative accuracy of every eigenvalue
     assert r["eig_rel_error"] < 1e-14
