@@ -105,6 +105,19 @@ def declares_sympy(source: str) -> bool:
     return False
 
 
+def sympy_helper(name: str, sources: dict, table: dict) -> bool:
+    """A helper module of the scenes (``NEEDS_SYMPY = True`` at module level) that only scene
+    modules declaring ``needs_sympy=True`` import."""
+    tree = ast.parse(sources[name])
+    flagged = any(
+        isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "NEEDS_SYMPY" for t in node.targets)
+        and isinstance(node.value, ast.Constant) and node.value.value is True
+        for node in tree.body
+    )
+    users = [n for n, (eager, lazy) in table.items() if n != name and name in eager | lazy]
+    return flagged and bool(users) and all(_in(u, (SCENES,)) and declares_sympy(sources[u]) for u in users)
+
+
 def violations(sources: dict[str, str]) -> list[str]:
     """Every breach of the rule among ``sources`` (module name -> source text), as messages."""
     packages = {n for n in sources if any(m.startswith(n + ".") for m in sources)}
@@ -133,7 +146,7 @@ def violations(sources: dict[str, str]) -> list[str]:
         chain = bad(name)
         if chain:
             out.append(f"{name} imports {chain[-1]} when imported: {' -> '.join(chain)}")
-        allowed = _in(name, (SCENES,)) and declares_sympy(sources[name])
+        allowed = _in(name, (SCENES,)) and (declares_sympy(sources[name]) or sympy_helper(name, sources, table))
         for m in sorted(table[name][1]):
             chain = bad(m)
             if chain and not allowed:
@@ -153,7 +166,9 @@ def test_the_scenes_that_import_sympy_declare_it():
     sources = module_sources()
     lazy_sympy = [n for n in sources if _in(n, RUN_SIDE) and any(forbidden(m) for m in imports(n, sources[n])[1])]
     assert lazy_sympy, "no run-side module imports SymPy lazily: the exception is unused, or the parser misses it"
-    assert all(_in(n, (SCENES,)) and declares_sympy(sources[n]) for n in lazy_sympy), lazy_sympy
+    packages = {n for n in sources if any(m.startswith(n + ".") for m in sources)}
+    table = {n: imports(n, s, n in packages) for n, s in sources.items()}
+    assert all(_in(n, (SCENES,)) and (declares_sympy(sources[n]) or sympy_helper(n, sources, table)) for n in lazy_sympy), lazy_sympy
 
 
 def test_the_check_catches_every_route():
