@@ -1,7 +1,13 @@
 """Exact checks a derivation must pass before ``make derive`` writes anything.
 
 They guard the generator itself (as ACTS's stepper generator does): each is an
-exact SymPy identity, and a failure stops the derivation with a message.
+exact SymPy identity on the derived ``A`` and ``B`` (eqs. 10-11), for a state
+``(u, v)`` or ``(u, v, a)``, and a failure stops the derivation with a
+:class:`DerivationCheckError` naming the method.
+
+For a state with the acceleration, a *consistent* state is one in
+equilibrium, ``a = f - 2 xi omega v - omega**2 u`` (the kernels start from
+one at ``t = 0``); the checks feed such states.
 """
 
 from __future__ import annotations
@@ -9,7 +15,7 @@ from __future__ import annotations
 import sympy as sp
 
 from postint.symbolic import symbols as S
-from postint.symbolic.methods.derived import DerivedMethod
+from postint.symbolic.methods.derived import DerivedMethod, exact_zero
 
 
 class DerivationCheckError(RuntimeError):
@@ -17,44 +23,147 @@ class DerivationCheckError(RuntimeError):
 
 
 def _zero(expr) -> bool:
-    return sp.simplify(sp.cancel(sp.together(expr))) == 0
+    return exact_zero(expr)
+
+
+def _consistent(d: DerivedMethod, u, v, F, w) -> sp.Matrix:
+    """The state ``[u, v]`` or ``[u, v, a]`` with ``a`` from equilibrium under the force F."""
+    y = [u, v]
+    if d.n_states == 3:
+        y.append(F - 2 * S.xi * w * v - w**2 * u)
+    return sp.Matrix(y)
+
+
+def _step(d: DerivedMethod, y, F, A=None, B=None) -> sp.Matrix:
+    """One step from ``y`` under the constant force ``F`` (every sample equal to F)."""
+    A = d.A if A is None else A
+    B = d.B if B is None else B
+    return A * y + B * sp.ones(B.shape[1], 1) * F
+
+
+def _fail(d, what, i, residual):
+    label = d.states[i]
+    raise DerivationCheckError(f"{d.name}: {what} (row {label}: residual {sp.simplify(residual)})")
 
 
 def static_fixed_point(d: DerivedMethod) -> None:
-    """A constant force F has the static solution ``u = F/omega**2, v = 0`` as a fixed point."""
+    """A constant force F has the static solution ``u = F/omega**2, v = 0`` (and ``a = 0``)
+    as a fixed point: ``A y* + B [F, ..., F] = y*``."""
     F = sp.Symbol("F")
-    ystar = sp.Matrix([F / S.omega**2, 0]).subs(S.omega, S.Omega / S.dt)
-    residual = d.A * ystar + d.B * sp.ones(d.B.shape[1], 1) * F - ystar
-    for i, e in enumerate(residual):
+    w = S.Omega / S.dt
+    ystar = _consistent(d, F / w**2, 0, F, w)  # a = F - omega**2 (F/omega**2) = 0
+    for i, e in enumerate(_step(d, ystar, F) - ystar):
         if not _zero(e):
-            raise DerivationCheckError(
-                f"{d.name}: the static solution is not a fixed point (row {i}: residual {sp.simplify(e)})"
-            )
+            _fail(d, "the static solution is not a fixed point", i, e)
+
+
+def _at_zero(e, x):
+    v = e.subs(x, 0)
+    if v.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
+        v = sp.limit(e, x, 0)
+    return v
 
 
 def free_fall(d: DerivedMethod) -> None:
-    """With omega = 0 a constant force F is integrated exactly:
-    ``u = u0 + v0 dt + F dt**2/2``, ``v = v0 + F dt`` (consistency of both rules' weights)."""
+    """With omega = 0 a constant force F is integrated exactly from any (consistent) state:
+    ``u = u0 + v0 dt + F dt**2/2``, ``v = v0 + F dt`` (and ``a = F``)."""
     F = sp.Symbol("F")
-    y0 = sp.Matrix([S.u0, S.v0])
-    exact = sp.Matrix([S.u0 + S.v0 * S.dt + F * S.dt**2 / 2, S.v0 + F * S.dt])
-    A0, B0 = d.A.subs(S.Omega, 0), d.B.subs(S.Omega, 0)
-    residual = A0 * y0 + B0 * sp.ones(d.B.shape[1], 1) * F - exact
-    for i, e in enumerate(residual):
+    y0 = _consistent(d, S.u0, S.v0, F, 0)
+    exact = _consistent(d, S.u0 + S.v0 * S.dt + F * S.dt**2 / 2, S.v0 + F * S.dt, F, 0)
+    A0 = d.A.applyfunc(lambda e: _at_zero(e, S.Omega))
+    B0 = d.B.applyfunc(lambda e: _at_zero(e, S.Omega))
+    for i, e in enumerate(_step(d, y0, F, A0, B0) - exact):
         if not _zero(e):
-            raise DerivationCheckError(
-                f"{d.name}: with omega = 0 a constant force is not integrated exactly (row {i}: residual {sp.simplify(e)})"
-            )
+            _fail(d, "with omega = 0 a constant force is not integrated exactly", i, e)
 
 
-def consistent_identity(d: DerivedMethod) -> None:
-    """A tends to the identity as dt tends to 0 (omega fixed)."""
-    At = d.A.subs(S.Omega, S.omega * S.dt)
-    for (i, j), e in zip([(0, 0), (0, 1), (1, 0), (1, 1)], At):
-        lim = sp.limit(sp.cancel(e), S.dt, 0)
-        want = 1 if i == j else 0
-        if sp.simplify(lim - want) != 0:
-            raise DerivationCheckError(f"{d.name}: A[{i},{j}] tends to {lim}, not {want}, as dt -> 0")
+def _laurent(expr, x, upto: int) -> dict:
+    """``{k: c_k}`` with ``expr = sum_k c_k x**k`` near ``x = 0``, for every ``k < upto``
+    (``expr`` a rational function of ``x``): exact, by division of the coefficient lists."""
+    num, den = sp.fraction(sp.cancel(sp.together(expr)))
+
+    def coefficients(p):
+        cs = list(reversed(sp.Poly(sp.expand(p), x).all_coeffs()))
+        k = 0
+        while k < len(cs) and _zero(cs[k]):
+            k += 1
+        return k, cs[k:]
+
+    a, P = coefficients(num)
+    if not P:
+        return {}
+    b, Q = coefficients(den)
+    out, series = {}, []
+    for j in range(upto - (a - b)):
+        s = (P[j] if j < len(P) else 0) - sum(Q[i] * series[j - i] for i in range(1, min(j, len(Q) - 1) + 1))
+        series.append(sp.cancel(s / Q[0]))
+        out[a - b + j] = series[-1]
+    return out
+
+
+def _series_of(entries: list, x, upto: int) -> dict:
+    """``{k: c_k}`` of ``sum_i w_i e_i`` for ``entries = [(w_i, e_i)]``, ``w_i`` free of ``x``."""
+    out: dict = {}
+    for w, e in entries:
+        for k, c in _laurent(e, x, upto).items():
+            out[k] = out.get(k, 0) + w * c
+    return out
+
+
+def consistency(d: DerivedMethod) -> None:
+    """Consistency as ``dt -> 0`` with ``omega`` fixed, for any number of states.
+
+    From a consistent state ``y = [u, v(, a)]`` under a constant force ``F``
+    (``a = F - 2 xi omega v - omega**2 u``), one step
+
+    1. reproduces the state to O(dt): ``A y + B F - y -> 0`` (for a state
+       ``(u, v)`` this is ``A -> I`` with ``B -> 0``);
+    2. advances displacement and velocity to first order:
+       ``(u_1 - u)/dt -> v`` and ``(v_1 - v)/dt -> a``.
+
+    For a state ``(u, v, a)`` the a-row of ``A`` need not tend to the
+    identity's. With ``p = lim A[a, a]`` (dt -> 0):
+
+    3. if ``p = 1`` the acceleration is a slow state and must be advanced to
+       first order as well, ``(a_1 - a)/dt -> da/dt = -2 xi omega a - omega**2 v``
+       (a method that never updates ``a`` fails here);
+    4. otherwise it is slaved to equilibrium (generalized-alpha:
+       ``p = -alpha_m/(1 - alpha_m)``): an inconsistent ``a`` must not grow,
+       ``|p| <= 1`` (at the parameters' defaults where ``p`` has parameters).
+    """
+    F, u, v = sp.symbols("F u v")
+    w, x = S.omega, S.dt
+    y = _consistent(d, u, v, F, w)
+    sub = {S.Omega: w * x}
+    rates = {0: v, 1: F - 2 * S.xi * w * v - w**2 * u}
+    if d.n_states == 3:
+        p = _laurent(d.A[2, 2].subs(sub), x, 1)
+        if any(k < 0 and not _zero(c) for k, c in p.items()):
+            raise DerivationCheckError(f"{d.name}: A[a, a] is unbounded as dt -> 0")
+        p = p.get(0, sp.Integer(0))
+        if _zero(p - 1):
+            rates[2] = -2 * S.xi * w * y[2] - w**2 * v
+        else:
+            p_default = sp.cancel(p.subs(d.defaults()))
+            if p_default.free_symbols or not bool(sp.Abs(p_default) <= 1):
+                raise DerivationCheckError(
+                    f"{d.name}: an inconsistent acceleration grows as dt -> 0: lim A[a, a] = {sp.factor(p)}"
+                    + (f" = {p_default} at the defaults" if d.parameters else "")
+                )
+    for i in range(d.n_states):
+        entries = [(y[j], d.A[i, j].subs(sub)) for j in range(d.n_states)]
+        entries += [(F, d.B[i, l].subs(sub)) for l in range(d.B.shape[1])]
+        entries.append((-y[i], sp.Integer(1)))
+        upto = 2 if i in rates else 1
+        series = _series_of(entries, x, upto)  # of y1[i] - y[i]
+        for k in sorted(set(series) | ({1} if i in rates else set())):
+            c = series.get(k, 0) - (rates[i] if k == 1 and i in rates else 0)
+            if k < upto and not _zero(c):
+                if k < 1:
+                    what = f"a consistent state's {d.states[i]} is not reproduced as dt -> 0 (dt**{k} term)"
+                else:
+                    what = f"d{d.states[i]}/dt does not tend to the equation of motion's as dt -> 0"
+                raise DerivationCheckError(f"{d.name}: {what}: {sp.factor(c)}")
 
 
 def newmark_parameters(d: DerivedMethod) -> dict:
@@ -70,18 +179,25 @@ def newmark_parameters(d: DerivedMethod) -> dict:
 
 
 def expected_parameters(d: DerivedMethod) -> None:
-    """Each Newmark member has the beta and gamma its name says."""
+    """Each Newmark member (state ``(u, v)``, samples ``f_n, f_{n+1}``) has the beta and
+    gamma the registry says (read back from B by :func:`newmark_parameters`)."""
     if not d.expected:
         return
-    if tuple(d.samples) != (0, 1):
-        raise DerivationCheckError(f"{d.name}: expected Newmark parameters but the samples are {d.samples}, not f_n, f_n+1")
+    unknown = sorted(set(d.expected) - {"beta", "gamma"})
+    if unknown:
+        raise DerivationCheckError(f"{d.name}: no check for the expected values {unknown}")
+    if d.n_states != 2 or tuple(d.samples) != (0, 1):
+        raise DerivationCheckError(
+            f"{d.name}: expected Newmark parameters, but the states are {d.states} and the samples {d.samples}, "
+            "not (u, v) with f_n, f_n+1"
+        )
     got = newmark_parameters(d)
     for key, want in d.expected.items():
-        if sp.simplify(got[key] - sp.sympify(want)) != 0:
+        if not _zero(got[key] - sp.sympify(want)):
             raise DerivationCheckError(f"{d.name}: derived {key} = {got[key]}, the registry says {want}")
 
 
-ALL_CHECKS = (static_fixed_point, free_fall, consistent_identity, expected_parameters)
+ALL_CHECKS = (static_fixed_point, free_fall, consistency, expected_parameters)
 
 
 def run_checks(d: DerivedMethod) -> None:

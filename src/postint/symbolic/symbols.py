@@ -3,6 +3,9 @@
 Names follow the paper: ``Omega = omega*dt`` (section 3), ``nu`` the forcing
 frequency (eq. 9), ``xi`` the damping ratio (eq. 4), ``beta`` and ``gamma`` the
 Newmark parameters (eqs. 12-13), ``x = exp(I*Omega*eps)`` (eqs. 28-29).
+The industry methods' parameters: ``alpha_m``, ``alpha_f`` (generalized-alpha,
+Chung & Hulbert 1993), ``alpha`` (HHT, WBZ) and ``rho_inf`` (the spectral
+radius at infinity that generalized-alpha and rho_inf-Bathe are tuned by).
 ``s`` is the local time in a step, ``t = t_n + s*dt`` with ``0 <= s <= 1``.
 """
 
@@ -22,11 +25,15 @@ eps = sp.Symbol("eps", positive=True)
 u0 = sp.Symbol("u0", real=True)
 v0 = sp.Symbol("v0", real=True)
 s = sp.Symbol("s", real=True)
+alpha_m = sp.Symbol("alpha_m", real=True)
+alpha_f = sp.Symbol("alpha_f", real=True)
+alpha = sp.Symbol("alpha", real=True)
+rho_inf = sp.Symbol("rho_inf", real=True)
 
 #: every public symbol by name, so that record strings parse back to these objects
 BY_NAME: dict[str, sp.Symbol] = {
     sym.name: sym
-    for sym in (Omega, dt, omega, nu, xi, beta, gamma, x, eps, u0, v0, s)
+    for sym in (Omega, dt, omega, nu, xi, beta, gamma, x, eps, u0, v0, s, alpha_m, alpha_f, alpha, rho_inf)
 }
 
 

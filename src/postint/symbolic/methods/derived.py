@@ -6,6 +6,11 @@ amplification matrix ``A`` (n x n) and load matrix ``B`` (n x k) of
 ``y_{n+1} = A y_n + B r_n`` with the state labels, the forcing samples and the
 method's parameters. Everything downstream (checks, analyses, records,
 codegen) reads only this object.
+
+Shared by the producers: :class:`NotDerivableError` (a definition that cannot
+be derived, raised before anything is written), :func:`to_Omega` (the one
+normal form of A and B) and :func:`exact_samples` (sample fractions sorted and
+deduplicated exactly).
 """
 
 from __future__ import annotations
@@ -13,6 +18,21 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import sympy as sp
+
+from postint.symbolic import symbols as S
+
+
+class NotDerivableError(ValueError):
+    """A registry definition that cannot be derived: the message names it and says why."""
+
+
+def to_Omega(expr: sp.Expr) -> sp.Expr:
+    """Write an expression in ``Omega = omega*dt`` and ``dt``, as one cancelled fraction.
+
+    The normal form of every entry of A and B, whichever producer derived it.
+    """
+    return sp.factor_terms(sp.cancel(sp.together(sp.sympify(expr).subs(S.omega, S.Omega / S.dt))))
+
 
 #: the state labels a method may carry, in this order: displacement, velocity, acceleration
 STATE_LABELS = ("u", "v", "a")
@@ -66,6 +86,162 @@ class Param:
         return f"{'(' if self.low_open else '['}{sp.sstr(lo)}, {sp.sstr(hi)}{')' if self.high_open else ']'}"
 
 
+@dataclass(frozen=True)
+class Reparametrisation:
+    """Another way to give a method's parameters (e.g. generalized-alpha's ``rho_inf``).
+
+    ``parameters`` are the new :class:`Param` s; ``values`` gives every parameter of the
+    method as an exact expression in them, ``{method parameter symbol: expression}``.
+    A kernel accepts either the method's own parameters or these.
+    """
+
+    name: str
+    parameters: tuple
+    values: dict
+    doc: str = ""
+
+    def substitution(self) -> dict:
+        """``values`` as a substitution, in the method's parameter order where given."""
+        return dict(self.values)
+
+    def fingerprint(self) -> str:
+        """Canonical text of every input (deterministic: no hash or set order)."""
+        values = ";".join(f"{sp.srepr(k)}={sp.srepr(sp.sympify(v))}" for k, v in self.values.items())
+        return f"{self.name}|{'|'.join(param_fingerprint(p) for p in self.parameters)}|{values}|{self.doc}"
+
+
+def param_fingerprint(p: Param) -> str:
+    """Canonical text of a :class:`Param` (symbol with its assumptions, default, range, doc)."""
+    bound = lambda b: "None" if b is None else sp.srepr(sp.sympify(b))  # noqa: E731
+    return (
+        f"{sp.srepr(p.symbol)},{sp.srepr(p.default)},{bound(p.low)},{bound(p.high)},"
+        f"{p.low_open},{p.high_open},{p.doc}"
+    )
+
+
+# ------------------------------------------------------------------ exact zero and sign
+
+def _irrational_numbers(e) -> bool:
+    """True when ``e`` has a number that is not rational (sqrt(3), a CRootOf, pi)."""
+    return any(a.is_number and not a.is_Rational for a in e.atoms(sp.Pow, sp.Function, sp.NumberSymbol))
+
+
+def exact_zero(e) -> bool:
+    """Exactly: ``e`` (a rational function of symbols over the algebraic numbers) is 0.
+
+    After ``cancel`` a rational function with rational coefficients is 0 only
+    if it is the literal 0; with algebraic coefficients each coefficient of the
+    numerator is decided exactly (:func:`_sign`).
+    """
+    e = sp.cancel(sp.together(sp.sympify(e)))
+    if e == 0:
+        return True
+    num = sp.fraction(e)[0]
+    if not _irrational_numbers(num):
+        return False
+    gens = sorted(num.free_symbols, key=sp.default_sort_key)
+    coeffs = sp.Poly(sp.expand(num), *gens).coeffs() if gens else [num]
+    return all(_sign(c, {}) == 0 for c in coeffs)
+
+
+# ------------------------------------------------------------------ exact sample fractions
+
+def _check_exact(c, what: str) -> sp.Expr:
+    c = sp.sympify(c)
+    if c.atoms(sp.Float):
+        raise NotDerivableError(f"{what}: sample {c} is a float; samples must be exact numbers or expressions")
+    if c.is_number and not c.is_real:
+        raise NotDerivableError(f"{what}: sample {c} is not real")
+    return c if c.is_Rational else sp.radsimp(sp.expand(c))
+
+
+def _interior(parameters) -> dict:
+    """Each bounded parameter written through a positive symbol ``p`` so that every ``p > 0``
+    is an interior point of its range: ``low + (high - low) p/(1 + p)``, ``low + p``, ``high - p``.
+    Used only to decide signs, never in a result."""
+    sub = {}
+    for par in parameters:
+        p = sp.Symbol(f"_{par.name}_interior", positive=True)
+        if par.low is not None and par.high is not None:
+            sub[par.symbol] = par.low + (par.high - par.low) * p / (1 + p)
+        elif par.low is not None:
+            sub[par.symbol] = par.low + p
+        elif par.high is not None:
+            sub[par.symbol] = par.high - p
+    return sub
+
+
+def _sign(d: sp.Expr, interior: dict) -> int | None:
+    """The exact sign of ``d`` (0, 1 or -1), for every admissible parameter value where ``d``
+    has parameters; ``None`` if it cannot be decided."""
+    d = sp.sympify(d)
+    if d.is_Rational:
+        return int(sp.sign(d))
+    if d.is_number:
+        approx = d.evalf(30)
+        if abs(approx) > sp.Float(10) ** -20:
+            return 1 if approx > 0 else -1  # evalf carries a certified 30 digits
+        # numerically tiny: decide exactly, an algebraic number is 0 iff its minimal polynomial is x
+        z = sp.Symbol("z")
+        if sp.minimal_polynomial(d, z) == z:
+            return 0
+        return 1 if d.evalf(200) > 0 else -1
+    e = sp.factor(sp.cancel(sp.together(d.subs(interior))))
+    if e == 0:
+        return 0
+    if e.is_positive:
+        return 1
+    if e.is_negative:
+        return -1
+    return None
+
+
+def exact_samples(values, parameters=(), what: str = "method") -> tuple:
+    """Sample fractions of a step, exact, in [0, 1], sorted and deduplicated exactly.
+
+    ``values``: exact numbers (rationals, radicals, roots of polynomials) or
+    expressions in the method's ``parameters`` (:class:`Param`). Equal numbers
+    are merged exactly (minimal polynomial of the difference), the order is
+    decided exactly (certified digits once a difference is known to be
+    nonzero); a sample with parameters must have the same position relative to
+    0, 1 and the other samples for every admissible parameter value (checked on
+    the open interior of the ranges), else :class:`NotDerivableError`.
+    """
+    interior = _interior(parameters)
+    out = []
+    for c in values:
+        c = _check_exact(c, what)
+        for bound, want in ((0, (0, 1)), (1, (0, -1))):
+            sgn = _sign(c - bound, interior)
+            if sgn not in want:
+                raise NotDerivableError(
+                    f"{what}: sample {sp.sstr(c)} is not in [0, 1]"
+                    + (" for every admissible parameter value" if sgn is None else "")
+                )
+        if not any(_sign(c - o, interior) == 0 for o in out):
+            out.append(c)
+    # insertion sort with the exact comparison (few samples)
+    ordered = []
+    for c in out:
+        k = len(ordered)
+        while k > 0:
+            sgn = _sign(ordered[k - 1] - c, interior)
+            if sgn is None:
+                raise NotDerivableError(
+                    f"{what}: the order of samples {sp.sstr(ordered[k - 1])} and {sp.sstr(c)} depends on the parameters"
+                )
+            if sgn < 0:
+                break
+            k -= 1
+        ordered.insert(k, c)
+    return tuple(ordered)
+
+
+def same_sample(a, b, parameters=()) -> bool:
+    """Exact equality of two sample fractions (as :func:`exact_samples` decides it)."""
+    return _sign(sp.sympify(a) - sp.sympify(b), _interior(parameters)) == 0
+
+
 @dataclass
 class DerivedMethod:
     """The exact result of a derivation: eqs. (10)-(11) for one method.
@@ -85,6 +261,8 @@ class DerivedMethod:
     expected : exact values the derivation must reproduce (checked before writing).
     producer : ``"postintegration"`` or ``"step_equations"``.
     source : the definition it was derived from (a registry entry).
+    reparametrisations : other ways to give the parameters
+        (:class:`Reparametrisation`, e.g. generalized-alpha's ``rho_inf``).
     """
 
     name: str
@@ -99,6 +277,7 @@ class DerivedMethod:
     expected: dict = field(default_factory=dict)
     producer: str = ""
     source: object = None
+    reparametrisations: tuple = ()
 
     def __post_init__(self):
         n = len(self.states)
@@ -108,6 +287,24 @@ class DerivedMethod:
             raise ValueError(f"{self.name}: A is {self.A.shape}, expected ({n}, {n}) for states {self.states}")
         if self.B.shape != (n, len(self.samples)):
             raise ValueError(f"{self.name}: B is {self.B.shape}, expected ({n}, {len(self.samples)})")
+        for rp in self.reparametrisations:
+            self._check_reparametrisation(rp)
+
+    def _check_reparametrisation(self, rp: "Reparametrisation") -> None:
+        """Every parameter given, in the new parameters only; the new defaults give the defaults."""
+        if set(rp.values) != set(self.params) or len(rp.values) != len(self.params):
+            raise ValueError(f"{self.name}: reparametrisation {rp.name!r} must give exactly {[p.name for p in self.parameters]}")
+        new = {p.symbol for p in rp.parameters}
+        at_default = {p.symbol: p.default for p in rp.parameters}
+        for par in self.parameters:
+            v = sp.sympify(rp.values[par.symbol])
+            if not v.free_symbols <= new:
+                raise ValueError(f"{self.name}: reparametrisation {rp.name!r}: {par.name} = {v} has other symbols")
+            if sp.simplify(v.subs(at_default) - par.default) != 0:
+                raise ValueError(
+                    f"{self.name}: reparametrisation {rp.name!r} at its defaults gives {par.name} = "
+                    f"{sp.simplify(v.subs(at_default))}, not the default {par.default}"
+                )
 
     @property
     def params(self) -> tuple:

@@ -6,8 +6,10 @@ acceleration then comes from the equation of motion (eq. 19, with damping),
 ``u'' = f - 2 xi omega u' - omega**2 u``.
 
 To add an interpolant, subclass :class:`Interpolant`, implement
-``displacement`` and ``velocity``, and give it a unique ``name``; the registry
-in ``derivations/registry.py`` then combines it with any quadrature rule.
+``displacement`` (and ``velocity`` where it is not the derivative), give it a
+unique ``name`` and list it in :data:`KNOWN`; the registry in
+``derivations/registry.py`` then combines it with any quadrature rule, and
+:func:`by_name` finds it by its name.
 """
 
 from __future__ import annotations
@@ -21,8 +23,9 @@ import sympy as sp
 class Nodal:
     """Nodal values at both ends of a step, as symbols or expressions.
 
-    ``a0`` and ``a1`` are the accelerations from the equation of motion at the
-    ends (for interpolants that use them, such as a quintic Hermite).
+    ``a0`` and ``a1`` are the accelerations at the ends, for interpolants that
+    use them (the quintic Hermite): the producer passes the equation of motion
+    with the force at that end, ``a = f - 2 xi omega v - omega**2 u``.
     """
 
     u0: sp.Expr
@@ -38,9 +41,6 @@ class Interpolant:
     """Base class: ``u(s)`` and ``u'(s)`` on one step from nodal values."""
 
     name: str = ""
-    #: True when u'(s) is the derivative of u(s); False when the velocity is
-    #: interpolated from its own nodal values (the Newmark family).
-    velocity_is_derivative: bool = True
 
     def displacement(self, s: sp.Symbol, n: Nodal) -> sp.Expr:
         raise NotImplementedError
@@ -48,6 +48,14 @@ class Interpolant:
     def velocity(self, s: sp.Symbol, n: Nodal) -> sp.Expr:
         """Velocity in physical units (per unit time, not per unit ``s``)."""
         return sp.diff(self.displacement(s, n), s) / n.dt
+
+    def uses_end_accelerations(self) -> bool:
+        """True when ``u(s)`` or ``u'(s)`` depends on the nodal accelerations ``a0, a1``."""
+        a0, a1 = sp.Symbol("a0"), sp.Symbol("a1")
+        s, dt = sp.Symbol("s"), sp.Symbol("dt")
+        n = Nodal(*sp.symbols("u0 v0"), a0, *sp.symbols("u1 v1"), a1, dt)
+        used = self.displacement(s, n).free_symbols | self.velocity(s, n).free_symbols
+        return bool(used & {a0, a1})
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}()"
@@ -65,7 +73,6 @@ class LinearLagrange(Interpolant):
     """
 
     name = "linear"
-    velocity_is_derivative = False
 
     def displacement(self, s, n):
         return (1 - s) * n.u0 + s * n.u1
@@ -109,7 +116,16 @@ class QuinticHermite(Interpolant):
         return sp.expand(p.subs(sol))
 
 
-#: every interpolant by name
-INTERPOLANTS: dict[str, Interpolant] = {
-    cls.name: cls() for cls in (LinearLagrange, CubicHermite, QuinticHermite)
-}
+#: the interpolants :func:`by_name` knows, in order of degree
+KNOWN: tuple = (LinearLagrange, CubicHermite, QuinticHermite)
+
+
+def by_name(name: str) -> Interpolant:
+    """The interpolant called ``name`` (``linear``, ``cubic_hermite``, ``quintic_hermite``).
+
+    Raises ``ValueError`` listing the known names for any other.
+    """
+    for cls in KNOWN:
+        if cls.name == name:
+            return cls()
+    raise ValueError(f"unknown interpolant {name!r}; known: {', '.join(cls.name for cls in KNOWN)}")

@@ -12,6 +12,16 @@ sampled at the quadrature nodes (PI3, eq. 24) or interpolated linearly from its
 nodal values (the Newmark family, eq. 14). Solving the implicit step for
 ``u_{n+1}, v_{n+1}`` gives the time advance scheme ``y_{n+1} = A y_n + B r_n``
 (eqs. 10-11).
+
+An interpolant that uses the end accelerations (the quintic Hermite) takes
+them from the equation of motion with the force at each end,
+``a_n = f_n - 2 xi omega v_n - omega**2 u_n`` and ``a_{n+1}`` likewise with
+``f_{n+1}``; with sampled forcing the ends 0 and 1 are then samples, whether
+or not the rules have them as nodes.
+
+A combination that cannot be derived (exact integration with sampled forcing,
+a sample outside the step, a step whose equations do not determine
+``u_{n+1}, v_{n+1}``) raises :class:`~.derived.NotDerivableError` naming it.
 """
 
 from __future__ import annotations
@@ -21,7 +31,13 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from postint.symbolic import symbols as S
-from postint.symbolic.methods.derived import DerivedMethod, Param
+from postint.symbolic.methods.derived import (
+    DerivedMethod,
+    NotDerivableError,
+    exact_samples,
+    same_sample,
+    to_Omega,
+)
 from postint.symbolic.methods.interpolants import Interpolant, Nodal
 from postint.symbolic.methods.quadrature import Rule
 
@@ -63,6 +79,10 @@ class Scheme:
         if self.forcing not in (SAMPLED, INTERPOLATED):
             raise ValueError(f"scheme {self.name!r}: forcing must be {SAMPLED!r} or {INTERPOLATED!r}")
 
+    def combination(self) -> str:
+        """The combination as a design-space spec writes it: ``cubic_hermite * simpson, simpson; forcing=sampled``."""
+        return f"{self.interpolant.name} * {self.rule_d.name}, {self.rule_v.name}; forcing={self.forcing}"
+
     def fingerprint(self) -> str:
         """A canonical text of every input of the derivation (used for caching)."""
         return (
@@ -74,29 +94,40 @@ class Scheme:
         """The exact A, B and samples (eqs. 15-21): :func:`derive`."""
         return derive(self)
 
+    def _what(self) -> str:
+        return f"scheme {self.name!r} ({self.combination()})"
+
     def samples(self) -> tuple:
-        """Sample fractions of the forcing within a step, exact, sorted (eqs. 14, 24)."""
+        """Sample fractions of the forcing within a step, exact, sorted (eqs. 14, 24).
+
+        Interpolated forcing: ``(0, 1)``. Sampled forcing: the nodes of both
+        rules, and 0 and 1 when the interpolant uses the end accelerations.
+        """
         if self.forcing == INTERPOLATED:
             return (sp.Integer(0), sp.Integer(1))
-        nodes = set()
+        nodes = []
         for rule in (self.rule_d, self.rule_v):
             if rule.exact:
-                raise ValueError(f"scheme {self.name!r}: sampled forcing needs quadrature nodes, not exact integration")
-            nodes.update(sp.nsimplify(c) if c.is_number else c for c in rule.nodes)
-        return tuple(sorted(nodes, key=lambda c: (float(c), sp.srepr(c))))
+                raise NotDerivableError(
+                    f"{self._what()}: exact integration needs the force between the samples; "
+                    "use forcing='interpolated' or a rule with nodes"
+                )
+            nodes += list(rule.nodes)
+        if self.interpolant.uses_end_accelerations():
+            nodes += [sp.Integer(0), sp.Integer(1)]
+        return exact_samples(nodes, self.params, what=self._what())
 
 
 def forcing_symbols(k: int) -> tuple:
     return sp.symbols(f"r0:{k}")
 
 
-def to_Omega(expr: sp.Expr) -> sp.Expr:
-    """Write an expression in ``Omega = omega*dt`` and ``dt``, as one cancelled fraction."""
-    return sp.factor_terms(sp.cancel(sp.together(sp.sympify(expr).subs(S.omega, S.Omega / S.dt))))
-
-
 def derive(scheme: Scheme) -> DerivedMethod:
-    """Derive A, B and the sample fractions of a scheme, exactly (eqs. 15-21)."""
+    """Derive A, B and the sample fractions of a scheme, exactly (eqs. 15-21).
+
+    Raises :class:`~.derived.NotDerivableError` (a ``ValueError``) naming the
+    combination when it cannot be derived.
+    """
     s, dt, w, xi = S.s, S.dt, S.omega, S.xi
     un, vn, u1, v1 = sp.symbols("u_n v_n u_n1 v_n1")
     samples = scheme.samples()
@@ -105,14 +136,22 @@ def derive(scheme: Scheme) -> DerivedMethod:
     if scheme.forcing == INTERPOLATED:
         f0, f1 = r
         force_at = lambda c: (1 - c) * f0 + c * f1  # noqa: E731 - linear in the nodal forcing
-        a_end = (f0 - 2 * xi * w * vn - w**2 * un, f1 - 2 * xi * w * v1 - w**2 * u1)
     else:
-        index = {c: i for i, c in enumerate(samples)}
-        fs = sp.Function("f")
-        force_at = fs  # replaced by the sample symbols below
-        a_end = (sp.Integer(0), sp.Integer(0))  # nodal accelerations unknown without f at the ends
-        if samples[0] == 0 and samples[-1] == 1:
-            a_end = (r[0] - 2 * xi * w * vn - w**2 * un, r[-1] - 2 * xi * w * v1 - w**2 * u1)
+        found = {}
+
+        def force_at(c):
+            # the sample symbol of node c, matched exactly (a node may be written differently)
+            key = sp.srepr(c)
+            if key not in found:
+                hits = [i for i, x in enumerate(samples) if same_sample(c, x, scheme.params)]
+                found[key] = r[hits[0]]
+            return found[key]
+
+    if scheme.interpolant.uses_end_accelerations():
+        # the equation of motion with the force at each end of the step
+        a_end = (force_at(sp.Integer(0)) - 2 * xi * w * vn - w**2 * un, force_at(sp.Integer(1)) - 2 * xi * w * v1 - w**2 * u1)
+    else:
+        a_end = (sp.Integer(0), sp.Integer(0))  # not used by this interpolant
 
     nodal = Nodal(un, vn, a_end[0], u1, v1, a_end[1], dt)
     u_s = scheme.interpolant.displacement(s, nodal)
@@ -123,21 +162,20 @@ def derive(scheme: Scheme) -> DerivedMethod:
         return force_at(c) - 2 * xi * w * vc - w**2 * uc
 
     def quad(rule: Rule, kernel):
-        if rule.exact:
-            if scheme.forcing == SAMPLED:
-                raise ValueError(f"scheme {scheme.name!r}: exact integration needs interpolated forcing")
+        if rule.exact:  # interpolated forcing only (samples() refuses the other)
             return rule.integrate(kernel * acceleration(s), s)
         return sp.Add(*[wt * kernel.subs(s, c) * acceleration(c) for c, wt in zip(rule.nodes, rule.weights)])
 
     D = dt**2 * quad(scheme.rule_d, 1 - s)
     V = dt * quad(scheme.rule_v, sp.Integer(1))
-    if scheme.forcing == SAMPLED:
-        D = D.replace(fs, lambda c: r[index[sp.nsimplify(c) if c.is_number else c]])
-        V = V.replace(fs, lambda c: r[index[sp.nsimplify(c) if c.is_number else c]])
 
     # eqs. (15)-(16): linear in the unknowns u_{n+1}, v_{n+1}; solve exactly
     eqs = [sp.expand(u1 - (un + dt * vn + D)), sp.expand(v1 - (vn + V))]
     M, rhs = sp.linear_eq_to_matrix(eqs, [u1, v1])
+    if sp.simplify(sp.cancel(M.det())) == 0:
+        raise NotDerivableError(
+            f"{scheme._what()}: singular step: eqs. (15)-(16) do not determine u_n+1, v_n+1 (det = 0 for every Omega)"
+        )
     sol = M.LUsolve(rhs)
     sol = [sp.together(e) for e in sol]
 

@@ -67,6 +67,16 @@ def simpson() -> Rule:
     )
 
 
+def simpson38() -> Rule:
+    """Simpson's 3/8 rule: nodes 0, 1/3, 2/3, 1, weights 1/8, 3/8, 3/8, 1/8 (degree 3)."""
+    third = sp.Rational(1, 3)
+    return Rule(
+        "simpson38",
+        (sp.Integer(0), third, 2 * third, sp.Integer(1)),
+        (sp.Rational(1, 8), sp.Rational(3, 8), sp.Rational(3, 8), sp.Rational(1, 8)),
+    )
+
+
 def exact() -> Rule:
     return Rule("exact", exact=True)
 
@@ -106,3 +116,28 @@ def gauss_lobatto(n: int) -> Rule:
     nodes = tuple(sp.radsimp((1 + r) / 2) for r in roots)
     weights = tuple(sp.radsimp(sp.simplify(sp.Integer(1) / (n * (n - 1) * P.subs(t, r) ** 2))) for r in roots)
     return Rule(f"gauss_lobatto({n})", nodes, weights)
+
+
+#: the rule constructors by name, as a design-space spec writes them
+#: (``one_point(c, w)``, ``gauss_legendre(n)``, ``simpson``, ...)
+RULES: dict = {
+    "one_point": one_point,
+    "trapezoid": trapezoid,
+    "simpson": simpson,
+    "simpson38": simpson38,
+    "gauss_legendre": gauss_legendre,
+    "gauss_lobatto": gauss_lobatto,
+    "exact": exact,
+}
+
+
+def by_name(name: str, *args) -> Rule:
+    """The rule ``name(*args)``: ``by_name("gauss_legendre", 3)``, ``by_name("simpson")``.
+
+    Raises ``ValueError`` listing the known names for any other.
+    """
+    try:
+        make = RULES[name]
+    except KeyError:
+        raise ValueError(f"unknown quadrature rule {name!r}; known: {', '.join(RULES)}") from None
+    return make(*args)

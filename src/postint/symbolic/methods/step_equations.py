@@ -1,0 +1,257 @@
+"""A method given by its defining step equations, derived exactly (eqs. 10-11).
+
+A :class:`StepMethod` writes one step of a method as SymPy equations in
+
+- the old and new states :data:`u_n`, :data:`v_n`, :data:`a_n`,
+  :data:`u_n1`, :data:`v_n1`, :data:`a_n1` (``a`` the acceleration u''),
+- the force samples :func:`force` ``(i)``, ``f_i = f(t_n + c_i dt)`` for the
+  ``i``-th of the method's sample fractions ``c_i``,
+- ``omega``, ``xi``, ``dt`` (:mod:`postint.symbolic.symbols`), the method's
+  parameters, and intermediate unknowns it declares (a sub-step's state, or
+  the accelerations of a method whose state is ``(u, v)``).
+
+The unknowns are the new state and the intermediates; the knowns are the old
+state, the force samples, ``omega``, ``xi``, ``dt`` and the parameters. The
+equations must be linear in the unknowns, and the new state linear and
+homogeneous in the old state and the forces; Gauss-Jordan elimination over
+the rational functions of ``omega, dt, xi`` and the parameters then gives
+``y_{n+1} = A y_n + B r_n`` exactly, in the normal form of
+:func:`~.derived.to_Omega` (``Omega = omega*dt``, ``dt``), the same as
+:mod:`.postintegration`. A definition that breaks any of this (a stray
+symbol, a nonlinear term, a source term, too few or too many equations, a
+singular system) raises :class:`~.derived.NotDerivableError` naming the method.
+
+For a state ``(u, v)`` the old acceleration is not a state: it is an
+intermediate unknown that the equations determine (equilibrium at ``t_n``).
+For a state ``(u, v, a)`` it is known, and the kernel starts from
+equilibrium at ``t = 0``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy as sp
+from sympy.polys.matrices import DomainMatrix
+
+from postint.symbolic import symbols as S
+from postint.symbolic.methods.derived import (
+    STATE_LABELS,
+    DerivedMethod,
+    NotDerivableError,
+    exact_samples,
+    exact_zero,
+    param_fingerprint,
+    same_sample,
+    to_Omega,
+)
+
+#: old state (at t_n) and new state (at t_{n+1}): displacement, velocity, acceleration
+u_n, v_n, a_n = sp.symbols("u_n v_n a_n", real=True)
+u_n1, v_n1, a_n1 = sp.symbols("u_n1 v_n1 a_n1", real=True)
+OLD = {"u": u_n, "v": v_n, "a": a_n}
+NEW = {"u": u_n1, "v": v_n1, "a": a_n1}
+
+
+def force(i: int) -> sp.Symbol:
+    """The force sample ``f_i = f(t_n + c_i dt)`` at the method's ``i``-th sample fraction."""
+    return sp.Symbol(f"f_{int(i)}", real=True)
+
+
+def equilibrium(a, v, u, f) -> sp.Expr:
+    """The residual of the equation of motion (eq. 4), ``a + 2 xi omega v + omega**2 u - f``."""
+    return a + 2 * S.xi * S.omega * v + S.omega**2 * u - f
+
+
+def _residual(eq) -> sp.Expr:
+    return eq.lhs - eq.rhs if isinstance(eq, sp.Equality) else sp.sympify(eq)
+
+
+@dataclass(frozen=True)
+class StepMethod:
+    """A method written as its defining step equations (see the module docstring).
+
+    Parameters
+    ----------
+    name : the method's name, shared by its record, kernel module and tests.
+    states : ``("u", "v")`` or ``("u", "v", "a")``.
+    samples : the force sample fractions ``c_i`` of a step, exact, sorted,
+        in [0, 1]; they may contain the parameters (a sub-step's position).
+    step : the equations, each a ``sympy.Eq`` or an expression equal to 0.
+    intermediates : the unknowns besides the new state, as symbols.
+    params : the method's parameters (:class:`~.derived.Param`).
+    reparametrisations : other ways to give the parameters
+        (:class:`~.derived.Reparametrisation`).
+    description, equations, note, expected : as in :class:`~.derived.DerivedMethod`.
+    """
+
+    name: str
+    states: tuple
+    samples: tuple
+    step: tuple
+    intermediates: tuple = ()
+    params: tuple = ()
+    reparametrisations: tuple = ()
+    description: str = ""
+    equations: dict = field(default_factory=dict)
+    note: str = ""
+    expected: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        n = len(self.states)
+        if n < 2 or tuple(self.states) != STATE_LABELS[:n]:
+            raise NotDerivableError(f"step method {self.name!r}: states must be ('u', 'v') or ('u', 'v', 'a'), got {self.states}")
+
+    def fingerprint(self) -> str:
+        """Canonical text of every input (``srepr``, in the order given: no hash or set order)."""
+        parts = [
+            self.name,
+            ",".join(self.states),
+            ";".join(sp.srepr(sp.sympify(c)) for c in self.samples),
+            ";".join(sp.srepr(_residual(e)) for e in self.step),
+            ";".join(sp.srepr(x) for x in self.intermediates),
+            ";".join(param_fingerprint(p) for p in self.params),
+            ";".join(rp.fingerprint() for rp in self.reparametrisations),
+            self.description,
+            repr(sorted(self.equations.items())),
+            self.note,
+            repr(sorted((k, sp.srepr(sp.sympify(v))) for k, v in self.expected.items())),
+        ]
+        return "|".join(parts)
+
+    def derive(self) -> DerivedMethod:
+        """The exact A, B and samples: :func:`derive`."""
+        return derive(self)
+
+
+# ------------------------------------------------------------------ exact linear algebra
+
+def _cost(e) -> tuple:
+    """Pivot preference: a number first, then the smallest expression (deterministic)."""
+    return (0 if e.is_number else 1, sp.count_ops(e), sp.srepr(e))
+
+
+def _gauss_jordan(M: list, n_unknowns: int, what: str, names: list) -> list:
+    """Reduce the rows ``[coefficients of the unknowns | coefficients of the knowns]`` to
+    ``[I | -X]`` in place, exactly; return, for each unknown, its row.
+
+    Pivots are chosen by fewest fill-in (Markowitz), numbers first, so that the
+    sub-steps of a composite method are eliminated one block at a time.
+    """
+    n = len(M)
+    rows_left, cols_left = list(range(n)), list(range(n_unknowns))
+    pivot_of = {}
+    while cols_left:
+        best = None
+        for i in rows_left:
+            nz_row = [j for j in cols_left if M[i][j] != 0]
+            for j in nz_row:
+                nz_col = sum(1 for k in rows_left if M[k][j] != 0)
+                key = ((len(nz_row) - 1) * (nz_col - 1), _cost(M[i][j]), i, j)
+                if best is None or key < best[0]:
+                    best = (key, i, j)
+        if best is None:
+            left = ", ".join(names[j] for j in cols_left)
+            raise NotDerivableError(f"{what}: singular step: the equations do not determine {left}")
+        _, i, j = best
+        p = M[i][j]
+        M[i] = [sp.cancel(e / p) for e in M[i]]
+        for k in range(n):
+            if k != i and M[k][j] != 0:
+                c = M[k][j]
+                M[k] = [sp.cancel(a - c * b) for a, b in zip(M[k], M[i])]
+                for jj in range(len(M[k])):
+                    if M[k][jj] != 0 and exact_zero(M[k][jj]):
+                        M[k][jj] = sp.Integer(0)
+        rows_left.remove(i)
+        cols_left.remove(j)
+        pivot_of[j] = i
+    return [pivot_of[j] for j in range(n_unknowns)]
+
+
+def _solve(M: list, m: int, what: str, names: list) -> list:
+    """The rows ``[coefficients of the m unknowns | coefficients of the knowns]`` of a
+    linear system solved for the unknowns: ``X`` with ``unknowns = X @ knowns``, exactly.
+
+    Over the field of rational functions with rational coefficients this is
+    SymPy's ``DomainMatrix`` (canonical reduced fractions, fast); with
+    algebraic coefficients (sqrt(2), ...) the expression-level elimination of
+    :func:`_gauss_jordan`.
+    """
+    dM = DomainMatrix.from_Matrix(sp.Matrix(M))
+    if dM.domain.is_EX:
+        pivots = _gauss_jordan(M, m, what, names)
+        return [[-M[pivots[j]][m + l] for l in range(len(M[0]) - m)] for j in range(m)]
+    R, pivots = dM.to_field().rref()
+    if tuple(pivots[:m]) != tuple(range(m)):
+        left = ", ".join(names[j] for j in range(m) if j not in pivots)
+        raise NotDerivableError(f"{what}: singular step: the equations do not determine {left}")
+    R = R.to_Matrix()
+    return [[-R[j, m + l] for l in range(R.shape[1] - m)] for j in range(m)]
+
+
+def derive(defn: StepMethod) -> DerivedMethod:
+    """Solve a method's step equations for the new state: exact A (n x n) and B (n x k)."""
+    what = f"step method {defn.name!r}"
+    n = len(defn.states)
+    given = [sp.sympify(c) for c in defn.samples]
+    samples = exact_samples(given, defn.params, what=what)
+    if len(samples) != len(given) or not all(same_sample(a, b, defn.params) for a, b in zip(samples, given)):
+        raise NotDerivableError(f"{what}: samples {tuple(given)} must be distinct and sorted, as {samples}")
+    k = len(samples)
+
+    old = [OLD[q] for q in defn.states]
+    new = [NEW[q] for q in defn.states]
+    forces = [force(i) for i in range(k)]
+    unknowns = new + list(defn.intermediates)
+    knowns = old + forces
+    constants = {S.omega, S.xi, S.dt} | {p.symbol for p in defn.params}
+    if len(set(unknowns)) != len(unknowns) or set(unknowns) & (set(knowns) | constants):
+        raise NotDerivableError(f"{what}: the intermediates {defn.intermediates} repeat or shadow a state, force or constant")
+
+    eqs = [sp.expand(_residual(e)) for e in defn.step]
+    if len(eqs) != len(unknowns):
+        raise NotDerivableError(
+            f"{what}: {len(eqs)} equations for {len(unknowns)} unknowns ({', '.join(map(str, unknowns))})"
+        )
+    allowed = set(unknowns) | set(knowns) | constants
+    variables = unknowns + knowns
+    M = []
+    for r, e in enumerate(eqs):
+        stray = e.free_symbols - allowed
+        if stray:
+            raise NotDerivableError(
+                f"{what}: equation {r} has symbols that are neither unknowns nor knowns: "
+                f"{', '.join(sorted(map(str, stray)))}"
+            )
+        row = []
+        for x in variables:
+            c = sp.cancel(sp.diff(e, x))
+            if c.free_symbols & set(variables):
+                kind = "unknowns" if x in unknowns else "old state and forces"
+                raise NotDerivableError(f"{what}: equation {r} is not linear in the {kind} (d/d{x} = {c})")
+            row.append(c)
+        rest = sp.cancel(e.subs({x: 0 for x in variables}))
+        if not exact_zero(rest):
+            raise NotDerivableError(f"{what}: equation {r} has a term without state or force ({rest})")
+        M.append(row)
+
+    m = len(unknowns)
+    sol = _solve(M, m, what, [str(x) for x in unknowns])[:n]
+    A = sp.Matrix(n, n, lambda i, j: to_Omega(sol[i][j]))
+    B = sp.Matrix(n, k, lambda i, j: to_Omega(sol[i][n + j]))
+    return DerivedMethod(
+        name=defn.name,
+        states=tuple(defn.states),
+        parameters=tuple(defn.params),
+        A=A,
+        B=B,
+        samples=samples,
+        description=defn.description,
+        equations=dict(defn.equations),
+        note=defn.note,
+        expected=dict(defn.expected),
+        producer="step_equations",
+        source=defn,
+        reparametrisations=tuple(defn.reparametrisations),
+    )
