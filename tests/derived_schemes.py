@@ -5,7 +5,7 @@ import functools
 import sympy as sp
 
 from derivations.registry import METHODS
-from postint.symbolic.methods.postintegration import derive
+from postint.symbolic.methods import derive
 
 
 @functools.lru_cache(maxsize=None)

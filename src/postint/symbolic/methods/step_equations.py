@@ -169,25 +169,59 @@ def _gauss_jordan(M: list, n_unknowns: int, what: str, names: list) -> list:
     return [pivot_of[j] for j in range(n_unknowns)]
 
 
-def _solve(M: list, m: int, what: str, names: list) -> list:
-    """The rows ``[coefficients of the m unknowns | coefficients of the knowns]`` of a
-    linear system solved for the unknowns: ``X`` with ``unknowns = X @ knowns``, exactly.
+def _irrational_atoms(M: list) -> set:
+    """The algebraic numbers in the entries (sqrt(2), sqrt(15 - 2 sqrt(30)), CRootOf)."""
+    found = set()
+    for row in M:
+        for e in row:
+            found |= {a for a in e.atoms(sp.Pow) if a.base.is_number and a.exp.is_Rational and not a.exp.is_Integer}
+            found |= set(e.atoms(sp.CRootOf))
+    return found
 
-    Over the field of rational functions with rational coefficients this is
-    SymPy's ``DomainMatrix`` (canonical reduced fractions, fast); with
-    algebraic coefficients (sqrt(2), ...) the expression-level elimination of
-    :func:`_gauss_jordan`.
-    """
+
+def _rref_solve(M: list, m: int, what: str, names: list) -> list:
+    """Reduced row echelon form over the rational functions with rational coefficients."""
     dM = DomainMatrix.from_Matrix(sp.Matrix(M))
     if dM.domain.is_EX:
-        pivots = _gauss_jordan(M, m, what, names)
-        return [[-M[pivots[j]][m + l] for l in range(len(M[0]) - m)] for j in range(m)]
+        return None
     R, pivots = dM.to_field().rref()
     if tuple(pivots[:m]) != tuple(range(m)):
         left = ", ".join(names[j] for j in range(m) if j not in pivots)
         raise NotDerivableError(f"{what}: singular step: the equations do not determine {left}")
     R = R.to_Matrix()
     return [[-R[j, m + l] for l in range(R.shape[1] - m)] for j in range(m)]
+
+
+def _solve(M: list, m: int, what: str, names: list) -> list:
+    """The rows ``[coefficients of the m unknowns | coefficients of the knowns]`` of a
+    linear system solved for the unknowns: ``X`` with ``unknowns = X @ knowns``, exactly.
+
+    Reduced row echelon form by SymPy's ``DomainMatrix`` over the field of
+    rational functions with rational coefficients (canonical reduced
+    fractions, fast). Algebraic numbers in the coefficients (sqrt(2), ...) are
+    first replaced by symbols; the solution, a rational function of those,
+    is then evaluated at the numbers, which is exact wherever its
+    denominators do not vanish there (checked exactly). Otherwise the
+    expression-level elimination of :func:`_gauss_jordan`.
+    """
+    X = _rref_solve(M, m, what, names)
+    if X is not None:
+        return X
+    numbers = sorted(_irrational_atoms(M), key=sp.default_sort_key)
+    if numbers:
+        symbols = [sp.Symbol(f"_algebraic_{i}") for i in range(len(numbers))]
+        to_symbols = dict(zip(numbers, symbols))
+        back = dict(zip(symbols, numbers))
+        try:
+            X = _rref_solve([[e.xreplace(to_symbols) for e in row] for row in M], m, what, names)
+        except NotDerivableError:
+            X = None  # singular for generic numbers: decide at the actual ones below
+        if X is not None:
+            X = [[sp.cancel(e) for e in row] for row in X]
+            if not any(exact_zero(sp.fraction(e)[1].xreplace(back)) for row in X for e in row):
+                return [[e.xreplace(back) for e in row] for row in X]
+    pivots = _gauss_jordan(M, m, what, names)
+    return [[-M[pivots[j]][m + l] for l in range(len(M[0]) - m)] for j in range(m)]
 
 
 def derive(defn: StepMethod) -> DerivedMethod:
