@@ -196,3 +196,18 @@ def test_fingerprint_is_independent_of_the_hash_seed():
         env = dict(os.environ, PYTHONHASHSEED=seed)
         outs.add(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout)
     assert len(outs) == 1
+
+
+def test_a_system_singular_only_at_its_algebraic_coefficients_is_refused():
+    # c = sqrt(3 + 2 sqrt(2)) - 1 - sqrt(2) is 0 ((1 + sqrt(2))**2 = 3 + 2 sqrt(2)), which no
+    # expansion shows: equilibrium at t_{n+1} times c is no equation, though c as a symbol is not 0
+    c = sp.sqrt(3 + 2 * sp.sqrt(2)) - 1 - sp.sqrt(2)
+    assert sp.expand(c) != 0 and exact_zero(c)
+    step = newmark_step(S.beta, S.gamma)
+    bad = dataclasses.replace(newmark2(), name="bad", step=step[:3] + (c * step[3],))
+    with pytest.raises(NotDerivableError, match="'bad': singular step: the equations are singular at sqrt"):
+        derive(bad)
+    # the same equation with its factor written as 1 = c + 1 is regular, and still Newmark
+    fine = dataclasses.replace(newmark2(), name="fine", step=step[:3] + ((c + 1) * step[3],))
+    d = derive(fine)
+    assert all(exact_zero(p - q) for p, q in zip(list(d.A) + list(d.B), list(derived("newmark").A) + list(derived("newmark").B)))

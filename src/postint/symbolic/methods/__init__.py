@@ -1,15 +1,18 @@
 """Method producers: each turns a registry definition into a :class:`DerivedMethod`.
 
-- :mod:`.postintegration`: interpolant x quadrature rules x forcing (eqs. 15-21);
-- :mod:`.step_equations`: a method given by its defining step equations.
+- :mod:`.postintegration`: interpolant x quadrature rules x forcing (eqs. 15-21),
+  :class:`~.postintegration.Scheme`;
+- :mod:`.step_equations`: a method given by its defining step equations,
+  :class:`~.step_equations.StepMethod`.
 
 A definition has ``name``, ``params`` (:class:`~.derived.Param`), ``fingerprint()``
-and ``derive()``; :func:`derive` calls the latter.
+and ``derive()``; :func:`derive` calls the latter. A definition that cannot be
+derived raises :class:`~.derived.NotDerivableError` (a ``ValueError``) naming it.
 """
 
 from __future__ import annotations
 
-from postint.symbolic.methods.derived import DerivedMethod, Param
+from postint.symbolic.methods.derived import DerivedMethod, NotDerivableError, Param, Reparametrisation
 
 
 def derive(definition) -> DerivedMethod:
@@ -17,4 +20,4 @@ def derive(definition) -> DerivedMethod:
     return definition.derive()
 
 
-__all__ = ["DerivedMethod", "Param", "derive"]
+__all__ = ["DerivedMethod", "NotDerivableError", "Param", "Reparametrisation", "derive"]

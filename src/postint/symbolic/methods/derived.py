@@ -100,10 +100,6 @@ class Reparametrisation:
     values: dict
     doc: str = ""
 
-    def substitution(self) -> dict:
-        """``values`` as a substitution, in the method's parameter order where given."""
-        return dict(self.values)
-
     def fingerprint(self) -> str:
         """Canonical text of every input (deterministic: no hash or set order)."""
         values = ";".join(f"{sp.srepr(k)}={sp.srepr(sp.sympify(v))}" for k, v in self.values.items())
@@ -253,7 +249,10 @@ class DerivedMethod:
     parameters : the method's free parameters (:class:`Param`), in order.
     A : sympy.Matrix, n x n, in ``Omega``, ``dt``, ``xi`` and the parameters.
     B : sympy.Matrix, n x len(samples).
-    samples : exact sample fractions of a step in [0, 1], sorted (eqs. 14, 24).
+    samples : exact sample fractions of a step in [0, 1], sorted (eqs. 14, 24):
+        rationals, algebraic numbers, or expressions in the parameters whose
+        order holds over the whole parameter range (rho_inf-Bathe's ``gamma``);
+        see :func:`exact_samples`.
     description : one line.
     equations : where the paper prints this method's results, for docstrings:
         keys ``"A"``, ``"B"``, ``"samples"``, ``"eps"`` (e.g. ``"eq. (22)"``).

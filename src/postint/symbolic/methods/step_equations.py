@@ -13,8 +13,9 @@ A :class:`StepMethod` writes one step of a method as SymPy equations in
 The unknowns are the new state and the intermediates; the knowns are the old
 state, the force samples, ``omega``, ``xi``, ``dt`` and the parameters. The
 equations must be linear in the unknowns, and the new state linear and
-homogeneous in the old state and the forces; Gauss-Jordan elimination over
-the rational functions of ``omega, dt, xi`` and the parameters then gives
+homogeneous in the old state and the forces; row reduction over the
+rational functions of ``omega, dt, xi`` and the parameters (with algebraic
+numbers as coefficients) then gives
 ``y_{n+1} = A y_n + B r_n`` exactly, in the normal form of
 :func:`~.derived.to_Omega` (``Omega = omega*dt``, ``dt``), the same as
 :mod:`.postintegration`. A definition that breaks any of this (a stray
@@ -126,49 +127,6 @@ class StepMethod:
 
 # ------------------------------------------------------------------ exact linear algebra
 
-def _cost(e) -> tuple:
-    """Pivot preference: a number first, then the smallest expression (deterministic)."""
-    return (0 if e.is_number else 1, sp.count_ops(e), sp.srepr(e))
-
-
-def _gauss_jordan(M: list, n_unknowns: int, what: str, names: list) -> list:
-    """Reduce the rows ``[coefficients of the unknowns | coefficients of the knowns]`` to
-    ``[I | -X]`` in place, exactly; return, for each unknown, its row.
-
-    Pivots are chosen by fewest fill-in (Markowitz), numbers first, so that the
-    sub-steps of a composite method are eliminated one block at a time.
-    """
-    n = len(M)
-    rows_left, cols_left = list(range(n)), list(range(n_unknowns))
-    pivot_of = {}
-    while cols_left:
-        best = None
-        for i in rows_left:
-            nz_row = [j for j in cols_left if M[i][j] != 0]
-            for j in nz_row:
-                nz_col = sum(1 for k in rows_left if M[k][j] != 0)
-                key = ((len(nz_row) - 1) * (nz_col - 1), _cost(M[i][j]), i, j)
-                if best is None or key < best[0]:
-                    best = (key, i, j)
-        if best is None:
-            left = ", ".join(names[j] for j in cols_left)
-            raise NotDerivableError(f"{what}: singular step: the equations do not determine {left}")
-        _, i, j = best
-        p = M[i][j]
-        M[i] = [sp.cancel(e / p) for e in M[i]]
-        for k in range(n):
-            if k != i and M[k][j] != 0:
-                c = M[k][j]
-                M[k] = [sp.cancel(a - c * b) for a, b in zip(M[k], M[i])]
-                for jj in range(len(M[k])):
-                    if M[k][jj] != 0 and exact_zero(M[k][jj]):
-                        M[k][jj] = sp.Integer(0)
-        rows_left.remove(i)
-        cols_left.remove(j)
-        pivot_of[j] = i
-    return [pivot_of[j] for j in range(n_unknowns)]
-
-
 def _irrational_atoms(M: list) -> set:
     """The algebraic numbers in the entries (sqrt(2), sqrt(15 - 2 sqrt(30)), CRootOf)."""
     found = set()
@@ -179,49 +137,35 @@ def _irrational_atoms(M: list) -> set:
     return found
 
 
-def _rref_solve(M: list, m: int, what: str, names: list) -> list:
-    """Reduced row echelon form over the rational functions with rational coefficients."""
-    dM = DomainMatrix.from_Matrix(sp.Matrix(M))
-    if dM.domain.is_EX:
-        return None
-    R, pivots = dM.to_field().rref()
-    if tuple(pivots[:m]) != tuple(range(m)):
-        left = ", ".join(names[j] for j in range(m) if j not in pivots)
-        raise NotDerivableError(f"{what}: singular step: the equations do not determine {left}")
-    R = R.to_Matrix()
-    return [[-R[j, m + l] for l in range(R.shape[1] - m)] for j in range(m)]
-
-
 def _solve(M: list, m: int, what: str, names: list) -> list:
     """The rows ``[coefficients of the m unknowns | coefficients of the knowns]`` of a
     linear system solved for the unknowns: ``X`` with ``unknowns = X @ knowns``, exactly.
 
     Reduced row echelon form by SymPy's ``DomainMatrix`` over the field of
     rational functions with rational coefficients (canonical reduced
-    fractions, fast). Algebraic numbers in the coefficients (sqrt(2), ...) are
-    first replaced by symbols; the solution, a rational function of those,
-    is then evaluated at the numbers, which is exact wherever its
-    denominators do not vanish there (checked exactly). Otherwise the
-    expression-level elimination of :func:`_gauss_jordan`.
+    fractions). Algebraic numbers in the coefficients (sqrt(2), ...) are first
+    replaced by symbols: the solution is then a rational identity in those,
+    and evaluating it at the numbers gives the solution there exactly, as long
+    as the system is regular there (its determinant, evaluated at the
+    numbers, is decided exactly).
     """
-    X = _rref_solve(M, m, what, names)
-    if X is not None:
-        return X
     numbers = sorted(_irrational_atoms(M), key=sp.default_sort_key)
+    to_symbols = {c: sp.Symbol(f"_algebraic_{i}") for i, c in enumerate(numbers)}
+    back = {s: c for c, s in to_symbols.items()}
+    dM = DomainMatrix.from_Matrix(sp.Matrix([[e.xreplace(to_symbols) for e in row] for row in M]))
+    if dM.domain.is_EX:
+        raise NotDerivableError(f"{what}: the coefficients are not rational functions over the algebraic numbers")
+    dM = dM.to_field()
+    R, pivots = dM.rref()
+    if tuple(pivots[:m]) != tuple(range(m)):
+        left = ", ".join(names[j] for j in range(m) if j not in pivots)
+        raise NotDerivableError(f"{what}: singular step: the equations do not determine {left}")
     if numbers:
-        symbols = [sp.Symbol(f"_algebraic_{i}") for i in range(len(numbers))]
-        to_symbols = dict(zip(numbers, symbols))
-        back = dict(zip(symbols, numbers))
-        try:
-            X = _rref_solve([[e.xreplace(to_symbols) for e in row] for row in M], m, what, names)
-        except NotDerivableError:
-            X = None  # singular for generic numbers: decide at the actual ones below
-        if X is not None:
-            X = [[sp.cancel(e) for e in row] for row in X]
-            if not any(exact_zero(sp.fraction(e)[1].xreplace(back)) for row in X for e in row):
-                return [[e.xreplace(back) for e in row] for row in X]
-    pivots = _gauss_jordan(M, m, what, names)
-    return [[-M[pivots[j]][m + l] for l in range(len(M[0]) - m)] for j in range(m)]
+        det = dM.extract(list(range(m)), list(range(m))).det()
+        if exact_zero(dM.domain.to_sympy(det).xreplace(back)):
+            raise NotDerivableError(f"{what}: singular step: the equations are singular at {', '.join(map(str, numbers))}")
+    R = R.to_Matrix()
+    return [[-R[j, m + l].xreplace(back) for l in range(R.shape[1] - m)] for j in range(m)]
 
 
 def derive(defn: StepMethod) -> DerivedMethod:
