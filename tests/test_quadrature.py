@@ -1,4 +1,4 @@
-"""Quadrature rules on [0, 1]: exact nodes and weights (issue 2)."""
+"""Quadrature rules on [0, 1]: exact nodes and weights."""
 
 import pytest
 import sympy as sp

@@ -1,4 +1,4 @@
-"""The derivation engine against the paper's printed A and B (issue 2).
+"""The postintegration engine against the paper's printed A and B, and any member of the family.
 
 Eqs. (12)-(14) for the Newmark family and eqs. (22)-(24) for PI3, as exact
 symbolic identities; the one printed entry that disagrees (eq. 12, A[2,2]) is
@@ -17,6 +17,8 @@ from postint.symbolic.methods.interpolants import CubicHermite, LinearLagrange, 
 from postint.symbolic.methods.postintegration import INTERPOLATED, SAMPLED, Scheme, derive
 from postint.symbolic.methods.quadrature import Rule, exact, gauss_legendre, gauss_lobatto, one_point, simpson, simpson38
 from derived_schemes import derived as derive_cached
+
+half = sp.Rational(1, 2)
 
 
 @pytest.fixture(scope="module")
@@ -230,9 +232,6 @@ def test_a_singular_step_is_refused():
     s = Scheme("bad", Degenerate(), one_point(half, w), one_point(half, 1), INTERPOLATED)
     with pytest.raises(NotDerivableError, match="'bad'.*singular step"):
         derive(s)
-
-
-half = sp.Rational(1, 2)
 
 
 def test_newmark_ranges_are_where_the_step_is_defined():
