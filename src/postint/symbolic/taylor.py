@@ -662,6 +662,8 @@ def trig_series(expr: sp.Expr, t: sp.Symbol, prec: int, K: FracField, subs: dict
     terms = sp.Add.make_args(sp.expand(num))
     coeffs = [sp.Integer(0)] * prec
     for term in terms:
+        if term == 0:
+            continue
         fac, rest = term.as_independent(t, as_Add=False)
         if rest == 1:
             coeffs[0] += fac

@@ -43,15 +43,31 @@ Extra keys:
     ``{"H_u": ..., "H_v": ..., "ratio": ...}`` of eq. (27) and ``H_u/H_u*``
     (eq. 25), undamped, in ``Omega``, ``eps``, ``dt`` (``eps = nu/omega``,
     which ``postint.symbolic.symbols.parse`` reads).
+``order_definition``
+    how ``order`` is measured: two states, the one-step LTE of ``u`` and
+    ``v``; more states, the characteristic recurrence of ``u`` and ``v``.
+``stability_windows``
+    stable intervals ``[lo, hi]`` of ``Omega`` beyond ``stability_limit``
+    (``[]`` if none, ``null`` where not computed: families).
+``spurious_roots``
+    the ``n - 2`` roots besides the principal pair: ``count``, the exact
+    cofactor ``factor`` (or ``null``), their values ``at_zero``, the largest
+    spurious ``modulus`` in ``Omega`` and its limit ``modulus_infinity`` where
+    exact, and for three states without an exact factor the root's ``series``.
+``resonance_eps_note``
+    present when ``resonance_eps`` and ``resonance_eps_args`` are ``null``:
+    the principal roots split off only as power series, no closed form.
+
+A three-state method (``u, v, a``) has ``a`` rows in ``lte_homogeneous`` and
+``lte_particular`` (exact state ``a = u''``); its adr, rpe and eps are those of
+the principal roots.
 """
 
 from __future__ import annotations
 
 import sympy as sp
 
-from postint.symbolic.analysis import accuracy
-
-from postint.symbolic.analysis import frequency
+from postint.symbolic.analysis import accuracy, characteristic, frequency
 from postint.symbolic import symbols as S
 from postint.symbolic.records import expr_text
 
@@ -77,7 +93,26 @@ def _maybe(expr):
 
 
 def _lte(entry: dict) -> dict:
-    return {q: _term(*entry[q]) for q in ("u", "v")}
+    return {q: _term(*entry[q]) for q in entry}
+
+
+def _spurious(d) -> dict:
+    sr = characteristic.spurious_roots(d)
+    out = {
+        "count": int(sr["count"]),
+        "factor": _maybe(sr["factor"]),
+        "at_zero": [expr_text(r) for r in sr["at_zero"]],
+        "modulus": _maybe(sr["modulus"]),
+        "modulus_infinity": _maybe(sr["modulus_infinity"]),
+        "series": None if sr["series"] is None else {"expression": expr_text(sr["series"]), "order": int(sr["series_order"])},
+    }
+    return out
+
+
+def _windows(stab: dict):
+    if stab.get("windows") is None:
+        return None
+    return [[expr_text(lo), expr_text(hi)] for lo, hi in stab["windows"]]
 
 
 def analyse(d) -> dict:
@@ -96,7 +131,12 @@ def analyse(d) -> dict:
     stab = accuracy.stability(d)
     hom, part = accuracy.lte_homogeneous(d), accuracy.lte_particular(d)
     order = accuracy.order_of_accuracy(d)
-    b, a = frequency.resonance_eps_args(d)
+    try:
+        b, a = frequency.resonance_eps_args(d)
+        eps_note = None
+    except NotImplementedError:
+        b = a = None
+        eps_note = frequency.NO_CLOSED_FORM
     series, k = frequency.eps_series(d)
     shift = sp.expand(1 - series)
     shift_power = int(sp.Poly(shift, S.Omega).monoms()[-1][0])
@@ -109,7 +149,7 @@ def analyse(d) -> dict:
         "adr": _term(*accuracy.adr(d)),
         "rpe": _term(*accuracy.rpe(d)),
         "resonance_polynomial": expr_text(frequency.resonance_polynomial(d)),
-        "resonance_eps": expr_text(frequency.resonance_eps(d)),
+        "resonance_eps": None if b is None else expr_text(frequency.resonance_eps(d)),
         "eps_series": {"expression": expr_text(series), "order": int(k)},
         # extra keys
         "order": int(order),
@@ -121,7 +161,7 @@ def analyse(d) -> dict:
         "spectral_radius_infinity": _maybe(stab["spectral_radius_infinity"]),
         "adr_damped": _term(*accuracy.adr_damped(d)),
         "rpe_damped": _term(*accuracy.rpe_damped(d)),
-        "resonance_eps_args": {"b": expr_text(b), "a": expr_text(a)},
+        "resonance_eps_args": None if b is None else {"b": expr_text(b), "a": expr_text(a)},
         "resonance_shift": _term(shift_coeff, shift_power),
         "transfer": {
             "H_u": expr_text(Hu),
@@ -129,6 +169,11 @@ def analyse(d) -> dict:
             "ratio": expr_text(frequency.transfer_ratio(d)),
         },
     }
+    out["order_definition"] = accuracy.order_definition(d)
+    out["stability_windows"] = _windows(stab)
+    out["spurious_roots"] = _spurious(d)
+    if eps_note is not None:
+        out["resonance_eps_note"] = eps_note
     if d.params:
         out["order_conditions"] = [
             {"order": int(kk), "solutions": [{p.name: expr_text(v) for p, v in sol.items()} for sol in sols]}
@@ -156,12 +201,16 @@ def tex(d, results: dict) -> str:
         p = "" if entry["power"] is None else f"${var}^{{{entry['power']}}}$"
         return f"${c}$ & {p}"
 
+    names = {"u": "Displacement", "v": "Velocity", "a": "Acceleration"}
+
+    def rows(part):
+        return [f"{names[q]} & {cell(r[part][q], DT)} \\\\" for q in r[part]]
+
     lines = [
         f"% {d.name}: accuracy of the homogeneous solution (Table 1)",
         r"\begin{tabular}{lll}",
         r" & Coefficient & Order \\ \hline",
-        f"Displacement & {cell(r['lte_homogeneous']['u'], DT)} \\\\",
-        f"Velocity & {cell(r['lte_homogeneous']['v'], DT)} \\\\",
+        *rows("lte_homogeneous"),
         f"adr & {cell(r['adr'], OM)} \\\\",
         f"rpe & {cell(r['rpe'], OM)} \\\\",
         r"\end{tabular}",
@@ -169,8 +218,7 @@ def tex(d, results: dict) -> str:
         f"% {d.name}: local truncation error of the particular solution, f = exp(i nu t) (Table 2)",
         r"\begin{tabular}{lll}",
         r" & Coefficient & Order \\ \hline",
-        f"Displacement & {cell(r['lte_particular']['u'], DT)} \\\\",
-        f"Velocity & {cell(r['lte_particular']['v'], DT)} \\\\",
+        *rows("lte_particular"),
         r"\end{tabular}",
         "",
         f"% {d.name}: damped counterparts (0 <= xi < 1): xibar - xi and Tbar_d/T_d - 1",
@@ -182,8 +230,9 @@ def tex(d, results: dict) -> str:
         f"% {d.name}: spurious resonance (eqs. 28-33), x = exp(i Omega eps)",
         r"\begin{align}",
         L(S.parse(r["resonance_polynomial"])) + r" &= 0 \\",
-        r"\varepsilon &= \frac{1}{\Omega}\arctan\left(" + L(S.parse(r["resonance_eps_args"]["b"])) + ", "
-        + L(S.parse(r["resonance_eps_args"]["a"])) + r"\right) \\",
+        *([] if r["resonance_eps_args"] is None else [
+            r"\varepsilon &= \frac{1}{\Omega}\arctan\left(" + L(S.parse(r["resonance_eps_args"]["b"])) + ", "
+            + L(S.parse(r["resonance_eps_args"]["a"])) + r"\right) \\"]),
         r"\varepsilon &= " + L(S.parse(r["eps_series"]["expression"])) + rf" + o(\Omega^{{{r['eps_series']['order']}}})",
         r"\end{align}",
         "",

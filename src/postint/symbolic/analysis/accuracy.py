@@ -23,11 +23,13 @@ from __future__ import annotations
 
 import sympy as sp
 
+from postint.symbolic.analysis import characteristic as ch
+from postint.symbolic.analysis import circle
 from postint.symbolic.analysis import frequency
 from postint.symbolic import symbols as S
-from postint.symbolic.analysis.frequency import per_derivation
+from postint.symbolic.analysis.characteristic import per_derivation
 from postint.symbolic.methods.derived import DerivedMethod
-from postint.symbolic.taylor import Taylor, coefficient_field, trig_series
+from postint.symbolic.taylor import Taylor, trig_series
 
 Omega, dt, omega, nu, xi = S.Omega, S.dt, S.omega, S.nu, S.xi
 u0, v0 = S.u0, S.v0
@@ -77,33 +79,50 @@ def particular_solution(t: sp.Symbol) -> tuple:
     return up, sp.diff(up, t)
 
 
+def _exact_state(d: DerivedMethod, u: sp.Expr, t: sp.Symbol) -> list:
+    """The exact state ``(u, v, a)[:n]`` of a displacement history: ``v = u'``, ``a = u''``."""
+    out = [u, sp.diff(u, t), sp.diff(u, t, 2)]
+    return out[: d.n_states]
+
+
 @per_derivation
 def _lte_homogeneous_series(d: DerivedMethod, prec: int) -> list:
-    """``[tau_u, tau_v]`` of the homogeneous solution (eq. 8), ``L_n = 0``, to ``O(dt**prec)``."""
-    K = coefficient_field(omega, u0, v0, *d.params)
+    """``[tau_u, tau_v, (tau_a)]`` of the homogeneous solution (eq. 8), ``L_n = 0``, to ``O(dt**prec)``.
+
+    The exact state at 0 is ``(u0, v0, -omega**2 u0)`` (``a = u''``).
+    """
+    K = ch.field(d, omega, u0, v0, *d.params, parts=("A",))
     A = _matrix_series(d.A.subs(xi, 0), prec, K)
-    y = [trig_series(c, dt, prec, K) for c in homogeneous_solution(dt)]
+    uh, _ = homogeneous_solution(dt)
+    y = [trig_series(c, dt, prec, K) for c in _exact_state(d, uh, dt)]
     one = y[0].const(1)
-    Ay = _mat_vec(A, [one * u0, one * v0])
-    return [y[i] - Ay[i] for i in range(2)]
+    y0 = [u0, v0, -(omega**2) * u0][: d.n_states]
+    Ay = _mat_vec(A, [one * c for c in y0])
+    return [y[i] - Ay[i] for i in range(d.n_states)]
 
 
 @per_derivation
 def _lte_particular_series(d: DerivedMethod, prec: int, load_sign: int = -1) -> list:
-    """``[tau_u, tau_v]`` of the particular solution (eq. 9), ``y_p(0) = 0``, to ``O(dt**prec)``.
+    """``[tau_u, tau_v, (tau_a)]`` of the particular solution (eq. 9) to ``O(dt**prec)``.
 
     ``tau = y_p(dt) - A y_p(0) + load_sign * B r`` with ``r_j = exp(I nu s_j dt)``
-    (eqs. 11, 14, 24). ``load_sign = -1`` is the definition consistent with
-    eq. (10); ``+1`` is the one printed in section 4 (kept for the erratum).
-    Coefficients in ``kappa = I nu`` (see :data:`kappa`).
+    (eqs. 11, 14, 24); ``y_p(0) = 0`` for ``(u, v)``, and ``a_p(0) = f(0) = 1``.
+    ``load_sign = -1`` is the definition consistent with eq. (10); ``+1`` is
+    the one printed in section 4 (kept for the erratum). Coefficients in
+    ``kappa = I nu`` (see :data:`kappa`).
     """
-    K = coefficient_field(omega, kappa, *d.params)
+    K = ch.field(d, omega, kappa, *d.params, parts=("A", "B", "samples"))
     to_kappa = {nu: -sp.I * kappa}
     B = _matrix_series(d.B.subs(xi, 0), prec, K)
-    y = [trig_series(c, dt, prec, K, to_kappa) for c in particular_solution(dt)]
+    up, _ = particular_solution(dt)
+    y = [trig_series(c, dt, prec, K, to_kappa) for c in _exact_state(d, up, dt)]
     r = [trig_series(sp.exp(sp.I * nu * c * dt), dt, prec, K, to_kappa) for c in d.samples]
     Br = _mat_vec(B, r)
-    return [y[0] + Br[0] * load_sign, y[1] + Br[1] * load_sign]
+    tau = [y[i] + Br[i] * load_sign for i in range(d.n_states)]
+    if d.n_states > 2:  # A y_p(0) with y_p(0) = (0, 0, 1): the last column of A
+        A = _matrix_series(d.A.subs(xi, 0), prec, K)
+        tau = [tau[i] - A[i][2] for i in range(d.n_states)]
+    return tau
 
 
 def _from_kappa(c: sp.Expr) -> sp.Expr:
@@ -115,7 +134,7 @@ def _lte_leading(series_of, d: DerivedMethod) -> dict:
         tau = series_of(d, prec)
         lead = [(_from_kappa(c), p) for c, p in (t.leading() for t in tau)]
         if all(p is not None for _, p in lead):
-            return {"u": lead[0], "v": lead[1]}
+            return dict(zip(d.states, lead))
     raise ValueError(f"{d.name}: local truncation error vanishes to O(dt**{MAX_POWER})")
 
 
@@ -125,10 +144,11 @@ def lte_homogeneous(d: DerivedMethod) -> dict:
     Returns
     -------
     dict
-        ``{"u": (coefficient, power), "v": (coefficient, power)}``: ``tau ~
-        coefficient * dt**power`` at ``t_n = 0``, ``y(0) = [u0, v0]``;
-        coefficients in ``omega``, ``u0``, ``v0`` (and ``beta``, ``gamma``:
-        for the symbolic Newmark family the generic leading term).
+        ``{"u": (coefficient, power), "v": (coefficient, power)}`` (and ``"a"``
+        for a three-state method): ``tau ~ coefficient * dt**power`` at
+        ``t_n = 0``, ``y(0) = [u0, v0(, -omega**2 u0)]``; coefficients in
+        ``omega``, ``u0``, ``v0`` (and ``beta``, ``gamma``: for the symbolic
+        Newmark family the generic leading term).
     """
     return _lte_leading(_lte_homogeneous_series, d)
 
@@ -136,17 +156,123 @@ def lte_homogeneous(d: DerivedMethod) -> dict:
 def lte_particular(d: DerivedMethod) -> dict:
     """Leading terms of the local truncation error of the particular solution (Table 2).
 
-    The particular solution is eq. (9) (``f = exp(I nu t)``, ``y_p(0) = 0``),
-    ``L_0 = B r_0`` with the method's samples. Same layout as
-    :func:`lte_homogeneous`; coefficients in ``omega`` and ``nu``.
+    The particular solution is eq. (9) (``f = exp(I nu t)``, ``y_p(0) = 0``;
+    a three-state method's ``a_p(0) = 1``), ``L_0 = B r_0`` with the method's
+    samples. Same layout as :func:`lte_homogeneous`; coefficients in ``omega``
+    and ``nu``.
     """
     return _lte_leading(_lte_particular_series, d)
 
 
+# --- the order from the characteristic recurrence (any number of states) ---------------
+
+
+@per_derivation
+def _recurrence_series(d: DerivedMethod, prec: int) -> list:
+    """Residuals of ``P(E) q_n = (forcing)`` for the exact ``q = u, v``, over ``dt``, to ``O(dt**prec)``.
+
+    By Cayley-Hamilton every component of ``y_{n+1} = A y_n + B r_n`` obeys
+    ``sum_k p_k y_{n+k} = sum_k p_k sum_{j<k} A^(k-1-j) B r_{n+j}``, ``p_k`` the
+    coefficients of the resonance polynomial: a linear multistep form of the
+    method that does not depend on what the extra states mean. The residual of
+    the exact solution is ``O(dt**(k+2))`` for a method of order ``k`` (the
+    two-state trapezoidal rule: ``dt**4``); divided by ``dt`` it has the
+    one-step LTE's convention (order ``k`` iff ``O(dt**(k+1))``).
+    Returns ``[hom_u, hom_v, part_u, part_v]`` (homogeneous with ``u0, v0``;
+    particular with ``f = exp(I nu t)``, coefficients in ``kappa``).
+    """
+    n = d.n_states
+    P = ch.char_poly(d, False)
+    pk = ch.x_coeffs(P)
+    K = ch.field(d, omega, u0, v0, kappa, *d.params, parts=("A", "B", "samples"))
+    to_kappa = {nu: -sp.I * kappa}
+    p_series = [Taylor.of(_in_dt(c), dt, prec + 1, K) for c in pk]
+    uh, _ = homogeneous_solution(dt)
+    up, _ = particular_solution(dt)
+    t = sp.Symbol("t")
+    hom_state = _exact_state(d, uh.subs(dt, t), t)[:2]
+    part_state = _exact_state(d, up.subs(dt, t), t)[:2]
+    out = []
+    for comp in hom_state:
+        acc = None
+        for k, pser in enumerate(p_series):
+            term = pser * trig_series(comp.subs(t, k * dt), dt, prec + 1, K)
+            acc = term if acc is None else acc + term
+        out.append(acc)
+    # forcing: A^m B r_0 for m < n, r_0 = [exp(kappa s_j dt)], x = exp(kappa dt)
+    A = _matrix_series(d.A.subs(xi, 0), prec + 1, K)
+    B = _matrix_series(d.B.subs(xi, 0), prec + 1, K)
+    r = [trig_series(sp.exp(sp.I * nu * c * dt), dt, prec + 1, K, to_kappa) for c in d.samples]
+    X = trig_series(sp.exp(sp.I * nu * dt), dt, prec + 1, K, to_kappa)
+    w = [_mat_vec(B, r)]
+    for _ in range(1, n):
+        w.append(_mat_vec(A, w[-1]))
+    one = X.const(1)
+    xpow = [one]
+    for _ in range(1, n):
+        xpow.append(xpow[-1] * X)
+    for i, comp in enumerate(part_state):
+        acc = None
+        for k, pser in enumerate(p_series):
+            lhs = trig_series(comp.subs(t, k * dt), dt, prec + 1, K, to_kappa)
+            rhs = None
+            for j in range(k):
+                term = xpow[j] * w[k - 1 - j][i]
+                rhs = term if rhs is None else rhs + term
+            term = pser * (lhs if rhs is None else lhs - rhs)
+            acc = term if acc is None else acc + term
+        out.append(acc)
+    return [s.shift(-1).truncate(prec) for s in out]
+
+
+def _recurrence_leading(d: DerivedMethod) -> list:
+    for prec in (4, 7, MAX_POWER + 1):
+        tau = _recurrence_series(d, prec)
+        lead = [t.leading() for t in tau]
+        if all(p is not None for _, p in lead):
+            return lead
+    raise ValueError(f"{d.name}: recurrence residual vanishes to O(dt**{MAX_POWER})")
+
+
+def recurrence_order(d: DerivedMethod) -> int:
+    """The order of ``u`` and ``v`` from the characteristic recurrence (:func:`_recurrence_series`)."""
+    return min(p for _, p in _recurrence_leading(d)) - 1
+
+
+#: how the order of accuracy is defined, by number of states
+ORDER_DEFINITION = {
+    2: "one-step local truncation error of (u, v), homogeneous and particular",
+    3: (
+        "u and v from the characteristic recurrence P(E) y_n = (forcing) (Cayley-Hamilton), homogeneous and "
+        "particular; independent of what the extra state means (the one-step LTE of a is reported, "
+        "but a need not approximate u''(t_n): generalized-alpha's a_n approximates u'' at a shifted time)"
+    ),
+}
+
+
+def order_definition(d: DerivedMethod) -> str:
+    return ORDER_DEFINITION[2 if d.n_states == 2 else 3]
+
+
 def order_of_accuracy(d: DerivedMethod) -> int:
-    """``k`` with ``tau = O(dt**(k+1))`` for both parts and both components (generic parameters)."""
+    """``k`` with ``tau = O(dt**(k+1))`` for both parts and both components (generic parameters).
+
+    Two states: the one-step LTE of ``u`` and ``v`` (Tables 1-2). More states:
+    :func:`recurrence_order`, from ``u`` and ``v`` (an extra state such as
+    generalized-alpha's ``a`` is an auxiliary variable; its one-step LTE with
+    ``a = u''`` may be lower without limiting ``u`` and ``v``).
+    """
+    if d.n_states > 2:
+        return recurrence_order(d)
     powers = [p for part in (lte_homogeneous(d), lte_particular(d)) for _, p in part.values()]
     return min(powers) - 1
+
+
+def _order_series(d: DerivedMethod, prec: int) -> list:
+    """The series whose coefficients of ``dt**j``, ``j <= k``, vanish iff the order is at least ``k``."""
+    if d.n_states > 2:
+        return _recurrence_series(d, prec)
+    return _lte_homogeneous_series(d, prec) + _lte_particular_series(d, prec)
 
 
 def _monomial_equations(coeff: sp.Expr, params: tuple) -> list:
@@ -180,7 +306,7 @@ def order_conditions(d: DerivedMethod, max_order: int = 6) -> list:
     if not params:
         return []
     prec = max_order + 2
-    tau = _lte_homogeneous_series(d, prec) + _lte_particular_series(d, prec)
+    tau = _order_series(d, prec)
     solutions = [{}]
     out = []
     for k in range(0, max_order + 1):
@@ -207,28 +333,24 @@ def order_conditions(d: DerivedMethod, max_order: int = 6) -> list:
 # --- algorithmic damping ratio and relative period error ------------------------
 
 
-def _char(d: DerivedMethod, damped: bool):
-    """``(p, q) = (trace(A)/2, det(A))``, so that ``lambda = p +- I sqrt(q - p**2)``."""
-    A = d.A if damped else d.A.subs(xi, 0)
-    p = sp.cancel(sp.together(A.trace() / 2))
-    q = sp.cancel(sp.together(A.det(method="berkowitz")))
-    return p, q
+def _char(d: DerivedMethod, damped: bool = False):
+    """``(p, q) = (trace(A)/2, det(A))``, so that ``lambda = p +- I sqrt(q - p**2)`` (two states)."""
+    return ch._char2(d, bool(damped))
 
 
 def _phase2_and_log(d: DerivedMethod, prec: int, damped: bool):
     """Series in ``Omega`` of ``phi**2`` (``phi = arg(lambda)``) and ``sigma = log|lambda|``.
 
-    ``phi = atan(u)``, ``u = sqrt(q - p**2)/p`` (``p > 0`` for small ``Omega``),
-    so ``phi**2 = u**2 F(u**2)**2`` with ``F(y) = sum (-y)**k/(2k+1)`` and
+    ``lambda = p +- I sqrt(q - p**2)`` are the roots of the principal factor
+    ``x**2 - 2 p x + q`` (:func:`.characteristic.principal_pq`: the whole
+    characteristic polynomial for two states). ``phi = atan(u)``,
+    ``u = sqrt(q - p**2)/p`` (``p > 0`` for small ``Omega``), so
+    ``phi**2 = u**2 F(u**2)**2`` with ``F(y) = sum (-y)**k/(2k+1)`` and
     ``u**2 = (q - p**2)/p**2`` rational: no radical enters the coefficients
     (``sqrt(1 - xi**2)`` would make every ``cancel`` slow).
     """
-    p, q = _char(d, damped)
-    K = coefficient_field(xi, *d.params)
-    P, Q = Taylor.of(p, Omega, prec + 3, K), Taylor.of(q, Omega, prec + 3, K)
-    u2 = (Q - P * P) / (P * P)  # Omega**2 (1 - xi**2) + ...
-    F = u2.compose(lambda k: sp.Rational((-1) ** k, 2 * k + 1))
-    phi2 = u2 * F * F
+    P, Q = ch.principal_pq(d, prec + 3, damped)
+    phi2 = frequency.phase_squared(P, Q)
     sigma = Q.log() * sp.Rational(1, 2)
     return phi2.truncate(prec + 2), sigma.truncate(prec + 1)
 
@@ -259,9 +381,10 @@ def adr(d: DerivedMethod) -> tuple:
     ``xibar = -log|lambda| / Omegabar``. Returns ``(coefficient, power)`` of
     ``coefficient * Omega**power``; ``(0, None)`` when ``det A = 1`` exactly
     (no algorithmic damping at any ``Omega``, as for PI3 and the trapezoidal rule).
+    More states: of the principal root (``det`` of the principal factor).
     """
-    _, q = _char(d, damped=False)
-    if sp.cancel(q - 1) == 0:
+    exact = ch.principal_pq_exact(d, False)
+    if exact is not None and sp.cancel(exact[1] - 1) == 0:
         return sp.Integer(0), None
     return _first_term(_adr_series, d)
 
@@ -356,6 +479,36 @@ def _jury(d: DerivedMethod) -> list:
     ]
 
 
+def _factor_jury(d: DerivedMethod) -> list:
+    """The Schur-Cohn polynomials of every factor of the characteristic polynomial (degree <= 2 in ``x``).
+
+    A quadratic factor as in :func:`_jury`; a linear one ``c1 x + c0`` has its
+    root in the closed disk iff ``c1**2 - c0**2 >= 0`` (``c1 != 0``). Raises
+    ``ValueError`` if a factor has higher degree or irrational coefficients.
+    """
+    if not ch.is_rational(d):
+        raise ValueError(f"{d.name}: irrational constants")
+    out = []
+    for F, _k in ch.factors(d, False):
+        cs = [sp.expand(c) for c in ch.x_coeffs(F)]
+        if len(cs) == 2:
+            c0, c1 = cs
+            out += [("c2 > 0", sp.expand(c1**2)), ("|root| <= 1", sp.expand(c1**2 - c0**2))]
+        elif len(cs) == 3:
+            c0, c1, c2 = cs
+            if sp.sympify(c2).subs(Omega, 0).is_number and sp.sympify(c2).subs(Omega, 0) < 0:
+                c0, c1, c2 = -c0, -c1, -c2
+            out += [
+                ("c2 > 0", c2),
+                ("|det A| <= 1", sp.expand(c2 - c0)),
+                ("P(1) >= 0", sp.expand(c2 + c1 + c0)),
+                ("P(-1) >= 0", sp.expand(c2 - c1 + c0)),
+            ]
+        else:
+            raise ValueError(f"{d.name}: a factor of degree {len(cs) - 1} in x")
+    return out
+
+
 def _params_condition(g: sp.Poly, params: tuple, strict: bool) -> tuple:
     """Conditions on ``params`` for ``g(w) >= 0`` (``> 0`` if strict) on ``w > 0``.
 
@@ -388,6 +541,13 @@ def _params_condition(g: sp.Poly, params: tuple, strict: bool) -> tuple:
 def stability(d: DerivedMethod) -> dict:
     """Stability of the undamped scheme for every ``Omega > 0`` (section 4).
 
+    Two states with rational coefficients: the Schur-Cohn (Jury) conditions on
+    eqs. (28)-(29), exact (with parameters: the conditions on them). Otherwise
+    (more states, irrational constants, or where the Jury route does not apply)
+    the exact scan of :mod:`.circle` (boundary candidates from the resultant of
+    the characteristic polynomial and its reciprocal); where that does not
+    apply either, the dense 30-digit sweep of ``rho(A)``.
+
     Returns
     -------
     dict with
@@ -400,14 +560,25 @@ def stability(d: DerivedMethod) -> dict:
         ``exact`` : whether the conditions are necessary as well as sufficient;
         ``stability_limit`` : the largest ``Omega`` up to which ``rho <= 1``
             (``oo`` when unconditionally stable), methods without parameters;
+        ``windows`` : stable intervals ``(lo, hi)`` beyond the limit (``None``
+            where not computed);
+        ``method`` : how it was decided;
         ``spectral_radius`` : ``rho(A)`` as a function of ``Omega`` (Piecewise
-            where the eigenvalues turn real);
+            where the eigenvalues turn real; ``None`` where no closed form);
         ``spectral_radius_infinity`` : ``rho(A)`` as ``Omega -> oo``.
     """
     params = tuple(d.params)
-    jury = _jury(d)
-    out: dict = {}
+    out: dict = {"windows": None}
+    jury_route = d.n_states == 2 and ch.is_rational(d)
+    jury = None
     if params:
+        try:
+            jury = _jury(d) if jury_route else _factor_jury(d)
+            for _, g in jury:
+                _w_poly(g, params)
+        except ValueError:
+            jury = None
+    if params and jury is not None:
         conds, exact = [], True
         for name, g in jury:
             gw, w = _w_poly(g, params)
@@ -420,24 +591,56 @@ def stability(d: DerivedMethod) -> dict:
         out["conditions"] = conds
         out["exact"] = exact
         out["stability_limit"] = None
-        out["method"] = "Schur-Cohn conditions on eqs. (28)-(29), " + ("exact" if exact else "sufficient only")
+        where = "eqs. (28)-(29)" if jury_route else "each factor of the characteristic polynomial"
+        out["method"] = f"Schur-Cohn conditions on {where}, " + ("exact" if exact else "sufficient only")
+    elif params:
+        out["unconditionally_stable"] = False
+        out["conditions"] = []
+        out["exact"] = False
+        out["stability_limit"] = None
+        out["method"] = (
+            "not decided: a family whose characteristic polynomial has a factor of degree > 2 in x "
+            "or irrational constants (evaluate a member)"
+        )
     else:
+        decided = False
+        if jury_route:
+            try:
+                ok, limit = _exact_unconditional(d, _jury(d))
+                out["method"] = "Schur-Cohn conditions on eqs. (28)-(29), exact"
+                limit = sp.oo if ok else sp.nsimplify(limit)
+                decided = True
+            except ValueError:
+                pass
+        scan = None
         try:
-            ok, limit = _exact_unconditional(d, jury)
-            out["method"] = "Schur-Cohn conditions on eqs. (28)-(29), exact"
-        except ValueError:  # no exact decision: the dense 30-digit sweep of section 4
+            scan = circle.scan(d)
+        except (circle.NotDecided, ValueError, NotImplementedError):
+            scan = None
+        if scan is not None:
+            out["windows"] = scan["windows"]
+            if not decided:
+                ok, limit = scan["stable"], scan["limit"]
+                out["method"] = scan["method"]
+                decided = True
+        if not decided:  # no exact decision: the dense 30-digit sweep of section 4
             _, rhos = spectral_radius_sweep(d)
             ok, limit = sweep_stable(rhos), None
             out["method"] = "numeric sweep, Omega in [1e-6, 1e6], 2001 points, 30 digits"
         out["unconditionally_stable"] = ok
         out["conditions"] = []
-        out["exact"] = out["method"].endswith("exact")
-        out["stability_limit"] = sp.oo if ok else (None if limit is None else sp.nsimplify(limit))
+        out["exact"] = decided
+        out["stability_limit"] = sp.oo if ok else limit
     try:
         out["spectral_radius"] = spectral_radius(d)
+    except ValueError:
+        out["spectral_radius"] = None
+    try:
         out["spectral_radius_infinity"] = spectral_radius_infinity(d)
     except ValueError:
-        out["spectral_radius"] = out["spectral_radius_infinity"] = None
+        out["spectral_radius_infinity"] = None
+    if jury_route and (out["spectral_radius"] is None or out["spectral_radius_infinity"] is None):
+        out["spectral_radius"] = out["spectral_radius_infinity"] = None  # as before: both or neither
     return out
 
 
@@ -484,8 +687,22 @@ def spectral_radius(d: DerivedMethod) -> sp.Expr:
     """``rho(A)`` (undamped) in ``Omega``: ``sqrt(det A)`` while the eigenvalues are complex.
 
     Where they are real (the radicand ``R`` of eqs. 30-31 negative),
-    ``|p| + sqrt(p**2 - q)`` with ``p = trace(A)/2``, ``q = det(A)``.
+    ``|p| + sqrt(p**2 - q)`` with ``p = trace(A)/2``, ``q = det(A)``. More
+    states (or irrational constants): the largest of the root moduli of the
+    factors of the characteristic polynomial when each has degree <= 2 in
+    ``x``; ``None`` otherwise (no closed form).
     """
+    if d.n_states > 2 or not ch.is_rational(d):
+        mods = []
+        for F, _k in ch.factors(d, False):
+            m = ch._modulus_expr(F)
+            if m is None:
+                return None
+            if m != 0:
+                mods.append(m)
+        if not mods:
+            return sp.Integer(0)
+        return mods[0] if len(mods) == 1 else sp.Max(*mods)
     p, q = _char(d, damped=False)
     _, R, _ = frequency._eps_parts(d)
     rho_c = sp.sqrt(sp.factor(q))
@@ -498,7 +715,14 @@ def spectral_radius(d: DerivedMethod) -> sp.Expr:
 
 
 def spectral_radius_infinity(d: DerivedMethod) -> sp.Expr:
-    """``lim rho(A)`` as ``Omega -> oo`` (undamped), from the leading coefficients of eqs. (28)-(29)."""
+    """``lim rho(A)`` as ``Omega -> oo`` (undamped), from the leading coefficients of eqs. (28)-(29).
+
+    More states: the largest root modulus of the leading-coefficient
+    polynomial (:func:`.characteristic.spectral_radius_infinity`), exact,
+    parameters kept symbolic (generalized-alpha: ``rho_inf`` itself).
+    """
+    if d.n_states > 2 or not ch.is_rational(d):
+        return ch.spectral_radius_infinity(d)
     P = frequency.resonance_polynomial(d)
     coeffs = [sp.expand(c) for c in sp.Poly(P, S.x).all_coeffs()]
     m = max(sp.degree(c, Omega) for c in coeffs)
@@ -527,6 +751,8 @@ def spectral_radius_sweep(d: DerivedMethod, n: int = 2001, lo: float = 1e-6, hi:
     """
     import mpmath
 
+    if d.n_states > 2:
+        return _sweep_roots(d, n, lo, hi, dps, values)
     p, q = _char(d, damped=False)
     subs = {k: sp.nsimplify(v) for k, v in (values or {}).items()}
     p, q = sp.sympify(p).subs(subs), sp.sympify(q).subs(subs)
@@ -544,6 +770,25 @@ def spectral_radius_sweep(d: DerivedMethod, n: int = 2001, lo: float = 1e-6, hi:
             big = pv + root if mpmath.re(pv) >= 0 else pv - root  # no cancellation in the larger root
             small = qv / big if big != 0 else pv - root
             rhos.append(max(abs(big), abs(small)))
+    return Os, rhos
+
+
+def _sweep_roots(d: DerivedMethod, n: int, lo: float, hi: float, dps: int, values=None):
+    """``rho(A)`` on the grid of :func:`spectral_radius_sweep` from the roots of the characteristic polynomial."""
+    import mpmath
+
+    P = ch.char_poly(d, False).as_expr().subs({k: sp.nsimplify(v) for k, v in (values or {}).items()})
+    coeffs = [sp.lambdify(Omega, c, modules="mpmath") for c in reversed(ch.x_coeffs(sp.Poly(P, S.x, Omega)))]
+    with mpmath.workdps(dps):
+        a, b = mpmath.log10(mpmath.mpf(lo)), mpmath.log10(mpmath.mpf(hi))
+        Os = [mpmath.mpf(10) ** (a + (b - a) * k / (n - 1)) for k in range(n)]
+        rhos = []
+        for O in Os:
+            cs = [mpmath.mpf(c(O)) for c in coeffs]
+            while cs and cs[0] == 0:
+                cs = cs[1:]
+            roots = mpmath.polyroots(cs, maxsteps=200, extraprec=2 * dps) if len(cs) > 1 else []
+            rhos.append(max((abs(r) for r in roots), default=mpmath.mpf(0)))
     return Os, rhos
 
 

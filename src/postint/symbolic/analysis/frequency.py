@@ -24,31 +24,19 @@ import functools
 import sympy as sp
 
 from postint.symbolic import symbols as S
+from postint.symbolic.analysis import characteristic as ch
+from postint.symbolic.analysis.characteristic import per_derivation
 from postint.symbolic.methods.derived import DerivedMethod
-from postint.symbolic.taylor import Taylor, coefficient_field
+from postint.symbolic.taylor import Taylor
 
 Omega, dt, eps, x = S.Omega, S.dt, S.eps, S.x
 
-
-def per_derivation(fn):
-    """Cache ``fn(d, *args)`` per derived scheme object (``DerivedMethod`` is unhashable).
-
-    The cache holds the scheme object itself, so an ``id`` is never reused for
-    another derivation while its entry lives.
-    """
-    cache: dict = {}
-
-    @functools.wraps(fn)
-    def wrapper(d, *args):
-        key = (id(d), args)
-        hit = cache.get(key)
-        if hit is None or hit[0] is not d:
-            hit = (d, fn(d, *args))
-            cache[key] = hit
-        return hit[1]
-
-    wrapper.cache_clear = cache.clear
-    return wrapper
+#: why ``resonance_eps`` is ``None`` for a method whose principal roots do not split off exactly
+NO_CLOSED_FORM = (
+    "no closed form: the principal roots are a quadratic factor of the characteristic polynomial only "
+    "as power series in Omega (Hensel lifting); eps(Omega) is the argument of the principal root over "
+    "Omega, computed numerically from the roots of the resonance polynomial"
+)
 
 
 def _undamped(m: sp.Matrix) -> sp.Matrix:
@@ -57,46 +45,30 @@ def _undamped(m: sp.Matrix) -> sp.Matrix:
 
 def _generators(d: DerivedMethod) -> tuple:
     """Polynomial generators, in a fixed order: x, Omega, then the method's parameters."""
-    return (x, Omega) + tuple(d.params)
+    return ch.generators(d)
 
 
 def _primitive(expr: sp.Expr, gens: tuple) -> sp.Poly:
-    """The primitive integer polynomial of ``expr``, leading coefficient positive.
-
-    The leading coefficient is taken in the first generator at ``Omega = 0``
-    (for the resonance polynomial: the ``x**2`` coefficient at ``Omega = 0``).
-    """
-    poly = sp.Poly(sp.expand(expr), *gens, domain="ZZ")
-    _, poly = poly.primitive()
-    lead = sp.Poly(poly.as_expr(), gens[0]).LC()
-    lead0 = sp.sympify(lead).subs(Omega, 0)
-    if lead0.is_number and lead0 < 0:
-        poly = -poly
-    return poly
+    """The primitive integer polynomial of ``expr``, leading coefficient positive (:func:`.characteristic.primitive`)."""
+    return ch.primitive(expr, gens)
 
 
-@per_derivation
 def _resonance_poly(d: DerivedMethod) -> sp.Poly:
-    A = _undamped(d.A)
-    char = sp.cancel(sp.together(x**2 - A.trace() * x + A.det(method="berkowitz")))
-    num, _ = sp.fraction(char)
-    gens = _generators(d)
-    extra = sorted((str(sy) for sy in num.free_symbols - set(gens)))
-    if extra:
-        raise ValueError(f"{d.name}: resonance polynomial depends on {extra} (dt must cancel)")
-    return _primitive(num, gens)
+    return ch.char_poly(d, False)
 
 
 def resonance_polynomial(d: DerivedMethod) -> sp.Expr:
     """The resonance polynomial of eqs. (28)-(29), in ``x`` and ``Omega``.
 
     ``det(x I - A)`` (undamped) cleared of its denominator: the primitive
-    integer polynomial whose ``x**2`` coefficient is the common denominator
+    integer polynomial whose ``x**n`` coefficient is the common denominator
     ``d`` of ``A`` (``Omega**4 + 12 Omega**2 + 144`` for PI3, ``Omega**2 + 4``
     for the trapezoidal rule). For the symbolic Newmark family the
     coefficients are integer polynomials in ``beta`` and ``gamma`` and the
     ``x**2`` coefficient is ``2 (1 + beta Omega**2)``, twice the ``d`` of
-    eq. (12), because ``A[1,1]`` carries a factor 1/2.
+    eq. (12), because ``A[1,1]`` carries a factor 1/2. For ``n`` states the
+    degree in ``x`` is ``n``; with irrational constants in ``A`` the
+    coefficients are coprime integer coordinates in the number field.
 
     Parameters
     ----------
@@ -105,18 +77,31 @@ def resonance_polynomial(d: DerivedMethod) -> sp.Expr:
     Returns
     -------
     sympy.Expr
-        Polynomial in ``x`` (degree 2), ``Omega`` and the method's parameters.
+        Polynomial in ``x`` (degree n), ``Omega`` and the method's parameters.
     """
     return sp.collect(_resonance_poly(d).as_expr(), x)
 
 
-def _square_root(expr: sp.Expr, gens: tuple) -> tuple:
+def _principal_coeffs(d: DerivedMethod) -> tuple:
+    """``(c2, c1, c0)`` of the exact principal quadratic factor (undamped); ``NotImplementedError`` if none."""
+    F = ch.principal_factor(d, False)
+    if F is None:
+        raise NotImplementedError(f"{d.name}: {NO_CLOSED_FORM}")
+    c0, c1, c2 = (sp.expand(c) for c in ch.x_coeffs(F))
+    return c2, c1, c0
+
+
+def _square_root(expr: sp.Expr, gens: tuple, domain=sp.QQ) -> tuple:
     """``sqrt(expr) = s * sqrt(R)`` with every square factor of ``expr`` in ``s``, exactly.
 
     The sign of ``s`` is chosen positive as ``Omega -> 0+`` (the branch of the
     paper's eqs. 30-31). Returns ``(s, R)``, polynomials.
     """
-    const, factors = sp.factor_list(sp.expand(expr), *gens[1:])
+    if domain is sp.QQ:
+        const, factors = sp.factor_list(sp.expand(expr), *gens[1:])
+    else:
+        const, factors = sp.Poly(sp.expand(expr), *gens[1:], domain=domain).factor_list()
+        const, factors = domain.to_sympy(const), [(f.as_expr(), k) for f, k in factors]
     out, rad = sp.Integer(1), sp.Integer(1)
     for f, k in factors:
         out *= f ** (k // 2)
@@ -135,13 +120,19 @@ def _square_root(expr: sp.Expr, gens: tuple) -> tuple:
 
 @per_derivation
 def _eps_parts(d: DerivedMethod) -> tuple:
-    """``(s, R, a)`` with ``b = s sqrt(R)``: the arguments of eqs. (30)-(31) in parts."""
-    P = _resonance_poly(d)
+    """``(s, R, a)`` with ``b = s sqrt(R)``: the arguments of eqs. (30)-(31) in parts.
+
+    From the principal quadratic factor ``c2 x**2 + c1 x + c0`` of the
+    resonance polynomial (the whole polynomial for two states).
+    """
     gens = _generators(d)
-    c2, c1, c0 = (sp.expand(c) for c in sp.Poly(P.as_expr(), x).all_coeffs())
+    c2, c1, c0 = _principal_coeffs(d)
+    dom = ch.number_domain(d)
     # roots x = (-c1 +- I sqrt(4 c0 c2 - c1**2)) / (2 c2); 2 c2 > 0 drops out of the argument
-    s, R = _square_root(4 * c0 * c2 - c1**2, gens)
+    s, R = _square_root(4 * c0 * c2 - c1**2, gens, dom)
     a = -c1
+    if dom is not sp.QQ:
+        return s, R, a
     # divide the common integer content (eqs. 30-31 print the reduced arguments)
     ca = sp.Poly(a, *gens[1:]).primitive()[0]
     cs = sp.Poly(s, *gens[1:]).primitive()[0]
@@ -172,6 +163,11 @@ def resonance_eps_args(d: DerivedMethod) -> tuple:
     argument of the root over ``Omega`` (the position of the spurious peak),
     not a real solution of the resonance condition.
 
+    More than two states: the same from the exact principal quadratic factor
+    (three-state Newmark: the two-state polynomial); ``NotImplementedError``
+    when the principal roots split off only as power series
+    (:data:`NO_CLOSED_FORM`).
+
     Returns
     -------
     (b, a) : tuple of sympy.Expr in ``Omega`` (and the method's parameters).
@@ -191,19 +187,27 @@ def eps_series(d: DerivedMethod, max_power: int = 16) -> tuple:
 
     ``eps = 1 + c Omega**p + o(Omega**(p+1))``: ``eps`` is even in ``Omega``
     (``b`` odd, ``a`` even), so the term after the leading shift is at least
-    ``Omega**(p+2)``; this is checked, not assumed.
+    ``Omega**(p+2)``; this is checked, not assumed. With an exact principal
+    factor from ``atan(b/a)/Omega``; otherwise ``arg(lambda)/Omega`` of the
+    principal root from the lifted factor ``x**2 - 2 p x + q``:
+    ``arg(lambda) = atan(sqrt(q - p**2)/p)``.
 
     Returns
     -------
     (expression, k) : ``1 + c Omega**p`` and ``k = p + 1`` of ``o(Omega**k)``.
     """
-    s, R, a = _eps_parts(d)
-    K = coefficient_field(*d.params)
+    K = ch.field(d, *d.params)
+    exact = d.n_states == 2 or ch.principal_factor(d, False) is not None
+    if exact:
+        s, R, a = _eps_parts(d)
     for n in range(4, max_power + 3, 2):
-        # atan(b/a)/Omega; a > 0 near 0 so atan2 is atan there
-        b = Taylor.of(s, Omega, n + 1, K) * Taylor.of(R, Omega, n + 1, K).sqrt()
-        u = b * Taylor.of(a, Omega, n + 1, K).inverse()
-        e = u.atan().shift(-1)
+        if exact:
+            # atan(b/a)/Omega; a > 0 near 0 so atan2 is atan there
+            b = Taylor.of(s, Omega, n + 1, K) * Taylor.of(R, Omega, n + 1, K).sqrt()
+            u = b * Taylor.of(a, Omega, n + 1, K).inverse()
+            e = u.atan().shift(-1)
+        else:
+            e = _phase_series(d, n + 2).sqrt().shift(-1)
         coeffs = [e.expr(k) for k in range(n)]
         if coeffs[0] != 1:
             raise ValueError(f"{d.name}: eps(0) = {coeffs[0]}, not 1")
@@ -215,25 +219,55 @@ def eps_series(d: DerivedMethod, max_power: int = 16) -> tuple:
     raise ValueError(f"{d.name}: no shift of the resonance found up to Omega**{max_power}")
 
 
+def phase_squared(P: Taylor, Q: Taylor) -> Taylor:
+    """``phi**2``, ``phi = arg(lambda)`` of the root ``lambda = p + I sqrt(q - p**2)`` of ``x**2 - 2 p x + q``.
+
+    ``phi = atan(u)``, ``u = sqrt(q - p**2)/p`` (``p > 0`` for small ``Omega``),
+    so ``phi**2 = u**2 F(u**2)**2`` with ``F(y) = sum (-y)**k/(2k+1)`` and
+    ``u**2 = (q - p**2)/p**2``: no radical enters the coefficients.
+    """
+    u2 = (Q - P * P) / (P * P)
+    F = u2.compose(lambda k: sp.Rational((-1) ** k, 2 * k + 1))
+    return u2 * F * F
+
+
+def _phase_series(d: DerivedMethod, prec: int) -> Taylor:
+    """``phi**2`` of the principal root (undamped) to ``O(Omega**prec)``, coefficients in ``QQ(params)``."""
+    P, Q = ch.principal_pq(d, prec + 1, False)
+    return phase_squared(P, Q).truncate(prec)
+
+
 # --- transfer functions, eqs. (25)-(27) ---------------------------------------
 
 
+def _rational_samples(d: DerivedMethod) -> bool:
+    return all(sp.sympify(c).is_Rational for c in d.samples)
+
+
 def _sample_lcm(d: DerivedMethod) -> int:
-    return int(sp.ilcm(*[sp.Rational(c).q for c in d.samples]))
+    return int(functools.reduce(sp.ilcm, [sp.Rational(c).q for c in d.samples], 1))
 
 
 def transfer_functions(d: DerivedMethod) -> tuple:
     """``(H_u, H_v)`` of eq. (27), undamped, in ``Omega``, ``eps`` and ``dt``.
 
-    ``x = exp(I Omega eps)``, the samples ``r_j = exp(I Omega eps s_j)``
-    (eqs. 14, 24). Written in ``z = exp(I Omega eps / L)``, ``L`` the common
-    denominator of the sample fractions, the result is a rational function of
-    ``z``; it is returned with ``z`` substituted back.
+    ``H = (x I - A)^{-1} B r`` (the first two components), ``x = exp(I Omega eps)``,
+    the samples ``r_j = exp(I Omega eps s_j)`` (eqs. 14, 24). Rational samples:
+    written in ``z = exp(I Omega eps / L)``, ``L`` the common denominator of
+    the sample fractions, the result is a rational function of ``z``; it is
+    returned with ``z`` substituted back. Irrational samples (Gauss-Legendre
+    nodes) are no powers of one ``z``: then ``H = sum_j G_j(x) r_j`` with
+    ``G = (x I - A)^{-1} B`` rational in ``x``.
 
     Returns
     -------
     (H_u, H_v) : sympy.Expr; units s**2 (``H_u``) and s (``H_v``) per unit force.
     """
+    if not _rational_samples(d):
+        G = _transfer_in_x(d)
+        back = {x: sp.exp(sp.I * Omega * eps)}
+        r = [sp.exp(sp.I * Omega * eps * c) for c in d.samples]
+        return tuple(sp.Add(*[G[i, j].subs(back) * r[j] for j in range(len(r))]) for i in range(2))
     Hu, Hv, z, L = _transfer_in_z(d)
     back = sp.exp(sp.I * Omega * eps / L)
     return Hu.subs(z, back), Hv.subs(z, back)
@@ -241,16 +275,28 @@ def transfer_functions(d: DerivedMethod) -> tuple:
 
 @per_derivation
 def _transfer_in_z(d: DerivedMethod) -> tuple:
+    if not _rational_samples(d):
+        raise ValueError(f"{d.name}: irrational samples are no powers of one z = exp(I Omega eps / L)")
     L = _sample_lcm(d)
     z = sp.Symbol("z")
     A, B = _undamped(d.A), _undamped(d.B)
     r = sp.Matrix([z ** int(c * L) for c in d.samples])
-    M = z**L * sp.eye(2) - A
+    M = z**L * sp.eye(d.n_states) - A
     det = sp.cancel(sp.together(M.det(method="berkowitz")))
     H = M.adjugate() * B * r
     Hu = sp.factor(sp.cancel(sp.together(H[0] / det)))
     Hv = sp.factor(sp.cancel(sp.together(H[1] / det)))
     return Hu, Hv, z, L
+
+
+@per_derivation
+def _transfer_in_x(d: DerivedMethod) -> sp.Matrix:
+    """``G = (x I - A)^{-1} B`` (undamped), rows u and v: each entry a rational function of ``x``."""
+    A, B = _undamped(d.A), _undamped(d.B)
+    M = x * sp.eye(d.n_states) - A
+    det = sp.cancel(sp.together(M.det(method="berkowitz")))
+    adjB = M.adjugate()[:2, :] * B
+    return adjB.applyfunc(lambda e: sp.factor(sp.cancel(sp.together(e / det))))
 
 
 def exact_transfer_functions() -> tuple:
@@ -267,28 +313,44 @@ def transfer_ratio(d: DerivedMethod) -> sp.Expr:
 
     A function of ``Omega`` and ``eps`` only (``dt`` cancels).
     """
-    Hu, _, z, L = _transfer_in_z(d)
     Hs, _ = exact_transfer_functions()
+    if not _rational_samples(d):
+        G = _transfer_in_x(d)
+        back = {x: sp.exp(sp.I * Omega * eps)}
+        return sp.Add(*[sp.factor(sp.cancel(G[0, j] / Hs)).subs(back) * sp.exp(sp.I * Omega * eps * c)
+                        for j, c in enumerate(d.samples)])
+    Hu, _, z, L = _transfer_in_z(d)
     ratio = sp.factor(sp.cancel(Hu / Hs))
     return ratio.subs(z, sp.exp(sp.I * Omega * eps / L))
 
 
 def transfer_denominator(d: DerivedMethod) -> sp.Expr:
-    """The denominator of ``H_u`` as a polynomial in ``x = z**L`` (the route of section 4.2).
+    """The denominator of ``H_u`` as a polynomial in ``x`` (the route of section 4.2).
 
-    A second route to the resonance polynomial: it must equal
-    :func:`resonance_polynomial` (which is ``det(x I - A)`` cleared).
+    A second route to the resonance polynomial: for two states it must equal
+    :func:`resonance_polynomial` (which is ``det(x I - A)`` cleared); with more
+    states a spurious factor may cancel against the numerator (it divides the
+    resonance polynomial). Rational samples: the denominator of ``H_u`` written
+    in ``z = x**(1/L)``; irrational samples: the common denominator in ``x`` of
+    the ``G_j`` of ``H_u = sum_j G_j(x) r_j``.
     """
-    Hu, _, z, L = _transfer_in_z(d)
-    _, den = sp.fraction(sp.cancel(Hu))
-    den = sp.expand(den)
-    poly = sp.Poly(den, z)
-    terms = {}
-    for (k,), c in poly.terms():
-        if k % L:
-            raise ValueError(f"{d.name}: denominator of H_u has z**{k}, not a power of x = z**{L}")
-        terms[k // L] = c
-    expr = sp.Add(*[c * x**k for k, c in sorted(terms.items())])
+    if _rational_samples(d):
+        Hu, _, z, L = _transfer_in_z(d)
+        _, den = sp.fraction(sp.cancel(Hu))
+        den = sp.expand(den)
+        poly = sp.Poly(den, z)
+        terms = {}
+        for (k,), c in poly.terms():
+            if k % L:
+                raise ValueError(f"{d.name}: denominator of H_u has z**{k}, not a power of x = z**{L}")
+            terms[k // L] = c
+        expr = sp.Add(*[c * x**k for k, c in sorted(terms.items())])
+    else:
+        G = _transfer_in_x(d)
+        den = sp.Integer(1)
+        for j in range(G.shape[1]):
+            den = sp.lcm(den, sp.fraction(sp.cancel(G[0, j]))[1])
+        expr = sp.expand(den)
     if expr.has(dt):  # dt sits in the numerator of H_u (a factor dt**2), never here
         raise ValueError(f"{d.name}: denominator of H_u depends on dt")
-    return _primitive(expr, _generators(d)).as_expr()
+    return ch.primitive(expr, _generators(d), ch.number_domain(d)).as_expr()
