@@ -311,11 +311,77 @@ def test_stability_of_explicit_schemes():
     assert st["unconditionally_stable"] is False and st["stability_limit"] == 0
 
 
-def test_stability_falls_back_to_the_numeric_sweep():
-    # odd powers of Omega: the exact Schur-Cohn route in w = Omega**2 does not apply
+def test_stability_with_odd_powers_uses_the_unit_circle_scan():
+    # odd powers of Omega: the Schur-Cohn route in w = Omega**2 does not apply; the scan over the
+    # resultant of P and its reciprocal decides, exactly
     A = sp.Matrix([[1, 0], [0, 1 / (1 + Om)]])
     st = accuracy.stability(_fake(A))
-    assert st["method"].startswith("numeric sweep") and st["exact"] is False
+    assert st["method"].startswith("exact") and st["exact"] is True
     assert st["unconditionally_stable"] is True  # eigenvalues 1 and 1/(1 + Omega)
     st = accuracy.stability(_fake(sp.Matrix([[1, 0], [0, 1 + Om / (1 + Om**2)]])))
-    assert st["unconditionally_stable"] is False
+    assert st["unconditionally_stable"] is False and st["stability_limit"] == 0
+
+
+def _fake3(A):
+    """A three-state DerivedMethod with a hand-made amplification matrix (B unused by the stability analysis)."""
+    from postint.symbolic.methods.derived import DerivedMethod
+
+    return DerivedMethod(name="fake3", states=("u", "v", "a"), parameters=(), A=sp.Matrix(A),
+                         B=sp.zeros(3, 2), samples=(sp.Integer(0), sp.Integer(1)))
+
+
+def test_stability_falls_back_to_the_numeric_sweep():
+    # a repeated factor on the unit circle (A = I: (x - 1)**3) is beyond the exact scan (it cannot tell a
+    # defective triple root from this one); the dense sweep decides, not exactly
+    st = accuracy.stability(_fake3(sp.eye(3)))
+    assert st["method"].startswith("numeric sweep") and st["exact"] is False
+    assert st["unconditionally_stable"] is True
+    st = accuracy.stability(_fake3(sp.diag(1, 1, 1 + Om / (1 + Om**2))))
+    assert st["method"].startswith("numeric sweep") and st["unconditionally_stable"] is False
+
+
+# --- a double eigenvalue -1 touching the circle at Omega = 2: defective or not -------------------
+
+_u = (Om**2 - 4) ** 2
+_c = -1 + 2 * _u / (1 + _u)  # cos(theta): -1 exactly at Omega = 2, in (-1, 1] elsewhere
+
+
+def _companion(c):
+    """Eigenvalues of modulus 1 for all Omega; at c = -1 a Jordan block (not -I): linear growth."""
+    return sp.Matrix([[0, dt], [-1 / dt, 2 * c]])
+
+
+def _rotation_like(c):
+    """The same characteristic polynomial, but A = -I where c = -1 (no linear growth)."""
+    sigma = Om**2 - 4
+    tau = 4 * (Om**2 - 4) / (1 + _u) ** 2  # sigma tau = 1 - c**2
+    return sp.Matrix([[c, dt * sigma], [-tau / dt, c]])
+
+
+@pytest.mark.parametrize("states", [2, 3])
+def test_defective_double_root_ends_the_stable_range(states):
+    A = _companion(_c)
+    if states == 3:  # add a state with eigenvalue 0
+        A = sp.diag(A, 0)
+    d = _fake(A) if states == 2 else _fake3(A)
+    st = accuracy.stability(d)
+    assert st["exact"] is True and st["unconditionally_stable"] is False
+    assert st["stability_limit"] == 2
+    assert [tuple(wd) for wd in st["windows"]] == [(2, sp.oo)]  # stable again beyond the isolated point
+    # independent: the Jordan block at Omega = 2 grows linearly
+    M = A.subs(Om, 2).subs(dt, 1)
+    powers = [(M**k).norm() for k in (10, 20, 40)]
+    assert powers[0] < powers[1] < powers[2]
+
+
+@pytest.mark.parametrize("states", [2, 3])
+def test_non_defective_double_root_keeps_unconditional_stability(states):
+    A = _rotation_like(_c)
+    assert A.subs(Om, 2).subs(dt, 1) == -sp.eye(2)
+    if states == 3:
+        A = sp.diag(A, 0)
+    d = _fake(A) if states == 2 else _fake3(A)
+    assert zero(sp.Matrix(A).subs(dt, 1).charpoly(S.x).as_expr().subs(Om, 3)
+                - (_companion(_c).subs(dt, 1).charpoly(S.x).as_expr() * (S.x if states == 3 else 1)).subs(Om, 3))
+    st = accuracy.stability(d)
+    assert st["exact"] is True and st["unconditionally_stable"] is True and st["stability_limit"] == sp.oo

@@ -676,6 +676,9 @@ def trig_series(expr: sp.Expr, t: sp.Symbol, prec: int, K: FracField, subs: dict
             if prec > 1:
                 coeffs[1] += fac
             continue
+        if isinstance(rest, sp.Mul) and all(isinstance(f, sp.exp) for f in rest.args):
+            # exp(I nu c dt) with an irrational c splits into exp(I nu dt/2) exp(-sqrt(3) I nu dt/6)
+            rest = sp.exp(sp.Add(*[f.args[0] for f in rest.args]), evaluate=False)
         if not isinstance(rest, (sp.exp, sp.cos, sp.sin)):
             raise ValueError(f"trig_series: cannot expand {rest}")
         k = sp.cancel(rest.args[0] / t)

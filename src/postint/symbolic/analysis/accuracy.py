@@ -288,6 +288,15 @@ def _monomial_equations(coeff: sp.Expr, params: tuple) -> list:
     return [sp.expand(c) for c in sp.Poly(num, *gens).coeffs()]
 
 
+def _admissible(d: DerivedMethod, sol: dict) -> bool:
+    """No parameter set to a number outside its range (generalized-alpha: ``rho_inf = -1`` is not a member)."""
+    for p in d.parameters:
+        v = sol.get(p.symbol)
+        if v is not None and sp.sympify(v).is_number and not p.admits(v):
+            return False
+    return True
+
+
 @per_derivation
 def order_conditions(d: DerivedMethod, max_order: int = 6) -> list:
     """Parameter values for each order of accuracy, from the LTE (the Newmark family).
@@ -299,7 +308,8 @@ def order_conditions(d: DerivedMethod, max_order: int = 6) -> list:
     -------
     list of ``(k, solutions)``
         ``solutions`` a list of ``{param: value}`` dicts (empty dict: no
-        condition); the list stops at the first order with no solution.
+        condition), values outside a parameter's range dropped; the list
+        stops at the first order with no solution.
         Empty for methods without parameters.
     """
     params = tuple(d.params)
@@ -320,7 +330,7 @@ def order_conditions(d: DerivedMethod, max_order: int = 6) -> list:
                 continue
             for s in sp.solve(sub, [p for p in params if p not in sol], dict=True):
                 merged = {**{p: sp.simplify(v.subs(s)) for p, v in sol.items()}, **s}
-                if merged not in new:
+                if merged not in new and _admissible(d, merged):
                     new.append(merged)
         solutions = new
         if k >= 1:
@@ -774,21 +784,24 @@ def spectral_radius_sweep(d: DerivedMethod, n: int = 2001, lo: float = 1e-6, hi:
 
 
 def _sweep_roots(d: DerivedMethod, n: int, lo: float, hi: float, dps: int, values=None):
-    """``rho(A)`` on the grid of :func:`spectral_radius_sweep` from the roots of the characteristic polynomial."""
+    """``rho(A)`` on the grid of :func:`spectral_radius_sweep`: eigenvalues of ``A`` (``dt = 1``; similar for any dt).
+
+    A multiple eigenvalue is found to about ``dps/m`` digits only (``m`` its
+    multiplicity); the sweep is the fallback where the exact scan does not apply.
+    """
     import mpmath
 
-    P = ch.char_poly(d, False).as_expr().subs({k: sp.nsimplify(v) for k, v in (values or {}).items()})
-    coeffs = [sp.lambdify(Omega, c, modules="mpmath") for c in reversed(ch.x_coeffs(sp.Poly(P, S.x, Omega)))]
+    subs = {k: sp.nsimplify(v) for k, v in (values or {}).items()}
+    A = d.A.subs(xi, 0).subs(subs).subs(dt, 1)
+    fA = sp.lambdify(Omega, A, modules="mpmath")
     with mpmath.workdps(dps):
         a, b = mpmath.log10(mpmath.mpf(lo)), mpmath.log10(mpmath.mpf(hi))
         Os = [mpmath.mpf(10) ** (a + (b - a) * k / (n - 1)) for k in range(n)]
         rhos = []
         for O in Os:
-            cs = [mpmath.mpf(c(O)) for c in coeffs]
-            while cs and cs[0] == 0:
-                cs = cs[1:]
-            roots = mpmath.polyroots(cs, maxsteps=200, extraprec=2 * dps) if len(cs) > 1 else []
-            rhos.append(max((abs(r) for r in roots), default=mpmath.mpf(0)))
+            M = mpmath.matrix(fA(O).tolist() if hasattr(fA(O), "tolist") else fA(O))
+            ev = mpmath.eig(M, left=False, right=False)
+            rhos.append(max(abs(e) for e in ev))
     return Os, rhos
 
 

@@ -520,10 +520,15 @@ def spurious_roots(d, series_order: int = 4) -> dict:
             out["modulus_infinity"] = max_modulus(d, L)
     else:
         L = leading_polynomial(P)
-        if not d.params and sp.degree(L, x) == n:
-            mods = _root_moduli(d, L)
-            if len(mods) == 1:  # every root tends to the same modulus: so do the spurious ones
-                out["modulus_infinity"] = mods[0]
+        if sp.degree(L, x) == n:
+            try:
+                m = max_modulus(d, L)
+            except ValueError:
+                m = None
+            if m is not None and not isinstance(m, sp.Max):
+                if d.params or len(_root_moduli(d, L)) == 1:
+                    # every root tends to the same modulus: so do the spurious ones
+                    out["modulus_infinity"] = m
     if S_ is None and n == 3:
         _, S = hensel(d, series_order + 1, False)
         s = -S[0]

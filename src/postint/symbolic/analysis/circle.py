@@ -269,12 +269,21 @@ def _scan_factors(d):
             if m % 2 and m > 1:
                 raise NotDecided("self-reciprocal factor of odd degree > 1")
             if m >= 2:
-                cands.append(sp.Poly(sp.discriminant(F.as_expr(), x), Omega, domain=P.domain))
+                cands.append(_in_omega(F.discriminant(), P.domain))
         else:
-            res = sp.resultant(F.as_expr(), Fs.as_expr(), x)
-            cands.append(sp.Poly(res, Omega, domain=P.domain))
+            cands.append(_in_omega(F.resultant(Fs), P.domain))
         facs.append((F, k, sr))
     return P, facs, cands
+
+
+def _in_omega(g, dom) -> sp.Poly:
+    """A polynomial in ``Omega`` alone (the result of eliminating ``x``), over ``dom``."""
+    if isinstance(g, sp.Poly):
+        if g.gens != (Omega,):
+            g = sp.Poly.from_dict({(k[g.gens.index(Omega)] if Omega in g.gens else 0,): c for k, c in g.rep.to_dict().items()}, Omega, domain=g.domain) if g.gens and all(
+                sum(e for gi, e in zip(g.gens, k) if gi != Omega) == 0 for k in g.monoms()) else sp.Poly(g.as_expr(), Omega, domain=dom)
+        return g.set_domain(dom) if g.domain != dom else g
+    return sp.Poly(g, Omega, domain=dom)
 
 
 def _stable_at(facs: list, r, dom) -> bool:

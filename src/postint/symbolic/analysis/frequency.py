@@ -101,7 +101,7 @@ def _square_root(expr: sp.Expr, gens: tuple, domain=sp.QQ) -> tuple:
         const, factors = sp.factor_list(sp.expand(expr), *gens[1:])
     else:
         const, factors = sp.Poly(sp.expand(expr), *gens[1:], domain=domain).factor_list()
-        const, factors = domain.to_sympy(const), [(f.as_expr(), k) for f, k in factors]
+        const, factors = sp.sympify(const), [(f.as_expr(), k) for f, k in factors]
     out, rad = sp.Integer(1), sp.Integer(1)
     for f, k in factors:
         out *= f ** (k // 2)
