@@ -238,13 +238,27 @@ def tex(d, results: dict) -> str:
         "",
         f"% {d.name}: stability (undamped) and order",
         r"\begin{align}",
-        r"\rho(\mathbf{A}) &= " + L(S.parse(r["spectral_radius"] or "nan")) + r" \\",
+        *([] if r["spectral_radius"] is None and r["spurious_roots"]["count"] else
+          [r"\rho(\mathbf{A}) &= " + L(S.parse(r["spectral_radius"] or "nan")) + r" \\"]),
         r"\lim_{\Omega\to\infty}\rho(\mathbf{A}) &= " + L(S.parse(r["spectral_radius_infinity"] or "nan")),
         r"\end{align}",
         f"% unconditionally stable: {'yes' if r['unconditionally_stable'] else 'no'}"
         + (f"; stable for Omega <= {r['stability_limit']}" if r["stability_limit"] not in (None, "oo") else "")
         + f"; order of accuracy {r['order']}",
     ]
+    if r.get("stability_windows"):
+        lines.append("% stable again for Omega in " + ", ".join(f"[{lo}, {hi}]" for lo, hi in r["stability_windows"]))
+    sr = r.get("spurious_roots") or {"count": 0}
+    if sr["count"]:
+        lines.append(f"% order of accuracy: {r['order_definition']}")
+        lines.append(
+            f"% {sr['count']} spurious root(s): at Omega = 0 {', '.join(sr['at_zero'])}"
+            + (f"; factor {sr['factor']}" if sr["factor"] else "")
+            + (f"; modulus as Omega -> oo {sr['modulus_infinity']}" if sr["modulus_infinity"] else "")
+            + (f"; series {sr['series']['expression']} + o(Omega**{sr['series']['order']})" if sr["series"] else "")
+        )
+    if r.get("resonance_eps_note"):
+        lines.append(f"% eps(Omega): {r['resonance_eps_note']}")
     if r["stability_conditions"]:
         conds = r", \quad ".join(L(S.parse(c)) for c in r["stability_conditions"])
         lines += [

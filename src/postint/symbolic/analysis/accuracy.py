@@ -17,6 +17,13 @@ All exact (SymPy), from the derived ``A`` and ``B`` of eqs. (10)-(11):
   from the eigenvalues ``lambda = exp(Omegabar (-xibar +- I))`` of ``A``
   (Hughes 1987, section 9.3), ``rpe = Omega/Omegabar - 1``; and their damped
   counterparts for ``xi > 0``.
+
+``A`` may be ``n x n`` (states ``u, v, a``): the LTE has one entry per state
+(``a = u''``), the order comes from the characteristic recurrence of ``u``
+and ``v``, adr and rpe from the principal roots
+(:mod:`.characteristic`), stability from the exact unit-circle scan
+(:mod:`.circle`). Coefficients may be algebraic numbers (the number field of
+the method's constants).
 """
 
 from __future__ import annotations

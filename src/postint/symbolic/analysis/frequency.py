@@ -15,6 +15,12 @@ eqs. (30)-(31), the principal value ``atan2(b, a)/Omega``, whose Taylor series
 are eqs. (32)-(33).
 
 Everything here is undamped (``xi = 0``), as in the paper.
+
+For ``n`` states (``u, v, a``) the resonance polynomial has degree ``n``;
+``eps`` belongs to the principal roots, the quadratic factor of
+:mod:`.characteristic`: closed form (eqs. 30-31) where that factor is exact,
+otherwise only its series (eqs. 32-33). Samples may be irrational (Gauss
+nodes): then ``r_j = exp(I Omega eps s_j)`` are kept as exponentials.
 """
 
 from __future__ import annotations
@@ -35,7 +41,7 @@ Omega, dt, eps, x = S.Omega, S.dt, S.eps, S.x
 NO_CLOSED_FORM = (
     "no closed form: the principal roots are a quadratic factor of the characteristic polynomial only "
     "as power series in Omega (Hensel lifting); eps(Omega) is the argument of the principal root over "
-    "Omega, computed numerically from the roots of the resonance polynomial"
+    "Omega, to be computed numerically from the roots of the resonance polynomial"
 )
 
 
