@@ -277,13 +277,11 @@ def _scan_factors(d):
 
 
 def _in_omega(g, dom) -> sp.Poly:
-    """A polynomial in ``Omega`` alone (the result of eliminating ``x``), over ``dom``."""
-    if isinstance(g, sp.Poly):
-        if g.gens != (Omega,):
-            g = sp.Poly.from_dict({(k[g.gens.index(Omega)] if Omega in g.gens else 0,): c for k, c in g.rep.to_dict().items()}, Omega, domain=g.domain) if g.gens and all(
-                sum(e for gi, e in zip(g.gens, k) if gi != Omega) == 0 for k in g.monoms()) else sp.Poly(g.as_expr(), Omega, domain=dom)
-        return g.set_domain(dom) if g.domain != dom else g
-    return sp.Poly(g, Omega, domain=dom)
+    """A polynomial in ``Omega`` alone (a resultant or discriminant in ``x``), over ``dom``."""
+    g = g if isinstance(g, sp.Poly) else sp.Poly(g, Omega, domain=dom)
+    if g.gens != (Omega,):
+        g = sp.Poly(g.as_expr(), Omega, domain=dom)
+    return g if g.domain == dom else g.set_domain(dom)
 
 
 def _stable_at(facs: list, r, dom) -> bool:
