@@ -224,8 +224,8 @@ _SPEC = _step.Spec(
     ((0.0, 1.0),),
     (0, 1),
     (
-        _checks.Param("beta", 0.25, 0.0, False, 0.5, False, "[0, 1/2]"),
-        _checks.Param("gamma", 0.5, 0.0, False, 1.0, False, "[0, 1]"),
+        _checks.Param("beta", 0.25, 0.0, False, None, False, ">= 0"),
+        _checks.Param("gamma", 0.5, 0.0, False, None, False, ">= 0"),
     ),
     _A,
     _B,
@@ -245,9 +245,9 @@ def amplification(Omega, dt, *, xi=0.0, beta=0.25, gamma=0.5, **unknown):
     xi : array_like, optional
         Damping ratio, >= 0 (default 0); broadcast with ``Omega``.
     beta : array_like, optional
-        Newmark's beta: the weight of f_{n+1} in the displacement update; in [0, 1/2] (default 0.25).
+        Newmark's beta: the weight of f_{n+1} in the displacement update; in >= 0 (default 0.25).
     gamma : array_like, optional
-        Newmark's gamma: the weight of a_{n+1} in the velocity update; in [0, 1] (default 0.5).
+        Newmark's gamma: the weight of a_{n+1} in the velocity update; in >= 0 (default 0.5).
 
     Returns
     -------
@@ -314,9 +314,9 @@ def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0, beta=0.25, g
     xi : float or array_like, shape (n_modes,), optional
         Damping ratio, >= 0 (default 0).
     beta : float, optional
-        Newmark's beta: the weight of f_{n+1} in the displacement update; in [0, 1/2] (default 0.25).
+        Newmark's beta: the weight of f_{n+1} in the displacement update; in >= 0 (default 0.25).
     gamma : float, optional
-        Newmark's gamma: the weight of a_{n+1} in the velocity update; in [0, 1] (default 0.5).
+        Newmark's gamma: the weight of a_{n+1} in the velocity update; in >= 0 (default 0.5).
     out : tuple (t, u, v) of float64 arrays, optional
         C-contiguous arrays of the result's shapes to write into.
 
@@ -350,9 +350,9 @@ def transfer_ratio(eps, Omega, *, beta=0.25, gamma=0.5, **unknown):
     Omega : array_like
         ``omega * dt``, finite, > 0 (broadcast with ``eps``; one value in the paper's figures).
     beta : array_like, optional
-        Newmark's beta: the weight of f_{n+1} in the displacement update; in [0, 1/2] (default 0.25).
+        Newmark's beta: the weight of f_{n+1} in the displacement update; in >= 0 (default 0.25).
     gamma : array_like, optional
-        Newmark's gamma: the weight of a_{n+1} in the velocity update; in [0, 1] (default 0.5).
+        Newmark's gamma: the weight of a_{n+1} in the velocity update; in >= 0 (default 0.5).
 
     Returns
     -------
@@ -379,9 +379,9 @@ def resonance_eps(Omega, *, beta=0.25, gamma=0.5, **unknown):
     Omega : array_like
         ``omega * dt``, finite, > 0.
     beta : array_like, optional
-        Newmark's beta: the weight of f_{n+1} in the displacement update; in [0, 1/2] (default 0.25).
+        Newmark's beta: the weight of f_{n+1} in the displacement update; in >= 0 (default 0.25).
     gamma : array_like, optional
-        Newmark's gamma: the weight of a_{n+1} in the velocity update; in [0, 1] (default 0.5).
+        Newmark's gamma: the weight of a_{n+1} in the velocity update; in >= 0 (default 0.5).
 
     Returns
     -------
