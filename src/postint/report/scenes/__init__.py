@@ -10,6 +10,7 @@ import importlib
 
 MODULES = (
     "advise",
+    "dissipative",
     "equations",
     "frequency",
     "methods",

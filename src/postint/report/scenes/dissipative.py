@@ -1,0 +1,335 @@
+"""Dissipative methods and the spurious resonance (beyond the paper).
+
+Generalized-alpha (Chung & Hulbert 1993) at rho_inf = 1, 0.9, 0.8, 0.5, 0,
+HHT, WBZ and central differences beside the trapezoidal rule and PI3:
+
+- the spectral radius of A (eq. 10) against Omega, its limit rho_inf and how
+  fast it gets there (the exponent q of ``|rho - rho_inf| ~ C Omega**-q``,
+  fitted at large Omega);
+- the height of the spurious peak of ``|H_u|/|H_u*|`` (eqs. 25-27) against
+  Omega: the maximum of the kernels' ``transfer_ratio`` over ``0 < eps < 1``,
+  a grid crowded at ``resonance_eps(Omega)`` (eqs. 30-31) and refined by golden
+  section. A method whose principal roots stay on the unit circle (the
+  trapezoidal rule, PI3, generalized-alpha at rho_inf = 1) has a pole on the
+  real eps axis: its peak is infinite (a vertical asymptote), drawn as such;
+- the cost in accuracy at eps = 0.9 in section 5's problem (nu = 1,
+  dt = T/20, t_f = 20 T, from rest, f = sin(nu t)) against the exact eq. (34).
+
+The generated generalized-alpha kernel takes its four parameters (alpha_m,
+alpha_f, beta, gamma); rho_inf is mapped here by Chung & Hulbert's eqs. (25)-(27).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from postint.report.claims import claim
+from postint.report.markdown import table
+from postint.report.scene import Result, Scene
+
+from .frequency import golden_min
+
+RHOS = (1.0, 0.9, 0.8, 0.5, 0.0)
+BESIDE = ("trapezoidal", "pi3")
+METHODS = ("generalized_alpha", "hht", "wbz", "central_difference") + BESIDE
+
+
+def chung_hulbert(rho: float) -> dict:
+    """Chung & Hulbert's (1993) optimal family, eqs. (25)-(27): the four parameters at rho_inf."""
+    am, af = (2 * rho - 1) / (rho + 1), rho / (rho + 1)
+    return {"alpha_m": am, "alpha_f": af, "gamma": 0.5 - am + af, "beta": (1 - am + af) ** 2 / 4}
+
+
+def members(p) -> list[tuple[str, str, dict, float | None]]:
+    """(label, kernel, parameters, rho_inf or None) of every member the scenes draw."""
+    out = [(f"gen.-α ρ∞={r:g}", "generalized_alpha", chung_hulbert(r), r) for r in p["rhos"]]
+    out += [(f"HHT α={a:.4g}", "hht", {"alpha": a}, (1 + a) / (1 - a)) for a in p["hht"]]
+    out += [(f"WBZ α={a:.4g}", "wbz", {"alpha": a}, (1 + a) / (1 - a)) for a in p["wbz"]]
+    out += [("trapezoidal", "trapezoidal", {}, 1.0), ("PI3", "pi3", {}, None)]
+    return out
+
+
+def spectral_radius(kernel, Omega, params) -> np.ndarray:
+    """max |eigenvalue| of the undamped A at each Omega."""
+    A = np.asarray(kernel.amplification(np.asarray(Omega, dtype=float), 1.0, **params))
+    return np.max(np.abs(np.linalg.eigvals(A)), axis=-1)
+
+
+def peak(kernel, Omega: float, params) -> tuple[float, float]:
+    """(eps, height) of the largest |H_u|/|H_u*| on 0 < eps < 1 at ``Omega``.
+
+    A grid of 4001 points on (0, 1) plus points within 1e-9 ... 1e-1 of
+    ``resonance_eps(Omega)``; the grid maximum is refined by golden section of
+    1/ratio between its grid neighbours (a pole, or a smooth maximum)."""
+    ratio = lambda e: np.asarray(kernel.transfer_ratio(np.asarray(e, dtype=float), Omega, **params), dtype=float)  # noqa: E731
+    er = float(np.asarray(kernel.resonance_eps(Omega, **params)))
+    crowd = [er + s * np.geomspace(1e-9, 1e-1, 200) for s in (-1, 1)]
+    g = np.unique(np.concatenate([np.linspace(1e-6, 1 - 1e-6, 4001), *crowd]))
+    g = g[(g > 0) & (g < 1)]
+    r = ratio(g)
+    k = int(np.argmax(r))
+    e = golden_min(lambda x: 1.0 / float(ratio(np.array([x]))[0]), float(g[max(k - 1, 0)]), float(g[min(k + 1, g.size - 1)]))
+    return e, float(ratio(np.array([e]))[0])
+
+
+def fitted_slope(x, y) -> float:
+    """Least-squares slope of log y against log x."""
+    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
+
+
+# ------------------------------------------------------------------ spectral radius
+
+
+def run_radius(ctx):
+    from .. import plots
+
+    p = ctx.params
+    Om = np.geomspace(*p["Omega_range"], p["n"])
+    big = np.geomspace(*p["fit_range"], 9)
+    fig, ax = plots.figure(figsize=(6.8, 4.4))
+    rows, rates, limits = [], {}, {}
+    for i, (lab, m, par, rho_inf) in enumerate(members(p)):
+        ctx.progress(i, len(members(p)), lab)
+        k = ctx.kernel(m)
+        r = spectral_radius(k, Om, par)
+        ax.semilogx(Om, r, label=lab, **({"linestyle": "--"} if m in BESIDE else {}))
+        rb = spectral_radius(k, big, par)
+        if rho_inf is None or rho_inf == 1.0:
+            rows.append([lab, "1" if rho_inf else "-", f"{rb[-1]:.15f}", "-", "-"])
+            limits[lab] = {"rho_inf": rho_inf, "radius_at_max": float(rb[-1])}
+            continue
+        d = np.abs(rb - rho_inf)
+        q = -fitted_slope(big, d)
+        rates[lab] = q
+        limits[lab] = {"rho_inf": rho_inf, "radius_at_max": float(rb[-1]), "gap_at_max": float(d[-1]), "q": q}
+        rows.append([lab, f"{rho_inf:.6g}", f"{rb[-1]:.12f}", f"{d[-1]:.3g}", f"{q:.3f}"])
+    cd = ctx.kernel("central_difference")
+    Oc = Om[Om <= 2.0]
+    ax.semilogx(Oc, spectral_radius(cd, Oc, {}), color="k", linestyle=":", label="central difference (Ω ≤ 2)")
+    ctx.progress(1, 1, "done")
+    ax.set_xlabel("Ω = ωΔt (-)")
+    ax.set_ylabel("spectral radius of A (-)")
+    ax.set_ylim(-0.03, 1.05)
+    ax.legend(fontsize=7, ncol=2, loc="lower left")
+    ax.set_title("Spectral radius against Ω")
+    Omax = big[-1]
+    md = table(["member", "ρ∞", f"ρ(Ω = {Omax:.0e})", "|ρ - ρ∞|", "q in |ρ - ρ∞| ~ Ω^-q"], rows)
+    # claim: the radius tends to rho_inf; rate measured
+    TOL = p["limit_tol"]
+    diss = {k: v for k, v in limits.items() if "gap_at_max" in v}
+    ok = all(v["gap_at_max"] <= TOL for v in diss.values())
+    # control: each member's radius against the next member's rho_inf
+    labs = list(diss)
+    ctl = {a: abs(diss[a]["radius_at_max"] - diss[b]["rho_inf"]) for a, b in zip(labs, labs[1:] + labs[:1])
+           if abs(diss[a]["rho_inf"] - diss[b]["rho_inf"]) > 1e-12}
+    ga_q = {k: v for k, v in rates.items() if k.startswith("gen.")}
+    claims = [claim(
+        "dissipative_rho_inf", ok,
+        f"Spectral radius of the undamped A at Ω = {Omax:.0e} against the parameter ρ∞: "
+        + "; ".join(f"{k}: ρ = {v['radius_at_max']:.10f}, ρ∞ = {v['rho_inf']:.6g}, gap {v['gap_at_max']:.2g}, "
+                    f"exponent q = {v['q']:.3f}" for k, v in diss.items())
+        + ". The gap closes as Ω^-q, q fitted on Ω in "
+        f"[{p['fit_range'][0]:.0e}, {p['fit_range'][1]:.0e}]: generalized-alpha's optimal family (and HHT at α = -1/3, "
+        "the same member as ρ∞ = 1/2) has q = 2/3 (a triple root -ρ∞ at infinity that splits as Ω^(-2/3)); HHT and WBZ "
+        "inside their ranges q = 2 (simple roots).",
+        {"limits": limits, "q": rates},
+        criterion=f"|ρ(Ω = {Omax:.0e}) - ρ∞| <= {TOL:g} for every dissipative member",
+        control="each member's radius against the next member's ρ∞: "
+                + ", ".join(f"{k} {v:.3g}" for k, v in ctl.items()) + ".",
+        control_fails=all(v > TOL for v in ctl.values()), check="spectral_radius_limit")]
+    data = {"radius": limits} if ctx.wants("radius") else {}
+    if ctx.wants("rate"):
+        data["rate"] = rates
+    stem = "dissipative_spectral_radius"
+    return Result(data=data, figures={stem: fig}, tables={"Spectral radius at large Ω and its rate": md},
+                  claims=claims, captions={stem: "Spectral radius of the undamped amplification matrix against Ω; "
+                                                 "generalized-alpha's approach to ρ∞ is slow (Ω^(-2/3)). "
+                                                 f"Generalized-alpha q: {', '.join(f'{k} {v:.3f}' for k, v in ga_q.items())}."})
+
+
+# ------------------------------------------------------------------ spurious peak height
+
+
+def run_peak(ctx):
+    from .. import plots
+
+    p = ctx.params
+    Om = np.geomspace(*p["Omega_range"], p["n"])
+    fig, (ax, bx) = plots.figure(1, 2, figsize=(11.0, 4.4))
+    heights, infinite, circle, refused = {}, {}, {}, {}
+    mem = [(lab, m, par) for lab, m, par, _ in members(p) if m in ("generalized_alpha",) + BESIDE]
+    n_inf = 0
+    for i, (lab, m, par) in enumerate(mem):
+        ctx.progress(i, len(mem), lab)
+        k = ctx.kernel(m)
+        # principal roots on the unit circle: the pole of H_u is on the real eps axis (infinite peak);
+        # the kernel refuses eps = resonance_eps there, and the ratio grows as 1/|eps - eps_res| next to it
+        rad = spectral_radius(k, Om, par)
+        on_circle = bool(np.all(np.abs(rad - 1.0) <= 1e-12))
+        circle[lab] = float(np.max(np.abs(rad - 1.0)))
+        if on_circle:
+            for O in Om:
+                er = float(np.asarray(k.resonance_eps(float(O), **par)))
+                try:
+                    k.transfer_ratio(np.array([er]), float(O), **par)
+                    refused[lab] = False
+                except ValueError:
+                    refused.setdefault(lab, True)
+            hs = np.full(Om.size, np.inf)
+        else:
+            hs = np.array([peak(k, float(O), par)[1] for O in Om])
+        heights[lab] = hs.tolist() if not on_circle else None
+        infinite[lab] = on_circle
+        st = {"linestyle": "--", "color": f"C{i}"} if m in BESIDE else {"color": f"C{i}"}
+        if on_circle:
+            # drawn above the axis' finite range, at the top edge (axes coordinates): infinite, not a value
+            ax.plot([0, 1], [0.985 - 0.02 * n_inf, 0.985 - 0.02 * n_inf], transform=ax.transAxes, linewidth=2.5,
+                    alpha=0.7, clip_on=False, label=f"{lab}: ∞ at every Ω (pole on the real ε axis)", **st)
+            n_inf += 1
+        else:
+            ax.loglog(Om, hs, label=lab, marker=".", markersize=3, **st)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_ylim(*p["ylim"])
+    ax.text(0.01, 0.90, "↑ ∞", transform=ax.transAxes, fontsize=9)
+    ax.set_xlabel("Ω = ωΔt (-)")
+    ax.set_ylabel("height of the spurious peak, max |H_u|/|H_u*| (-)")
+    ax.set_title("Spurious peak height against Ω")
+    ax.legend(fontsize=7, loc="upper right")
+    # the curves at the paper's Omega/2pi = 0.2: finite lobes, and the asymptotes of the non-dissipative
+    O2 = 2 * np.pi * p["Omega_over_2pi"]
+    e = np.linspace(0.5, 1.05, 4001)
+    for i, (lab, m, par) in enumerate(mem):
+        k = ctx.kernel(m)
+        er = float(np.asarray(k.resonance_eps(O2, **par)))
+        g = np.unique(np.concatenate([e, (er + np.array([-1.0, 1.0])[:, None] * np.geomspace(1e-9, 1e-2, 60)).ravel()]))
+        r = np.asarray(k.transfer_ratio(g, O2, **par), dtype=float)
+        st = {"linestyle": "--", "color": f"C{i}"} if m in BESIDE else {"color": f"C{i}"}
+        line, = bx.semilogy(g, np.clip(r, 1e-3, 1e5), label=lab, **st)
+        if infinite[lab]:
+            bx.axvline(er, color=line.get_color(), linestyle=":", linewidth=1.0)
+    bx.set_ylim(1e-2, 1e4)
+    bx.set_xlabel("ε = ν/ω (-)")
+    bx.set_ylabel("|H_u| / |H_u*| (-)")
+    bx.set_title(f"Ω/2π = {p['Omega_over_2pi']}: dotted, the asymptotes of the undamped poles")
+    ctx.progress(1, 1, "done")
+    finite = {k: v for k, v in heights.items() if not infinite[k]}
+    LIM = p["finite_below"]
+    small = Om <= p["fit_below"]
+    growth = {k: -fitted_slope(Om[small], np.array(v)[small]) for k, v in finite.items()}
+    bounded = all(max(v) <= LIM for v in finite.values())
+    # a pole on the real eps axis: the height is infinite (the kernel's refusal at eps_res says the same)
+    nondiss = {k: float("inf") for k in heights if infinite[k]}
+    claims = [claim(
+        "dissipation_bounds_spurious_peak", bounded and bool(finite),
+        f"Height of the spurious peak of |H_u|/|H_u*| on Ω in [{Om[0]:g}, {Om[-1]:g}] ({Om.size} points): "
+        + "; ".join(f"{k}: {v[0]:.4g} at Ω = {Om[0]:g} ... {v[-1]:.4g} at Ω = {Om[-1]:g}, "
+                    f"growing as Ω^-{growth[k]:.2f} below Ω = {p['fit_below']:g}" for k, v in finite.items())
+        + ". Non-dissipative (principal roots on the unit circle, max ||x| - 1| "
+        + ", ".join(f"{k} {circle[k]:.1e}" for k in nondiss) + "): infinite at every Ω (the kernel refuses ε = ε_res "
+        "as a pole at " + ", ".join(f"{k} {'every' if refused.get(k) else 'some'}" for k in nondiss) + " Ω of the grid)"
+        + ". Numerical dissipation bounds the peak but does not remove it: finite at every Ω, yet it grows without "
+          "bound as Ω -> 0, where dissipation vanishes.",
+        {"Omega": Om.tolist(), "heights": finite, "growth_exponent": growth, "pole_on_axis": sorted(nondiss)},
+        criterion=f"every dissipative member's peak height <= {LIM:g} at every Ω of the grid",
+        control="the same bound on the non-dissipative members (trapezoidal rule, PI3, ρ∞ = 1): height "
+                + ", ".join(f"{k} {v:.2g}" for k, v in nondiss.items()) + " (infinite: a pole on the real ε axis).",
+        control_fails=bool(nondiss) and all(v > LIM for v in nondiss.values()), check="spurious_peak_height")]
+    # not removed: every dissipative member still amplifies above 1 + tol near the resonance, for Omega <= keep_below
+    TOL, KB = p["removed_tol"], p["keep_below"]
+    keep = Om <= KB
+    least = {k: float(np.min(np.array(v)[keep])) for k, v in finite.items()}
+    # control: the same search on eps in (0, eps_res/2), away from the resonance, where no peak is
+    away = {}
+    O = float(Om[keep][-1])
+    for lab, m, par in mem:
+        if infinite[lab]:
+            continue
+        k = ctx.kernel(m)
+        er = float(np.asarray(k.resonance_eps(O, **par)))
+        g = np.linspace(1e-6, er / 2, 2001)
+        away[lab] = float(np.max(np.asarray(k.transfer_ratio(g, O, **par), dtype=float)))
+    claims.append(claim(
+        "dissipation_keeps_spurious_peak", all(v > 1 + TOL for v in least.values()),
+        f"Least peak height over the Ω grid up to Ω = {KB:g} (at least {2 * np.pi / KB:.1f} steps per period): "
+        + ", ".join(f"{k} {v:.4g}" for k, v in least.items())
+        + f": the spurious peak remains for every ρ∞, including ρ∞ = 0 (at Ω = {Om[-1]:g} it is down to "
+        + ", ".join(f"{k} {v[-1]:.4g}" for k, v in finite.items()) + ").",
+        {"least_height": least, "away_from_resonance": away},
+        criterion=f"every dissipative member's peak height > 1 + {TOL:g} at every Ω <= {KB:g} of the grid",
+        control=f"the maximum of the ratio on ε in (0, ε_res/2) at Ω = {O:g}, away from the resonance: "
+                + ", ".join(f"{k} {v:.4g}" for k, v in away.items()) + ".",
+        control_fails=all(v <= 1 + TOL for v in away.values()), check="spurious_peak_persists"))
+    data = {}
+    if ctx.wants("peak_height"):
+        data["peak_height"] = {"Omega": Om.tolist(), "finite": finite, "infinite": [k for k in infinite if infinite[k]]}
+    stem = "dissipative_spurious_peak"
+    return Result(data=data, figures={stem: fig}, claims=claims, captions={
+        stem: "Left: the height of the spurious peak of |H_u|/|H_u*| against Ω; generalized-alpha for ρ∞ < 1 has a "
+              "finite peak, growing as Ω -> 0; the trapezoidal rule, PI3 and ρ∞ = 1 (bands at the top) have a pole on "
+              "the real ε axis at every Ω. Right: the ratio at Ω/2π = 0.2; dotted verticals: the asymptotes of the "
+              "non-dissipative poles."})
+
+
+# ------------------------------------------------------------------ accuracy at eps = 0.9
+
+
+def run_cost(ctx):
+    from postint.numeric.exact import sine_response
+
+    p = ctx.params
+    nu, e = p["nu"], p["eps"]
+    omega = nu / e
+    T = 2 * np.pi / omega
+    dt = T / p["steps_per_period"]
+    n = p["steps_per_period"] * p["periods"]
+    mem = members(p) + [("central difference", "central_difference", {}, None)]
+    err, rows = {}, []
+    for i, (lab, m, par, rho) in enumerate(mem):
+        ctx.progress(i, len(mem), lab)
+        t, u, v = ctx.kernel(m).integrate(omega, dt, n, lambda s: np.sin(nu * s), **par)
+        ue, ve = sine_response(omega, nu, np.asarray(t))
+        err[lab] = {"u": float(np.max(np.abs(ue - u))), "v": float(np.max(np.abs(ve - v))),
+                    "peak_u": float(np.max(np.abs(ue)))}
+    ctx.progress(1, 1, "done")
+    base = err["trapezoidal"]["u"]
+    for lab, v in err.items():
+        rows.append([lab, f"{v['u']:.4g}", f"{v['u'] / v['peak_u']:.3g}", f"{v['u'] / base:.3f}", f"{v['v']:.4g}"])
+    md = table(["member", "max |e_u| (m)", "relative to max |u|", "over trapezoidal", "max |e_v| (m/s)"], rows)
+    ga = [f"gen.-α ρ∞={r:g}" for r in p["rhos"]]
+    cost = {k: err[k]["u"] / base for k in ga}
+    TOL = p["cost_tol"]
+    diss = [k for k, r in zip(ga, p["rhos"]) if r < 1]
+    increasing = all(err[a]["u"] < err[b]["u"] for a, b in zip(ga, ga[1:]))
+    ok = increasing and all(cost[k] > 1 + TOL for k in diss)
+    ctl = {k: err[k]["u"] / base for k in ("gen.-α ρ∞=1",) if k in err}
+    claims = [claim(
+        "dissipation_cost_eps09", ok,
+        f"Section 5's problem at ε = {e} (Ω = {omega * dt:.4f}, dt = T/{p['steps_per_period']}, t_f = {p['periods']} T): "
+        "max |e_u| against eq. (34): " + ", ".join(f"{k} {err[k]['u']:.4g} m ({cost[k]:.3f} x trapezoidal)" for k in ga)
+        + f"; trapezoidal {base:.4g} m, PI3 {err['PI3']['u']:.3g} m, of a response peak {err['trapezoidal']['peak_u']:.4g} m. "
+        "Dissipation costs accuracy here: the error grows monotonically as ρ∞ decreases.",
+        {"max_abs_error": err, "over_trapezoidal": cost},
+        criterion=f"max |e_u| increasing as ρ∞ decreases from 1 to 0, and > (1 + {TOL:g}) x the trapezoidal rule's for "
+                  "every ρ∞ < 1",
+        control="generalized-alpha at ρ∞ = 1 (the trapezoidal rule) against the trapezoidal rule: "
+                + ", ".join(f"{v:.12f} x" for v in ctl.values()) + ".",
+        control_fails=all(v <= 1 + TOL for v in ctl.values()), check="dissipation_cost")]
+    data = {"max_error": err} if ctx.wants("max_error") else {}
+    return Result(data=data, tables={f"Accuracy at ε = {e} (section 5's problem)": md}, claims=claims)
+
+
+COMMON = {"rhos": list(RHOS), "hht": [-0.1, -1.0 / 3.0], "wbz": [-0.1]}
+
+SCENES = [
+    Scene("dissipative_radius", "Dissipative methods: spectral radius and rho_inf", METHODS,
+          {**COMMON, "Omega_range": [1e-2, 1e4], "n": 241, "fit_range": [1e3, 1e7], "limit_tol": 1e-3},
+          ("radius", "rate"), run_radius, order=80),
+    Scene("dissipative_peak", "Dissipative methods: the height of the spurious peak", METHODS,
+          {**COMMON, "hht": [], "wbz": [], "Omega_range": [1e-2, 3.0], "n": 25, "ylim": [1.0, 1e8],
+           "finite_below": 1e6, "fit_below": 0.1, "removed_tol": 0.1, "keep_below": 1.0, "Omega_over_2pi": 0.2},
+          ("peak_height",), run_peak, order=81),
+    Scene("dissipative_cost", "Dissipative methods: the cost in accuracy at eps = 0.9", METHODS,
+          {**COMMON, "nu": 1.0, "eps": 0.9, "steps_per_period": 20, "periods": 20, "cost_tol": 0.01},
+          ("max_error",), run_cost, order=82),
+]
