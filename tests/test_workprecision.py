@@ -254,7 +254,8 @@ def test_scene_declared():
     assert "work_precision" in MODULES
     (scene,) = work_precision.SCENES
     assert scene.name == "work_precision" and set(scene.methods) == {"trapezoidal", "linear_acceleration",
-                                                                      "newmark", "pi3"}
+                                                                      "newmark", "pi3", "generalized_alpha",
+                                                                      "hht"}
     assert from_spec(scene.params["goal"]["problem"]).name == "eps0.9"
     assert scene.params["goal"]["target"] == 1e-6 and scene.params["goal"]["ratio"] == 100.0
     assert from_spec(scene.params["goal"]["problem"]).periods == 20.0

@@ -51,6 +51,8 @@ KNOWN: dict[str, Style] = {
     # Newmark members the work-precision comparison runs by name
     "newmark_dissipative": Style("Newmark (gamma 0.6, beta 0.3025)", "Newmark 0.6", "C4", ":", "v"),
     "fox_goodwin": Style("Fox-Goodwin (beta 1/12)", "Fox-Goodwin", "C1", "-", "D"),
+    "generalized_alpha_08": Style("generalized-alpha (rho_inf 0.8)", "gen.-alpha 0.8", "C8", "-", "P"),
+    "hht_01": Style("HHT (alpha -0.1)", "HHT -0.1", "C9", "-.", "X"),
     # the general-purpose solvers users would pick instead
     "DOP853": Style("solve_ivp DOP853", "DOP853", "k", "--", "o"),
     "RK45": Style("solve_ivp RK45", "RK45", "C7", "--", "s"),

@@ -80,6 +80,11 @@ KERNEL_METHODS: tuple[Method, ...] = (
     # Fox-Goodwin: beta = 1/12 makes the period error fourth order
     Method("fox_goodwin", KERNEL, "newmark", {"beta": 1.0 / 12.0, "gamma": 0.5}),
     Method("pi3", KERNEL, "pi3"),
+    # generalized-alpha (Chung & Hulbert 1993) at rho_inf = 0.8, eqs. (25)-(27): alpha_m = 1/3, alpha_f = 4/9
+    Method("generalized_alpha_08", KERNEL, "generalized_alpha",
+           {"alpha_m": 1.0 / 3.0, "alpha_f": 4.0 / 9.0, "beta": 25.0 / 81.0, "gamma": 11.0 / 18.0}),
+    # HHT-alpha (Hilber, Hughes & Taylor 1977) at alpha = -0.1
+    Method("hht_01", KERNEL, "hht", {"alpha": -0.1}),
 )
 
 #: the general-purpose solvers users would pick instead
