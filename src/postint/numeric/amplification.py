@@ -29,23 +29,28 @@ def spectral_radius(A) -> np.ndarray:
 
 
 def jury_stable(A) -> np.ndarray:
-    """Stability of ``y -> A y`` for 2x2 matrices by the Jury conditions ``|det A| <= 1``, ``|tr A| <= 1 + det A``.
+    """Stability of ``y -> A y`` (all eigenvalues in the closed unit disk), per matrix of a stack.
 
-    Unlike ``rho(A) <= 1`` from rounded eigenvalues, the test stays reliable
-    where the eigenvalues are near-defective (a double root on the unit circle
-    moves by sqrt(eps) under rounding, its trace and determinant by eps).
+    For 2x2 matrices the Jury conditions ``|det A| <= 1``, ``|tr A| <= 1 + det A``:
+    unlike ``rho(A) <= 1`` from rounded eigenvalues, they stay reliable where the
+    eigenvalues are near-defective (a double root on the unit circle moves by
+    sqrt(eps) under rounding, its trace and determinant by eps). For larger
+    matrices (three states) the rounded eigenvalues, with a margin of
+    ``8 sqrt(eps)`` for that same sqrt(eps) displacement of a near-defective pair.
 
     Parameters
     ----------
-    A : array_like, shape (..., 2, 2)
+    A : array_like, shape (..., n, n)
 
     Returns
     -------
     ndarray of bool, shape (...).
     """
     A = np.asarray(A, dtype=float)
-    if A.shape[-2:] != (2, 2):
-        raise ValueError(f"A must have shape (..., 2, 2), got {A.shape}")
+    if A.ndim < 2 or A.shape[-1] != A.shape[-2]:
+        raise ValueError(f"A must have shape (..., n, n), got {A.shape}")
+    if A.shape[-1] != 2:
+        return spectral_radius(A) <= 1 + 8 * np.sqrt(EPS)
     tr = np.trace(A, axis1=-2, axis2=-1)
     det = A[..., 0, 0] * A[..., 1, 1] - A[..., 0, 1] * A[..., 1, 0]
     tol = 8 * EPS  # rounding of the entries (a few ulp) and of tr and det
