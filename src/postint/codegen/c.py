@@ -110,19 +110,38 @@ def _integrate(k: Kernels) -> str:
     xm = ", ".join(["0.0", "dt", "0.0", *params])
     y0_decl = ", double a0" if N > 2 else ""
     y0_vals = "u0, v0, a0" if N > 2 else "u0, v0"
-    lines = [
-        "/* integrate (eq. 10) in one call, see _runtime.c. A step's block of distinct sample",
-        f" * times (a callable force) has {K} position(s): t_n + (num dt) / den, t_n + num dt for",
-        f" * den = 0; sample j of a step is number {name}_grid[j] of its block ({K}: the next block's first). */",
-        f"static const double {name}_tnum[{K}] = {{{', '.join(t[0] for t in k.times)}}};",
-        f"static const double {name}_tden[{K}] = {{{', '.join(t[1] for t in k.times)}}};",
-        f"static const long {grid}[{S}] = {{{', '.join(str(x) for x in k.offsets)}}};",
-        "",
-        f"void postint_{name}_times(long n, double dt, double *t)",
-        "{",
-        f"    postint_sample_times(n, {K}, {name}_tnum, {name}_tden, {1 if k.closed else 0}, dt, t);",
-        "}",
-        "",
+    if k.parametric:
+        # a position that depends on the parameters: the block's positions come with each call
+        lines = [
+            "/* integrate (eq. 10) in one call, see _runtime.c. A step's block of distinct sample",
+            f" * times (a callable force) has {K} position(s), t_n + (tnum[k] dt) / tden[k], t_n + tnum[k] dt",
+            " * for tden[k] = 0; the sample fractions depend on the parameters, so the caller passes",
+            f" * the positions (_step.sample_times). Sample j of a step is number {name}_grid[j] of its",
+            f" * block ({K}: the next block's first). */",
+            f"static const long {grid}[{S}] = {{{', '.join(str(x) for x in k.offsets)}}};",
+            "",
+            f"void postint_{name}_times(long n, double dt, const double *tnum, const double *tden, double *t)",
+            "{",
+            f"    postint_sample_times(n, {K}, tnum, tden, {1 if k.closed else 0}, dt, t);",
+            "}",
+            "",
+        ]
+    else:
+        lines = [
+            "/* integrate (eq. 10) in one call, see _runtime.c. A step's block of distinct sample",
+            f" * times (a callable force) has {K} position(s): t_n + (num dt) / den, t_n + num dt for",
+            f" * den = 0; sample j of a step is number {name}_grid[j] of its block ({K}: the next block's first). */",
+            f"static const double {name}_tnum[{K}] = {{{', '.join(t[0] for t in k.times)}}};",
+            f"static const double {name}_tden[{K}] = {{{', '.join(t[1] for t in k.times)}}};",
+            f"static const long {grid}[{S}] = {{{', '.join(str(x) for x in k.offsets)}}};",
+            "",
+            f"void postint_{name}_times(long n, double dt, double *t)",
+            "{",
+            f"    postint_sample_times(n, {K}, {name}_tnum, {name}_tden, {1 if k.closed else 0}, dt, t);",
+            "}",
+            "",
+        ]
+    lines += [
         f"static void {name}_AB_point(const double *x, double *a, double *b)",
         "{",
         f"    {name}_A_point({point_args}, a);",

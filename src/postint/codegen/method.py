@@ -81,6 +81,15 @@ class Kernels:
     B: Program
     resonance: Program | None
     resonance_why: str  # why there is no closed form (resonance is None)
+    #: per sample, None (a number) or its Python expression in the parameters (float arithmetic)
+    sample_code: tuple = ()
+    #: per sample, its exact expression as text, for docstrings
+    sample_text: tuple = ()
+
+    @property
+    def parametric(self) -> bool:
+        """Some sample fraction depends on the method's parameters."""
+        return any(c is not None for c in self.sample_code)
 
     @property
     def n(self) -> int:
@@ -134,31 +143,114 @@ def param_spec(p) -> ParamSpec:
     return ParamSpec(p.name, repr(default), lo, lo_strict, hi, hi_strict, p.range_text(), p.doc)
 
 
-def sample_layout(samples) -> tuple:
+def _at_defaults(c, defaults):
+    """The sample ``c`` with the parameters at their defaults (``c`` itself when it is a number)."""
+    return c.subs(defaults) if defaults and c.free_symbols else c
+
+
+def sample_layout(samples, defaults=None) -> tuple:
     """``(literals, times, offsets)`` of the exact sample fractions (see :class:`Kernels`).
 
     The block of a step holds each distinct sample fraction below 1 (and 0 when 1 is
     a sample, so that the next block starts at ``t_{n+1}``); rational fractions sit on
     the common integer grid ``p/q`` (``(p, q)``), irrational ones are their correctly
-    rounded value (``(c, 0)``)."""
+    rounded value (``(c, 0)``). A fraction that depends on the method's parameters
+    (``defaults``: ``{symbol: default}``) is the position ``("None", "0.0")``,
+    ``t_n + c dt`` with ``c`` evaluated at the parameters of each call; its literal and
+    its place in the block are those at the defaults. Its position stays valid for every
+    parameter value with ``c`` in [0, 1]: at most two positions of a block then coincide."""
     samples = tuple(sp.sympify(c) for c in samples)
+    known = set(defaults or ())
     for c in samples:
-        if not (c.is_number and c.is_real) or c < 0 or c > 1:
-            raise CodegenError(f"sample {c} is not a number in [0, 1]")
+        extra = c.free_symbols - known
+        if extra:
+            raise CodegenError(f"sample {c} depends on {', '.join(sorted(map(str, extra)))}, not a parameter of the method")
+        v = _at_defaults(c, defaults)
+        if not (v.is_number and v.is_real) or v < 0 or v > 1:
+            at = " at the parameter defaults" if c.free_symbols else ""
+            raise CodegenError(f"sample {c} is not a number in [0, 1]{at}")
     rational = [c for c in samples if c.is_Rational]
     q = math.lcm(*(int(c.q) for c in rational)) if rational else 1
     positions = {c for c in samples if c != 1}
     if any(c == 1 for c in samples):
         positions.add(sp.Integer(0))
-    positions = sorted(positions, key=lambda c: (correctly_rounded(c), sp.srepr(c)))
+    positions = sorted(positions, key=lambda c: (correctly_rounded(_at_defaults(c, defaults)), sp.srepr(c)))
     times = []
     for c in positions:
-        if c.is_Rational:
+        if c.free_symbols:
+            times.append(("None", "0.0"))
+        elif c.is_Rational:
             times.append((repr(float(c * q)), repr(float(q))))
         else:
             times.append((literal(c), "0.0"))
     offsets = tuple(len(positions) if c == 1 else positions.index(c) for c in samples)
-    return tuple(literal(c) for c in samples), tuple(times), offsets
+    return tuple(literal(_at_defaults(c, defaults)) for c in samples), tuple(times), offsets
+
+
+def _py_expr(e, names: dict) -> str:
+    """``e`` (rational arithmetic and square roots in the parameters) as a Python expression in
+    floats that also evaluates elementwise on numpy arrays: each rational constant is its
+    nearest double, each operation one float operation, in SymPy's argument order."""
+    if e.is_Symbol:
+        return names[e]
+    if e.is_Rational:
+        return literal(e)
+    if e.is_number:
+        return literal(e)  # an algebraic constant such as sqrt(2): its nearest double
+    if e.is_Add:
+        return "(" + " + ".join(_py_expr(a, names) for a in e.args) + ")"
+    if e.is_Mul:
+        return "(" + " * ".join(_py_expr(a, names) for a in e.args) + ")"
+    if e.is_Pow and e.exp.is_Integer:
+        base = _py_expr(e.base, names)
+        if e.exp > 0:
+            return "(" + " * ".join([base] * int(e.exp)) + ")"
+        return "(1.0 / (" + " * ".join([base] * int(-e.exp)) + "))"
+    if e.is_Pow and e.exp == sp.Rational(1, 2):
+        return f"({_py_expr(e.base, names)} ** 0.5)"
+    raise CodegenError(f"sample {e}: no float form for {type(e).__name__} (rational arithmetic and square roots only)")
+
+
+def sample_code(d) -> tuple:
+    """Per sample of ``d``: None for a number, else its Python expression in the parameters.
+
+    Checked: at the defaults and at points across each parameter's range, the expression
+    evaluated in floats is within 8 ulps of the exact fraction, and the fraction is in
+    [0, 1]."""
+    names = {p.symbol: p.name for p in d.parameters}
+    out = []
+    for c in (sp.sympify(x) for x in d.samples):
+        if not c.free_symbols:
+            out.append(None)
+            continue
+        code = _py_expr(c, names)
+        fn = eval(f"lambda {', '.join(names.values())}: {code}", {})  # noqa: S307 (our own printer's text)
+        for at in _sample_points(d):
+            at = {x: sp.Rational(Fraction(correctly_rounded(v))) for x, v in at.items()}  # the doubles passed
+            exact = c.subs(at)
+            want = sp.N(exact, 30)
+            if not (exact.is_real and 0 <= want <= 1):
+                raise CodegenError(f"{d.name}: sample {c} = {want} at {at}, not in [0, 1] inside the parameters' ranges")
+            got = fn(*(float(at[p.symbol]) for p in d.parameters))
+            if abs(sp.Rational(Fraction(got)) - exact) > 8 * 2.0**-53 * max(abs(want), 2.0**-1022):
+                raise CodegenError(f"{d.name}: the float form {code} of sample {c} gives {got!r} at {at}, exact {want}")
+        out.append(code)
+    return tuple(out)
+
+
+def _sample_points(d) -> list:
+    """The defaults, and each parameter in turn at 1/8, 1/2 and 7/8 of its range (bounded
+    ranges; closed bounds themselves too), the others at their defaults (exact values)."""
+    base = d.defaults()
+    points = [dict(base)]
+    for p in d.parameters:
+        if p.low is None or p.high is None:
+            continue
+        lo, hi = sp.sympify(p.low), sp.sympify(p.high)
+        vals = [lo + (hi - lo) * sp.Rational(k, 8) for k in (1, 4, 7)]
+        vals += [b for b, is_open in ((lo, p.low_open), (hi, p.high_open)) if not is_open]
+        points += [{**base, p.symbol: v} for v in vals]
+    return points
 
 
 # ---------------------------------------------------------------- programs
@@ -271,7 +363,7 @@ def kernels(d) -> Kernels:
     progA = _matrix_program(d, d.A, "A", inputs, gens, symbols)
     progB = _matrix_program(d, d.B, "B", inputs, gens, symbols)
     progR, why = _resonance_program(d, ("Omega", *params), tuple(d.params), symbols)
-    samples, times, offsets = sample_layout(d.samples)
+    samples, times, offsets = sample_layout(d.samples, d.defaults())
     return Kernels(
         name=d.name,
         description=d.description,
@@ -280,11 +372,13 @@ def kernels(d) -> Kernels:
         states=tuple(d.states),
         params=tuple(param_spec(p) for p in d.parameters),
         samples=samples,
-        samples_exact=all(_exact_double(c) for c in d.samples),
+        samples_exact=all(_exact_double(_at_defaults(sp.sympify(c), d.defaults())) for c in d.samples),
         times=times,
         offsets=offsets,
         A=progA,
         B=progB,
         resonance=progR,
         resonance_why=why,
+        sample_code=sample_code(d),
+        sample_text=tuple(str(c) for c in d.samples),
     )

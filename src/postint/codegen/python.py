@@ -96,7 +96,7 @@ _AMPLIFICATION = '''def amplification(Omega, dt, *, xi=0.0{kw}, **unknown):
 _LOAD = '''def load_matrix(Omega, dt, *, xi=0.0{kw}, **unknown):
     """The load matrix B of eq. (11), ``L_n = B r_n``; {eqB} at xi = 0.
 
-    ``r_n`` holds the force per unit mass at ``t_n + SAMPLES * dt`` ({eqS}).
+    ``r_n`` holds the force per unit mass at {at_samples} ({eqS}).
 
     Parameters
     ----------
@@ -134,7 +134,7 @@ _INTEGRATE = '''def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0
         Force per unit mass (m/s**2). A callable ``f(t)`` takes an array of
         times (s) and returns that shape (the same load on every mode) or that
         shape plus a trailing modes axis; it is called once, on the distinct
-        sample times (``t_n + SAMPLES * dt``, shared between neighbouring steps).
+        sample times ({at_samples}, shared between neighbouring steps).
         Or samples, shape ``(n_steps, {nS})``, or ``(n_steps, {nS}, n_modes)``
         (one load per mode). A complex force gives complex ``u``, ``v``.
     u0, v0 : float or array_like, shape (n_modes,), optional
@@ -166,7 +166,7 @@ _INTEGRATE = '''def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0
 
 _TRANSFER = '''def transfer_ratio(eps, Omega{kw_pos}, **unknown):
     """``|H_u| / |H_u*|``, eqs. (25)-(27), undamped: the numerical over the exact transfer function.
-
+{tr_note}
     Parameters
     ----------
     eps : array_like
@@ -226,6 +226,60 @@ _EPS_NUMERIC = (
 )
 
 
+_SAMPLES = '''def samples(*{kw}, **unknown):
+    """The forcing sample times within a step, fractions of ``dt``, at these parameters.
+
+    ``{samples_expr}``; ``SAMPLES`` holds them at the defaults. :func:`integrate`
+    evaluates a callable force at ``t_n + c * dt`` with these ``c``, and the columns of
+    :func:`load_matrix` and the samples of :func:`transfer_ratio` are these, for the
+    parameters passed to them; a force given as samples keeps the shape
+    ``(n_steps, len(SAMPLES))``.
+
+    Parameters
+    ----------
+{pdoc_int}
+    Returns
+    -------
+    tuple of float, length ``len(SAMPLES)``
+        The fractions, each in [0, 1] (parameters in their ranges).
+
+    Raises
+    ------
+    ValueError, TypeError
+        A parameter not a finite number or outside its range, naming it; an unknown
+        keyword (TypeError).
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "samples", unknown)
+    return _step.samples(_SPEC, ({pcall}))
+'''
+
+
+def _samples_text(k: Kernels) -> str:
+    """The samples as written, e.g. ``(0, gamma, 1)``, for docstrings."""
+    return _tuple(k.sample_text)
+
+
+def _rounded_text(k: Kernels) -> str:
+    if k.parametric:
+        return (
+            f" at the parameter defaults; the samples are ``{_samples_text(k)}``:\n"
+            "``samples(**params)`` gives them at other parameter values, and ``integrate``,\n"
+            "``load_matrix`` and ``transfer_ratio`` use those of the parameters passed"
+        )
+    return "" if k.samples_exact else ", each the double nearest to the exact fraction"
+
+
+def _samples_function(k: Kernels) -> str:
+    """``_samples(*params)``: the sample fractions in floats (elementwise on arrays)."""
+    vals = [code if code is not None else lit for code, lit in zip(k.sample_code, k.samples)]
+    return "\n".join([
+        f"def _samples({', '.join(k.param_names)}):",
+        f'    """The sample fractions ``{_samples_text(k)}`` at these parameters (floats, or arrays elementwise)."""',
+        f"    return {_tuple(vals)}",
+    ]) + "\n"
+
+
 def _states_text(states) -> tuple:
     """``(y, y with units)`` as docstring text."""
     y = "[" + ", ".join(states) + "]"
@@ -281,7 +335,16 @@ def module(k: Kernels, origin: str) -> str:
     else:
         eps_how, eps_range = _EPS_NUMERIC
         eps_range = eps_range.format(why=k.resonance_why)
+    if k.parametric:
+        at_samples = "``t_n + c * dt``, ``c = samples(**params)``"
+        tr_note = (
+            "\n    The load's samples ``r_j = exp(i Omega eps c_j)`` (eq. 27) are at ``c = samples(**params)``\n"
+            "    of the parameters passed (elementwise for array parameters).\n"
+        )
+    else:
+        at_samples, tr_note = "``t_n + SAMPLES * dt``", ""
     fmt = dict(
+        at_samples=at_samples, tr_note=tr_note, samples_expr=_samples_text(k),
         kw=kw, kw_pos=kw_pos, pcall=pcall, pshape=pshape, pnames=pnames, pnames_quoted=pnames_quoted,
         pdoc=pdoc_of("array_like"), pdoc_int=pdoc_of("float"), nS=nS, n=k.n, eqA=eqs["A"], eqB=eqs["B"],
         eqS=eqs["samples"], eqE=eqs["eps"], arows=arows, brows=brows, yunits=yunits, y0=y0, y0doc=y0doc,
@@ -297,17 +360,18 @@ def module(k: Kernels, origin: str) -> str:
             eqS=eqs["samples"],
             erratum=k.note,
             ystate=ystate,
-            rounded="" if k.samples_exact else ", each the double nearest to the exact fraction",
+            rounded=_rounded_text(k),
         )
     )
     out.append("from __future__ import annotations\n\nfrom . import _checks, _dd, _frequency, _step\n")
     out.append(
         '__all__ = ["STATES", "SAMPLES", "PARAMS", "amplification", "load_matrix", "integrate", "transfer_ratio", '
-        '"resonance_eps"]\n'
+        '"resonance_eps"' + (', "samples"' if k.parametric else "") + "]\n"
     )
     out.append("#: the state labels: displacement, velocity (and acceleration)")
     out.append(f"STATES = ({', '.join(repr(s) for s in k.states)})")
-    out.append(f"#: forcing sample times within a step, fractions of dt ({eqs['samples']})")
+    at_defaults = ", at the parameter defaults (see samples)" if k.parametric else ""
+    out.append(f"#: forcing sample times within a step, fractions of dt ({eqs['samples']}){at_defaults}")
     out.append(f"SAMPLES = ({', '.join(k.samples)}{',' if nS == 1 else ''})")
     out.append("#: the method's parameters and their defaults")
     out.append("PARAMS = {" + ", ".join(f'"{pn}": {defaults[pn]}' for pn in params) + "}")
@@ -316,12 +380,16 @@ def module(k: Kernels, origin: str) -> str:
     out.append(function("_A", k.A, f"Entries of A (eq. 10), row-major ({k.n} x {k.n}), at 1-D float inputs; ``small``: all Omega <= 1."))
     out.append("")
     out.append(function("_B", k.B, f"Entries of B (eq. 11), row-major ({k.n} x {nS}); as :func:`_A`."))
+    if k.parametric:
+        out.append("")
+        out.append(_samples_function(k))
     if k.resonance is not None:
         out.append("")
         out.append(function("_resonance", k.resonance, f"``(s, R, a)``, ``b = s*sqrt(R)``, of {eqs['eps']}; times w**K for Omega > 1."))
     out.append("")
     out.append(_spec(k))
-    for tpl in (_AMPLIFICATION, _LOAD, _INTEGRATE, _TRANSFER, _RESONANCE):
+    templates = (_AMPLIFICATION, _LOAD, _INTEGRATE, _TRANSFER, _RESONANCE) + ((_SAMPLES,) if k.parametric else ())
+    for tpl in templates:
         out.append("")
         out.append(tpl.format(**fmt))
     return "\n".join(out).rstrip("\n") + "\n"
@@ -351,6 +419,7 @@ def _spec(k: Kernels) -> str:
         "    _A,",
         "    _B,",
         f"    {'_resonance' if k.resonance is not None else 'None'},",
+        *(["    _samples,"] if k.parametric else []),
         ")",
     ]
     return "\n".join(lines) + "\n"
