@@ -91,17 +91,21 @@ def recursion(A, B, r, y0, documented=True):
     return np.array(us), np.array(vs)
 
 
-def sample_times(name, dt, n):
+def sample_times(name, dt, n, params):
     """The distinct sample times as integrate documents them: per step, the sample fractions
     below 1 (and 0 when 1 is one), rationals as t_n + (p dt)/q on their common grid q,
-    irrationals as t_n + c dt; then t_n when 1 is a sample. Returns the times and, per step
+    irrationals as t_n + c dt, a fraction that depends on the parameters as t_n + c dt with
+    c its value at ``params``; then t_n when 1 is a sample. Returns the times and, per step
     and sample, the index of its time."""
     fr = [S.parse(c) for c in record(name)["samples"]]
+    values = {s_: sp.Rational(params[s_.name]) for c in fr for s_ in c.free_symbols}
     q = math.lcm(*(int(c.q) for c in fr if c.is_Rational))
-    pos = sorted({c for c in fr if c != 1} | ({sp.Integer(0)} if 1 in fr else set()), key=float)
+    pos = sorted({c for c in fr if c != 1} | ({sp.Integer(0)} if 1 in fr else set()), key=lambda c: float(c.subs(values)))
     tn = np.arange(n + 1) * dt
 
     def at(i, c):
+        if c.free_symbols:
+            return tn[i] + float(c.subs(values)) * dt
         if c == 0:
             return tn[i]
         return tn[i] + (float(c * q) * dt) / q if c.is_Rational else tn[i] + float(sp.N(c, 30)) * dt
@@ -178,7 +182,7 @@ def test_callable_force_once_on_distinct_times(name, params):
     _, u, v = k.integrate(w, dt, n, f, **params)
     assert len(f.calls) == 1
     times = f.calls[0]
-    tg, idx = sample_times(name, dt, n)
+    tg, idx = sample_times(name, dt, n, params)
     assert np.array_equal(times, tg)
     assert np.all(np.diff(times) > 0)  # distinct: a step's f_{n+1} is f at the next step's start
     _, ua, va = k.integrate(w, dt, n, f.fn(tg)[idx], **params)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _checks as C
-from ._step import check_entries, entries
+from ._step import check_entries, entries, sample_values
 
 
 def _matrices(spec, Om, pars, which=("A", "B")):
@@ -32,7 +32,7 @@ def transfer_ratio(spec, eps, Omega, params) -> np.ndarray:
     """``|H_u| / |H_u*|`` of eqs. (25)-(27), undamped, for ``eps = nu/omega`` at ``Omega = omega*dt``.
 
     ``H = (z I - A)^-1 B r`` with ``z = exp(i Omega eps)``, ``r_j = exp(i Omega eps c_j)``
-    (eq. 27) and ``H_u*/dt**2 = 1/(Omega**2 (1 - eps**2))`` (eq. 25). Two states: the
+    (eq. 27; ``c`` the sample fractions at each point's parameters) and ``H_u*/dt**2 = 1/(Omega**2 (1 - eps**2))`` (eq. 25). Two states: the
     closed form ``H_u/dt**2 = ((z - a11) b0 + a01 b1) / ((z - a00)(z - a11) - a01 a10)``,
     ``b = B r``; more: ``(z I - A) h = B r`` solved per point (LU, numpy).
     """
@@ -48,7 +48,7 @@ def transfer_ratio(spec, eps, Omega, params) -> np.ndarray:
     z = np.exp(1j * phase)
     Bs = (B * Om[:, None]) * Om[:, None]  # Omega**2 B, bounded where B ~ 1/Omega**2
     bk = [np.zeros_like(z) for _ in range(N)]
-    for j, c in enumerate(spec.samples):
+    for j, c in enumerate(sample_values(spec, pars)):  # at each point's parameters
         r = np.exp(1j * (phase * c))
         for k in range(N):
             bk[k] = bk[k] + Bs[:, k * S + j] * r

@@ -189,12 +189,14 @@ class Functions:
     __slots__ = ("A", "B", "A1", "B1", "integrate1", "integrate_modes", "times")
 
 
-def bind(so, name: str, n_params: int, n_states: int = 2) -> Functions:
+def bind(so, name: str, n_params: int, n_states: int = 2, varying: bool = False) -> Functions:
     """The entry points of method ``name`` in ``so`` (from :func:`library`), with
     ``argtypes`` and ``restype`` declared once: ctypes then converts Python floats
     and ints directly, instead of every call building ``c_long``/``c_void_p`` objects.
     A three-state method's ``integrate1`` takes ``a0`` after ``u0, v0``, and its
-    ``integrate_modes`` an array of the accelerations, carried in place."""
+    ``integrate_modes`` an array of the accelerations, carried in place. ``varying``:
+    the sample fractions depend on the parameters, and ``times`` takes the block's
+    positions (``tnum``, ``tden``) before its output."""
     import ctypes
 
     P, L, I, D = ctypes.c_void_p, ctypes.c_long, ctypes.c_int, ctypes.c_double
@@ -219,7 +221,7 @@ def bind(so, name: str, n_params: int, n_states: int = 2) -> Functions:
     fn.restype = I
     fns.integrate_modes = fn
     fn = getattr(so, f"postint_{name}_times")
-    fn.argtypes = [L, D, P]
+    fn.argtypes = [L, D, P, P, P] if varying else [L, D, P]
     fn.restype = None
     fns.times = fn
     return fns

@@ -39,9 +39,15 @@ class Spec:
     Rational fractions share the integer grid ``p / q``. ``offsets``: per sample, its
     position in the block; ``len(times)`` is the next block's first, ``t_{n+1}``
     (a sample at 1). ``ranges``: a :class:`_checks.Param` per parameter.
+
+    ``samples_at``: for a method whose sample fractions depend on its parameters,
+    ``samples_at(*params)`` gives them (floats, or arrays elementwise); ``samples`` are
+    then those at the defaults, and a position ``(None, 0.0)`` of ``times`` is
+    ``t_n + c dt`` with ``c`` the fraction of the sample at that position, at the
+    parameters of each call.
     """
 
-    def __init__(self, name, states, samples, times, offsets, ranges, A, B, resonance=None):
+    def __init__(self, name, states, samples, times, offsets, ranges, A, B, resonance=None, samples_at=None):
         self.name = name
         self.states = states
         self.n = len(states)
@@ -57,6 +63,12 @@ class Spec:
         self.resonance = resonance  # (Omega, *params, small) -> (s, R, a) of eqs. (30)-(31), or None
         self.f0 = samples.index(0.0) if 0.0 in samples else None  # the sample at t_n
         self._c = (None, None)  # (the loaded library, its bound entry points), see _c_functions
+        self.samples_at = samples_at
+        self.varying = samples_at is not None  # the sample fractions depend on the parameters
+        # per block position, the sample at it (None: t_n added for a sample at 1)
+        self.position_sample = tuple(offsets.index(k) if k in offsets else None for k in range(self.block))
+        if any(num is None and self.position_sample[k] is None for k, (num, _) in enumerate(times)):
+            raise ValueError(f"{name}: a block position that depends on the parameters holds no sample")
         if len(samples) > _MAX_SAMPLES:
             raise ValueError(f"{name}: at most {_MAX_SAMPLES} forcing samples per step")
         if not 2 <= self.n <= _MAX_STATES:
@@ -73,7 +85,7 @@ def c_functions(spec: Spec):
     cached = spec._c
     if cached[0] is lib:
         return cached[1]
-    fns = _native.bind(lib, spec.name, len(spec.params), spec.n)
+    fns = _native.bind(lib, spec.name, len(spec.params), spec.n, spec.varying)
     spec._c = (lib, fns)
     return fns
 
@@ -142,25 +154,67 @@ def matrix(spec: Spec, which: str, Omega, dt, xi, params) -> np.ndarray:
     return out.reshape(shape + (spec.n, out.shape[1] // spec.n))
 
 
+# ---------------------------------------------------------------- the samples
+
+
+def sample_values(spec: Spec, pars) -> tuple:
+    """The sample fractions at the (checked) parameters ``pars``: ``spec.samples`` for a
+    method whose samples are numbers, else ``spec.samples_at(*pars)`` (floats, or arrays
+    elementwise for array parameters); ValueError if one is not in [0, 1]."""
+    if not spec.varying:
+        return spec.samples
+    cs = spec.samples_at(*pars)
+    for c in cs:
+        bad = ~((np.asarray(c) >= 0.0) & (np.asarray(c) <= 1.0))
+        if bad.any():
+            i = int(np.flatnonzero(np.reshape(bad, -1))[0])
+            at = ", ".join(f"{nm} = {float(np.reshape(p, -1)[i] if np.ndim(p) else p)!r}" for nm, p in zip(spec.params, pars))
+            raise ValueError(f"{spec.name}: a forcing sample is not in [0, 1] at {at}; check {', '.join(spec.params)}")
+    return cs
+
+
+def samples(spec: Spec, params) -> tuple:
+    """The sample fractions at the parameters ``params`` (scalars, checked): floats."""
+    return tuple(float(c) for c in sample_values(spec, C.param_values(spec, params)))
+
+
+def block_positions(spec: Spec, pars):
+    """``(num, den)`` of the block's positions at the parameters ``pars`` (float64 arrays):
+    ``spec.times``, with a position that depends on the parameters at its sample's fraction."""
+    cs = sample_values(spec, pars)
+    num = np.array([cs[spec.position_sample[k]] if t[0] is None else t[0] for k, t in enumerate(spec.times)], dtype=np.float64)
+    den = np.array([t[1] for t in spec.times], dtype=np.float64)
+    return num, den
+
+
 # ---------------------------------------------------------------- the force
 
 
-def sample_times(spec: Spec, dt: float, n: int, fns=None) -> np.ndarray:
+def sample_times(spec: Spec, dt: float, n: int, fns=None, pars=()) -> np.ndarray:
     """The distinct sample times: block ``i`` holds ``t_i`` plus the positions of ``spec.times``,
-    ``t_i = i dt``; then ``t_n`` when the last step samples it.
+    ``t_i = i dt``; then ``t_n`` when the last step samples it. ``pars``: the parameters
+    (floats, checked), for a method whose samples depend on them.
 
     With the C accelerator (``fns``) one call computes the same operations."""
     K = spec.block
     size = K * n + (1 if spec.closed else 0)
-    if fns is not None:
+    times = spec.times
+    if spec.varying:
+        num, den = block_positions(spec, pars)
+        if fns is not None:
+            tg = np.empty(size)
+            fns.times(n, dt, _native.ptr(num), _native.ptr(den), _native.ptr(tg))
+            return tg
+        times = tuple(zip(num.tolist(), den.tolist()))
+    elif fns is not None:
         tg = np.empty(size)
         fns.times(n, dt, _native.ptr(tg))
         return tg
     tn = np.arange(n + 1) * dt
-    if K == 1 and spec.times[0][0] == 0.0 and spec.times[0][1] != 0.0 and spec.closed:
+    if K == 1 and times[0][0] == 0.0 and times[0][1] != 0.0 and spec.closed:
         return tn
     tg = np.empty(size)
-    for k, (num, den) in enumerate(spec.times):
+    for k, (num, den) in enumerate(times):
         if den == 0.0:
             tg[k : K * n : K] = tn[:-1] + num * dt
         elif num == 0.0:
@@ -172,15 +226,15 @@ def sample_times(spec: Spec, dt: float, n: int, fns=None) -> np.ndarray:
     return tg
 
 
-def force_layout(spec: Spec, force, n: int, dt: float, n_modes, fns=None):
+def force_layout(spec: Spec, force, n: int, dt: float, n_modes, fns=None, pars=()):
     """``(F, sn, on_grid, modal)``: sample j of step i (mode m) is ``F[i*sn + off[j] (+ m)]``
-    with ``off`` of :func:`offsets`."""
+    with ``off`` of :func:`offsets`; ``pars`` as for :func:`sample_times`."""
     S = len(spec.samples)
     M = 1 if n_modes is None else n_modes
     if callable(force):
         if n == 0:
             return np.zeros(1), 0, False, 0
-        times = sample_times(spec, dt, n, fns)
+        times = sample_times(spec, dt, n, fns, pars)
         try:
             vals = force(times)
         except Exception as exc:
@@ -376,7 +430,7 @@ def integrate(spec: Spec, omega, dt, n_steps, force, u0, v0, xi, params, out=Non
     else:
         u0c, v0c = C.modes_values(u0, "u0", M, scalar_ok=True), C.modes_values(v0, "v0", M, scalar_ok=True)
     fns = c_functions(spec)
-    F, sn, on_grid, modal = force_layout(spec, force, n, dt, n_modes, fns)
+    F, sn, on_grid, modal = force_layout(spec, force, n, dt, n_modes, fns, pars)
     is_complex = F.dtype.kind == "c"
     if single:
         xi_m = np.full(1, xi_v)
