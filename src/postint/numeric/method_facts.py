@@ -84,8 +84,15 @@ def order(method, params: dict | None = None) -> int:
     if not conditions:
         return best
     p = parameters(rec, params)
+
+    def holds(sol) -> bool:
+        try:
+            return all(k in p and same_value(p[k], evaluate(v, p)) for k, v in sol.items())
+        except ValueError:  # the solution is undefined at these parameters (a zero denominator)
+            return False
+
     for cond in conditions:  # cumulative: the solutions of order k satisfy every lower order
-        if any(all(k in p and same_value(p[k], evaluate(v, p)) for k, v in sol.items()) for sol in cond["solutions"]):
+        if any(holds(sol) for sol in cond["solutions"]):
             best = max(best, int(cond["order"]))
     return best
 
