@@ -35,14 +35,10 @@ ALL = registry_cases.names()
 
 
 def record_order(method: str, **params) -> int:
-    """The order of accuracy from the derived record (for newmark: its order conditions at ``params``)."""
-    rec = json.loads((ROOT / "generated" / "derived" / f"{method}.json").read_text())
-    order = int(rec["order"])
-    for cond in rec.get("order_conditions", []):
-        for sol in cond["solutions"]:
-            if sol and all(abs(float(params.get(k, 0.5)) - float(Fraction(v))) == 0 for k, v in sol.items()):
-                order = max(order, int(cond["order"]))
-    return order
+    """The order of accuracy from the derived record, raised where ``params`` solve its order conditions."""
+    from postint.numeric import method_facts
+
+    return method_facts.order(method, params)
 
 
 #: the issue's figure for the energy-conserving methods: a drift below 1e-9 per 1e6 steps
@@ -96,8 +92,7 @@ def test_linear_acceleration_conserves_another_form():
 
 def test_invariant_form_identity():
     """A^T Q A = det(A) Q for any 2x2 A, with Q = invariant_form(A) (exact in rationals)."""
-    from fractions import Fraction
-
+    
     rng = np.random.default_rng(7)
     for _ in range(20):
         A = rng.normal(size=(2, 2))
@@ -142,11 +137,25 @@ def test_first_order_reference_against_closed_form():
 
 
 def test_used_matrix_is_the_amplification_matrix():
-    """The matrix integrate applies is the one amplification() returns (the same rounding)."""
+    """The matrix integrate applies is the one amplification() returns (the same rounding).
+
+    A three-state method starts from the equilibrium acceleration, a0 = -omega**2 u0 with no
+    force, so one free step applies the (u, v) rows of A to [u0, v0, -omega**2 u0]: the same
+    entries, but the third column enters through one more product and sum (a few ulp)."""
     for m in ALL:
         kern = __import__(f"postint_kernels.{m}", fromlist=["x"])
         Om = np.array([1e-4, 0.3, 3.0, 1e4])
-        np.testing.assert_array_equal(R.used_matrix(kern, Om, 1.0), kern.amplification(Om, 1.0))
+        A = kern.amplification(Om, 1.0)
+        if len(kern.STATES) == 2:
+            np.testing.assert_array_equal(R.used_matrix(kern, Om, 1.0), A)
+        else:
+            E = np.zeros((Om.size, 3, 2))
+            E[:, 0, 0] = E[:, 1, 1] = 1.0
+            E[:, 2, 0] = -Om**2
+            want = A[:, :2, :] @ E
+            got = R.used_matrix(kern, Om, 1.0)
+            scale = np.abs(A[:, :2, :]) @ np.abs(E)
+            assert np.all(np.abs(got - want) <= 8 * EPS * scale), m
 
 
 # ------------------------------------------------------------- the cases
