@@ -61,6 +61,7 @@ class Spec:
         self.A = A  # numpy fallback: A(Omega, dt, xi, *params, small) -> n*n entries, row-major
         self.B = B  # ... -> n * len(samples) entries, row-major
         self.resonance = resonance  # (Omega, *params, small) -> (s, R, a) of eqs. (30)-(31), or None
+        self.reparams = {}  # name -> ((Param, ...), mapping to the method's parameters): e.g. rho_inf
         self.f0 = samples.index(0.0) if 0.0 in samples else None  # the sample at t_n
         self._c = (None, None)  # (the loaded library, its bound entry points), see _c_functions
         self.samples_at = samples_at

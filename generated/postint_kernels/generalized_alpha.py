@@ -227,6 +227,13 @@ _SPEC = _step.Spec(
 )
 
 
+def _from_rho_inf(rho_inf):
+    """('alpha_m', 'alpha_f', 'beta', 'gamma') from rho_inf (the optimal family (Chung & Hulbert 1993): second order, high-frequency dissipation rho_inf), in floats."""
+    return (((1.0 / ((1.0 + rho_inf))) * (-1.0 + (2.0 * rho_inf))), (rho_inf * (1.0 / ((1.0 + rho_inf)))), (0.25 * ((1.0 + (rho_inf * (1.0 / ((1.0 + rho_inf)))) + (-1.0 * (1.0 / ((1.0 + rho_inf))) * (-1.0 + (2.0 * rho_inf)))) * (1.0 + (rho_inf * (1.0 / ((1.0 + rho_inf)))) + (-1.0 * (1.0 / ((1.0 + rho_inf))) * (-1.0 + (2.0 * rho_inf)))))), (0.5 + (rho_inf * (1.0 / ((1.0 + rho_inf)))) + (-1.0 * (1.0 / ((1.0 + rho_inf))) * (-1.0 + (2.0 * rho_inf)))),)
+
+_SPEC.reparams["rho_inf"] = ((_checks.Param("rho_inf", 1.0, 0.0, False, 1.0, False, "[0, 1]"),), _from_rho_inf)
+
+
 def amplification(Omega, dt, *, xi=0.0, alpha_m=0.5, alpha_f=0.5, beta=0.25, gamma=0.5, **unknown):
     """The amplification matrix A of eq. (10); eq. (10) at xi = 0.
 
@@ -256,10 +263,11 @@ def amplification(Omega, dt, *, xi=0.0, alpha_m=0.5, alpha_f=0.5, beta=0.25, gam
     ------
     ValueError, TypeError
         Bad input or a parameter outside its range, naming it; a non-finite result
-        (overflow); an unknown keyword (TypeError).
+        (overflow); an unknown keyword (TypeError). Instead of ``alpha_m``, ``alpha_f``, ``beta``, ``gamma``,
+        ``rho_inf`` may be given (see ``_SPEC.reparams``); not both.
     """
     if unknown:
-        _checks.unknown_keywords(_SPEC, "amplification", unknown)
+        alpha_m, alpha_f, beta, gamma, = _checks.reparametrise(_SPEC, "amplification", unknown, (alpha_m, alpha_f, beta, gamma,))
     return _step.matrix(_SPEC, "A", Omega, dt, xi, (alpha_m, alpha_f, beta, gamma, ))
 
 
@@ -282,10 +290,11 @@ def load_matrix(Omega, dt, *, xi=0.0, alpha_m=0.5, alpha_f=0.5, beta=0.25, gamma
     ------
     ValueError, TypeError
         Bad input or a parameter outside its range, naming it; a non-finite result
-        (overflow); an unknown keyword (TypeError).
+        (overflow); an unknown keyword (TypeError). Instead of ``alpha_m``, ``alpha_f``, ``beta``, ``gamma``,
+        ``rho_inf`` may be given (see ``_SPEC.reparams``); not both.
     """
     if unknown:
-        _checks.unknown_keywords(_SPEC, "load_matrix", unknown)
+        alpha_m, alpha_f, beta, gamma, = _checks.reparametrise(_SPEC, "load_matrix", unknown, (alpha_m, alpha_f, beta, gamma,))
     return _step.matrix(_SPEC, "B", Omega, dt, xi, (alpha_m, alpha_f, beta, gamma, ))
 
 
@@ -341,7 +350,7 @@ def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0, alpha_m=0.5,
         a force too large for float64).
     """
     if unknown:
-        _checks.unknown_keywords(_SPEC, "integrate", unknown)
+        alpha_m, alpha_f, beta, gamma, = _checks.reparametrise(_SPEC, "integrate", unknown, (alpha_m, alpha_f, beta, gamma,))
     return _step.integrate(_SPEC, omega, dt, n_steps, force, u0, v0, xi, (alpha_m, alpha_f, beta, gamma, ), out)
 
 
@@ -376,7 +385,7 @@ def transfer_ratio(eps, Omega, *, alpha_m=0.5, alpha_f=0.5, beta=0.25, gamma=0.5
         the spurious resonance; an unknown keyword (TypeError).
     """
     if unknown:
-        _checks.unknown_keywords(_SPEC, "transfer_ratio", unknown)
+        alpha_m, alpha_f, beta, gamma, = _checks.reparametrise(_SPEC, "transfer_ratio", unknown, (alpha_m, alpha_f, beta, gamma,))
     return _frequency.transfer_ratio(_SPEC, eps, Omega, (alpha_m, alpha_f, beta, gamma, ))
 
 
@@ -412,5 +421,5 @@ def resonance_eps(Omega, *, alpha_m=0.5, alpha_f=0.5, beta=0.25, gamma=0.5, **un
         unknown keyword (TypeError).
     """
     if unknown:
-        _checks.unknown_keywords(_SPEC, "resonance_eps", unknown)
+        alpha_m, alpha_f, beta, gamma, = _checks.reparametrise(_SPEC, "resonance_eps", unknown, (alpha_m, alpha_f, beta, gamma,))
     return _frequency.resonance_eps(_SPEC, Omega, (alpha_m, alpha_f, beta, gamma, ))

@@ -85,6 +85,9 @@ class Kernels:
     sample_code: tuple = ()
     #: per sample, its exact expression as text, for docstrings
     sample_text: tuple = ()
+    #: other ways to give the parameters: (name, ParamSpec tuple, per method parameter its
+    #: Python expression in them, doc)
+    reparams: tuple = ()
 
     @property
     def parametric(self) -> bool:
@@ -347,6 +350,37 @@ def _resonance_program(d, inputs: tuple, gens: tuple, symbols: dict):
     return prog, ""
 
 
+def reparam_code(d) -> tuple:
+    """Each reparametrisation of ``d`` (e.g. generalized-alpha's ``rho_inf``) as
+    ``(name, ParamSpecs, codes, doc)``: per method parameter, its expression in the new
+    parameters in float arithmetic (:func:`_py_expr`); checked at the new parameters'
+    defaults and range ends to land within 8 ulps of the exact value and inside the method's
+    parameter ranges."""
+    out = []
+    for rp in getattr(d, "reparametrisations", ()) or ():
+        names = {q.symbol: q.name for q in rp.parameters}
+        codes = []
+        for prm in d.parameters:
+            e = sp.sympify(rp.values[prm.symbol])
+            codes.append(_py_expr(e, names))
+        fn = eval(f"lambda {', '.join(names.values())}: ({', '.join(codes)},)", {})  # noqa: S307 (our own printer's text)
+        points = [{q.symbol: q.default for q in rp.parameters}]
+        for q in rp.parameters:
+            for b in (q.low, q.high):
+                if b is not None and q.admits(b):
+                    points.append({**points[0], q.symbol: sp.sympify(b)})
+        for at in points:
+            got = fn(*(correctly_rounded(at[q.symbol]) for q in rp.parameters))
+            for prm, g in zip(d.parameters, got):
+                exact = sp.sympify(rp.values[prm.symbol]).subs(at)
+                if not prm.admits(exact):
+                    raise CodegenError(f"{d.name}: {rp.name} at {at} gives {prm.name} = {exact}, outside {prm.range_text()}")
+                if abs(sp.Rational(Fraction(g)) - exact) > 8 * 2.0**-53 * max(abs(sp.N(exact, 30)), 1):
+                    raise CodegenError(f"{d.name}: {rp.name}: {prm.name} in floats is {g!r}, not {exact}")
+        out.append((rp.name, tuple(param_spec(q) for q in rp.parameters), tuple(codes), rp.doc))
+    return tuple(out)
+
+
 def kernels(d) -> Kernels:
     """Everything the printers need for method ``d``, checked exactly.
 
@@ -381,4 +415,5 @@ def kernels(d) -> Kernels:
         resonance_why=why,
         sample_code=sample_code(d),
         sample_text=tuple(str(c) for c in d.samples),
+        reparams=reparam_code(d),
     )

@@ -388,11 +388,58 @@ def module(k: Kernels, origin: str) -> str:
         out.append(function("_resonance", k.resonance, f"``(s, R, a)``, ``b = s*sqrt(R)``, of {eqs['eps']}; times w**K for Omega > 1."))
     out.append("")
     out.append(_spec(k))
+    if k.reparams:
+        out.append(_reparams(k))
     templates = (_AMPLIFICATION, _LOAD, _INTEGRATE, _TRANSFER, _RESONANCE) + ((_SAMPLES,) if k.parametric else ())
     for tpl in templates:
         out.append("")
-        out.append(tpl.format(**fmt))
+        text = tpl.format(**fmt)
+        if k.reparams:
+            text = _with_reparams(k, text)
+        out.append(text)
     return "\n".join(out).rstrip("\n") + "\n"
+
+
+def _reparams(k: Kernels) -> str:
+    """The reparametrisations (e.g. generalized-alpha's ``rho_inf``): one mapping function each,
+    registered on ``_SPEC`` with the new parameters' ranges."""
+    lines = []
+    for name, specs, codes, doc in k.reparams:
+        args = ", ".join(q.name for q in specs)
+        lines += [
+            "",
+            f"def _from_{name}({args}):",
+            f'    """{k.param_names} from {args} ({doc or "a reparametrisation"}), in floats."""',
+            f"    return ({', '.join(codes)},)",
+            "",
+        ]
+        qs = ", ".join(
+            f'_checks.Param("{q.name}", {q.default}, {q.lo}, {q.lo_strict}, {q.hi}, {q.hi_strict}, "{q.text}")' for q in specs
+        )
+        lines.append(f'_SPEC.reparams["{name}"] = (({qs},), _from_{name})')
+    return "\n".join(lines) + "\n"
+
+
+def _with_reparams(k: Kernels, text: str) -> str:
+    """A public function whose unknown keywords may be a reparametrisation's parameters."""
+    import re
+
+    pcall = ", ".join(k.param_names)
+
+    def repl(m):
+        fn = m.group(1)
+        return (
+            "    if unknown:\n"
+            f"        {pcall}, = _checks.reparametrise(_SPEC, \"{fn}\", unknown, ({pcall},))\n"
+        )
+
+    text = re.sub(r'    if unknown:\n        _checks\.unknown_keywords\(_SPEC, "(\w+)", unknown\)\n', repl, text)
+    names = ", ".join(f"``{q.name}``" for _, specs, _, _ in k.reparams for q in specs)
+    return text.replace(
+        "        (overflow); an unknown keyword (TypeError).",
+        f"        (overflow); an unknown keyword (TypeError). Instead of {', '.join(f'``{n}``' for n in k.param_names)},\n"
+        f"        {names} may be given (see ``_SPEC.reparams``); not both.",
+    )
 
 
 def _tuple(items) -> str:

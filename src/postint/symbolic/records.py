@@ -37,6 +37,16 @@ def parameter_record(p) -> dict:
     }
 
 
+def reparametrisation_record(rp) -> dict:
+    """Another way to give the parameters: its own parameters and each method parameter in them."""
+    return {
+        "name": rp.name,
+        "parameters": [parameter_record(q) for q in rp.parameters],
+        "values": {k.name: expr_text(v) for k, v in sorted(rp.values.items(), key=lambda kv: kv[0].name)},
+        "doc": rp.doc,
+    }
+
+
 def scheme_record(d: DerivedMethod) -> dict:
     """The part of a record the derivation gives: A, B, the samples, the states and the
     parameters (eqs. 10-14, 22-24)."""
@@ -49,6 +59,8 @@ def scheme_record(d: DerivedMethod) -> dict:
         "parameters": [parameter_record(p) for p in d.parameters],
         "equations": dict(sorted(d.equations.items())),
         "samples": [expr_text(c) for c in d.samples],
+        **({"reparametrisations": [reparametrisation_record(rp) for rp in d.reparametrisations]}
+           if getattr(d, "reparametrisations", ()) else {}),
         "A": matrix_text(d.A),
         "B": matrix_text(d.B),
     }

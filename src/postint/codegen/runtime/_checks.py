@@ -195,12 +195,48 @@ def param_values(spec, values) -> list:
     return out
 
 
+def reparametrise(spec, function: str, unknown: dict, given: tuple) -> tuple:
+    """The method's parameters from a reparametrisation's (e.g. ``rho_inf``) among ``unknown``.
+
+    ``given`` are the method's own parameters as passed; they must be at their defaults
+    (one way or the other, not both). Any other unknown keyword is refused as by
+    :func:`unknown_keywords`.
+    """
+    for name, (params, mapping) in spec.reparams.items():
+        names = [q.name for q in params]
+        if not any(n in unknown for n in names):
+            continue
+        rest = {k: v for k, v in unknown.items() if k not in names}
+        if rest:
+            unknown_keywords(spec, function, rest)
+        moved = [p.name for p, g in zip(spec.ranges, given) if not (type(g) is float and g == p.default)]
+        if moved:
+            raise TypeError(
+                f"{spec.name}.{function}: give {', '.join(names)} or {', '.join(spec.params)}, not both "
+                f"({', '.join(moved)} given as well)"
+            )
+        values = []
+        for q in params:
+            x = unknown.get(q.name, q.default)
+            v = as_float(x)
+            if v is not None and -_INF < v < _INF and q.admits(v):
+                values.append(v)
+            else:
+                values.append(q.check(check_finite(real_array(x, q.name), q.name), spec.name))
+        return tuple(mapping(*values))
+    unknown_keywords(spec, function, unknown)
+
+
 def unknown_keywords(spec, function: str, unknown: dict) -> None:
     """TypeError for keyword arguments the function does not take, naming the method's parameters."""
     names = ", ".join(repr(k) for k in unknown)
+    extra = "".join(
+        f"; or {', '.join(q.name for q in params)} (in {', '.join(q.text for q in params)})"
+        for params, _ in getattr(spec, "reparams", {}).values()
+    )
     if spec.ranges:
         have = ", ".join(f"{p.name} (default {p.default!r}, in {p.text})" for p in spec.ranges)
-        what = f"{spec.name}'s parameters are {have}"
+        what = f"{spec.name}'s parameters are {have}{extra}"
     else:
         what = f"{spec.name} has no parameters"
     raise TypeError(f"{spec.name}.{function}: unknown keyword argument {names}; {what}")
