@@ -41,9 +41,9 @@ import sympy as sp
 
 from postint.symbolic import symbols as S
 from postint.symbolic.methods.derived import Param, Reparametrisation
-from postint.symbolic.methods.interpolants import CubicHermite, LinearLagrange
+from postint.symbolic.methods.interpolants import CubicHermite, LinearLagrange, QuinticHermite
 from postint.symbolic.methods.postintegration import INTERPOLATED, SAMPLED, Scheme
-from postint.symbolic.methods.quadrature import exact, one_point, simpson
+from postint.symbolic.methods.quadrature import exact, gauss_legendre, gauss_lobatto, one_point, simpson
 from postint.symbolic.methods.step_equations import (
     StepMethod,
     a_n,
@@ -263,5 +263,27 @@ METHODS: dict[str, Scheme | StepMethod] = {
         intermediates=(a_n, a_n1),
         expected={"beta": 0, "gamma": half},
         description="central difference method (Newmark, beta = 0, gamma = 1/2)",
+    ),
+    # The design space's best members (make design, generated/design/space.md):
+    # the most accurate sixth-order member: rpe = Omega**6/336000 with 4 force samples per
+    # step (fewer than Gauss-Legendre(3)'s 5 with the end accelerations, and a smaller rpe);
+    # conditionally stable, Omega* = sqrt(66 - 2 sqrt(789)) ~ 3.13, with stability windows beyond.
+    "quintic_lobatto4": Scheme(
+        "quintic_lobatto4",
+        QuinticHermite(),
+        rule_d=gauss_lobatto(4),
+        rule_v=gauss_lobatto(4),
+        forcing=SAMPLED,
+        description="quintic Hermite interpolant with 4-point Gauss-Lobatto (sixth order)",
+    ),
+    # the fourth-order member with the fewest force samples: 2 per step (PI3 takes 3),
+    # rpe = Omega**4/4320 (PI3: Omega**4/720); conditionally stable, Omega* = 3.
+    "cubic_gl2": Scheme(
+        "cubic_gl2",
+        CubicHermite(),
+        rule_d=gauss_legendre(2),
+        rule_v=gauss_legendre(2),
+        forcing=SAMPLED,
+        description="cubic Hermite interpolant with 2-point Gauss-Legendre (fourth order, two force samples)",
     ),
 }
