@@ -10,6 +10,7 @@ import importlib
 
 MODULES = (
     "advise",
+    "design_space",
     "dissipative",
     "equations",
     "frequency",
