@@ -291,8 +291,13 @@ def test_stability_check_agrees_with_the_record(name):
     postint.numeric.method_facts at the method's parameters)."""
     m = method(name)
     limit = m.stability_limit
-    assert limit is not None, f"{name}: the record gives no stability limit at its defaults"
     dt = 0.01
+    if limit is None:
+        # a family whose stability the derivation does not decide in closed form (three states: a cubic
+        # characteristic polynomial) has no limit to agree with; then the check must agree with the
+        # spectral radius of the record's exact A at the defaults, evaluated here in 30 digits
+        _stability_check_agrees_with_the_records_A(name, m, dt)
+        return
     if math.isinf(limit):
         for xi in (0.0, 0.05):
             se = response.step_errors(m, np.geomspace(1, 1e6, 7) / dt, np.full(7, xi), dt, (0.0, 1.0), 1.0)
@@ -301,6 +306,28 @@ def test_stability_check_agrees_with_the_record(name):
     below = response.step_errors(m, np.array([limit * (1 - 1e-6) / dt]), np.zeros(1), dt, (0.0, 1.0), 1.0)
     above = response.step_errors(m, np.array([limit * (1 + 1e-6) / dt]), np.zeros(1), dt, (0.0, 1.0), 1.0)
     assert below.stable and not above.stable
+
+
+def _stability_check_agrees_with_the_records_A(name, m, dt):
+    import mpmath
+    import sympy as sp
+
+    from postint.numeric import method_facts
+    from postint.symbolic import symbols as S
+
+    rec = method_facts.record(name)
+    assert rec["stability_method"].startswith("not decided"), f"{name}: the record gives no stability limit at its defaults"
+    defaults = {S.BY_NAME[k]: sp.nsimplify(v) for k, v in method_facts.parameters(rec).items()}
+    A = sp.Matrix([[S.parse(e) for e in row] for row in rec["A"]]).subs(defaults)
+    Omegas = np.geomspace(1e-2, 1e6, 17)
+    for xi in (0.0, 0.05):
+        f = sp.lambdify((S.Omega, S.dt), A.subs(S.xi, sp.nsimplify(xi)), "mpmath")
+        with mpmath.workdps(30):
+            rho = [max(abs(z) for z in mpmath.eig(mpmath.matrix(f(mpmath.mpf(W), mpmath.mpf(dt))))[0]) for W in Omegas]
+        for W, r in zip(Omegas, rho):
+            se = response.step_errors(m, np.array([W / dt]), np.full(1, xi), dt, (0.0, 1.0), 1.0)
+            # 1e-9: response.RHO_TOL, the kernels' A is accurate to about an ulp
+            assert se.stable == (r <= 1 + response.RHO_TOL), (name, xi, W, float(r))
 
 
 def test_stability_check_where_the_record_is_silent():

@@ -85,9 +85,31 @@ def order(method, params: dict | None = None) -> int:
         return best
     p = parameters(rec, params)
     for cond in conditions:  # cumulative: the solutions of order k satisfy every lower order
-        if any(all(k in p and same_value(p[k], evaluate(v, p)) for k, v in sol.items()) for sol in cond["solutions"]):
+        if any(_satisfies(sol, p) for sol in cond["solutions"]):
             best = max(best, int(cond["order"]))
     return best
+
+
+def _satisfies(solution: dict, p: dict) -> bool:
+    """Whether the parameter values ``p`` lie on one solution branch of an order condition.
+
+    A branch is written as some parameters in terms of the others; where its expression
+    cannot be evaluated at ``p`` (a zero denominator: generalized-alpha's third-order branch
+    at gamma = 1/2), ``p`` is not on that branch.
+    """
+    for k, v in solution.items():
+        if k not in p:
+            return False
+        try:
+            if not same_value(p[k], evaluate(v, p)):
+                return False
+        except ZeroDivisionError:
+            return False
+        except ValueError as exc:
+            if "division by zero" not in str(exc):
+                raise
+            return False
+    return True
 
 
 def unconditionally_stable(method, params: dict | None = None) -> bool | None:
