@@ -110,6 +110,21 @@ def stability_limit(name: str, params: dict | None = None) -> float:
     return float(_expr(limit))
 
 
+def stable_at(name: str, Omega, params: dict | None = None) -> bool:
+    """Whether ``Omega`` (undamped) is stable at these values: below :func:`stability_limit` where the
+    record decides; where it does not (a three-state family: its characteristic polynomial is a cubic),
+    the spectral radius of the record's exact A at the values and ``Omega``, in 30 digits, is at most 1."""
+    limit = stability_limit(name, params)
+    if limit > 0:
+        return Omega < limit
+    import mpmath
+
+    A = matrix(name, "A", params, Omega=sp.nsimplify(Omega), xi=0, dt=1)
+    with mpmath.workdps(30):
+        rho = max(abs(z) for z in mpmath.eig(mpmath.matrix(A.evalf(30).tolist()))[0])
+        return bool(rho <= 1 + mpmath.mpf(10) ** -20)  # 1e-20: far above 30-digit rounding, far below a growth
+
+
 @lru_cache(maxsize=None)
 def _matrix(name: str, which: str) -> sp.Matrix:
     return sp.Matrix([[_expr(e) for e in row] for row in record(name)[which]])

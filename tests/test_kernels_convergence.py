@@ -27,10 +27,10 @@ PERIOD = 2 * np.pi / W
 STEPS_PER_PERIOD = (40, 80, 160, 320)
 
 
-def errors(name, params):
+def errors(name, params, steps_per_period=STEPS_PER_PERIOD):
     k = getattr(kernels, name)
     out = []
-    for N in STEPS_PER_PERIOD:
+    for N in steps_per_period:
         dt = PERIOD / N
         t, u, v = k.integrate(W, dt, 3 * N, lambda s: np.sin(NU * s), u0=U0, v0=V0, xi=XI, **params)
         uf, vf = exact.free_response(W, t, U0, V0, XI)
@@ -39,6 +39,9 @@ def errors(name, params):
     return np.array(out)
 
 
+#: the finest step a case may need to reach its asymptotic range
+FINEST = 5120
+
 CASES = registry_cases.cases()
 
 
@@ -46,9 +49,18 @@ CASES = registry_cases.cases()
 def test_observed_order(name, params):
     order = registry_cases.order(name, params)
     # the coarsest step must be stable: Omega = omega T/40
-    assert W * PERIOD / STEPS_PER_PERIOD[0] < registry_cases.stability_limit(name, params)
-    e = errors(name, params)
-    p = local_orders(PERIOD / np.asarray(STEPS_PER_PERIOD, dtype=float), e)
-    # at T/160 -> T/320 the next term of the error expansion is below a few percent
+    assert registry_cases.stable_at(name, W * PERIOD / STEPS_PER_PERIOD[0], params)
+    steps = STEPS_PER_PERIOD
+    e = errors(name, params, steps)
+    p = local_orders(PERIOD / np.asarray(steps, dtype=float), e)
+    # The error is C_k dt**k + C_{k+1} dt**(k+1) + ...; where C_{k+1}/C_k is large (a strongly dissipative
+    # member, e.g. Newmark at gamma near 2) the asymptotic range starts below T/320: halve further while the
+    # local order still moves by more than 0.02, down to T/FINEST
+    while abs(p[-1] - p[-2]) > 0.02 and steps[-1] < FINEST:
+        steps = steps + (2 * steps[-1],)
+        e = np.append(e, errors(name, params, steps[-1:]))
+        p = local_orders(PERIOD / np.asarray(steps, dtype=float), e)
+    # at the finest pair the next term of the error expansion is below a few percent
     assert abs(p[-1] - order) < 0.05, f"{name} {params}: observed orders {p}"
-    assert np.all(np.abs(p - order) < 0.1), f"{name} {params}: observed orders {p}"
+    # and the last three local orders (the asymptotic range) approach the order
+    assert np.all(np.abs(p[-3:] - order) < 0.1), f"{name} {params}: observed orders {p}"
