@@ -23,7 +23,8 @@ def test_resonance_polynomial_two_routes(name):
     d = derived(name)
     P = frequency.resonance_polynomial(d)
     assert zero(frequency.transfer_denominator(d) - P)
-    assert sp.degree(P, x) == 2 and not P.has(dt)
+    # one root per state: a three-state method's cubic has the principal pair and one spurious root
+    assert sp.degree(P, x) == d.n_states and not P.has(dt)
     poly = sp.Poly(P, x, Om, *d.params)
     assert poly.domain == sp.ZZ and poly.primitive()[0] == 1  # integer, primitive
 
@@ -46,6 +47,10 @@ def test_eps_is_a_root_of_the_resonance_polynomial(name):
     d = derived(name)
     at = d.defaults()
     P = sp.lambdify((x, Om), frequency.resonance_polynomial(d).subs(at), "mpmath")
+    rec = registry_cases.record(name)
+    if rec["resonance_eps"] is None:
+        _numeric_eps_is_a_root(name, rec, P)
+        return
     e = sp.lambdify(Om, frequency.resonance_eps(d).subs(at), "mpmath")
     b, _ = frequency.resonance_eps_args(d)
     assert b.subs(at).subs(Om, sp.Rational(1, 100)) > 0
@@ -58,6 +63,37 @@ def test_eps_is_a_root_of_the_resonance_polynomial(name):
             scale = abs(P(mpmath.mpf(0), O)) + 1
             assert abs(P(root, O)) < mpmath.mpf("1e-25") * scale  # 30 digits
             assert -mpmath.pi < O * e(O) <= mpmath.pi  # the principal value of the paper
+
+
+def _numeric_eps_is_a_root(name, rec, P):
+    """Where the record has no closed form for eps (its note says why: the principal roots are a
+    quadratic factor of the cubic only as series), the kernel computes eps from the eigenvalues of
+    A; x = exp(I Omega eps) must solve the exact resonance polynomial, in (0, pi) as the kernel's
+    docstring says, and tend to the record's eps series as Omega -> 0."""
+    import numpy as np
+
+    kernels = pytest.importorskip("postint_kernels")
+    assert rec["resonance_eps_note"]
+    top = 50
+    assert registry_cases.stable_at(name, top)
+    Oms = np.array([top * k / 60 for k in range(1, 60)])
+    eps_k = getattr(kernels, name).resonance_eps(Oms)
+    with mpmath.workdps(30):
+        for O, ek in zip(Oms, eps_k):
+            O = mpmath.mpf(O)
+            root = mpmath.exp(1j * O * mpmath.mpf(ek))
+            scale = abs(P(mpmath.mpf(0), O)) + 1
+            # 1e-12: the kernel's eps is a double from numpy's eigenvalues (about 1e-16/Omega in eps),
+            # far above 30-digit rounding of P, far below the distance to a non-root
+            assert abs(P(root, O)) < mpmath.mpf("1e-12") * scale * (1 + O) ** 3, (name, O, ek)
+            assert 0 < O * ek < mpmath.pi
+    series = sp.lambdify(Om, S.parse(rec["eps_series"]["expression"]).subs(
+        {s: sp.nsimplify(v) for s in S.parse(rec["eps_series"]["expression"]).free_symbols
+         for k, v in registry_cases.defaults(name).items() if s.name == k}), "mpmath")
+    for O in (1e-2, 3e-3):
+        # the series holds to O(Omega**order), which is below its Omega**2 term (1e-5 Omega**2/24 at 1e-2)
+        # and far above the kernel's 1e-16/Omega
+        assert abs(getattr(kernels, name).resonance_eps(O) - float(series(O))) < O ** rec["eps_series"]["order"]
 
 
 def test_pi3_eps_principal_value_beyond_sqrt12():
