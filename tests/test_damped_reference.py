@@ -167,11 +167,29 @@ def _loaded(name):
 
 @pytest.mark.parametrize("name", list(METHODS))
 def test_damped_lte_has_the_records_order(name):
+    """Each state's one-step LTE, damped, has exactly the power the record gives it (``lte_homogeneous``,
+    ``lte_particular``): every lower term vanishes and that one does not. Where the record defines the
+    order by the one-step LTE of (u, v) the lowest of their powers is ``order + 1``; a three-state method
+    defines it from the recurrence of u and v (``order_definition``: a one-step LTE of v or a may be lower,
+    as HHT's v at dt**2 with order 2), which the observed convergence of the kernels checks instead."""
     rec, A, B, c, states = _loaded(name)
     k = int(rec["order"])
     assert A.shape == (len(states), len(states)) and B.shape == (len(states), len(c))
     assert xi in A.free_symbols, f"{name}: A does not depend on the damping ratio"
-    problems = order_problems(A, B, c, states, k)
+    powers = {part: {s: int(rec[key][s]["power"]) for s in states}
+              for part, key in (("homogeneous", "lte_homogeneous"), ("forced", "lte_particular"))}
+    if rec["order_definition"].startswith("one-step local truncation error of (u, v)"):
+        assert min(powers[part][s] for part in powers for s in ("u", "v")) == k + 1, (name, powers)
+    res = lte(A, B, c, states, max(p for ps in powers.values() for p in ps.values()) + 1)
+    problems = []
+    for part, rows in res.items():
+        for s, coeffs in rows.items():
+            p = powers[part][s]
+            low = next((j for j in range(p) if sp.simplify(coeffs[j]) != 0), None)
+            if low is not None:
+                problems.append(f"{part} {s}: dt**{low} term {sp.factor(coeffs[low])} below the record's dt**{p}")
+            elif sp.simplify(coeffs[p]) == 0:
+                problems.append(f"{part} {s}: no dt**{p} term: the record's power is too low")
     assert not problems, f"{name} (order {k}, damped, xi symbolic): " + "; ".join(problems)
 
 

@@ -212,9 +212,13 @@ def test_record_has_the_contract_keys(name):
     for key in ("adr", "rpe"):
         assert set(rec[key]) == {"coefficient", "power"}
     assert set(rec["eps_series"]) == {"expression", "order"}
+    # a method without a closed-form eps (three states) says why instead
+    assert (rec["resonance_eps"] is None) == bool(rec.get("resonance_eps_note"))
     for text in (rec["resonance_polynomial"], rec["resonance_eps"], rec["eps_series"]["expression"]):
+        if text is None:
+            continue
         names = {s.name for s in S.parse(text).free_symbols}
-        assert names <= {"Omega", "x", "beta", "gamma"}
+        assert names <= {"Omega", "x"} | {p["name"] for p in rec["parameters"]}
 
 
 def test_pi3_record_reproduces_tables_1_and_2():
