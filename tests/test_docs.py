@@ -208,11 +208,12 @@ def test_every_registered_method_has_its_parameters_documented(tables):
 
 def test_record_keys(tables):
     documented = {k for r in tables["record-keys"] for k in spans(r["key"])}
-    assert {r["in"] for r in tables["record-keys"]} <= {"every record", "methods with parameters"}
+    scope = {"every record": lambda rec: True, "methods with parameters": lambda rec: bool(rec["parameters"]),
+             "records without a closed-form eps": lambda rec: rec["resonance_eps"] is None}
+    assert {r["in"] for r in tables["record-keys"]} <= set(scope)
     for method in registry_cases.names():
         rec = registry_cases.record(method)
-        required = {k for r in available(tables["record-keys"]) for k in spans(r["key"])
-                    if r["in"] == "every record" or rec["parameters"]}
+        required = {k for r in available(tables["record-keys"]) for k in spans(r["key"]) if scope[r["in"]](rec)}
         assert required <= set(rec), (method, sorted(required - set(rec)))
         assert set(rec) <= documented, f"{method}: undocumented record keys {sorted(set(rec) - documented)}"
 
