@@ -124,9 +124,20 @@ def check_against_mpmath(fn, fns, which, params, label, seed=1000) -> float:
     worst = 0.0
     for k, xi in enumerate(XIS):
         Om, dt = points(seed + k)
+        ref = reference(fns, Om, dt, xi, list(params.values()))
+        # An explicit method's entries are polynomials in Omega (central difference: A[1,0] ~ Omega**4/dt),
+        # whose exact value exceeds float64 at large Omega; there the kernel must refuse (ValueError, not a
+        # silent inf), and the accuracy is checked where every exact entry is a finite double
+        with mpmath.workdps(60):
+            big = mpmath.mpf(np.finfo(float).max)
+            keep = np.array([all(abs(e) < big for e in M.flat) for M in ref])
+        if not keep.all():
+            with pytest.raises(ValueError, match="not finite"):
+                fn(Om[~keep][:1], dt[~keep][:1], xi=xi, **params)
+        Om, dt, ref = Om[keep], dt[keep], ref[keep]
+        assert Om.size >= N_OMEGA // 2, f"{label}: most points overflow"
         got = fn(Om, dt, xi=xi, **params)
         assert np.all(np.isfinite(got))
-        ref = reference(fns, Om, dt, xi, list(params.values()))
         with mpmath.workdps(60):
             err = np.abs(to_mp(got) - ref).astype(float)  # exact difference, rounded once
         reff = ref.astype(float)
