@@ -42,7 +42,15 @@ def record(name):
 def naive(name, which):
     rec = record(name)
     M = sp.Matrix([[S.parse(e) for e in row] for row in rec[which]])
-    return sp.lambdify((S.Omega, S.dt, S.xi, *(S.parse(p) for p in rec["params"])), M, modules="numpy")
+    args = (S.Omega, S.dt, S.xi, *(S.parse(p) for p in rec["params"]))
+    fs = [[sp.lambdify(args, M[i, j], modules="numpy") for j in range(M.shape[1])] for i in range(M.shape[0])]
+
+    def f(*xs):
+        # entry by entry, broadcast: a constant entry (0) is a scalar, the others arrays
+        shape = np.broadcast(*xs).shape
+        return [[np.broadcast_to(g(*xs), shape) for g in row] for row in fs]
+
+    return f
 
 
 def random_params(name, rng, n):
@@ -140,13 +148,32 @@ def test_c_and_numpy_fallback_agree_bitwise(name, monkeypatch):
     if _native.library(name) is None:
         pytest.skip("no C accelerator here")
     Om, dt, xi, params = random_inputs(name, 99)
-    Om = np.concatenate([Om, [0.0, 1.0, np.nextafter(1.0, 2.0), 1e-100, 1e100, 1e-300]])
-    dt = np.concatenate([dt, [1e-6, 1.0, 1.0, 1e3, 1e-6, 1.0]])
-    xi = np.concatenate([xi, [0.0, 0.05, 1.0, 5.0, 0.0, 0.0]])
-    params = {k: np.concatenate([v, np.full(6, kern.PARAMS[k])]) for k, v in params.items()}
-    c = [kern.amplification(Om, dt, xi=xi, **params), kern.load_matrix(Om, dt, xi=xi, **params)]
+    edges = [(0.0, 1e-6, 0.0), (1.0, 1.0, 0.05), (np.nextafter(1.0, 2.0), 1.0, 1.0), (1e-100, 1e3, 5.0),
+             (1e100, 1e-6, 0.0), (1e-300, 1.0, 0.0)]
+
+    def both(o, h, z, **ps):
+        return [kern.amplification(o, h, xi=z, **ps), kern.load_matrix(o, h, xi=z, **ps)]
+
+    # an edge where an exact entry exceeds float64 (central difference's A ~ Omega**4/dt at Omega = 1e100)
+    # is refused by both backends alike; the others join the random points
+    refused = []
+    for e in list(edges):
+        try:
+            both(*e, **kern.PARAMS)
+        except ValueError as exc:
+            assert "not finite" in str(exc), exc
+            refused.append(e)
+            edges.remove(e)
+    Om = np.concatenate([Om, [e[0] for e in edges]])
+    dt = np.concatenate([dt, [e[1] for e in edges]])
+    xi = np.concatenate([xi, [e[2] for e in edges]])
+    params = {k: np.concatenate([v, np.full(len(edges), kern.PARAMS[k])]) for k, v in params.items()}
+    c = both(Om, dt, xi, **params)
     monkeypatch.setenv("POSTINT_KERNELS_BACKEND", "numpy")
     assert _native.library(name) is None
+    for e in refused:
+        with pytest.raises(ValueError, match="not finite"):
+            both(*e, **kern.PARAMS)
     py = [kern.amplification(Om, dt, xi=xi, **params), kern.load_matrix(Om, dt, xi=xi, **params)]
     for a, b in zip(c, py):
         assert np.array_equal(a, b)
