@@ -255,7 +255,9 @@ def test_rpe_against_eigenvalues(name, params):
     O = mpmath.mpf("1e-2")
     _, _, phi = _eigen_measures(name, O, values=values)
     got = O / phi - 1  # Hughes 1987, section 9.3: lambda = exp(Obar (-xibar +- I)), Obar = arg(lambda)
-    assert abs(got / O**p - float(c)) < 1e-2 * float(c)  # next term O(Omega**2) relative
+    # next term O(Omega**2) relative; abs: the coefficient is negative for a method whose period shortens
+    # (central difference: -1/24)
+    assert abs(got / O**p - float(c)) < 1e-2 * abs(float(c))
 
 
 def test_newmark_adr_rpe_against_eigenvalues():

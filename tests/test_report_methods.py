@@ -61,7 +61,8 @@ def test_one_row_per_method_from_its_record(tmp_path):
             assert r["parameters (defaults)"] == "none"
         else:
             for p in rec["parameters"]:
-                assert p["name"] in r["parameters (defaults)"]
+                # typeset as the record's symbol: alpha_m is $\alpha_{m}$, so the plain name need not appear
+                assert M._math(p["name"]) in r["parameters (defaults)"]
 
 
 def test_cells_render_the_records_expressions():

@@ -736,7 +736,8 @@ def spectral_radius_infinity(d: DerivedMethod) -> sp.Expr:
 
     More states: the largest root modulus of the leading-coefficient
     polynomial (:func:`.characteristic.spectral_radius_infinity`), exact,
-    parameters kept symbolic (generalized-alpha: ``rho_inf`` itself).
+    parameters kept symbolic (generalized-alpha: ``rho_inf`` itself). ``oo``
+    where an eigenvalue grows without bound (the leading coefficient of x**n vanishes).
     """
     if d.n_states > 2 or not ch.is_rational(d):
         return ch.spectral_radius_infinity(d)
@@ -747,8 +748,8 @@ def spectral_radius_infinity(d: DerivedMethod) -> sp.Expr:
     c2, c1, c0 = lead
     if not d.params:
         roots = sp.Poly(c2 * S.x**2 + c1 * S.x + c0, S.x).all_roots() if c2 != 0 else []
-        if c2 == 0:
-            raise ValueError(f"{d.name}: an eigenvalue of A grows without bound as Omega -> oo")
+        if c2 == 0:  # an eigenvalue of A grows without bound (explicit: central difference)
+            return sp.oo
         return sp.nsimplify(max((sp.Abs(r) for r in roots), key=lambda v: float(v)))
     disc = sp.expand(c1**2 - 4 * c0 * c2)
     complex_rho = sp.sqrt(sp.factor(c0 / c2))

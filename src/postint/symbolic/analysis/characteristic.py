@@ -428,11 +428,13 @@ def spectral_radius_infinity(d):
     factor by factor (a quadratic with parameters: the two-state formula,
     ``Piecewise`` in the sign of the discriminant); otherwise from the roots of
     the leading polynomial, in radicals where the parameters stay symbolic.
+    ``oo`` where the leading polynomial loses degree: an eigenvalue of A grows
+    without bound (an explicit method, e.g. the central difference method).
     """
     P = char_poly(d, False)
     L = leading_polynomial(P)
     if sp.degree(L, x) < d.n_states:
-        raise ValueError(f"{d.name}: an eigenvalue of A grows without bound as Omega -> oo")
+        return sp.oo
     facs = factors(d, False)
     if d.params and all(F.degree(x) <= 2 for F, _ in facs):
         mods = []
