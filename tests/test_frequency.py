@@ -91,7 +91,7 @@ def _numeric_eps_is_a_root(name, rec, P):
         {s: sp.nsimplify(v) for s in S.parse(rec["eps_series"]["expression"]).free_symbols
          for k, v in registry_cases.defaults(name).items() if s.name == k}), "mpmath")
     for O in (1e-2, 3e-3):
-        # the series holds to O(Omega**order), which is below its Omega**2 term (1e-5 Omega**2/24 at 1e-2)
+        # the series holds to O(Omega**order), below its Omega**2 term (HHT at alpha = 0: Omega**2/12, 8e-6 at 1e-2)
         # and far above the kernel's 1e-16/Omega
         assert abs(getattr(kernels, name).resonance_eps(O) - float(series(O))) < O ** rec["eps_series"]["order"]
 
