@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import os
 import keyword
 import sys
 import time
@@ -100,6 +101,37 @@ def derive_method(name: str, definition) -> dict[str, str]:
     return files
 
 
+def _derive_in_worker(name: str):
+    """:func:`derive_method` in a worker process: ``("ok", files)`` or ``("failed", stage, error, traceback)``
+    (the registry is imported there; results are plain data, so nothing unpicklable crosses)."""
+    sys.path.insert(0, str(ROOT))
+    from derivations.registry import METHODS
+
+    try:
+        return ("ok", derive_method(name, METHODS[name]))
+    except MethodError as exc:
+        tb = "".join(traceback.format_exception(type(exc.error), exc.error, exc.error.__traceback__))
+        return ("failed", exc.stage, f"{type(exc.error).__name__}: {exc.error}", tb)
+
+
+class _WorkerError(Exception):
+    """A method's failure reported by a worker process (type and message as text)."""
+
+    def __init__(self, text: str, tb: str):
+        super().__init__(text)
+        self.text, self.tb = text, tb
+
+    def __str__(self):
+        return self.text.split(": ", 1)[-1]
+
+
+def _jobs_default() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:
+        return max(1, os.cpu_count() or 1)
+
+
 def complete(manifest: dict, out: Path, names) -> list[str]:
     """The methods of ``names`` whose manifest entry lists files that all exist, the module among them."""
     done = []
@@ -131,6 +163,9 @@ def main(argv=None) -> int:
     ap.add_argument("--force", action="store_true", help="re-derive even when nothing changed")
     ap.add_argument("--out", default=str(GENERATED), help="output folder (default: generated/)")
     ap.add_argument("--verbose", action="store_true", help="print the traceback of a failed method")
+    ap.add_argument("--jobs", type=int, default=0,
+                    help="methods derived in parallel processes (default: the usable cores); the output "
+                         "is the same bytes whatever the number")
     args = ap.parse_args(argv)
 
     out = Path(args.out)
@@ -143,22 +178,52 @@ def main(argv=None) -> int:
     manifest = _read_manifest(manifest_path)
     derived, skipped, failed = [], [], []
     t_all = time.perf_counter()
+    # which methods need deriving, in registry order; then derive them (in parallel processes
+    # when there are several), and write each method's files in registry order
+    keys, todo = {}, []
+    for name in names:
+        try:
+            keys[name] = inputs_hash(METHODS[name])
+        except Exception as exc:
+            keys[name] = MethodError(name, "fingerprint", exc)
+            todo.append(name)
+            continue
+        entry = manifest["methods"].get(name)
+        if not args.force and entry and entry.get("inputs") == keys[name] and name in complete(manifest, out, [name]):
+            continue
+        todo.append(name)
+    jobs = args.jobs or _jobs_default()
+    results = {}
+    runnable = [n for n in todo if not isinstance(keys[n], MethodError)]
+    if len(runnable) > 1 and jobs > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        print(f"make derive: {len(runnable)} methods in {min(jobs, len(runnable))} processes", flush=True)
+        with ProcessPoolExecutor(max_workers=min(jobs, len(runnable))) as ex:
+            futures = {n: ex.submit(_derive_in_worker, n) for n in runnable}
+            results = {n: f for n, f in futures.items()}
+            results = {n: f.result() for n, f in results.items()}
+
     for i, name in enumerate(names, 1):
         definition = METHODS[name]
         head = f"  [{i}/{len(names)}] {name}"
         t0 = time.perf_counter()
         try:
-            try:
-                key = inputs_hash(definition)
-            except Exception as exc:
-                raise MethodError(name, "fingerprint", exc) from exc
-            entry = manifest["methods"].get(name)
-            if not args.force and entry and entry.get("inputs") == key and name in complete(manifest, out, [name]):
+            key = keys[name]
+            if isinstance(key, MethodError):
+                raise key
+            if name not in todo:
                 print(f"{head}: unchanged, skipped")
                 skipped.append(name)
                 continue
-            print(f"{head}: deriving ...", flush=True)
-            files = derive_method(name, definition)
+            if name in results:
+                res = results[name]
+                if res[0] == "failed":
+                    raise MethodError(name, res[1], _WorkerError(res[2], res[3]))
+                files = res[1]
+            else:
+                print(f"{head}: deriving ...", flush=True)
+                files = derive_method(name, definition)
             try:
                 for rel, text in sorted(files.items()):
                     write_text(out / rel, text)
@@ -169,9 +234,13 @@ def main(argv=None) -> int:
                 raise MethodError(name, "write", exc) from exc
         except MethodError as exc:
             failed.append(exc)
-            print(f"{head}: FAILED in {exc.stage}: {type(exc.error).__name__}: {exc.error}", file=sys.stderr, flush=True)
+            what = exc.error.text if isinstance(exc.error, _WorkerError) else f"{type(exc.error).__name__}: {exc.error}"
+            print(f"{head}: FAILED in {exc.stage}: {what}", file=sys.stderr, flush=True)
             if args.verbose:
-                traceback.print_exception(type(exc.error), exc.error, exc.error.__traceback__, file=sys.stderr)
+                if isinstance(exc.error, _WorkerError):
+                    print(exc.error.tb, file=sys.stderr, end="")
+                else:
+                    traceback.print_exception(type(exc.error), exc.error, exc.error.__traceback__, file=sys.stderr)
             continue
         manifest["methods"][name] = {"inputs": key, "files": sorted(files)}
         # record progress after each method, so that a later failure keeps what is done
@@ -201,7 +270,8 @@ def main(argv=None) -> int:
             what = "nothing of it was written; its previous files stay"
         else:
             what = "nothing of it was written"
-        print(f"make derive: {exc.name} failed in {exc.stage} ({type(exc.error).__name__}: {exc.error}); {what}",
+        why = exc.error.text if isinstance(exc.error, _WorkerError) else f"{type(exc.error).__name__}: {exc.error}"
+        print(f"make derive: {exc.name} failed in {exc.stage} ({why}); {what}",
               file=sys.stderr)
     if not args.verbose:
         print("make derive: VERBOSE=1 (--verbose) prints the tracebacks", file=sys.stderr)
