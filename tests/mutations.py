@@ -76,10 +76,10 @@ MUTATIONS: tuple[Mutation, ...] = (
     ),
     Mutation(
         "end_acceleration", "postint.symbolic.methods.postintegration:derive",
-        "a_end = (r[0] - 2 * xi * w * vn - w**2 * un, r[-1] - 2 * xi * w * v1 - w**2 * u1)",
-        "a_end = (r[0] - xi * w * vn - w**2 * un, r[-1] - xi * w * v1 - w**2 * u1)",
+        "a_end = (force_at(sp.Integer(0)) - 2 * xi * w * vn - w**2 * un, force_at(sp.Integer(1)) - 2 * xi * w * v1 - w**2 * u1)",
+        "a_end = (force_at(sp.Integer(0)) - xi * w * vn - w**2 * un, force_at(sp.Integer(1)) - xi * w * v1 - w**2 * u1)",
         "the end accelerations a_n, a_{n+1} from eq. (4) with xi in place of 2 xi, as the quintic Hermite "
-        "interpolant uses them (sampled forcing); no registered method uses them",
+        "interpolant uses them (quintic_lobatto4)",
     ),
     Mutation(
         "kernel_small_omega", "generated/postint_kernels/pi3.py",
@@ -107,9 +107,9 @@ MUTATIONS: tuple[Mutation, ...] = (
         "the same coefficient in the C accelerator's Omega > 1 branch",
     ),
     Mutation(
-        "runtime_transfer_numerator", "src/postint/codegen/runtime/_api.py",
-        "num = (z - a11) * b0 + a01 * b1",
-        "num = (z - a00) * b0 + a01 * b1",
+        "runtime_transfer_numerator", "src/postint/codegen/runtime/_frequency.py",
+        "num = (z - a11) * bk[0] + a01 * bk[1]",
+        "num = (z - a00) * bk[0] + a01 * bk[1]",
         "the runtime's eq. (27) numerator of H_u with A[0,0] for A[1,1]: equal for PI3 and the trapezoidal "
         "rule undamped (A[0,0] = A[1,1]), wrong for the linear acceleration method and Newmark with "
         "gamma != 1/2",
