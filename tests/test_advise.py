@@ -294,8 +294,9 @@ def test_stability_check_agrees_with_the_record(name):
     dt = 0.01
     if limit is None:
         # a family whose stability the derivation does not decide in closed form (three states: a cubic
-        # characteristic polynomial) has no limit to agree with; then the check must agree with the
-        # spectral radius of the record's exact A at the defaults, evaluated here in 30 digits
+        # characteristic polynomial; or conditions that are sufficient only and fail at the defaults) has
+        # no limit to agree with; then the check must agree with the spectral radius of the record's exact
+        # A at the defaults, evaluated here in 30 digits
         _stability_check_agrees_with_the_records_A(name, m, dt)
         return
     if math.isinf(limit):
@@ -316,7 +317,8 @@ def _stability_check_agrees_with_the_records_A(name, m, dt):
     from postint.symbolic import symbols as S
 
     rec = method_facts.record(name)
-    assert rec["stability_method"].startswith("not decided"), f"{name}: the record gives no stability limit at its defaults"
+    undecided = rec["stability_method"].startswith("not decided") or not rec.get("stability_conditions_exact", True)
+    assert undecided, f"{name}: the record decides stability but gives no limit at its defaults"
     defaults = {S.BY_NAME[k]: sp.nsimplify(v) for k, v in method_facts.parameters(rec).items()}
     A = sp.Matrix([[S.parse(e) for e in row] for row in rec["A"]]).subs(defaults)
     Omegas = np.geomspace(1e-2, 1e6, 17)

@@ -117,16 +117,21 @@ def unconditionally_stable(method, params: dict | None = None) -> bool | None:
     """Whether ``rho(A) <= 1`` for every ``Omega`` (undamped) at ``params``; None if the record does not say.
 
     A record with parameters lists ``stability_conditions`` (all must hold); a
-    record without, ``unconditionally_stable``.
+    record without, ``unconditionally_stable``. Conditions that are sufficient
+    only (``stability_conditions_exact`` false) decide True where they all hold
+    and nothing (None) where one fails.
     """
     rec = record(method)
     conditions = rec.get("stability_conditions")
     if rec.get("parameters") and conditions:
         p = parameters(rec, params)
         try:
-            return all(bool(evaluate(c, p)) for c in conditions)
+            holds = all(bool(evaluate(c, p)) for c in conditions)
         except ValueError:
             return None
+        if holds:
+            return True
+        return False if rec.get("stability_conditions_exact", True) else None
     flag = rec.get("unconditionally_stable")
     return None if flag is None else bool(flag)
 
