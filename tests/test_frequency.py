@@ -42,11 +42,14 @@ def test_newmark_resonance_polynomial_reduces_to_eq29():
 
 @pytest.mark.parametrize("name", list(METHODS))
 def test_eps_is_a_root_of_the_resonance_polynomial(name):
-    # x = exp(I Omega eps) with eps = atan2(b, a)/Omega solves eqs. (28)-(29) (30 digits), b > 0 near 0;
-    # a method with parameters at its defaults
+    # x = r exp(I Omega eps) with eps = atan2(b, a)/Omega solves eqs. (28)-(29) (30 digits), b > 0 near 0;
+    # a method with parameters at its defaults. r is the modulus of the complex pair, sqrt(c0/c2) of
+    # P = c2 x**2 + c1 x + c0 (Vieta): 1 for a method without numerical dissipation, below 1 where the
+    # method dissipates (bathe) and eps is the argument of the root over Omega
     d = derived(name)
     at = d.defaults()
-    P = sp.lambdify((x, Om), frequency.resonance_polynomial(d).subs(at), "mpmath")
+    Pexpr = frequency.resonance_polynomial(d).subs(at)
+    P = sp.lambdify((x, Om), Pexpr, "mpmath")
     rec = registry_cases.record(name)
     if rec["resonance_eps"] is None:
         _numeric_eps_is_a_root(name, rec, P)
@@ -54,12 +57,19 @@ def test_eps_is_a_root_of_the_resonance_polynomial(name):
     e = sp.lambdify(Om, frequency.resonance_eps(d).subs(at), "mpmath")
     b, _ = frequency.resonance_eps_args(d)
     assert b.subs(at).subs(Om, sp.Rational(1, 100)) > 0
-    # up to Omega = 50, or just below the stability limit (linear acceleration: real roots beyond 2 sqrt(3))
-    top = min(50, 0.98 * registry_cases.stability_limit(name))
+    assert sp.degree(Pexpr, x) == 2  # a closed-form eps comes from a quadratic (the principal pair)
+    c2, c0 = (sp.lambdify(Om, Pexpr.coeff(x, k), "mpmath") for k in (2, 0))
+    # up to Omega = 50, or just below the stability limit (linear acceleration: real roots beyond 2 sqrt(3));
+    # where the record does not decide stability at the defaults (sufficient conditions that fail), up to 50
+    # with the 30-digit spectral radius of A at 50 as the control
+    limit = registry_cases.stability_limit(name)
+    top = min(50, 0.98 * limit) if limit > 0 else 50
+    if limit == 0:
+        assert registry_cases.stable_at(name, top)
     with mpmath.workdps(30):
         for k in range(1, 60):
             O = mpmath.mpf(top) * k / 60
-            root = mpmath.exp(1j * O * e(O))
+            root = mpmath.sqrt(c0(O) / c2(O)) * mpmath.exp(1j * O * e(O))
             scale = abs(P(mpmath.mpf(0), O)) + 1
             assert abs(P(root, O)) < mpmath.mpf("1e-25") * scale  # 30 digits
             assert -mpmath.pi < O * e(O) <= mpmath.pi  # the principal value of the paper
