@@ -42,23 +42,40 @@ def errors(name, params, steps_per_period=STEPS_PER_PERIOD):
 #: the finest step a case may need to reach its asymptotic range
 FINEST = 5120
 
+
+def roundoff_floor(steps_per_period):
+    """The smallest error an order can be read from over the 3 periods: rounding adds at most about an ulp
+    of the unit amplitude a step (n eps over n steps; in practice it grows like sqrt(n) eps), so at 10 n eps
+    it is below about 1/(10 sqrt(n)) of the error (under 1 % from n = 120), a change of the local order
+    below 0.015."""
+    return 10 * 3 * steps_per_period * np.finfo(float).eps
+
 CASES = registry_cases.cases()
 
 
 @pytest.mark.parametrize("name,params", CASES, ids=registry_cases.case_ids(CASES))
 def test_observed_order(name, params):
     order = registry_cases.order(name, params)
-    # the coarsest step must be stable: Omega = omega T/40
-    assert registry_cases.stable_at(name, W * PERIOD / STEPS_PER_PERIOD[0], params)
     steps = STEPS_PER_PERIOD
     e = errors(name, params, steps)
+    # A high order (sixth: quintic_lobatto4) reaches round-off before T/320: while the finest error is below
+    # the round-off floor, move the window of steps one halving coarser, as long as the coarsest is stable
+    while e[-1] < roundoff_floor(steps[-1]) and steps[0] % 2 == 0:
+        steps = (steps[0] // 2,) + steps[:-1]
+        e = np.append(errors(name, params, steps[:1]), e[:-1])
+    # the coarsest step must be stable: Omega = omega T/steps[0]
+    assert registry_cases.stable_at(name, W * PERIOD / steps[0], params)
+    assert e[-1] >= roundoff_floor(steps[-1]), f"{name} {params}: errors {e} reach round-off"
     p = local_orders(PERIOD / np.asarray(steps, dtype=float), e)
     # The error is C_k dt**k + C_{k+1} dt**(k+1) + ...; where C_{k+1}/C_k is large (a strongly dissipative
     # member, e.g. Newmark at gamma near 2) the asymptotic range starts below T/320: halve further while the
-    # local order still moves by more than 0.02, down to T/FINEST
+    # local order still moves by more than 0.02, down to T/FINEST, and while above the round-off floor
     while abs(p[-1] - p[-2]) > 0.02 and steps[-1] < FINEST:
+        finer = errors(name, params, (2 * steps[-1],))
+        if finer[0] < roundoff_floor(2 * steps[-1]):
+            break
         steps = steps + (2 * steps[-1],)
-        e = np.append(e, errors(name, params, steps[-1:]))
+        e = np.append(e, finer)
         p = local_orders(PERIOD / np.asarray(steps, dtype=float), e)
     # at the finest pair the next term of the error expansion is below a few percent
     assert abs(p[-1] - order) < 0.05, f"{name} {params}: observed orders {p}"
