@@ -6,7 +6,11 @@ in floats, so it is itself only accurate to the cancellation in them: the
 comparison is relative to the largest entry of the dimensionless matrix
 (D A D^-1, D B / dt**2, D = diag(1, dt)), at seeded random points in a
 moderate range where the naive forms neither overflow nor lose more than a few
-digits.
+digits. Where that naive reference and the kernel disagree by more than the
+tolerance, the reference itself is the suspect (bathe near gamma = 1 at large
+Omega: its expanded forms cancel by three digits), so those points are
+evaluated again from the same expressions in 40 digits and the kernel is
+judged against that.
 """
 
 from __future__ import annotations
@@ -49,6 +53,23 @@ def naive(name, which):
         # entry by entry, broadcast: a constant entry (0) is a scalar, the others arrays
         shape = np.broadcast(*xs).shape
         return [[np.broadcast_to(g(*xs), shape) for g in row] for row in fs]
+
+    return f
+
+
+@lru_cache(maxsize=None)
+def accurate(name, which):
+    """The record's matrix at one point (floats, taken exactly), in 40-digit arithmetic, rounded to floats."""
+    import mpmath
+
+    rec = record(name)
+    M = sp.Matrix([[S.parse(e) for e in row] for row in rec[which]])
+    args = (S.Omega, S.dt, S.xi, *(S.parse(p) for p in rec["params"]))
+    g = sp.lambdify(args, M, modules="mpmath")
+
+    def f(*xs):
+        with mpmath.workdps(40):
+            return np.array(g(*(mpmath.mpf(float(x)) for x in xs)).tolist(), dtype=float)
 
     return f
 
@@ -100,9 +121,15 @@ def test_kernels_match_lambdify(name, which):
     args = [np.broadcast_to(x, Om.shape) for x in (Om, dt, xi, *params.values())]
     want = np.moveaxis(np.array(f(*args), dtype=float), -1, 0)
     want = np.broadcast_to(want, got.shape) if want.shape != got.shape else want
+    want = np.array(want)
     g, w = dimensionless(got, dt, which), dimensionless(want, dt, which)
     scale = np.abs(w).reshape(N, -1).max(axis=1)
     err = np.abs(g - w).reshape(N, -1).max(axis=1) / scale
+    for k in np.flatnonzero(~(err < TOL)):
+        # the naive reference is suspect here: judge the kernel against 40 digits at this point
+        want[k] = accurate(name, which)(*(x[k] for x in args))
+        w = dimensionless(want[k : k + 1], dt[k : k + 1], which)
+        err[k] = np.abs(g[k] - w[0]).max() / np.abs(w).max()
     assert err.max() < TOL, f"{name} {which}: worst relative error {err.max():.2e} at Omega = {Om[err.argmax()]!r}"
 
 
