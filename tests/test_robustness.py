@@ -227,13 +227,33 @@ def test_resonance_pi3_two_orders_below_trapezoidal():
 @pytest.mark.parametrize("xi", [0.0, 1e-6, 0.05, 1.0, 5.0])
 @pytest.mark.parametrize("method", ALL)
 def test_damping(method, xi):
-    r = R.damping_case(method, xi, per_period=(40, 80, 160))
+    from postint.numeric import method_facts
+
+    per_period = (40, 80, 160)
+    r = R.damping_case(method, xi, per_period=per_period)
+    limit = method_facts.stability_limit(method)
+    # a high order (sixth: quintic_lobatto4) reaches rounding before 160 steps per period: halve the steps
+    # while the finest error of u or v is below the rounding floor, the coarsest step kept below the
+    # stability limit (the order is read where the method is stable)
+    while min(r["errors"][-1], r["errors_v"][-1]) < _rounding_floor(r["per_period"][-1]) and per_period[0] % 2 == 0:
+        halved = tuple(N // 2 for N in per_period)
+        if limit is not None and 2 * math.pi * per_period[0] / (halved[0] * r["per_period"][0]) >= limit:
+            break
+        per_period = halved
+        r = R.damping_case(method, xi, per_period=per_period)
     k = record_order(method)
-    # observed order at the finest pair, u and v, within 0.3 of the record's: the errors at 160 steps per
-    # period are far above rounding (>= 1e-12) and still in the asymptotic range
+    # observed order at the finest pair, u and v, within 0.3 of the record's: the errors at the finest step
+    # are far above rounding and still in the asymptotic range
+    assert min(r["errors"][-1], r["errors_v"][-1]) >= _rounding_floor(r["per_period"][-1]), r
     assert abs(r["orders"][-1] - k) <= 0.3 and abs(r["orders_v"][-1] - k) <= 0.3, r
     assert r["stable"]
     assert all(map(math.isfinite, r["errors"] + r["errors_v"]))
+
+
+def _rounding_floor(steps_per_period, n_periods=2):
+    """The smallest relative error an order is read from: rounding adds at most about an ulp a step (in
+    practice it grows like sqrt(n) eps), so at 10 n eps it is a small share of the error."""
+    return 10 * n_periods * steps_per_period * EPS
 
 
 def test_damping_newmark_first_order():
