@@ -45,7 +45,9 @@ def reference(name: str, params: dict, eps, Omega: float) -> np.ndarray:
     at = {S.xi: 0, S.dt: 1, **{S.BY_NAME[p]: sp.Rational(repr(float(v))) for p, v in params.items()}}
     A = sp.Matrix([[S.parse(e) for e in row] for row in rec["A"]]).subs(at)
     B = sp.Matrix([[S.parse(e) for e in row] for row in rec["B"]]).subs(at)
-    c = [S.parse(x) for x in rec["samples"]]
+    # the samples are exact expressions, at the parameters (bathe: gamma) and possibly irrational (the
+    # Gauss and Gauss-Lobatto nodes): evaluated in the working precision, not as a ratio of integers
+    c = [sp.lambdify((), S.parse(x).subs(at), "mpmath") for x in rec["samples"]]
     fA, fB = sp.lambdify(S.Omega, A, "mpmath"), sp.lambdify(S.Omega, B, "mpmath")
     out = []
     with mp.workdps(30):
@@ -53,7 +55,7 @@ def reference(name: str, params: dict, eps, Omega: float) -> np.ndarray:
         Am, Bm = fA(O), fB(O)
         for e in eps:
             e = mp.mpf(repr(float(e)))
-            r = mp.matrix([mp.expj(O * e * mp.mpf(sp.Rational(cj).p) / sp.Rational(cj).q) for cj in c])
+            r = mp.matrix([mp.expj(O * e * mp.mpf(cj())) for cj in c])
             H = mp.lu_solve(mp.expj(O * e) * mp.eye(A.shape[0]) - Am, Bm * r)
             out.append(float(abs(H[0]) * abs(O**2 * (1 - e**2))))  # omega = Omega at dt = 1
     return np.array(out)
@@ -67,7 +69,11 @@ def test_transfer_ratio_is_eq27_on_the_record(name, params):
             res = float(np.asarray(k.resonance_eps(Om, **params)))
         except ValueError:  # real eigenvalues: no spurious resonance on the unit circle
             res = np.nan
-        far = ~(np.abs(EPS - res) < 1e-2)  # the pole: condition number 1/|eps - eps_res|
+        # the poles: x = exp(i Omega eps) at either eigenvalue exp(+-i Omega eps_res), i.e. Omega eps = +-Omega
+        # eps_res + 2 pi k (at Omega = 4 the conjugate's, (2 pi - Omega eps_res)/Omega, is inside EPS);
+        # condition number 1/|eps - pole|
+        poles = np.array([(s * Om * res + 2 * np.pi * j) / Om for s in (1, -1) for j in range(-2, 3)])
+        far = ~(np.min(np.abs(EPS[:, None] - poles[None, :]), axis=1) < 1e-2)
         got = np.asarray(k.transfer_ratio(EPS[far], Om, **params))
         ref = reference(name, params, EPS[far], Om)
         # complex arithmetic on float A and B, each to an ulp, away from the pole: 1e-12 leaves a wide margin
