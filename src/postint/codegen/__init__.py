@@ -36,14 +36,15 @@ def method_files(d, record: dict | None = None) -> dict[str, str]:
 
     Emitted from the exact ``d.A``, ``d.B`` and ``d.samples`` (and eqs. 30-31's
     arguments from :func:`postint.symbolic.analysis.frequency.resonance_eps_args`), not from the
-    record's strings; ``record`` is accepted for the pipeline's call and unused.
+    record's strings; of ``record`` only the ``matrix_form`` entry is emitted, as the
+    module's ``MATRIX_FORM`` (:mod:`postint.symbolic.matrix_form`).
     Raises :class:`CodegenError` before anything is written if an entry has no
     overflow-free form or the emitted program does not reproduce it exactly.
     """
     k = kernels(d)
     where = origin(d)
     return {
-        f"{PACKAGE}/{d.name}.py": python.module(k, where),
+        f"{PACKAGE}/{d.name}.py": python.module(k, where, (record or {}).get("matrix_form")),
         f"{PACKAGE}/{d.name}.c": c.module(k, where),
     }
 

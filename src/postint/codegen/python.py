@@ -9,6 +9,8 @@ the public functions of docs/interface.md with their docstrings.
 
 from __future__ import annotations
 
+import pprint
+
 from postint.codegen.method import UNITS, Kernels, banner
 from postint.codegen.program import Program, render
 
@@ -246,8 +248,14 @@ def _rows_text(k: Kernels) -> tuple:
     return arows, brows
 
 
-def module(k: Kernels, origin: str) -> str:
-    """The numpy module of method ``k``."""
+def matrix_form_constant(entry: dict) -> str:
+    """``MATRIX_FORM``: the record's ``matrix_form`` entry as a Python literal (exact strings;
+    ``pprint`` with sorted keys, deterministic)."""
+    return "MATRIX_FORM = " + pprint.pformat(entry, width=110, sort_dicts=True) + "\n"
+
+
+def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
+    """The numpy module of method ``k`` (with ``MATRIX_FORM`` when ``matrix_form`` is given)."""
     params = k.param_names
     eqs = k.equations
     nS = len(k.samples)
@@ -302,8 +310,8 @@ def module(k: Kernels, origin: str) -> str:
     )
     out.append("from __future__ import annotations\n\nfrom . import _checks, _dd, _frequency, _step\n")
     out.append(
-        '__all__ = ["STATES", "SAMPLES", "PARAMS", "amplification", "load_matrix", "integrate", "transfer_ratio", '
-        '"resonance_eps"]\n'
+        '__all__ = ["STATES", "SAMPLES", "PARAMS", ' + ('"MATRIX_FORM", ' if matrix_form is not None else "")
+        + '"amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]\n'
     )
     out.append("#: the state labels: displacement, velocity (and acceleration)")
     out.append(f"STATES = ({', '.join(repr(s) for s in k.states)})")
@@ -311,6 +319,10 @@ def module(k: Kernels, origin: str) -> str:
     out.append(f"SAMPLES = ({', '.join(k.samples)}{',' if nS == 1 else ''})")
     out.append("#: the method's parameters and their defaults")
     out.append("PARAMS = {" + ", ".join(f'"{pn}": {defaults[pn]}' for pn in params) + "}")
+    if matrix_form is not None:
+        out.append("#: the step for M u'' + C u' + K u = p(t) (eq. 1): its block coefficients in M, dt C, dt**2 K,")
+        out.append("#: exact strings, and how it is solved (postint.symbolic.matrix_form; read by postint.mdof.solve_direct)")
+        out.append(matrix_form_constant(matrix_form).rstrip("\n"))
     out.append("")
     out.append("")
     out.append(function("_A", k.A, f"Entries of A (eq. 10), row-major ({k.n} x {k.n}), at 1-D float inputs; ``small``: all Omega <= 1."))

@@ -13,6 +13,7 @@ from contextlib import contextmanager
 from postint import codegen
 from postint.symbolic import analysis
 from postint.symbolic.checks import run_checks
+from postint.symbolic.matrix_form import record_entry as matrix_form_entry
 from postint.symbolic.methods import derive
 from postint.symbolic.records import json_text, scheme_record, scheme_tex
 
@@ -53,6 +54,7 @@ def method_files(definition) -> dict[str, str]:
         record = scheme_record(d)
         results = analysis.analyse(d)  # accuracy and frequency-domain measures (section 4)
         record.update(results)
+        record["matrix_form"] = matrix_form_entry(d)  # the step for M, C, K (eq. 1)
         files = {
             f"derived/{d.name}.json": json_text(record),
             f"derived/{d.name}.tex": scheme_tex(d) + analysis.tex(d, results),

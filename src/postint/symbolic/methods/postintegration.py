@@ -94,6 +94,10 @@ class Scheme:
         """The exact A, B and samples (eqs. 15-21): :func:`derive`."""
         return derive(self)
 
+    def step_system(self) -> tuple:
+        """The unsolved step equations: :func:`step_system`."""
+        return step_system(self)
+
     def _what(self) -> str:
         return f"scheme {self.name!r} ({self.combination()})"
 
@@ -122,11 +126,13 @@ def forcing_symbols(k: int) -> tuple:
     return sp.symbols(f"r0:{k}")
 
 
-def derive(scheme: Scheme) -> DerivedMethod:
-    """Derive A, B and the sample fractions of a scheme, exactly (eqs. 15-21).
+def _step_equations(scheme: Scheme, keep_end_accelerations: bool) -> tuple:
+    """Eqs. (15)-(16) of ``scheme`` before solving: ``(unknowns, knowns, forces, residuals)``.
 
-    Raises :class:`~.derived.NotDerivableError` (a ``ValueError``) naming the
-    combination when it cannot be derived.
+    With ``keep_end_accelerations`` an interpolant's end accelerations stay the
+    unknowns ``a_n``, ``a_n1`` with their equilibrium rows (everything linear in
+    ``omega**2`` and ``2 xi omega``); otherwise the equation of motion is
+    substituted for them (eq. 4), as :func:`derive` solves it.
     """
     s, dt, w, xi = S.s, S.dt, S.omega, S.xi
     un, vn, u1, v1 = sp.symbols("u_n v_n u_n1 v_n1")
@@ -147,9 +153,16 @@ def derive(scheme: Scheme) -> DerivedMethod:
                 found[key] = r[hits[0]]
             return found[key]
 
+    unknowns, extra = [u1, v1], []
     if scheme.interpolant.uses_end_accelerations():
         # the equation of motion with the force at each end of the step
-        a_end = (force_at(sp.Integer(0)) - 2 * xi * w * vn - w**2 * un, force_at(sp.Integer(1)) - 2 * xi * w * v1 - w**2 * u1)
+        motion = (force_at(sp.Integer(0)) - 2 * xi * w * vn - w**2 * un, force_at(sp.Integer(1)) - 2 * xi * w * v1 - w**2 * u1)
+        if keep_end_accelerations:
+            a_end = sp.symbols("a_n a_n1")
+            unknowns += list(a_end)
+            extra = [sp.expand(a - m) for a, m in zip(a_end, motion)]
+        else:
+            a_end = motion
     else:
         a_end = (sp.Integer(0), sp.Integer(0))  # not used by this interpolant
 
@@ -169,8 +182,31 @@ def derive(scheme: Scheme) -> DerivedMethod:
     D = dt**2 * quad(scheme.rule_d, 1 - s)
     V = dt * quad(scheme.rule_v, sp.Integer(1))
 
-    # eqs. (15)-(16): linear in the unknowns u_{n+1}, v_{n+1}; solve exactly
-    eqs = [sp.expand(u1 - (un + dt * vn + D)), sp.expand(v1 - (vn + V))]
+    # eqs. (15)-(16): linear in the unknowns u_{n+1}, v_{n+1}
+    eqs = [sp.expand(u1 - (un + dt * vn + D)), sp.expand(v1 - (vn + V))] + extra
+    return tuple(unknowns), (un, vn), tuple(r), tuple(eqs)
+
+
+def step_system(scheme: Scheme) -> tuple:
+    """The step's equations before solving, linear in the unknowns and in ``omega**2``,
+    ``2 xi omega``: ``(unknowns, knowns, forces, residuals)``, each residual ``= 0``.
+
+    Unknowns ``u_n1, v_n1`` (and ``a_n, a_n1`` for an interpolant that uses the
+    end accelerations, with their equilibrium rows); knowns ``u_n, v_n``; the
+    force samples in the order of :meth:`Scheme.samples`; the residuals of eqs.
+    (15)-(16).
+    """
+    return _step_equations(scheme, keep_end_accelerations=True)
+
+
+def derive(scheme: Scheme) -> DerivedMethod:
+    """Derive A, B and the sample fractions of a scheme, exactly (eqs. 15-21).
+
+    Raises :class:`~.derived.NotDerivableError` (a ``ValueError``) naming the
+    combination when it cannot be derived.
+    """
+    samples = scheme.samples()
+    (u1, v1), (un, vn), r, eqs = _step_equations(scheme, keep_end_accelerations=False)
     M, rhs = sp.linear_eq_to_matrix(eqs, [u1, v1])
     if sp.simplify(sp.cancel(M.det())) == 0:
         raise NotDerivableError(

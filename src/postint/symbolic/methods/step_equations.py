@@ -124,6 +124,10 @@ class StepMethod:
         """The exact A, B and samples: :func:`derive`."""
         return derive(self)
 
+    def step_system(self) -> tuple:
+        """The given equations, unsolved: :func:`step_system`."""
+        return step_system(self)
+
 
 # ------------------------------------------------------------------ exact linear algebra
 
@@ -233,3 +237,16 @@ def derive(defn: StepMethod) -> DerivedMethod:
         source=defn,
         reparametrisations=tuple(defn.reparametrisations),
     )
+
+
+def step_system(defn: StepMethod) -> tuple:
+    """The given step equations, unsolved: ``(unknowns, knowns, forces, residuals)``.
+
+    Unknowns: the new state, then the intermediates; knowns: the old state;
+    forces: :func:`force` ``(i)`` for each sample; each residual ``= 0``, as
+    given (:func:`derive` checks that they are linear and determine the step).
+    """
+    unknowns = tuple(NEW[q] for q in defn.states) + tuple(defn.intermediates)
+    knowns = tuple(OLD[q] for q in defn.states)
+    forces = tuple(force(i) for i in range(len(defn.samples)))
+    return unknowns, knowns, forces, tuple(sp.expand(_residual(e)) for e in defn.step)
