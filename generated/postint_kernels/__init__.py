@@ -2,7 +2,7 @@
 # Do not modify by hand: change the derivation or postint.codegen and run `make derive`.
 """postint_kernels: numeric kernels generated from the postint derivations.
 
-One module per method (``linear_acceleration``, ``newmark``, ``pi3``, ``trapezoidal``), each with ``STATES``, ``SAMPLES``, ``amplification``,
+One module per method (``central_difference``, ``linear_acceleration``, ``newmark``, ``pi3``, ``trapezoidal``), each with ``STATES``, ``SAMPLES``, ``amplification``,
 ``load_matrix``, ``integrate``, ``transfer_ratio`` and ``resonance_eps`` (see
 docs/interface.md in the postint repository). Needs numpy only; ``integrate``
 and the matrices use a small C accelerator compiled on first use (``_native``),
@@ -11,12 +11,13 @@ numpy without a compiler.
 
 from __future__ import annotations
 
+from . import central_difference
 from . import linear_acceleration
 from . import newmark
 from . import pi3
 from . import trapezoidal
 
 #: the kernel modules, sorted by name
-METHODS = ("linear_acceleration", "newmark", "pi3", "trapezoidal")
+METHODS = ("central_difference", "linear_acceleration", "newmark", "pi3", "trapezoidal")
 
-__all__ = ["METHODS", "linear_acceleration", "newmark", "pi3", "trapezoidal"]
+__all__ = ["METHODS", "central_difference", "linear_acceleration", "newmark", "pi3", "trapezoidal"]

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 from . import _checks, _dd, _frequency, _step
 
-__all__ = ["STATES", "SAMPLES", "PARAMS", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
+__all__ = ["STATES", "SAMPLES", "PARAMS", "MATRIX_FORM", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
 
 #: the state labels: displacement, velocity (and acceleration)
 STATES = ('u', 'v')
@@ -31,6 +31,39 @@ STATES = ('u', 'v')
 SAMPLES = (0.0, 1.0)
 #: the method's parameters and their defaults
 PARAMS = {}
+#: the step for M u'' + C u' + K u = p(t) (eq. 1): its block coefficients in M, dt C, dt**2 K,
+#: exact strings, and how it is solved (postint.symbolic.matrix_form; read by postint.mdof.solve_direct)
+MATRIX_FORM = {'convention': 'row: sum_z (a M + b dt C + c dt**2 K) z = sum_y (a M + b dt C + c dt**2 K) y + sum_i d_i '
+               'dt**2 p_i, triples [a, b, c]; z, y scaled: dt**scale times the displacement, velocity or '
+               'acceleration',
+ 'first_order': None,
+ 'knowns': ['u_n', 'v_n'],
+ 'parameters': [],
+ 'reparametrisations': [],
+ 'rows': [{'lhs': {'u_n1': ['1', '0', '1/6'], 'v_n1': ['0', '1/6', '0']},
+           'load': ['1/3', '1/6'],
+           'rhs': {'u_n': ['1', '0', '-1/3'], 'v_n': ['1', '-1/3', '0']}},
+          {'lhs': {'u_n1': ['0', '0', '1/2'], 'v_n1': ['1', '1/2', '0']},
+           'load': ['1/2', '1/2'],
+           'rhs': {'u_n': ['0', '0', '-1/2'], 'v_n': ['1', '-1/2', '0']}}],
+ 'samples': ['0', '1'],
+ 'scale': {'u_n': 0, 'u_n1': 0, 'v_n': 1, 'v_n1': 1},
+ 'solve': {'blocks': [{'kind': 'factor',
+                       'matrix': ['1', '0', '0'],
+                       'rhs': [{'load': ['-1/2', '0'],
+                                'rhs': {'u_n': ['-3', '0', '1/2'], 'v_n': ['-2', '1/2', '0']}}],
+                       'unknowns': ['_m0']},
+                      {'kind': 'factor',
+                       'matrix': ['1', '1/2', '1/6'],
+                       'rhs': [{'load': ['1/2', '1/2'],
+                                'rhs': {'_m0': ['0', '0', '1/6'],
+                                        'u_n': ['0', '0', '-1/2'],
+                                        'v_n': ['1', '-1/2', '0']}}],
+                       'unknowns': ['v_n1']}],
+           'eliminated': {'u_n1': {'_m0': '-1/3', 'v_n1': '1/3'}},
+           'nonzero': []},
+ 'states': ['u', 'v'],
+ 'unknowns': ['u_n1', 'v_n1']}
 
 
 def _A(Omega, dt, xi, small):

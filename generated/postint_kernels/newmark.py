@@ -23,7 +23,7 @@ from __future__ import annotations
 
 from . import _checks, _dd, _frequency, _step
 
-__all__ = ["STATES", "SAMPLES", "PARAMS", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
+__all__ = ["STATES", "SAMPLES", "PARAMS", "MATRIX_FORM", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
 
 #: the state labels: displacement, velocity (and acceleration)
 STATES = ('u', 'v')
@@ -31,6 +31,55 @@ STATES = ('u', 'v')
 SAMPLES = (0.0, 1.0)
 #: the method's parameters and their defaults
 PARAMS = {"beta": 0.25, "gamma": 0.5}
+#: the step for M u'' + C u' + K u = p(t) (eq. 1): its block coefficients in M, dt C, dt**2 K,
+#: exact strings, and how it is solved (postint.symbolic.matrix_form; read by postint.mdof.solve_direct)
+MATRIX_FORM = {'convention': 'row: sum_z (a M + b dt C + c dt**2 K) z = sum_y (a M + b dt C + c dt**2 K) y + sum_i d_i '
+               'dt**2 p_i, triples [a, b, c]; z, y scaled: dt**scale times the displacement, velocity or '
+               'acceleration',
+ 'first_order': None,
+ 'knowns': ['u_n', 'v_n'],
+ 'parameters': [{'default': '1/4',
+                 'doc': "Newmark's beta: the weight of f_{n+1} in the displacement update",
+                 'high': None,
+                 'high_open': False,
+                 'low': '0',
+                 'low_open': False,
+                 'name': 'beta',
+                 'range': '>= 0'},
+                {'default': '1/2',
+                 'doc': "Newmark's gamma: the weight of a_{n+1} in the velocity update",
+                 'high': None,
+                 'high_open': False,
+                 'low': '0',
+                 'low_open': False,
+                 'name': 'gamma',
+                 'range': '>= 0'}],
+ 'reparametrisations': [],
+ 'rows': [{'lhs': {'u_n1': ['1', '0', 'beta'], 'v_n1': ['0', 'beta', '0']},
+           'load': ['-(2*beta - 1)/2', 'beta'],
+           'rhs': {'u_n': ['1', '0', '(2*beta - 1)/2'], 'v_n': ['1', '(2*beta - 1)/2', '0']}},
+          {'lhs': {'u_n1': ['0', '0', 'gamma'], 'v_n1': ['1', 'gamma', '0']},
+           'load': ['1 - gamma', 'gamma'],
+           'rhs': {'u_n': ['0', '0', 'gamma - 1'], 'v_n': ['1', 'gamma - 1', '0']}}],
+ 'samples': ['0', '1'],
+ 'scale': {'u_n': 0, 'u_n1': 0, 'v_n': 1, 'v_n1': 1},
+ 'solve': {'blocks': [{'kind': 'factor',
+                       'matrix': ['1', '0', '0'],
+                       'rhs': [{'load': ['(2*beta - gamma)/2', '0'],
+                                'rhs': {'u_n': ['-gamma', '0', '-(2*beta - gamma)/2'],
+                                        'v_n': ['beta - gamma', '-(2*beta - gamma)/2', '0']}}],
+                       'unknowns': ['_m0']},
+                      {'kind': 'factor',
+                       'matrix': ['1', 'gamma', 'beta'],
+                       'rhs': [{'load': ['1 - gamma', 'gamma'],
+                                'rhs': {'_m0': ['0', '0', '1'],
+                                        'u_n': ['0', '0', 'gamma - 1'],
+                                        'v_n': ['1', 'gamma - 1', '0']}}],
+                       'unknowns': ['v_n1']}],
+           'eliminated': {'u_n1': {'_m0': '-1/gamma', 'v_n1': 'beta/gamma'}},
+           'nonzero': ['gamma']},
+ 'states': ['u', 'v'],
+ 'unknowns': ['u_n1', 'v_n1']}
 
 
 def _A(Omega, dt, xi, beta, gamma, small):
@@ -224,8 +273,8 @@ _SPEC = _step.Spec(
     ((0.0, 1.0),),
     (0, 1),
     (
-        _checks.Param("beta", 0.25, 0.0, False, 0.5, False, "[0, 1/2]"),
-        _checks.Param("gamma", 0.5, 0.0, False, 1.0, False, "[0, 1]"),
+        _checks.Param("beta", 0.25, 0.0, False, None, False, ">= 0"),
+        _checks.Param("gamma", 0.5, 0.0, False, None, False, ">= 0"),
     ),
     _A,
     _B,
@@ -245,9 +294,9 @@ def amplification(Omega, dt, *, xi=0.0, beta=0.25, gamma=0.5, **unknown):
     xi : array_like, optional
         Damping ratio, >= 0 (default 0); broadcast with ``Omega``.
     beta : array_like, optional
-        Newmark's beta: the weight of f_{n+1} in the displacement update; in [0, 1/2] (default 0.25).
+        Newmark's beta: the weight of f_{n+1} in the displacement update; in >= 0 (default 0.25).
     gamma : array_like, optional
-        Newmark's gamma: the weight of a_{n+1} in the velocity update; in [0, 1] (default 0.5).
+        Newmark's gamma: the weight of a_{n+1} in the velocity update; in >= 0 (default 0.5).
 
     Returns
     -------
@@ -314,9 +363,9 @@ def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0, beta=0.25, g
     xi : float or array_like, shape (n_modes,), optional
         Damping ratio, >= 0 (default 0).
     beta : float, optional
-        Newmark's beta: the weight of f_{n+1} in the displacement update; in [0, 1/2] (default 0.25).
+        Newmark's beta: the weight of f_{n+1} in the displacement update; in >= 0 (default 0.25).
     gamma : float, optional
-        Newmark's gamma: the weight of a_{n+1} in the velocity update; in [0, 1] (default 0.5).
+        Newmark's gamma: the weight of a_{n+1} in the velocity update; in >= 0 (default 0.5).
     out : tuple (t, u, v) of float64 arrays, optional
         C-contiguous arrays of the result's shapes to write into.
 
@@ -350,9 +399,9 @@ def transfer_ratio(eps, Omega, *, beta=0.25, gamma=0.5, **unknown):
     Omega : array_like
         ``omega * dt``, finite, > 0 (broadcast with ``eps``; one value in the paper's figures).
     beta : array_like, optional
-        Newmark's beta: the weight of f_{n+1} in the displacement update; in [0, 1/2] (default 0.25).
+        Newmark's beta: the weight of f_{n+1} in the displacement update; in >= 0 (default 0.25).
     gamma : array_like, optional
-        Newmark's gamma: the weight of a_{n+1} in the velocity update; in [0, 1] (default 0.5).
+        Newmark's gamma: the weight of a_{n+1} in the velocity update; in >= 0 (default 0.5).
 
     Returns
     -------
@@ -379,9 +428,9 @@ def resonance_eps(Omega, *, beta=0.25, gamma=0.5, **unknown):
     Omega : array_like
         ``omega * dt``, finite, > 0.
     beta : array_like, optional
-        Newmark's beta: the weight of f_{n+1} in the displacement update; in [0, 1/2] (default 0.25).
+        Newmark's beta: the weight of f_{n+1} in the displacement update; in >= 0 (default 0.25).
     gamma : array_like, optional
-        Newmark's gamma: the weight of a_{n+1} in the velocity update; in [0, 1] (default 0.5).
+        Newmark's gamma: the weight of a_{n+1} in the velocity update; in >= 0 (default 0.5).
 
     Returns
     -------

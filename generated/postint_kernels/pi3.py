@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from . import _checks, _dd, _frequency, _step
 
-__all__ = ["STATES", "SAMPLES", "PARAMS", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
+__all__ = ["STATES", "SAMPLES", "PARAMS", "MATRIX_FORM", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
 
 #: the state labels: displacement, velocity (and acceleration)
 STATES = ('u', 'v')
@@ -28,6 +28,36 @@ STATES = ('u', 'v')
 SAMPLES = (0.0, 0.5, 1.0)
 #: the method's parameters and their defaults
 PARAMS = {}
+#: the step for M u'' + C u' + K u = p(t) (eq. 1): its block coefficients in M, dt C, dt**2 K,
+#: exact strings, and how it is solved (postint.symbolic.matrix_form; read by postint.mdof.solve_direct)
+MATRIX_FORM = {'convention': 'row: sum_z (a M + b dt C + c dt**2 K) z = sum_y (a M + b dt C + c dt**2 K) y + sum_i d_i '
+               'dt**2 p_i, triples [a, b, c]; z, y scaled: dt**scale times the displacement, velocity or '
+               'acceleration',
+ 'first_order': {'P': ['1', '1/2', '1/12'], 'Q': ['1', '-1/2', '1/12'], 'T': True},
+ 'knowns': ['u_n', 'v_n'],
+ 'parameters': [],
+ 'reparametrisations': [],
+ 'rows': [{'lhs': {'u_n1': ['1', '1/2', '1/6'], 'v_n1': ['0', '-1/12', '-1/24']},
+           'load': ['1/6', '1/3', '0'],
+           'rhs': {'u_n': ['1', '1/2', '-1/3'], 'v_n': ['1', '-1/12', '-1/24']}},
+          {'lhs': {'u_n1': ['0', '1', '1/2'], 'v_n1': ['1', '0', '-1/12']},
+           'load': ['1/6', '2/3', '1/6'],
+           'rhs': {'u_n': ['0', '1', '-1/2'], 'v_n': ['1', '0', '-1/12']}}],
+ 'samples': ['0', '1/2', '1'],
+ 'scale': {'u_n': 0, 'u_n1': 0, 'v_n': 1, 'v_n1': 1},
+ 'solve': {'blocks': [{'kind': 'first_order',
+                       'rhs': [{'load': ['1/8', '1/6', '-1/24'],
+                                'rhs': {'u_n': ['1', '1/4', '-5/24'], 'v_n': ['3/4', '-1/12', '-1/48']}},
+                               {'load': ['sqrt(3)/72', 'sqrt(3)/18', 'sqrt(3)/72'],
+                                'rhs': {'u_n': ['0', 'sqrt(3)/12', '-sqrt(3)/24'],
+                                        'v_n': ['sqrt(3)/12', '0', '-sqrt(3)/144']}}],
+                       'roots': 'complex_pair',
+                       'theta': ['1/4', 'sqrt(3)/12'],
+                       'unknowns': ['u_n1', 'v_n1']}],
+           'eliminated': {},
+           'nonzero': []},
+ 'states': ['u', 'v'],
+ 'unknowns': ['u_n1', 'v_n1']}
 
 
 def _A(Omega, dt, xi, small):

@@ -391,3 +391,7 @@ def solve_modal(
     q = np.asarray(q).reshape(n_steps + 1, -1)
     p = np.asarray(p).reshape(n_steps + 1, -1)
     return np.asarray(t), q @ modes.phi.T, p @ modes.phi.T
+
+
+# direct integration with any damping (the methods' matrix forms): postint.mdof.solve_direct
+from postint.numeric.direct import solve_direct  # noqa: E402  (after solve_modal: direct reads kernel() lazily)
