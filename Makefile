@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: derive test report bench clean-venv
+.PHONY: derive test report bench design mutate clean-venv
 
 # pip's own output goes to $(VENV)/pip.log (shown only if it fails), so that the set-up
 # says in one line what it does and the test or report output follows undisturbed
@@ -30,8 +30,15 @@ test: $(STAMP)
 report: $(STAMP) derive
 	$(BIN)/python -m postint.report $(if $(SCENE),--scene $(SCENE)) $(if $(FORCE),--force)
 
+design: $(STAMP)
+	$(BIN)/python -m postint.design.sweep $(if $(SCHEDULER),--scheduler $(SCHEDULER)) $(if $(FORCE),--force)
+
 bench: $(STAMP)
 	$(BIN)/python -m postint.bench $(BENCH)
+
+# deliberate bugs in a copy of the tree; reports which ones the suite misses (slow: one suite run each)
+mutate: $(STAMP)
+	$(BIN)/python tests/mutations.py $(if $(MUTATION),--only $(MUTATION))
 
 clean-venv:
 	rm -rf $(VENV)

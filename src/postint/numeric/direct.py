@@ -472,7 +472,7 @@ class DirectSolver:
         self.diag = {k: (None if X is None else _diagonal(X)) for k, X in self.mats.items()}
         self.symmetric = _symmetric(Kx) and (Cx is None or _symmetric(Cx))
         self.states = tuple(form["states"])
-        self.samples = np.array([_number(c, {}) for c in form["samples"]])
+        self.samples = np.array([_number(c, self.values) for c in form["samples"]])
         self.scale = {k: int(v) for k, v in form["scale"].items()}
         t0 = time.perf_counter()
         self._factors: dict = {}
