@@ -877,7 +877,14 @@ class DirectSolver:
         V = np.empty((n_steps + 1, project.width))
         U[0], V[0] = project(u), project(v)
         report = _Progress(progress, n_steps, self.name)
-        uname, vname = knowns[0], knowns[1]
+        with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported below, by name
+            self._loop(loads, state, U, V, project, report, n_steps)
+        report.done()
+        return t, U, V
+
+    def _loop(self, loads, state, U, V, project, report, n_steps) -> None:
+        dt = self.dt
+        uname, vname = self.form["knowns"][0], self.form["knowns"][1]
         for i, P in enumerate(loads.steps()):
             state = self.step(state, P)
             if (i & 7 == 7 or i == n_steps - 1) and not math.isfinite(float(state[uname].sum()) + float(state[vname].sum())):
@@ -888,8 +895,6 @@ class DirectSolver:
             U[i + 1] = project(state[uname])
             V[i + 1] = project(state[vname]) / dt
             report(i + 1)
-        report.done()
-        return t, U, V
 
 
 # ---------------------------------------------------------------- loads, records, progress

@@ -1,0 +1,357 @@
+"""postint.mdof.solve_direct: direct integration of M u'' + C u' + K u = p(t) with any damping.
+
+Cross-checks: equal to solve_modal for proportional damping (round-off); on
+small models with non-proportional damping the observed order against the
+matrix exponential of the first-order system is the method's order; PI3 by
+its complex first-order factor equals PI3 by the coupled 2N system; record,
+loads and progress behave as documented; bad input gets a clear error.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import types
+
+import numpy as np
+import pytest
+import scipy.linalg
+import scipy.sparse
+
+import registry_cases
+from postint import mdof
+from postint.numeric import direct
+from postint.numeric.direct import DirectSolver
+
+#: solve_direct against solve_modal: both are backward stable; the modal transform rounds at
+#: about n eps cond(phi) and the factorisation at about eps cond(E), both well under 1e3 eps
+#: here (cond <= 1e2), so 1e-12 is round-off with margin; a wrong coefficient gives >= 1e-4
+MODAL_RTOL = 1e-12
+#: two exact rearrangements of the same step (first-order factors, coupled 2N LU): round-off
+SAME_STEP_RTOL = 1e-12
+
+
+def chain(n: int, seed: int = 0, dampers=(1, 2), rayleigh=None):
+    """A shear-building chain: storey stiffnesses k_i, masses m_i, dashpots on some storeys
+    (non-proportional) or Rayleigh damping (proportional)."""
+    rng = np.random.default_rng(seed)
+    k = rng.uniform(800.0, 1200.0, n)
+    m = rng.uniform(1.0, 2.0, n)
+    K = np.diag(np.r_[k[:-1] + k[1:], k[-1]]) - np.diag(k[1:], 1) - np.diag(k[1:], -1)
+    M = np.diag(m)
+    if rayleigh is not None:
+        C = rayleigh[0] * M + rayleigh[1] * K
+    else:
+        C = np.zeros((n, n))
+        for s in dampers:  # a dashpot between floor s-1 and s (floor -1 is the ground)
+            c = 8.0
+            C[s, s] += c
+            if s > 0:
+                C[s - 1, s - 1] += c
+                C[s, s - 1] -= c
+                C[s - 1, s] -= c
+    return M, C, K
+
+
+def harmonic(n: int, nu: float = 4.0):
+    g = np.linspace(0.2, 1.0, n)
+    return g, nu, (lambda t: np.multiply.outer(np.sin(nu * np.asarray(t)), g))
+
+
+def kernel_with_matrix_form(name: str):
+    """The kernel module if it carries MATRIX_FORM, else one built from the derivation."""
+    try:
+        mod = importlib.import_module(f"postint_kernels.{name}")
+        if hasattr(mod, "MATRIX_FORM"):
+            return mod
+    except ImportError:
+        pass
+    from derivations.registry import METHODS
+    from postint.symbolic import matrix_form as mfm
+    from postint.symbolic.methods import derive
+
+    d = derive(METHODS[name])
+    return types.SimpleNamespace(MATRIX_FORM=mfm.record_entry(d), __name__=name)
+
+
+def has_kernel(name: str) -> bool:
+    try:
+        return hasattr(importlib.import_module(f"postint_kernels.{name}"), "MATRIX_FORM")
+    except ImportError:
+        return False
+
+
+KERNELS = [m for m in registry_cases.names() if has_kernel(m)]
+CASES = [(m, p) for m, p in registry_cases.cases() if m in KERNELS]
+
+
+def _rel(a, b) -> float:
+    return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
+
+
+@pytest.mark.parametrize("method, params", CASES, ids=registry_cases.case_ids(CASES))
+@pytest.mark.parametrize("sparse", [False, True], ids=["dense", "sparse"])
+def test_equal_to_solve_modal_for_proportional_damping(method, params, sparse):
+    n = 6
+    M, C, K = chain(n, rayleigh=(0.2, 0.002))
+    _, _, f = harmonic(n)
+    wmax = math.sqrt(scipy.linalg.eigh(K, M, eigvals_only=True)[-1])
+    dt = 0.5 / wmax  # inside every method's stability limit
+    args = (scipy.sparse.csr_matrix(M), scipy.sparse.csr_matrix(K)) if sparse else (M, K)
+    Cs = scipy.sparse.csr_matrix(C) if sparse else C
+    u0, v0 = np.linspace(0, 0.01, n), np.linspace(0.02, 0, n)
+    _, U, V = mdof.solve_direct(*args, C=Cs, load=f, dt=dt, n_steps=400, method=method, u0=u0, v0=v0, **params)
+    _, Um, Vm = mdof.solve_modal(M, K, C=C, load=f, dt=dt, n_steps=400, method=method, u0=u0, v0=v0, **params)
+    assert _rel(U, Um) <= MODAL_RTOL and _rel(V, Vm) <= MODAL_RTOL
+
+
+def exact_response(M, C, K, g, nu, u0, v0, times):
+    """The exact u(t), v(t) under p(t) = g sin(nu t): the matrix exponential of the first-order
+    system augmented with the oscillator (s, c)' = (nu c, -nu s)."""
+    n = M.shape[0]
+    Mi = np.linalg.inv(M)
+    A = np.zeros((2 * n + 2, 2 * n + 2))
+    A[:n, n:2 * n] = np.eye(n)
+    A[n:2 * n, :n] = -Mi @ K
+    A[n:2 * n, n:2 * n] = -Mi @ C
+    A[n:2 * n, 2 * n] = Mi @ g
+    A[2 * n, 2 * n + 1] = nu
+    A[2 * n + 1, 2 * n] = -nu
+    x0 = np.r_[u0, v0, 0.0, 1.0]
+    X = np.array([scipy.linalg.expm(t * A) @ x0 for t in times])
+    return X[:, :n], X[:, n:2 * n]
+
+
+ORDER_METHODS = [m for m in ("trapezoidal", "linear_acceleration", "newmark", "pi3", "central_difference",
+                             "generalized_alpha", "hht", "wbz", "bathe") if m in registry_cases.names()]
+
+
+@pytest.mark.parametrize("method", ORDER_METHODS)
+def test_observed_order_against_the_matrix_exponential(method):
+    """Non-proportional damping (dashpots on two storeys): the error at t = 1 s falls with dt
+    at the method's order (the record's, at the parameters used)."""
+    n = 5
+    M, C, K = chain(n)
+    g, nu, f = harmonic(n)
+    u0, v0 = np.linspace(0.01, 0.0, n), np.zeros(n)
+    T = 1.0
+    params = {"generalized_alpha": {"rho_inf": 0.8}, "hht": {"alpha": -0.1}, "wbz": {"alpha": -0.1}}.get(method, {})
+    mod = kernel_with_matrix_form(method)
+    order = registry_cases.order(method, params)
+    Ue, _ = exact_response(M, C, K, g, nu, u0, v0, [T])
+    errors = []
+    steps = (160, 320, 640)
+    for ns in steps:
+        _, U, _ = mdof.solve_direct(M, K, C=C, load=f, dt=T / ns, n_steps=ns, method=mod, u0=u0, v0=v0, **params)
+        errors.append(np.max(np.abs(U[-1] - Ue[0])) / np.max(np.abs(Ue)))
+    slopes = [math.log2(errors[i] / errors[i + 1]) for i in range(len(steps) - 1)]
+    # 0.15: the next term of the error's expansion at these steps (slopes within 0.1 seen)
+    assert all(abs(s - order) < 0.15 for s in slopes), (method, order, slopes, errors)
+
+
+def test_pi3_first_order_factors_equal_the_coupled_2n_system():
+    n = 7
+    M, C, K = chain(n, dampers=(0, 3, 5))
+    _, _, f = harmonic(n)
+    for sparse in (False, True):
+        m, k, c = (scipy.sparse.csr_matrix(X) if sparse else X for X in (M, K, C))
+        a = DirectSolver(m, k, C=c, dt=0.01, method="pi3")
+        b = DirectSolver(m, k, C=c, dt=0.01, method="pi3", coupled=True)
+        assert [blk["kind"] for blk in a.blocks] == ["first_order"] and [blk["kind"] for blk in b.blocks] == ["coupled"]
+        _, Ua, Va = a.run(300, load=f, u0=0.01)
+        _, Ub, Vb = b.run(300, load=f, u0=0.01)
+        assert _rel(Ua, Ub) <= SAME_STEP_RTOL and _rel(Va, Vb) <= SAME_STEP_RTOL
+
+
+def test_generalized_alpha_at_rho_inf_one_is_the_trapezoidal_rule():
+    """alpha_m = alpha_f = 1/2, beta = 1/4, gamma = 1/2 in (u, v, a), starting from equilibrium,
+    is the trapezoidal rule in (u, v): from a state off rest and a load with p(0) != 0."""
+    n = 5
+    M, C, K = chain(n)
+    g = np.linspace(1, 2, n)
+    f = lambda t: np.multiply.outer(np.cos(3 * np.asarray(t)), g)  # noqa: E731
+    ga = kernel_with_matrix_form("generalized_alpha")
+    kw = dict(C=C, load=f, dt=0.01, n_steps=200, u0=0.01, v0=-0.02)
+    _, U, V = mdof.solve_direct(M, K, method=ga, rho_inf=1.0, **kw)
+    _, Ut, Vt = mdof.solve_direct(M, K, method="trapezoidal", **kw)
+    assert _rel(U, Ut) <= SAME_STEP_RTOL and _rel(V, Vt) <= SAME_STEP_RTOL
+
+
+def test_record_indices_and_projection():
+    n = 6
+    M, C, K = chain(n)
+    _, _, f = harmonic(n)
+    kw = dict(C=C, load=f, dt=0.01, n_steps=50, u0=0.01)
+    _, U, V = mdof.solve_direct(M, K, **kw)
+    _, Ui, Vi = mdof.solve_direct(M, K, record=[5, 0], **kw)
+    assert np.array_equal(Ui, U[:, [5, 0]]) and np.array_equal(Vi, V[:, [5, 0]])
+    P = np.zeros((2, n))
+    P[0, 5], P[1] = 1.0, 1.0 / n
+    _, Up, _ = mdof.solve_direct(M, K, record=scipy.sparse.csr_matrix(P), **kw)
+    assert np.allclose(Up[:, 0], U[:, 5], rtol=0, atol=1e-15) and np.allclose(Up[:, 1], U.mean(axis=1), rtol=1e-14)
+
+
+def test_load_samples_equal_the_callable_and_each_time_is_evaluated_once():
+    n = 4
+    M, C, K = chain(n)
+    _, _, f = harmonic(n)
+    calls = []
+
+    def counted(t):
+        calls.append(np.asarray(t).copy())
+        return f(t)
+
+    ns, dt = 40, 0.02
+    _, U, _ = mdof.solve_direct(M, K, C=C, load=counted, dt=dt, n_steps=ns)
+    times = np.concatenate(calls)
+    assert times.size == np.unique(times).size == 2 * ns + 1  # PI3: t_n, t_n + dt/2; t_n + dt shared
+    samples = np.asarray(importlib.import_module("postint_kernels.pi3").SAMPLES)
+    P = f((np.arange(ns)[:, None] + samples[None, :]) * dt)
+    _, Us, _ = mdof.solve_direct(M, K, C=C, load=P, dt=dt, n_steps=ns)
+    assert np.array_equal(U, Us)
+
+
+def test_the_callable_load_is_evaluated_in_chunks(monkeypatch):
+    n = 3
+    M, C, K = chain(n)
+    _, _, f = harmonic(n)
+    monkeypatch.setattr(direct, "LOAD_CHUNK_VALUES", 3 * n * 10)  # ten steps per call
+    calls = []
+    _, U, _ = mdof.solve_direct(M, K, C=C, load=lambda t: calls.append(len(t)) or f(t), dt=0.01, n_steps=95)
+    assert len(calls) == 10 and max(calls) <= 21
+    monkeypatch.undo()
+    _, U1, _ = mdof.solve_direct(M, K, C=C, load=f, dt=0.01, n_steps=95)
+    assert np.array_equal(U, U1)
+
+
+def test_progress(monkeypatch, capsys):
+    n = 3
+    M, C, K = chain(n)
+    seen = []
+    mdof.solve_direct(M, K, C=C, dt=0.01, n_steps=64, u0=0.01, progress=lambda i, total: seen.append((i, total)))
+    assert seen[-1] == (64, 64)
+    monkeypatch.setattr(direct, "PROGRESS_SECONDS", 0.0)
+    mdof.solve_direct(M, K, C=C, dt=0.01, n_steps=64, u0=0.01)
+    err = capsys.readouterr().err
+    assert "solve_direct (pi3): step" in err and "64 steps in" in err
+    mdof.solve_direct(M, K, C=C, dt=0.01, n_steps=64, u0=0.01, progress=False)
+    assert capsys.readouterr().err == ""
+
+
+def test_full_record_that_does_not_fit_is_refused_before_running(monkeypatch):
+    n = 3
+    M, C, K = chain(n)
+    monkeypatch.setattr(direct, "FULL_RECORD_BYTES", 1000)
+    with pytest.raises(ValueError, match="record="):
+        mdof.solve_direct(M, K, C=C, dt=0.01, n_steps=100)
+    _, U, _ = mdof.solve_direct(M, K, C=C, dt=0.01, n_steps=100, record=[0], u0=0.01)
+    assert U.shape == (101, 1)
+
+
+def test_lumped_and_consistent_mass_give_the_same_path():
+    """A diagonal M is applied and solved elementwise; the same M as a general sparse matrix
+    (factored) gives the same result."""
+    n = 6
+    M, C, K = chain(n)
+    _, _, f = harmonic(n)
+    Ms = scipy.sparse.csr_matrix(M + 1e-300 * np.ones((n, n)))  # not diagonal in pattern
+    for method in ("pi3", "trapezoidal", "linear_acceleration"):
+        _, U, _ = mdof.solve_direct(scipy.sparse.csr_matrix(M), scipy.sparse.csr_matrix(K), C=C, load=f, dt=0.01,
+                                    n_steps=100, method=method)
+        _, Uc, _ = mdof.solve_direct(Ms, scipy.sparse.csr_matrix(K), C=C, load=f, dt=0.01, n_steps=100, method=method)
+        assert _rel(Uc, U) <= SAME_STEP_RTOL, method
+
+
+# ---------------------------------------------------------------- bad input
+
+
+def _ok():
+    M, C, K = chain(4)
+    return M, C, K
+
+
+@pytest.mark.parametrize("sparse", [False, True], ids=["dense", "sparse"])
+def test_mass_not_symmetric_or_not_definite(sparse):
+    M, C, K = _ok()
+    wrap = scipy.sparse.csr_matrix if sparse else np.asarray
+    bad = M.copy()
+    bad[0, 1] = 0.5
+    with pytest.raises(ValueError, match="M must be symmetric"):
+        mdof.solve_direct(wrap(bad), K, C=C, dt=0.01, n_steps=1)
+    indefinite = M.copy()
+    indefinite[0, 1] = indefinite[1, 0] = 3.0  # |m01| > sqrt(m00 m11)
+    with pytest.raises(ValueError, match="M must be positive definite"):
+        mdof.solve_direct(wrap(indefinite), K, C=C, dt=0.01, n_steps=1)
+    with pytest.raises(ValueError, match="M must be positive definite"):
+        mdof.solve_direct(wrap(-M), K, C=C, dt=0.01, n_steps=1)
+
+
+@pytest.mark.parametrize("name", ["M", "C", "K"])
+@pytest.mark.parametrize("sparse", [False, True], ids=["dense", "sparse"])
+def test_nan_and_shape_name_the_matrix(name, sparse):
+    M, C, K = _ok()
+    mats = {"M": M, "C": C, "K": K}
+    bad = mats[name].copy()
+    bad[1, 1] = np.nan
+    wrap = scipy.sparse.csr_matrix if sparse else np.asarray
+    args = {k: wrap(v) for k, v in {**mats, name: bad}.items()}
+    with pytest.raises(ValueError, match=f"{name} has non-finite"):
+        mdof.solve_direct(args["M"], args["K"], C=args["C"], dt=0.01, n_steps=1)
+    if name != "M":
+        args = {k: wrap(v) for k, v in {**mats, name: np.eye(3)}.items()}
+        with pytest.raises(ValueError, match=f"{name} has shape"):
+            mdof.solve_direct(args["M"], args["K"], C=args["C"], dt=0.01, n_steps=1)
+    with pytest.raises(ValueError, match=f"{name} must be a non-empty square"):
+        args = {k: wrap(v) for k, v in {**mats, name: np.ones((4, 3))}.items()}
+        mdof.solve_direct(args["M"], args["K"], C=args["C"], dt=0.01, n_steps=1)
+
+
+@pytest.mark.parametrize("sparse", [False, True], ids=["dense", "sparse"])
+def test_singular_effective_matrix(sparse):
+    """K = -4 M / dt**2 makes the trapezoidal rule's M + dt C/2 + dt**2 K/4 exactly zero."""
+    M, _, _ = _ok()
+    dt = 0.01
+    K = -4 * M / dt**2
+    wrap = scipy.sparse.csr_matrix if sparse else np.asarray
+    with pytest.raises(ValueError, match="effective matrix .* is singular"):
+        mdof.solve_direct(wrap(M), wrap(K), dt=dt, n_steps=1, method="trapezoidal")
+
+
+@pytest.mark.skipif(not has_kernel("central_difference"), reason="no central_difference kernel")
+def test_unstable_explicit_step_is_refused():
+    M, C, K = _ok()
+    wmax = math.sqrt(scipy.linalg.eigh(K, M, eigvals_only=True)[-1])
+    with pytest.raises(ValueError, match="unstable explicit step.*omega_max"):
+        mdof.solve_direct(M, K, C=C, dt=2.01 / wmax, n_steps=10, method="central_difference")
+    _, U, _ = mdof.solve_direct(M, K, C=C, dt=1.99 / wmax, n_steps=10, method="central_difference", u0=0.01)
+    assert np.all(np.isfinite(U))
+
+
+def test_overflow_is_an_error_not_a_partial_result():
+    """An indefinite K (no stability limit applies) grows without bound: an error, no result."""
+    M, C, K = _ok()
+    with pytest.raises(ValueError, match="overflowed"):
+        mdof.solve_direct(M, -K, C=C, dt=0.5, n_steps=100_000, u0=1.0, record=[0], method="trapezoidal")
+
+
+@pytest.mark.parametrize("kwargs, error, match", [
+    ({"dt": 0.0}, ValueError, "dt must be finite and > 0"),
+    ({"n_steps": -1}, ValueError, "n_steps must be >= 0"),
+    ({"method": "nope"}, ValueError, "method 'nope'"),
+    ({"method": 3}, TypeError, "method must be"),
+    ({"u0": np.zeros(3)}, ValueError, "u0 must have shape"),
+    ({"v0": [np.nan] * 4}, ValueError, "v0 has non-finite"),
+    ({"load": np.zeros((5, 2, 4))}, ValueError, "load samples must have shape"),
+    ({"load": lambda t: np.zeros(3)}, ValueError, r"load\(t\) must return shape"),
+    ({"record": [7]}, ValueError, "record: DOF indices"),
+    ({"record": np.zeros((2, 3))}, ValueError, "record as a projection matrix"),
+    ({"beta": 0.3}, TypeError, "unexpected keyword argument.*'beta'"),
+    ({"method": "newmark", "beta": -0.1}, ValueError, "beta = -0.1 is outside"),
+    ({"method": "newmark", "gamma": 0.0}, ValueError, "divides by gamma = 0"),
+    ({"progress": "yes"}, TypeError, "progress must be"),
+])
+def test_bad_arguments_are_named(kwargs, error, match):
+    M, C, K = _ok()
+    base = dict(C=C, dt=0.01, n_steps=5)
+    with pytest.raises(error, match=match):
+        mdof.solve_direct(M, K, **{**base, **kwargs})
