@@ -310,11 +310,23 @@ class _Factor:
             self.kind = "diagonal"
             return
         if _is_sparse(A):
-            opts = {"permc_spec": "MMD_AT_PLUS_A", "diag_pivot_thresh": 0.0, "options": {"SymmetricMode": True}} if symmetric else {}
-            try:
-                self.lu = scipy.sparse.linalg.splu(scipy.sparse.csc_matrix(A), **opts)
-            except RuntimeError as exc:
-                raise ValueError(f"the {label} is singular ({exc})") from None
+            A = scipy.sparse.csc_matrix(A)
+            self.lu = None
+            if symmetric:
+                # symmetric ordering, diagonal pivots: the LDL^T of a matrix whose Hermitian part is
+                # positive definite (every effective matrix with M SPD and C, K positive semidefinite)
+                try:
+                    lu = scipy.sparse.linalg.splu(A, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                                                  options={"SymmetricMode": True})
+                    if np.array_equal(lu.perm_r, lu.perm_c) and np.all(np.real(lu.U.diagonal()) > 0):
+                        self.lu = lu
+                except RuntimeError:
+                    pass  # singular without pivoting: try with it below
+            if self.lu is None:
+                try:
+                    self.lu = scipy.sparse.linalg.splu(A)
+                except RuntimeError as exc:
+                    raise ValueError(f"the {label} is singular ({exc})") from None
             self.kind = "splu"
             return
         if symmetric and not np.iscomplexobj(A):
@@ -506,7 +518,9 @@ class DirectSolver:
         if key not in self._factors:
             is_complex = any(isinstance(x, complex) and x.imag != 0 for x in triple)
             A = self.combination(triple, complex if is_complex else float)
-            symmetric = self.symmetric and not is_complex
+            # a complex a M + b dt C + c dt**2 K is symmetric, with a positive definite Hermitian
+            # part when Re a, Re b, Re c >= 0 (PI3's theta: 1/4 and Re theta**2 = 1/24)
+            symmetric = self.symmetric and all(complex(x).real >= 0 for x in triple)
             self._factors[key] = _Factor(A, label, symmetric)
         return self._factors[key]
 
@@ -584,13 +598,14 @@ class DirectSolver:
                 shift, new = {}, {}
                 for var, tc in both.items():
                     E = (1.0, th, th * th)
-                    best = (self._operator_cost(tuple(abs(x) for x in tc)), 0.0, tc)
+                    # an interleaved complex operator holds two numbers per entry of its pattern
+                    best = (2 * self._operator_cost(tuple(abs(x) for x in tc)), 0.0, tc)
                     if s1 is not None and self._scale_of(var) is not None and self._scale_of(var) >= s1:
                         for m in range(3):
                             if tc[m] != 0:
                                 pi = tc[m] / E[m]
                                 t2 = tuple(0.0 if k == m else tc[k] - pi * E[k] for k in range(3))
-                                cost = self._operator_cost(tuple(abs(x) for x in t2)) + 4 * self.n
+                                cost = 2 * self._operator_cost(tuple(abs(x) for x in t2)) + 4 * self.n
                                 if cost < best[0]:
                                     best = (cost, pi, t2)
                     new[var] = best[2]
@@ -926,10 +941,12 @@ class _Loads:
                 raise ValueError(
                     f"load samples must have shape (n_steps, len(SAMPLES), n_dof) = {(n_steps, self.S, n)}, got {r.shape}"
                 )
-            if not np.all(np.isfinite(r)):
+            r = np.ascontiguousarray(r, dtype=float)  # no copy of float64 samples
+            if not np.isfinite(r).all():
                 raise ValueError("load samples have non-finite entries (NaN or inf)")
-            self.array = r.astype(float)
+            self.array = r
         self.chunk = max(1, LOAD_CHUNK_VALUES // max(1, self.S * n))
+        self.shared = self.S > 1 and samples[0] == 0.0 and samples[-1] == 1.0
         # check the callable on the first chunk before any step is taken
         self._first = self._chunk(0, min(self.chunk, n_steps)) if (self.fn is not None and n_steps) else None
 
@@ -949,11 +966,23 @@ class _Loads:
             raise ValueError("load(t) returned non-finite values (NaN or inf)")
         return f
 
+    def _times(self, k0: int, k1: int) -> np.ndarray:
+        """The distinct sample times of steps ``k0 .. k1 - 1``, in order: a step's samples are
+        ``S`` consecutive entries (its last shared with the next step's first when the samples
+        include 0 and 1), so that a step's loads are a slice, not a copy."""
+        steps = np.arange(k0, k1, dtype=float)
+        if self.shared:
+            t = (steps[:, None] + self.samples[None, :-1]).ravel()
+            return np.append(t, float(k1)) * self.dt
+        return (steps[:, None] + self.samples[None, :]).ravel() * self.dt
+
     def _chunk(self, k0: int, k1: int) -> np.ndarray:
-        steps = np.arange(k0, k1)
-        times = (steps[:, None] + self.samples[None, :]) * self.dt
-        unique, inverse = np.unique(times, return_inverse=True)
-        return self._call(unique)[inverse.reshape(times.shape)]
+        return self._call(self._times(k0, k1))
+
+    def _slices(self, F: np.ndarray, count: int):
+        stride = self.S - 1 if self.shared else self.S
+        for i in range(count):
+            yield F[i * stride: i * stride + self.S]
 
     def first(self) -> np.ndarray:
         """``p`` at the first sample of the first step."""
@@ -961,7 +990,7 @@ class _Loads:
             return self.array[0, 0]
         if self.fn is None:
             return np.zeros(self.n)
-        return self._first[0, 0]
+        return self._first[0]
 
     def at_zero(self) -> np.ndarray:
         if self.fn is None or self.array is not None:
@@ -980,8 +1009,8 @@ class _Loads:
         k0 = 0
         while k0 < self.n_steps:
             k1 = min(k0 + self.chunk, self.n_steps)
-            block = self._first if k0 == 0 else self._chunk(k0, k1)
-            yield from block
+            F = self._first if k0 == 0 else self._chunk(k0, k1)
+            yield from self._slices(F, k1 - k0)
             k0 = k1
 
 

@@ -1,0 +1,377 @@
+"""Cost of direct integration (``postint.mdof.solve_direct``): PI3 against the trapezoidal rule.
+
+Two measurements, side by side in one run:
+
+1. Time per step on sparse models of 1e3, 1e4 and 1e5 DOF: a shear-building
+   chain (tridiagonal K) and a 2-D membrane mesh (a square grid of springs to
+   the four neighbours, one DOF per node, one edge held by springs to the
+   ground), lumped masses, dashpots at about 1 % of the DOFs (non-proportional
+   damping). Per model: the time to factor (``DirectSolver``: every matrix the
+   plan needs), the time per step of a run (loads from a callable, a few DOFs
+   recorded), and a plain loop of ``scipy.sparse.linalg.splu(E).solve`` on the
+   trapezoidal rule's effective matrix ``E = M + dt C/2 + dt**2 K/4`` (the least
+   a step of an implicit method can cost). The runs take the load as samples made
+   before the timing (the step's load term is timed, not the evaluation of a load
+   function; a run's checks of its inputs are included). PI3 by its complex first-order factor,
+   and by the coupled 2N system for comparison. Times are the minimum over
+   interleaved repetitions. Goals: the trapezoidal rule within 1.5x of the plain
+   loop; PI3 per step within 2.5x of the trapezoidal rule at 1e5 DOF.
+2. Error against run time on a damped chain with dashpots on some storeys only,
+   under a harmonic load from rest: PI3, the trapezoidal rule and generalized-alpha
+   (rho_inf = 0.8), each over a range of dt, against the exact solution (the
+   matrix exponential of the first-order system augmented by the load's
+   oscillator, ``scipy.sparse.linalg.expm_multiply``). The run time at 1e-6
+   relative error is interpolated (log-log) between the bracketing runs. Goal:
+   PI3 faster than the trapezoidal rule there.
+
+Also one long run, 1e5 DOF x 1e4 steps (the chain, PI3, three DOFs recorded),
+with its peak memory. Writes ``generated/report/bench/direct.json`` and
+``direct.md`` (or ``--out``) and prints the tables.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import resource
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import scipy.sparse
+import scipy.sparse.linalg
+
+DESCRIPTION = "solve_direct: time per step of PI3 and the trapezoidal rule at 1e3-1e5 DOF, error against run time"
+
+OUT = Path(__file__).resolve().parents[3] / "generated" / "report" / "bench"
+
+GOAL_PLAIN = 1.5  # the trapezoidal rule's step within this factor of a plain splu solve loop
+GOAL_PI3 = 2.5  # PI3's step within this factor of the trapezoidal rule's at 1e5 DOF
+TARGET = 1e-6  # the accuracy at which PI3 must be faster than the trapezoidal rule
+
+#: the bench's measurement sizes; the report scene runs a smaller set
+SIZES = (1_000, 10_000, 100_000)
+GA = {"rho_inf": 0.8}
+
+
+# ---------------------------------------------------------------- models
+
+
+def _grounded_dashpots(n: int, rng, fraction: float, c: float):
+    idx = np.sort(rng.choice(n, size=max(1, int(fraction * n)), replace=False))
+    return scipy.sparse.csr_matrix((np.full(idx.size, c), (idx, idx)), shape=(n, n))
+
+
+def chain(n: int, seed: int = 1):
+    """A shear building of ``n`` storeys: ``(M, C, K, shape)`` (CSR), storey stiffness about
+    1e4 and masses about 1 (omega_max about 200 rad/s), dashpots on 1 % of the storeys."""
+    rng = np.random.default_rng(seed)
+    k = rng.uniform(0.8e4, 1.2e4, n)
+    m = rng.uniform(0.8, 1.2, n)
+    main = k + np.r_[k[1:], 0.0]
+    K = scipy.sparse.diags([main, -k[1:], -k[1:]], [0, 1, -1], format="csr")
+    dash = np.zeros(n)
+    where = rng.choice(n, size=max(1, n // 100), replace=False)
+    dash[where] = 40.0
+    # a dashpot in storey i joins floors i-1 and i: the same stencil as the springs
+    C = scipy.sparse.diags([dash + np.r_[dash[1:], 0.0], -dash[1:], -dash[1:]], [0, 1, -1], format="csr")
+    C.eliminate_zeros()
+    M = scipy.sparse.diags(m, format="csr")
+    shape = np.zeros(n)
+    shape[-1] = 1.0  # a force at the top floor
+    return M, C, K, shape
+
+
+def mesh(n: int, seed: int = 2):
+    """A 2-D membrane mesh of about ``n`` nodes (a square grid, springs to the four
+    neighbours, the first row held by springs to the ground): ``(M, C, K, shape)``."""
+    rng = np.random.default_rng(seed)
+    side = max(2, int(round(math.sqrt(n))))
+    N = side * side
+    idx = np.arange(N).reshape(side, side)
+    rows, cols, vals = [], [], []
+    diag = np.zeros(N)
+    k = 1e4
+    for a, b in ((idx[:, :-1], idx[:, 1:]), (idx[:-1, :], idx[1:, :])):
+        a, b = a.ravel(), b.ravel()
+        rows += [a, b]
+        cols += [b, a]
+        vals += [np.full(a.size, -k)] * 2
+        np.add.at(diag, a, k)
+        np.add.at(diag, b, k)
+    diag[idx[0]] += k  # the grounded edge
+    K = scipy.sparse.csr_matrix((np.concatenate(vals + [diag]), (np.concatenate(rows + [np.arange(N)]),
+                                 np.concatenate(cols + [np.arange(N)]))), shape=(N, N))
+    M = scipy.sparse.diags(rng.uniform(0.8, 1.2, N), format="csr")
+    C = _grounded_dashpots(N, rng, 0.01, 40.0)
+    shape = np.zeros(N)
+    shape[idx[-1]] = 1.0  # a line load on the free edge
+    return M, C, K, shape
+
+
+MODELS = {"chain": chain, "mesh": mesh}
+
+
+# ---------------------------------------------------------------- time per step
+
+
+def _history(t):
+    return np.sin(2.0 * np.asarray(t))
+
+
+def _load(shape):
+    return lambda t: np.multiply.outer(_history(t), shape)
+
+
+def time_per_step(model: str, n: int, n_steps: int, methods: dict, repeat: int, dt: float = 1e-3,
+                  plain: bool = True, kernel=None) -> dict:
+    """Factor and step times (s) of each method (``{label: (method, params, coupled)}``) and of a
+    plain ``splu(E).solve`` loop, minimum over ``repeat`` interleaved repetitions.
+
+    ``kernel(name)`` gives a kernel module (the report scene's ``ctx.kernel``); by default the
+    method is passed by name.
+    """
+    from postint.numeric.direct import DirectSolver
+
+    M, C, K, shape = MODELS[model](n)
+    n = M.shape[0]
+    record = [0, n // 2, n - 1]
+    solvers, factor, loads = {}, {}, {}
+    for label, (method, params, coupled) in methods.items():
+        t0 = time.perf_counter()
+        solvers[label] = DirectSolver(M, K, C=C, dt=dt, method=kernel(method) if kernel else method,
+                                      coupled=coupled, **params)
+        factor[label] = time.perf_counter() - t0
+        # the load as samples at the method's sample times, made before the timing: a step's
+        # cost is the solver's, with its load term, not the evaluation of a load function
+        c = solvers[label].samples
+        loads[label] = np.multiply.outer(_history((np.arange(n_steps)[:, None] + c[None, :]) * dt), shape)
+    lu = None
+    if plain:
+        E = scipy.sparse.csc_matrix(M + (dt / 2) * C + (dt * dt / 4) * K)
+        t0 = time.perf_counter()
+        lu = scipy.sparse.linalg.splu(E, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                                      options={"SymmetricMode": True})
+        factor["plain"] = time.perf_counter() - t0
+    best: dict = {}
+    b = np.random.default_rng(0).standard_normal(n)
+    for _ in range(repeat):
+        if lu is not None:
+            t0 = time.perf_counter()
+            for _ in range(n_steps):
+                lu.solve(b)
+            best["plain"] = min(best.get("plain", math.inf), (time.perf_counter() - t0) / n_steps)
+        for label, s in solvers.items():
+            t0 = time.perf_counter()
+            s.run(n_steps, load=loads[label], u0=None, record=record, progress=False)
+            best[label] = min(best.get(label, math.inf), (time.perf_counter() - t0) / n_steps)
+    nnz = {"K": int(K.nnz), "C": int(C.nnz)}
+    return {"model": model, "n_dof": int(n), "n_steps": int(n_steps), "dt": dt, "nnz": nnz,
+            "factor_s": factor, "step_s": best}
+
+
+def step_counts(n: int, budget: float) -> int:
+    """Steps per timed run: about ``budget`` seconds of PI3 (a step costs about 1e-7 s per DOF)."""
+    return int(min(2000, max(10, budget / (1e-7 * n + 5e-5))))
+
+
+STEP_METHODS = {
+    "trapezoidal": ("trapezoidal", {}, False),
+    "pi3": ("pi3", {}, False),
+    "pi3_coupled": ("pi3", {}, True),
+    "generalized_alpha": ("generalized_alpha", GA, False),
+}
+
+
+# ---------------------------------------------------------------- error against run time
+
+
+def exact_chain_response(M, C, K, shape, nu: float, times: np.ndarray) -> np.ndarray:
+    """``u`` at ``times`` (rows) under ``shape * sin(nu t)`` from rest: the matrix exponential
+    of the first-order system with the load's oscillator ``(s, c)' = (nu c, -nu s)``
+    (``scipy.sparse.linalg.expm_multiply``, exact to about 1e-14)."""
+    n = M.shape[0]
+    Mi = scipy.sparse.diags(1.0 / M.diagonal())
+    A = scipy.sparse.bmat([
+        [None, scipy.sparse.identity(n), None],
+        [-Mi @ K, -Mi @ C, scipy.sparse.csr_matrix(np.c_[Mi @ shape, np.zeros(n)])],
+        [None, None, scipy.sparse.csr_matrix([[0.0, nu], [-nu, 0.0]])],
+    ], format="csr")
+    x0 = np.zeros(2 * n + 2)
+    x0[-1] = 1.0  # (s, c) = (sin, cos) at t = 0
+    X = scipy.sparse.linalg.expm_multiply(A, x0, start=0.0, stop=float(times[-1]), num=times.size, endpoint=True)
+    return X[:, :n]
+
+
+def work_precision(n: int, T: float, n_out: int, steps_per_out: dict, repeat: int = 2, nu: float = 2.0,
+                   kernel=None) -> dict:
+    """Error (relative max over the recorded outputs) and run time of each method over dt.
+
+    ``steps_per_out``: ``{label: (method, params, [steps between outputs, ...])}``; dt =
+    ``T / (n_out * m)``. Runs record every DOF at the outputs' steps only.
+    """
+    from postint.numeric.direct import DirectSolver
+
+    M, C, K, shape = chain(n)
+    times = np.linspace(0.0, T, n_out + 1)
+    Ue = exact_chain_response(M, C, K, shape, nu, times)
+    scale = float(np.max(np.abs(Ue)))
+    load = lambda t: np.multiply.outer(np.sin(nu * np.asarray(t)), shape)  # noqa: E731
+    rows = []
+    for label, (method, params, ms) in steps_per_out.items():
+        for m in ms:
+            dt = T / (n_out * m)
+            n_steps = n_out * m
+            best = math.inf
+            for _ in range(repeat):
+                t0 = time.perf_counter()
+                s = DirectSolver(M, K, C=C, dt=dt, method=kernel(method) if kernel else method, **params)
+                _, U, _ = s.run(n_steps, load=load, progress=False)
+                best = min(best, time.perf_counter() - t0)
+            err = float(np.max(np.abs(U[::m] - Ue))) / scale
+            rows.append({"method": label, "dt": dt, "n_steps": n_steps, "error": err, "seconds": best})
+    return {"n_dof": n, "T": T, "nu": nu, "n_out": n_out, "rows": rows}
+
+
+def time_at_error(rows: list, method: str, target: float) -> float | None:
+    """The run time at ``target`` error, log-log between the two runs that bracket it, or None."""
+    pts = sorted((r["error"], r["seconds"]) for r in rows if r["method"] == method and r["error"] > 0)
+    for (e1, s1), (e2, s2) in zip(pts, pts[1:]):
+        if e1 <= target <= e2:
+            if e1 == e2:
+                return s1
+            w = (math.log(target) - math.log(e1)) / (math.log(e2) - math.log(e1))
+            return math.exp(math.log(s1) + w * (math.log(s2) - math.log(s1)))
+    return None
+
+
+WP_METHODS = {
+    "pi3": ("pi3", {}, [1, 2, 4, 8, 16, 32]),
+    "trapezoidal": ("trapezoidal", {}, [4, 8, 16, 32, 64, 128, 256, 512]),
+    "generalized_alpha": ("generalized_alpha", GA, [4, 8, 16, 32, 64, 128, 256, 512]),
+}
+
+
+# ---------------------------------------------------------------- tables
+
+
+def _ms(x) -> str:
+    return "n/a" if x is None or not math.isfinite(x) else (f"{x * 1e3:.3g}" if x < 10 else f"{x:.3g} s")
+
+
+def step_table(results: list) -> str:
+    """Markdown: per model and size, factor time and ms per step, and the ratios of the goals."""
+    head = ("| model | DOF | nnz(K) | plain splu solve (ms) | trapezoidal (ms) | PI3 (ms) | PI3, coupled 2N (ms) | "
+            "GA (ms) | trapezoidal / plain | PI3 / trapezoidal | factor: trapezoidal, PI3, PI3 coupled (s) |")
+    lines = [head, "|" + "---|" * 11]
+    for r in results:
+        s, f = r["step_s"], r["factor_s"]
+        ratio = lambda a, b: f"{s[a] / s[b]:.2f}" if a in s and b in s else "n/a"  # noqa: E731
+        fac = ", ".join(f"{f[k]:.3g}" if k in f else "n/a" for k in ("trapezoidal", "pi3", "pi3_coupled"))
+        lines.append(
+            f"| {r['model']} | {r['n_dof']} | {r['nnz']['K']} | {_ms(s.get('plain'))} | {_ms(s.get('trapezoidal'))} | "
+            f"{_ms(s.get('pi3'))} | {_ms(s.get('pi3_coupled'))} | {_ms(s.get('generalized_alpha'))} | "
+            f"{ratio('trapezoidal', 'plain')} | {ratio('pi3', 'trapezoidal')} | {fac} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def wp_table(wp: dict, target: float = TARGET) -> str:
+    lines = ["| method | dt (s) | steps | relative max error | run time (s) |", "|---|---|---|---|---|"]
+    for r in wp["rows"]:
+        lines.append(f"| {r['method']} | {r['dt']:.4g} | {r['n_steps']} | {r['error']:.3g} | {r['seconds']:.3g} |")
+    lines.append("")
+    lines.append(f"Run time at {target:g} relative error (log-log between the bracketing runs):")
+    lines.append("")
+    lines.append("| method | run time (s) | against PI3 |")
+    lines.append("|---|---|---|")
+    base = time_at_error(wp["rows"], "pi3", target)
+    for m in dict.fromkeys(r["method"] for r in wp["rows"]):
+        t = time_at_error(wp["rows"], m, target)
+        rel = "n/a" if t is None or base is None else f"{t / base:.2f}x"
+        lines.append(f"| {m} | {'not bracketed' if t is None else f'{t:.3g}'} | {rel} |")
+    return "\n".join(lines) + "\n"
+
+
+def goals(results: list, wp: dict) -> dict:
+    """The three goals, measured: ratios and whether each is met."""
+    out = {}
+    worst = [r["step_s"]["trapezoidal"] / r["step_s"]["plain"] for r in results if "plain" in r["step_s"]]
+    if worst:
+        out["trapezoidal_over_plain_max"] = max(worst)
+        out["trapezoidal_within_1.5x_plain"] = max(worst) <= GOAL_PLAIN
+    big = [r for r in results if r["n_dof"] >= 100_000 and "pi3" in r["step_s"]]
+    if big:
+        ratios = [r["step_s"]["pi3"] / r["step_s"]["trapezoidal"] for r in big]
+        out["pi3_over_trapezoidal_at_1e5"] = max(ratios)
+        out["pi3_within_2.5x_trapezoidal_at_1e5"] = max(ratios) <= GOAL_PI3
+    tp, tt = time_at_error(wp["rows"], "pi3", TARGET), time_at_error(wp["rows"], "trapezoidal", TARGET)
+    if tp is not None and tt is not None:
+        out["trapezoidal_over_pi3_time_at_1e-6"] = tt / tp
+        out["pi3_faster_at_1e-6"] = tp < tt
+    return out
+
+
+def _peak_rss_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def long_run(n: int = 100_000, n_steps: int = 10_000, dt: float = 1e-3) -> dict:
+    """One long run (the chain, PI3, three DOFs recorded): total time, peak memory."""
+    from postint.numeric.direct import DirectSolver
+
+    M, C, K, shape = chain(n)
+    before = _peak_rss_mb()
+    t0 = time.perf_counter()
+    s = DirectSolver(M, K, C=C, dt=dt, method="pi3")
+    _, U, _ = s.run(n_steps, load=_load(shape), record=[0, n // 2, n - 1], progress=None)
+    return {"n_dof": n, "n_steps": n_steps, "seconds": time.perf_counter() - t0, "peak_rss_mb": _peak_rss_mb(),
+            "rss_before_mb": before, "recorded_shape": list(U.shape)}
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m postint.bench direct", description=DESCRIPTION)
+    p.add_argument("--out", type=Path, default=OUT, help=f"output folder (default {OUT})")
+    p.add_argument("--repeat", type=int, default=5, help="interleaved repetitions (best of)")
+    p.add_argument("--quick", action="store_true", help="sizes 1e3 and 1e4 only, no long run")
+    args, _ = p.parse_known_args(argv)  # the dispatcher passes the same extra arguments to every benchmark
+    sizes = SIZES[:2] if args.quick else SIZES
+    results = []
+    for model in MODELS:
+        for n in sizes:
+            steps = step_counts(n, 0.3)
+            print(f"  {model} {n} DOF: {steps} steps per timed run, best of {args.repeat}", file=sys.stderr, flush=True)
+            results.append(time_per_step(model, n, steps, STEP_METHODS, args.repeat))
+    print("time per step (ms), minimum over interleaved repetitions; factorisation in the last column")
+    print(step_table(results))
+    print("  error against run time: chain of 1000 DOF ...", file=sys.stderr, flush=True)
+    wp = work_precision(1000, 10.0, 20, WP_METHODS, repeat=2)
+    print(f"error against run time: chain of {wp['n_dof']} DOF, dashpots on 1 % of the storeys, "
+          f"load sin({wp['nu']} t) at the top from rest, t in [0, {wp['T']}], error at {wp['n_out']} outputs")
+    print(wp_table(wp))
+    longrun = None
+    if not args.quick:
+        print("  long run: 1e5 DOF x 1e4 steps (PI3) ...", file=sys.stderr, flush=True)
+        longrun = long_run()
+        print(f"long run: PI3, chain of {longrun['n_dof']} DOF x {longrun['n_steps']} steps, record 3 DOFs: "
+              f"{longrun['seconds']:.1f} s, peak RSS {longrun['peak_rss_mb']:.0f} MB")
+    g = goals(results, wp)
+    print("goals:", json.dumps(g, indent=1))
+    args.out.mkdir(parents=True, exist_ok=True)
+    data = {"steps": results, "work_precision": wp, "long_run": longrun, "goals": g}
+    (args.out / "direct.json").write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+    md = ["# Direct integration: cost per step and error against run time", "",
+          "## Time per step (ms)", "", step_table(results), "## Error against run time", "", wp_table(wp)]
+    if longrun:
+        md += ["## Long run", "", f"PI3, chain of {longrun['n_dof']} DOF x {longrun['n_steps']} steps, 3 DOFs recorded: "
+               f"{longrun['seconds']:.1f} s, peak RSS {longrun['peak_rss_mb']:.0f} MB", ""]
+    md += ["## Goals", "", "```", json.dumps(g, indent=1), "```", ""]
+    (args.out / "direct.md").write_text("\n".join(md))
+    print(f"wrote {args.out / 'direct.json'} and {args.out / 'direct.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
