@@ -10,7 +10,7 @@ import sys
 import time
 
 #: benchmark modules of ``postint.bench``, run in this order (each has ``main(argv) -> int``)
-BENCHMARKS = ["throughput", "work_precision"]
+BENCHMARKS = ["throughput", "work_precision", "direct"]
 
 
 def main(argv=None) -> int:

@@ -189,20 +189,27 @@ STEP_METHODS = {
 
 
 def exact_chain_response(M, C, K, shape, nu: float, times: np.ndarray) -> np.ndarray:
-    """``u`` at ``times`` (rows) under ``shape * sin(nu t)`` from rest: the matrix exponential
-    of the first-order system with the load's oscillator ``(s, c)' = (nu c, -nu s)``
-    (``scipy.sparse.linalg.expm_multiply``, exact to about 1e-14)."""
+    """``u`` at ``times`` (rows) under ``shape * (1 - cos(nu t))`` from rest: the matrix
+    exponential of the first-order system augmented by the load's oscillator
+    ``(s, c)' = (nu c, -nu s)`` and a constant (``scipy.sparse.linalg.expm_multiply``)."""
     n = M.shape[0]
     Mi = scipy.sparse.diags(1.0 / M.diagonal())
+    g = Mi @ shape
     A = scipy.sparse.bmat([
         [None, scipy.sparse.identity(n), None],
-        [-Mi @ K, -Mi @ C, scipy.sparse.csr_matrix(np.c_[Mi @ shape, np.zeros(n)])],
-        [None, None, scipy.sparse.csr_matrix([[0.0, nu], [-nu, 0.0]])],
+        [-Mi @ K, -Mi @ C, scipy.sparse.csr_matrix(np.c_[np.zeros(n), -g, g])],
+        [None, None, scipy.sparse.csr_matrix([[0.0, nu, 0.0], [-nu, 0.0, 0.0], [0.0, 0.0, 0.0]])],
     ], format="csr")
-    x0 = np.zeros(2 * n + 2)
-    x0[-1] = 1.0  # (s, c) = (sin, cos) at t = 0
+    x0 = np.zeros(2 * n + 3)
+    x0[-2:] = 1.0  # (s, c, 1) = (sin, cos, 1) at t = 0
     X = scipy.sparse.linalg.expm_multiply(A, x0, start=0.0, stop=float(times[-1]), num=times.size, endpoint=True)
     return X[:, :n]
+
+
+def smooth_load(shape, nu: float):
+    """``shape * (1 - cos(nu t))``: from rest with no jump in the load or its rate, so that
+    the modes far above nu are hardly excited."""
+    return lambda t: np.multiply.outer(1.0 - np.cos(nu * np.asarray(t)), shape)
 
 
 def work_precision(n: int, T: float, n_out: int, steps_per_out: dict, repeat: int = 2, nu: float = 2.0,
@@ -218,7 +225,7 @@ def work_precision(n: int, T: float, n_out: int, steps_per_out: dict, repeat: in
     times = np.linspace(0.0, T, n_out + 1)
     Ue = exact_chain_response(M, C, K, shape, nu, times)
     scale = float(np.max(np.abs(Ue)))
-    load = lambda t: np.multiply.outer(np.sin(nu * np.asarray(t)), shape)  # noqa: E731
+    load = smooth_load(shape, nu)
     rows = []
     for label, (method, params, ms) in steps_per_out.items():
         for m in ms:

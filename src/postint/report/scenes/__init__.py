@@ -10,6 +10,7 @@ import importlib
 
 MODULES = (
     "advise",
+    "direct",
     "dissipative",
     "equations",
     "frequency",

@@ -1,0 +1,71 @@
+"""Direct integration of M, C, K (``postint.mdof.solve_direct``): cost per step and error against run time.
+
+A reduced run of ``make bench``'s direct benchmark (:mod:`postint.bench.direct`,
+which measures 1e5 DOF as well and writes ``generated/report/bench/direct.md``):
+the time per step of the trapezoidal rule, PI3 (one complex solve per step, by
+its first-order factors) and PI3 by the coupled 2N system, against a plain
+loop of ``splu(E).solve`` on the trapezoidal rule's effective matrix, on a
+shear-building chain and a 2-D membrane mesh of 1e3 and 1e4 DOF with dashpots
+at 1 % of the DOFs; and error against run time on a damped chain with
+dashpots on some storeys only, against the matrix exponential: PI3, the
+trapezoidal rule and generalized-alpha (rho_inf = 0.8), with the run time at
+1e-6 relative error. Wall times: this scene is machine dependent.
+"""
+
+from __future__ import annotations
+
+from postint.bench import direct as bench
+from postint.report.scene import Result, Scene
+
+METHODS = ("trapezoidal", "pi3", "generalized_alpha")
+
+
+def run(ctx) -> Result:
+    p = ctx.params
+    have = set(ctx.scene.methods)
+    step_methods = {k: v for k, v in bench.STEP_METHODS.items() if v[0] in have}
+    results = []
+    jobs = [(m, n) for m in p["models"] for n in p["sizes"]]
+    for i, (model, n) in enumerate(jobs):
+        ctx.progress(i, len(jobs), f"{model} {n} DOF")
+        results.append(bench.time_per_step(model, n, bench.step_counts(n, p["budget"]), step_methods,
+                                           p["repeat"], kernel=ctx.kernel))
+    ctx.progress(len(jobs), len(jobs), "time per step")
+    wp_methods = {k: (m, params, p["steps_per_output"][k]) for k, (m, params, _) in bench.WP_METHODS.items() if m in have}
+    wp = bench.work_precision(p["wp_dof"], p["wp_T"], p["wp_outputs"], wp_methods, repeat=p["wp_repeat"],
+                              kernel=ctx.kernel)
+    goals = bench.goals(results, wp)
+    tables = {
+        "Time per step of direct integration (ms; factorisation in seconds)": bench.step_table(results),
+        f"Error against run time, chain of {wp['n_dof']} DOF with dashpots on 1 % of the storeys": bench.wp_table(wp),
+    }
+    return Result(data={"steps": results, "work_precision": wp, "goals": goals}, tables=tables)
+
+
+SCENES = [
+    Scene(
+        name="direct_cost",
+        title="Direct integration of M, C, K: cost per step and error against run time",
+        methods=METHODS,
+        params={
+            "models": ["chain", "mesh"],
+            "sizes": [1000, 10000],
+            "budget": 0.1,
+            "repeat": 3,
+            "wp_dof": 200,
+            "wp_T": 5.0,
+            "wp_outputs": 10,
+            "wp_repeat": 2,
+            "steps_per_output": {
+                "pi3": [1, 2, 4, 8, 16, 32],
+                "trapezoidal": [4, 8, 16, 32, 64, 128, 256, 512],
+                "generalized_alpha": [4, 8, 16, 32, 64, 128, 256, 512],
+            },
+        },
+        outputs=("steps", "work_precision", "goals"),
+        run=run,
+        order=210,
+        sources=("postint.bench.direct", "postint.numeric.direct"),
+        machine_dependent=True,
+    ),
+]
