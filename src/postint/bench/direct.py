@@ -24,8 +24,8 @@ Two measurements, side by side in one run:
    relative error is interpolated (log-log) between the bracketing runs. Goal:
    PI3 faster than the trapezoidal rule there.
 
-Also one long run, 1e5 DOF x 1e4 steps (the chain, PI3, three DOFs recorded),
-with its peak memory. Writes ``generated/report/bench/direct.json`` and
+Also one long run, 1e5 DOF x 1e4 steps (the chain, PI3, three DOFs recorded, the
+load from a callable), first, with the process's peak memory after it. Writes ``generated/report/bench/direct.json`` and
 ``direct.md`` (or ``--out``) and prints the tables.
 """
 
@@ -330,12 +330,11 @@ def long_run(n: int = 100_000, n_steps: int = 10_000, dt: float = 1e-3) -> dict:
     from postint.numeric.direct import DirectSolver
 
     M, C, K, shape = chain(n)
-    before = _peak_rss_mb()
     t0 = time.perf_counter()
     s = DirectSolver(M, K, C=C, dt=dt, method="pi3")
     _, U, _ = s.run(n_steps, load=_load(shape), record=[0, n // 2, n - 1], progress=None)
     return {"n_dof": n, "n_steps": n_steps, "seconds": time.perf_counter() - t0, "peak_rss_mb": _peak_rss_mb(),
-            "rss_before_mb": before, "recorded_shape": list(U.shape)}
+            "recorded_shape": list(U.shape)}
 
 
 def main(argv=None) -> int:
@@ -345,6 +344,10 @@ def main(argv=None) -> int:
     p.add_argument("--quick", action="store_true", help="sizes 1e3 and 1e4 only, no long run")
     args, _ = p.parse_known_args(argv)  # the dispatcher passes the same extra arguments to every benchmark
     sizes = SIZES[:2] if args.quick else SIZES
+    longrun = None
+    if not args.quick:  # first, so that the peak memory is this run's
+        print("  long run: 1e5 DOF x 1e4 steps (PI3) ...", file=sys.stderr, flush=True)
+        longrun = long_run()
     results = []
     for model in MODELS:
         for n in sizes:
@@ -356,12 +359,9 @@ def main(argv=None) -> int:
     print("  error against run time: chain of 1000 DOF ...", file=sys.stderr, flush=True)
     wp = work_precision(1000, 10.0, 20, WP_METHODS, repeat=2)
     print(f"error against run time: chain of {wp['n_dof']} DOF, dashpots on 1 % of the storeys, "
-          f"load sin({wp['nu']} t) at the top from rest, t in [0, {wp['T']}], error at {wp['n_out']} outputs")
+          f"load 1 - cos({wp['nu']} t) at the top from rest, t in [0, {wp['T']}], error at {wp['n_out']} outputs")
     print(wp_table(wp))
-    longrun = None
-    if not args.quick:
-        print("  long run: 1e5 DOF x 1e4 steps (PI3) ...", file=sys.stderr, flush=True)
-        longrun = long_run()
+    if longrun:
         print(f"long run: PI3, chain of {longrun['n_dof']} DOF x {longrun['n_steps']} steps, record 3 DOFs: "
               f"{longrun['seconds']:.1f} s, peak RSS {longrun['peak_rss_mb']:.0f} MB")
     g = goals(results, wp)

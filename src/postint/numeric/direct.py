@@ -438,6 +438,18 @@ def _combination(out: np.ndarray, groups: list, z: dict, tmp: np.ndarray) -> np.
     return out
 
 
+def _cancelled(t: tuple, pi, E: tuple, m: int) -> tuple:
+    """``t - pi E`` with entry ``m`` exactly 0, and any other entry that cancels to rounding
+    (the exact coefficients are rationals: such an entry is 0 exactly) set to 0 too."""
+    out = []
+    for k in range(3):
+        x = t[k] - pi * E[k]
+        if k == m or abs(x) <= 8 * np.finfo(float).eps * max(abs(t[k]), abs(pi * E[k])):
+            x = 0.0 * x
+        out.append(x)
+    return tuple(out)
+
+
 def _axpy(y: np.ndarray, a: float, x: np.ndarray, tmp: np.ndarray) -> None:
     """``y += a x`` in place by numpy ufuncs (not BLAS: a threaded level-1 BLAS call costs
     more in thread start-up than the work on a busy machine)."""
@@ -538,9 +550,11 @@ class DirectSolver:
     def _predictor(self, row: _Row, E: tuple, allowed) -> tuple:
         """Shift the unknown by ``sum pi_y y`` where that makes the right-hand side cheaper:
         ``E (x - sum pi_y y) = sum (O_y - pi_y E) y + loads``, ``pi_y`` cancelling one of
-        ``O_y``'s matrices (exactly: the entry is set to 0). Only for states ``y`` with
-        ``allowed(y)`` (no larger in scale than the unknown: the shift then adds no round-off
-        beyond its own size). Returns ``(new triples, {y: pi_y})``."""
+        ``O_y``'s matrices (exactly: the entry is set to 0; entries that cancel to rounding
+        with it as well). Only for states ``y`` with ``allowed(y)``: a scale power no lower
+        than the unknown's (``dt v`` is about ``omega dt`` times ``u``), so that the shift is
+        no larger than the unknown and adds no round-off beyond its own. Returns ``(new
+        triples, {y: pi_y})``."""
         triples, shift = {}, {}
         for var, t in row.triples.items():
             best = (self._operator_cost(t), 0.0, t)
@@ -548,7 +562,7 @@ class DirectSolver:
                 for m in range(3):
                     if E[m] != 0 and t[m] != 0:
                         pi = t[m] / E[m]
-                        t2 = tuple(0.0 if k == m else t[k] - pi * E[k] for k in range(3))
+                        t2 = _cancelled(t, pi, E, m)
                         cost = self._operator_cost(t2) + 2 * self.n  # the shift's passes
                         if cost < best[0]:
                             best = (cost, pi, t2)
@@ -604,7 +618,7 @@ class DirectSolver:
                         for m in range(3):
                             if tc[m] != 0:
                                 pi = tc[m] / E[m]
-                                t2 = tuple(0.0 if k == m else tc[k] - pi * E[k] for k in range(3))
+                                t2 = _cancelled(tc, pi, E, m)
                                 cost = 2 * self._operator_cost(tuple(abs(x) for x in t2)) + 4 * self.n
                                 if cost < best[0]:
                                     best = (cost, pi, t2)
