@@ -40,9 +40,16 @@ How the step is solved (:func:`solve_plan`), exactly, here, once per method:
    diagonal blocks solved one after the other (the strongly connected
    components of the pattern): a method of state ``(u, v)`` whose step needs the
    acceleration at ``t_n`` solves ``M a_n = p_n - C v_n - K u_n`` first (a block
-   of ``M`` alone); rho_inf-Bathe solves ``M``, then each sub-step's effective
-   matrix; Newmark's family in ``(u, v)`` with ``2 beta != gamma`` solves its
-   effective matrix for ``u_{n+1}``, then ``M`` for ``v_{n+1}``.
+   of ``M`` alone; central differences, then ``M + dt C/2``); rho_inf-Bathe
+   solves ``M``, then each sub-step's effective matrix.
+   Where kinematics leave a coupled block, a combination of rows whose unknowns
+   carry ``M`` alone, ``M (sum kz_j z_j) = r`` (a mass relation: any right-hand
+   side), gives a new unknown ``m = sum kz_j z_j`` solved with ``M``, and the
+   relation ``m = sum kz_j z_j`` is eliminated like a kinematic one. Newmark's
+   family in ``(u, v)`` (linear acceleration, ``newmark``): ``M m = ...`` with
+   ``m = gamma u_{n+1} - beta dt v_{n+1}``, then ``M + gamma dt C + beta dt**2 K``
+   for ``v_{n+1}`` (the state carries no acceleration, so ``M`` is solved every
+   step; the plan divides by ``gamma``, listed under ``nonzero``).
 3. A coupled block of two unknowns ``(x, x')`` (PI3: ``u_{n+1}, v_{n+1}``) is
    tested for the first-order structure: with ``F = [[0, I], [-M^-1 K, -M^-1 C]]``
    the rows are, up to an invertible numeric combination ``S``, those of
