@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from . import _checks, _dd, _frequency, _step
 
-__all__ = ["STATES", "SAMPLES", "PARAMS", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps", "samples"]
+__all__ = ["STATES", "SAMPLES", "PARAMS", "MATRIX_FORM", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps", "samples"]
 
 #: the state labels: displacement, velocity (and acceleration)
 STATES = ('u', 'v')
@@ -30,6 +30,104 @@ STATES = ('u', 'v')
 SAMPLES = (0.0, 0.5, 1.0)
 #: the method's parameters and their defaults
 PARAMS = {"rho_inf": 0.0, "gamma": 0.5}
+#: the step for M u'' + C u' + K u = p(t) (eq. 1): its block coefficients in M, dt C, dt**2 K,
+#: exact strings, and how it is solved (postint.symbolic.matrix_form; read by postint.mdof.solve_direct)
+MATRIX_FORM = {'convention': 'row: sum_z (a M + b dt C + c dt**2 K) z = sum_y (a M + b dt C + c dt**2 K) y + sum_i d_i '
+               'dt**2 p_i, triples [a, b, c]; z, y scaled: dt**scale times the displacement, velocity or '
+               'acceleration',
+ 'first_order': None,
+ 'knowns': ['u_n', 'v_n'],
+ 'parameters': [{'default': '0',
+                 'doc': 'spectral radius at Omega -> infinity',
+                 'high': '1',
+                 'high_open': False,
+                 'low': '0',
+                 'low_open': False,
+                 'name': 'rho_inf',
+                 'range': '[0, 1]'},
+                {'default': '1/2',
+                 'doc': "the first sub-step's fraction of dt (also the middle sample)",
+                 'high': '1',
+                 'high_open': True,
+                 'low': '0',
+                 'low_open': True,
+                 'name': 'gamma',
+                 'range': '(0, 1)'}],
+ 'reparametrisations': [],
+ 'rows': [{'lhs': {'a_n': ['1', '0', '0']},
+           'load': ['1', '0', '0'],
+           'rhs': {'u_n': ['0', '0', '-1'], 'v_n': ['0', '-1', '0']}},
+          {'lhs': {'u_g': ['1', '0', '0'], 'v_g': ['-gamma/2', '0', '0']},
+           'load': ['0', '0', '0'],
+           'rhs': {'u_n': ['1', '0', '0'], 'v_n': ['gamma/2', '0', '0']}},
+          {'lhs': {'a_g': ['-gamma/2', '0', '0'], 'a_n': ['-gamma/2', '0', '0'], 'v_g': ['1', '0', '0']},
+           'load': ['0', '0', '0'],
+           'rhs': {'v_n': ['1', '0', '0']}},
+          {'lhs': {'a_g': ['1', '0', '0'], 'u_g': ['0', '0', '1'], 'v_g': ['0', '1', '0']},
+           'load': ['0', '1', '0'],
+           'rhs': {}},
+          {'lhs': {'u_n1': ['1', '0', '0'],
+                   'v_g': ['-(rho_inf + 1)/(2*(gamma*rho_inf - gamma + 2))', '0', '0'],
+                   'v_n1': ['(gamma - 1)/(gamma*rho_inf - gamma + 2)', '0', '0']},
+           'load': ['0', '0', '0'],
+           'rhs': {'u_n': ['1', '0', '0'],
+                   'v_n': ['(2*gamma*rho_inf - rho_inf + 1)/(2*(gamma*rho_inf - gamma + 2))', '0', '0']}},
+          {'lhs': {'a_g': ['-(rho_inf + 1)/(2*(gamma*rho_inf - gamma + 2))', '0', '0'],
+                   'a_n': ['-(2*gamma*rho_inf - rho_inf + 1)/(2*(gamma*rho_inf - gamma + 2))', '0', '0'],
+                   'a_n1': ['(gamma - 1)/(gamma*rho_inf - gamma + 2)', '0', '0'],
+                   'v_n1': ['1', '0', '0']},
+           'load': ['0', '0', '0'],
+           'rhs': {'v_n': ['1', '0', '0']}},
+          {'lhs': {'a_n1': ['1', '0', '0'], 'u_n1': ['0', '0', '1'], 'v_n1': ['0', '1', '0']},
+           'load': ['0', '0', '1'],
+           'rhs': {}}],
+ 'samples': ['0', 'gamma', '1'],
+ 'scale': {'a_g': 2, 'a_n': 2, 'a_n1': 2, 'u_g': 0, 'u_n': 0, 'u_n1': 0, 'v_g': 1, 'v_n': 1, 'v_n1': 1},
+ 'solve': {'blocks': [{'kind': 'factor',
+                       'matrix': ['1', '0', '0'],
+                       'rhs': [{'load': ['1', '0', '0'],
+                                'rhs': {'u_n': ['0', '0', '-1'], 'v_n': ['0', '-1', '0']}}],
+                       'unknowns': ['a_n']},
+                      {'kind': 'factor',
+                       'matrix': ['1', 'gamma/2', 'gamma**2/4'],
+                       'rhs': [{'load': ['0', '1', '0'],
+                                'rhs': {'a_n': ['0', '-gamma/2', '-gamma**2/4'],
+                                        'u_n': ['0', '0', '-1'],
+                                        'v_n': ['0', '-1', '-gamma']}}],
+                       'unknowns': ['a_g']},
+                      {'kind': 'factor',
+                       'matrix': ['1',
+                                  '-(gamma - 1)/(gamma*rho_inf - gamma + 2)',
+                                  '(gamma - 1)**2/(gamma*rho_inf - gamma + 2)**2'],
+                       'rhs': [{'load': ['0', '0', '1'],
+                                'rhs': {'a_g': ['0',
+                                                '-(rho_inf + 1)/(2*(gamma*rho_inf - gamma + 2))',
+                                                '-(rho_inf + 1)*(gamma**2*rho_inf - gamma**2 + '
+                                                '2)/(4*(gamma*rho_inf - gamma + 2)**2)'],
+                                        'a_n': ['0',
+                                                '-(2*gamma*rho_inf - rho_inf + 1)/(2*(gamma*rho_inf - gamma '
+                                                '+ 2))',
+                                                '-(gamma**2*rho_inf**2 - 4*gamma**2*rho_inf - gamma**2 + '
+                                                '8*gamma*rho_inf - 2*rho_inf + 2)/(4*(gamma*rho_inf - gamma '
+                                                '+ 2)**2)'],
+                                        'u_n': ['0', '0', '-1'],
+                                        'v_n': ['0', '-1', '-1']}}],
+                       'unknowns': ['a_n1']}],
+           'eliminated': {'u_n1': {'a_g': '(rho_inf + 1)*(gamma**2*rho_inf - gamma**2 + 2)/(4*(gamma*rho_inf '
+                                          '- gamma + 2)**2)',
+                                   'a_n': '(gamma**2*rho_inf**2 - 4*gamma**2*rho_inf - gamma**2 + '
+                                          '8*gamma*rho_inf - 2*rho_inf + 2)/(4*(gamma*rho_inf - gamma + '
+                                          '2)**2)',
+                                   'a_n1': '(gamma - 1)**2/(gamma*rho_inf - gamma + 2)**2',
+                                   'u_n': '1',
+                                   'v_n': '1'},
+                          'v_n1': {'a_g': '(rho_inf + 1)/(2*(gamma*rho_inf - gamma + 2))',
+                                   'a_n': '(2*gamma*rho_inf - rho_inf + 1)/(2*(gamma*rho_inf - gamma + 2))',
+                                   'a_n1': '-(gamma - 1)/(gamma*rho_inf - gamma + 2)',
+                                   'v_n': '1'}},
+           'nonzero': ['gamma*rho_inf - gamma + 2']},
+ 'states': ['u', 'v'],
+ 'unknowns': ['u_n1', 'v_n1', 'a_n', 'u_g', 'v_g', 'a_g', 'a_n1']}
 
 
 def _A(Omega, dt, xi, rho_inf, gamma, small):

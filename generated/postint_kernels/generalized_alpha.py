@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from . import _checks, _dd, _frequency, _step
 
-__all__ = ["STATES", "SAMPLES", "PARAMS", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
+__all__ = ["STATES", "SAMPLES", "PARAMS", "MATRIX_FORM", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
 
 #: the state labels: displacement, velocity (and acceleration)
 STATES = ('u', 'v', 'a')
@@ -28,6 +28,89 @@ STATES = ('u', 'v', 'a')
 SAMPLES = (0.0, 1.0)
 #: the method's parameters and their defaults
 PARAMS = {"alpha_m": 0.5, "alpha_f": 0.5, "beta": 0.25, "gamma": 0.5}
+#: the step for M u'' + C u' + K u = p(t) (eq. 1): its block coefficients in M, dt C, dt**2 K,
+#: exact strings, and how it is solved (postint.symbolic.matrix_form; read by postint.mdof.solve_direct)
+MATRIX_FORM = {'convention': 'row: sum_z (a M + b dt C + c dt**2 K) z = sum_y (a M + b dt C + c dt**2 K) y + sum_i d_i '
+               'dt**2 p_i, triples [a, b, c]; z, y scaled: dt**scale times the displacement, velocity or '
+               'acceleration',
+ 'first_order': None,
+ 'knowns': ['u_n', 'v_n', 'a_n'],
+ 'parameters': [{'default': '1/2',
+                 'doc': 'weight of a_n in the acceleration at the alpha point, x_{n+1-a} = (1-a) x_{n+1} + a '
+                        'x_n',
+                 'high': '1',
+                 'high_open': True,
+                 'low': None,
+                 'low_open': False,
+                 'name': 'alpha_m',
+                 'range': '< 1'},
+                {'default': '1/2',
+                 'doc': 'weight of u_n, v_n and f_n at the alpha point',
+                 'high': '1',
+                 'high_open': False,
+                 'low': None,
+                 'low_open': False,
+                 'name': 'alpha_f',
+                 'range': '<= 1'},
+                {'default': '1/4',
+                 'doc': "Newmark's beta",
+                 'high': None,
+                 'high_open': False,
+                 'low': '0',
+                 'low_open': False,
+                 'name': 'beta',
+                 'range': '>= 0'},
+                {'default': '1/2',
+                 'doc': "Newmark's gamma",
+                 'high': None,
+                 'high_open': False,
+                 'low': '0',
+                 'low_open': False,
+                 'name': 'gamma',
+                 'range': '>= 0'}],
+ 'reparametrisations': [{'name': 'rho_inf',
+                         'parameters': [{'default': '1',
+                                         'doc': 'spectral radius at Omega -> infinity (1: no numerical '
+                                                'dissipation)',
+                                         'high': '1',
+                                         'high_open': False,
+                                         'low': '0',
+                                         'low_open': False,
+                                         'name': 'rho_inf',
+                                         'range': '[0, 1]'}],
+                         'values': {'alpha_f': 'rho_inf/(rho_inf + 1)',
+                                    'alpha_m': '(2*rho_inf - 1)/(rho_inf + 1)',
+                                    'beta': '(rho_inf + 1)**(-2)',
+                                    'gamma': '-(rho_inf - 3)/(2*(rho_inf + 1))'}}],
+ 'rows': [{'lhs': {'a_n1': ['-beta', '0', '0'], 'u_n1': ['1', '0', '0']},
+           'load': ['0', '0'],
+           'rhs': {'a_n': ['-(2*beta - 1)/2', '0', '0'], 'u_n': ['1', '0', '0'], 'v_n': ['1', '0', '0']}},
+          {'lhs': {'a_n1': ['-gamma', '0', '0'], 'v_n1': ['1', '0', '0']},
+           'load': ['0', '0'],
+           'rhs': {'a_n': ['1 - gamma', '0', '0'], 'v_n': ['1', '0', '0']}},
+          {'lhs': {'a_n1': ['1 - alpha_m', '0', '0'],
+                   'u_n1': ['0', '0', '1 - alpha_f'],
+                   'v_n1': ['0', '1 - alpha_f', '0']},
+           'load': ['alpha_f', '1 - alpha_f'],
+           'rhs': {'a_n': ['-alpha_m', '0', '0'],
+                   'u_n': ['0', '0', '-alpha_f'],
+                   'v_n': ['0', '-alpha_f', '0']}}],
+ 'samples': ['0', '1'],
+ 'scale': {'a_n': 2, 'a_n1': 2, 'u_n': 0, 'u_n1': 0, 'v_n': 1, 'v_n1': 1},
+ 'solve': {'blocks': [{'kind': 'factor',
+                       'matrix': ['1 - alpha_m', '-gamma*(alpha_f - 1)', '-beta*(alpha_f - 1)'],
+                       'rhs': [{'load': ['alpha_f', '1 - alpha_f'],
+                                'rhs': {'a_n': ['-alpha_m',
+                                                '-(alpha_f - 1)*(gamma - 1)',
+                                                '-(alpha_f - 1)*(2*beta - 1)/2'],
+                                        'u_n': ['0', '0', '-1'],
+                                        'v_n': ['0', '-1', 'alpha_f - 1']}}],
+                       'unknowns': ['a_n1']}],
+           'eliminated': {'u_n1': {'a_n': '-(2*beta - 1)/2', 'a_n1': 'beta', 'u_n': '1', 'v_n': '1'},
+                          'v_n1': {'a_n': '1 - gamma', 'a_n1': 'gamma', 'v_n': '1'}},
+           'nonzero': []},
+ 'states': ['u', 'v', 'a'],
+ 'unknowns': ['u_n1', 'v_n1', 'a_n1']}
 
 
 def _A(Omega, dt, xi, alpha_m, alpha_f, beta, gamma, small):

@@ -11,6 +11,7 @@ import importlib
 MODULES = (
     "advise",
     "design_space",
+    "direct",
     "dissipative",
     "equations",
     "frequency",
