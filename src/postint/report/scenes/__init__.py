@@ -9,6 +9,7 @@ from __future__ import annotations
 import importlib
 
 MODULES = (
+    "design_families",
     "equations",
     "frequency",
     "methods",
