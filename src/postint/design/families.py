@@ -696,13 +696,13 @@ def sampled_member(interp: str, rule_d: Rule, rule_v: Rule, name: str) -> dict:
     t0 = time.perf_counter()
     d = derive(Scheme(name, INTERPOLANTS[interp][0], rule_d, rule_v))
     out = {"samples": [sp.sstr(c) for c in d.samples], "A": d.A.subs(S.xi, 0)}
-    try:
+    if all(c.is_Rational for c in d.samples):
         hom, part = accuracy.lte_homogeneous(d), accuracy.lte_particular(d)
         out["lte_homogeneous"] = {k: {"coefficient": sp.sstr(c), "power": p} for k, (c, p) in hom.items()}
         out["lte_particular"] = {k: {"coefficient": sp.sstr(c), "power": p} for k, (c, p) in part.items()}
         out["order"] = min(p for part_ in (hom, part) for _, p in part_.values()) - 1
-    except ValueError as exc:  # irrational samples: the analysis of the particular LTE needs rational ones
-        out["lte_error"] = str(exc).splitlines()[0][:160]
+    else:  # the LTE analysis works over the rationals (Taylor coefficients in QQ(omega, kappa))
+        out["lte_error"] = "not computed: the LTE analysis needs rational samples"
     out["seconds"] = round(time.perf_counter() - t0, 2)
     return out
 
@@ -910,7 +910,44 @@ def dissipative_family(interp: str) -> dict:
     J = jury(*closed)
     rpe, xib = rpe_adr_series(*closed, tuple(syms.values()), prec=top + 2)
     return {"order": k, "free": free, "A": Ak, "invariants": inv_expr, "symbols": syms, "closed": closed,
-            "closed_matches_engine": bool(matches), "order_exact": bool(order_ok), "jury": J, "rpe": rpe, "xib": xib}
+            "closed_matches_engine": bool(matches), "order_holds": bool(order_ok), "jury": J, "rpe": rpe, "xib": xib}
+
+
+def optimal_family(interp: str):
+    """The least-rpe unconditionally stable dissipative member for each rho_inf, in closed form.
+
+    ``k = (1 - rho_inf)/(1 + rho_inf)``. Cubic (order 3): ``s = (sqrt(3 + 2 k**2) - sqrt(3))/k``,
+    ``alpha = s**2``, ``beta = (2 - s**2)**2/12``, ``d = s (2 - s**2)/(2 sqrt(3))`` (double root
+    ``+rho_inf`` of A at Omega = oo, ``P(-1) = beta (w - 24/(2 - alpha))**2``). Quintic (order 5):
+    ``X = 2 (sqrt(36 + 33 k**2) - 5)/(1 + 3 k**2)``, ``Y = X**2/40``, ``d = k Y`` (double root
+    ``-rho_inf`` at Omega = oo, ``P(1) = X**2 w (w - 120/X)**2/8``). Returns ``(rho symbol, invariants)``.
+    """
+    rho = sp.Symbol("rho_inf", nonnegative=True)
+    k = (1 - rho) / (1 + rho)
+    if interp == "cubic":
+        s_ = (sp.sqrt(3 + 2 * k**2) - sp.sqrt(3)) / k
+        return rho, {"alpha": s_**2, "beta": (2 - s_**2) ** 2 / 12, "d": s_ * (2 - s_**2) / (2 * sp.sqrt(3))}
+    X = 2 * (sp.sqrt(36 + 33 * k**2) - 5) / (1 + 3 * k**2)
+    return rho, {"X": X, "Y": X**2 / 40, "d": k * X**2 / 40}
+
+
+def optimal_invariants(interp: str, rho_inf) -> dict:
+    """The invariants of :func:`optimal_family` at one exact ``rho_inf`` in [0, 1] (1: PI3's, [3/3]'s)."""
+    rho_inf = sp.sympify(rho_inf)
+    if rho_inf == 1:  # k = 0: the conservative end of the family
+        return ({"alpha": sp.Integer(0), "beta": R(1, 3), "d": sp.Integer(0)} if interp == "cubic"
+                else {"X": sp.Integer(2), "Y": R(1, 10), "d": sp.Integer(0)})
+    rho, fam = optimal_family(interp)
+    return {key: sp.radsimp(v.subs(rho, rho_inf)) for key, v in fam.items()}
+
+
+def moments_of(interp: str, inv: dict, branch: int = 1) -> tuple:
+    """All D and V moments ``(nu, m)`` of the dissipative-family member with invariants ``inv``."""
+    if interp == "cubic":
+        mom = _moments_from_cubic_invariants(inv, branch)
+        return (R(1, 2), R(1, 6), mom["nu2"], mom["nu3"]), (sp.Integer(1), R(1, 2), R(1, 3), mom["m3"])
+    mom = _moments_from_quintic_invariants(inv, branch)
+    return ((*(exact_nu(j) for j in range(4)), mom["nu4"], mom["nu5"]), (*(exact_m(j) for j in range(5)), mom["m5"]))
 
 
 def cubic_dissipation() -> dict:
@@ -921,7 +958,7 @@ def cubic_dissipation() -> dict:
     nu3 = next(s for s in F["free"] if s.name == "nu3")
     m3 = next(s for s in F["free"] if s.name == "m3")
     inv = F["invariants"]
-    # reachable invariants: the moments are real iff beta <= d**2 + (1 - alpha)/3, because
+    # reachable invariants: real moments exist iff beta <= d**2 + (1 - alpha)/3
     real_identity = sp.expand(inv["d"] ** 2 + (1 - inv["alpha"]) / 3 - inv["beta"] - (12 * nu2 + inv["d"] - 1) ** 2) == 0
     # the same rule for D and V: nu_2 = 1/3 - mu_3, nu_3 = mu_3 - mu_4, m_3 = mu_3
     mu3, mu4 = sp.symbols("mu3 mu4", real=True)
@@ -930,7 +967,7 @@ def cubic_dissipation() -> dict:
     # a D rule with nonnegative weights and nodes in [0, 1]: nu_1 nu_3 >= nu_2**2 (Cauchy-Schwarz)
     x, y = sp.symbols("x y", real=True)  # x = 12 nu_2, y = 24 nu_3
     g3 = sp.expand((12 * inv["beta"] - (2 - inv["alpha"]) ** 2).subs({nu2: x / 12, nu3: y / 24}))
-    dd = sp.Symbol("d", real=True)
+    dd, bb = sp.Symbol("d", real=True), sp.Symbol("beta", real=True)
     g3 = sp.expand(g3.subs(m3, sp.solve(inv["d"].subs(nu2, x / 12) - dd, m3)[0]))
     certificate = -12 * (x - 1) ** 2 - (y - 1) ** 2 + 12 * dd * (3 - 2 * x - y) - 36 * dd**2
     cert_ok = sp.expand(g3 - certificate) == 0
@@ -942,21 +979,29 @@ def cubic_dissipation() -> dict:
     n = 2
     lead = [sp.Poly(c, W).coeff_monomial(W**n) for c in F["closed"]]
     cayley = sp.expand(4 * (lead[0] * X_**2 + lead[1] * X_ + lead[2]) - (a * (X_ + 1) ** 2 + b * (X_ - 1) ** 2 + 2 * d * (X_**2 - 1))) == 0
-    # the optimal family for a given rho_inf: k = (1 - rho)/(1 + rho)
-    rho = sp.Symbol("rho_inf", nonnegative=True)
-    kk = (1 - rho) / (1 + rho)
-    s_ = (sp.sqrt(3 + 2 * kk**2) - sp.sqrt(3)) / kk
-    fam = {"alpha": s_**2, "beta": (2 - s_**2) ** 2 / 12, "d": s_ * (2 - s_**2) / (2 * sp.sqrt(3))}
+    # the optimal family for a given rho_inf: its closed form is stable, real, and has rho_inf at infinity
+    u, kq, xx = sp.symbols("u k x", nonnegative=True)  # u = s**2
+    beta_f = (2 - u) ** 2 / 12
+    square_ok = sp.cancel(jury(*closed_characteristic("cubic", {"alpha": u, "beta": beta_f, "d": dd}))["P(-1)"]
+                          - beta_f * (W - 24 / (2 - u)) ** 2) == 0
+    margin = sp.factor(u * (2 - u) ** 2 / 12 + (1 - u) / 3 - beta_f)  # d**2 + (1 - alpha)/3 - beta, d**2 = u beta
+    # alpha = k**2 beta, d = k beta: the form at infinity is beta ((k + 1) x + k - 1)**2
+    root_ok = sp.expand(kq**2 * bb * (xx + 1) ** 2 + bb * (xx - 1) ** 2 + 2 * kq * bb * (xx**2 - 1) - bb * ((kq + 1) * xx + kq - 1) ** 2) == 0
+    rho, fam = optimal_family("cubic")
+    k_of = (1 - rho) / (1 + rho)
+    on_line = sp.simplify(fam["alpha"] - k_of**2 * fam["beta"]) == 0 and sp.simplify(fam["d"] - k_of * fam["beta"]) == 0
     table = []
     for r in (R(0), R(1, 4), R(1, 2), R(3, 4), R(9, 10), R(1)):
-        table.append(_cubic_member(r, fam, kk, rho, rpe_lead, adr_lead, a, b, d))
+        entry = _cubic_member_from_inv(optimal_invariants("cubic", r), rpe_lead, adr_lead, a, b, d)
+        entry["rho_inf_target"] = sp.sstr(r)
+        table.append(entry)
     pade12 = {"alpha": R(1, 3), "beta": R(1, 3), "d": R(1, 3)}
     pade_entry = _cubic_member_from_inv(pade12, rpe_lead, adr_lead, a, b, d)
     cs = closed_characteristic("cubic", pade12)
     pade_entry["pade_1_2"] = bool(is_pade_root(*cs, 1, 2))
     return {
         "family": "cubic Hermite, any D rule and V rule, order 3: m_0..m_2 = 1, 1/2, 1/3, nu_0, nu_1 = 1/2, 1/6; free nu_2, nu_3, m_3",
-        "order_exact": F["order_exact"],
+        "order_holds": F["order_holds"],
         "invariants": {k: sp.sstr(v) for k, v in inv.items()},
         "closed_characteristic": {"c2": sp.sstr(F["closed"][0]), "c1": sp.sstr(F["closed"][1]), "c0": sp.sstr(F["closed"][2])},
         "closed_matches_engine": F["closed_matches_engine"],
@@ -979,8 +1024,15 @@ def cubic_dissipation() -> dict:
         "rpe_bound": "10 alpha + 15 beta - 3 >= 10 alpha + 5 (2 - alpha)**2/4 - 3 = 2 + 5 alpha + 5 alpha**2/4 >= 2: rpe >= Omega**4/720 (PI3), equality iff alpha = 0, beta = 1/3",
         "infinity_cayley": "4 (c2 x**2 + c1 x + c0) at Omega -> oo = alpha (x + 1)**2 + beta (x - 1)**2 + 2 d (x**2 - 1)",
         "infinity_cayley_identity": bool(cayley),
-        "optimal_family": {k: sp.sstr(v) for k, v in fam.items()},
-        "optimal_family_parameter": "k = (1 - rho_inf)/(1 + rho_inf)",
+        "optimal_family": "s = (sqrt(3 + 2 k**2) - sqrt(3))/k, alpha = s**2, beta = (2 - s**2)**2/12, d = s (2 - s**2)/(2 sqrt(3)): "
+                          "double root +rho_inf of A at Omega = oo, P(-1) = beta (w - 24/(2 - alpha))**2",
+        "optimal_family_in_rho": {k: sp.sstr(v) for k, v in fam.items()},
+        "optimal_family_parameter": "k = (1 - rho_inf)/(1 + rho_inf); s**2 in [0, 8 - 2 sqrt(15)]",
+        "optimal_checks": {"P(-1) = beta (w - 24/(2 - alpha))**2": bool(square_ok),
+                           "real moments margin (u = s**2)": sp.sstr(margin),
+                           "real moments along the family": bool(sp.factor(margin - u * (1 - u) * (4 - u) / 12) == 0),
+                           "alpha = k**2 beta, d = k beta": bool(on_line),
+                           "at infinity beta ((k + 1) x + k - 1)**2: double root rho_inf": bool(root_ok)},
         "optimal_table": table,
         "pade_1_2": pade_entry,
     }
@@ -1009,16 +1061,6 @@ def _cubic_member_from_inv(inv, rpe_lead, adr_lead, a, b, d) -> dict:
         "rpe_coefficient": float(rpe_lead.subs(sub)), "adr_coefficient": float(adr_lead.subs(sub)),
         "characteristic_w": _poly_strings(cs),
     }
-
-
-def _cubic_member(r, fam, kk, rho, rpe_lead, adr_lead, a, b, d) -> dict:
-    if r == 1:  # k = 0: the limit of the family, PI3
-        inv = {"alpha": sp.Integer(0), "beta": R(1, 3), "d": sp.Integer(0)}
-    else:
-        inv = {key: sp.radsimp(v.subs(rho, r)) for key, v in fam.items()}
-    out = _cubic_member_from_inv(inv, rpe_lead, adr_lead, a, b, d)
-    out["rho_inf_target"] = sp.sstr(r)
-    return out
 
 
 def _rho_inf_numeric(cs) -> float:
@@ -1106,11 +1148,7 @@ def quintic_dissipation() -> dict:
     lead = [sp.Poly(c, W).coeff_monomial(W**3) for c in F["closed"]]
     cayley = sp.expand(24 * (lead[0] * x_**2 + lead[1] * x_ + lead[2])
                        - (30 * Y * (x_ + 1) ** 2 + (11 - 5 * X - 10 * Y) * (x_ - 1) ** 2 + 60 * d * (x_**2 - 1))) == 0
-    # the optimal family
-    rho = sp.Symbol("rho_inf", nonnegative=True)
-    kk = (1 - rho) / (1 + rho)
-    Xk = 2 * (sp.sqrt(36 + 33 * kk**2) - 5) / (1 + 3 * kk**2)
-    fam = {"X": Xk, "Y": Xk**2 / 40, "d": kk * Xk**2 / 40}
+    rho, fam = optimal_family("quintic")
     Xs = sp.Symbol("X", positive=True)
     P1f = sp.expand(jury(*closed_characteristic("quintic", {"d": dd, "X": Xs, "Y": Xs**2 / 40}))["P(1)"])
     p1_square = sp.expand(P1f - R(1, 8) * Xs**2 * W * (W - 120 / Xs) ** 2) == 0
@@ -1124,12 +1162,15 @@ def quintic_dissipation() -> dict:
     realiz = sp.factor(sp.expand((Xs - 1) / 10 + 6 * k2 * Xs**4 / 1600 - Xs**2 / 40))
     realiz_roots = sp.Poly(sp.numer(sp.together(realiz)), Xs).real_roots()
     realiz_ok = all(not (X1 < r < 2) for r in realiz_roots) and bool(realiz.subs(Xs, R(9, 5)) > 0)
+    kq, xx, yy = sp.symbols("k x Y", nonnegative=True)
+    # on the family 11 - 5 X - 10 Y = 30 k**2 Y and d = k Y: the form at infinity is 30 Y ((k + 1) x + 1 - k)**2
+    root_ok = sp.expand(30 * yy * (xx + 1) ** 2 + 30 * kq**2 * yy * (xx - 1) ** 2 + 60 * kq * yy * (xx**2 - 1)
+                        - 30 * yy * ((kq + 1) * xx + 1 - kq) ** 2) == 0
+    k_of = (1 - rho) / (1 + rho)
+    on_line = sp.simplify(11 - 5 * fam["X"] - 10 * fam["Y"] - 30 * k_of**2 * fam["Y"]) == 0
     table = []
     for r in (R(0), R(1, 4), R(1, 2), R(3, 4), R(9, 10), R(1)):
-        if r == 1:
-            inv_r = {"X": sp.Integer(2), "Y": R(1, 10), "d": sp.Integer(0)}
-        else:
-            inv_r = {key: sp.radsimp(val.subs(rho, r)) for key, val in fam.items()}
+        inv_r = optimal_invariants("quintic", r)
         entry = _quintic_member_from_inv(inv_r, rpe_lead, adr_lead, syms)
         entry["rho_inf_target"] = sp.sstr(r)
         table.append(entry)
@@ -1139,7 +1180,7 @@ def quintic_dissipation() -> dict:
     pade_entry["moments"] = {k: sp.sstr(v_) for k, v_ in _moments_from_quintic_invariants(pade23).items()}
     return {
         "family": "quintic Hermite, any D rule and V rule, order 5: m_0..m_4 = 1/(k+1), nu_0..nu_3 = 1/((k+1)(k+2)); free nu_4, nu_5, m_5",
-        "order_exact": F["order_exact"],
+        "order_holds": F["order_holds"],
         "invariants": {k: sp.sstr(v_) for k, v_ in inv.items()},
         "closed_characteristic": {"c2": sp.sstr(F["closed"][0]), "c1": sp.sstr(F["closed"][1]), "c0": sp.sstr(F["closed"][2])},
         "closed_matches_engine": F["closed_matches_engine"],
@@ -1167,11 +1208,15 @@ def quintic_dissipation() -> dict:
         "rpe_bound": "27 + 70 Y - 14 X >= 27 + 7 X**2/4 - 14 X >= 6 on 0 < X <= 2 (Y >= X**2/40 and 5 X + 10 Y <= 11 give X <= 2); X <= 0: >= 27. So rpe >= Omega**6/100800 (the [3/3] member), equality iff X = 2, Y = 1/10",
         "infinity_cayley": "24 (c2 x**2 + c1 x + c0) at Omega -> oo = 30 Y (x + 1)**2 + (11 - 5 X - 10 Y) (x - 1)**2 + 60 d (x**2 - 1)",
         "infinity_cayley_identity": bool(cayley),
-        "optimal_family": {k: sp.sstr(v_) for k, v_ in fam.items()},
+        "optimal_family": "X = 2 (sqrt(36 + 33 k**2) - 5)/(1 + 3 k**2), Y = X**2/40, d = k Y: double root -rho_inf of A at "
+                          "Omega = oo, P(1) = X**2 w (w - 120/X)**2/8",
+        "optimal_family_in_rho": {k: sp.sstr(v_) for k, v_ in fam.items()},
         "optimal_family_parameter": "k = (1 - rho_inf)/(1 + rho_inf); X in [(sqrt(69) - 5)/2, 2]",
         "optimal_checks": {"P(1) = X**2 w (w - 120/X)**2/8": bool(p1_square), "P(-1) discriminant": sp.sstr(disc),
                            "P(-1) > 0 on w >= 0": bool(disc_ok), "real moments along the family": bool(realiz_ok),
-                           "real moments margin": sp.sstr(realiz)},
+                           "real moments margin": sp.sstr(realiz),
+                           "11 - 5 X - 10 Y = 30 k**2 Y": bool(on_line),
+                           "at infinity 30 Y ((k + 1) x + 1 - k)**2: double root -rho_inf": bool(root_ok)},
         "optimal_table": table,
         "pade_2_3": pade_entry,
     }
@@ -1290,11 +1335,17 @@ def claims_data(q1: dict, q2: dict, dc: dict, dq: dict) -> list:
                      _probe("nu_5 = 1/40 - 1/400", at(c6, nu5, R(1, 40) - R(1, 400)), False),
                      _probe("nu_5 = 29/1200 (Gauss-Legendre(3))", at(c6, nu5, R(29, 1200)), False)],
     })
-    ok3 = all(dx[key] for dx in (dc, dq) for key in ("order_exact", "closed_matches_engine", "real_identity", "same_rule_identity", "infinity_cayley_identity"))
+    ok3 = all(dx[key] for dx in (dc, dq) for key in ("order_holds", "closed_matches_engine", "real_identity", "same_rule_identity", "infinity_cayley_identity"))
     ok3 = ok3 and dc["positive_d_certificate_identity"] and all(dq["positive_d_bounds"][k] for k in ("lower_ok", "upper_ok"))
     ok3 = ok3 and dq["positive_d_identities"]["ok"] and dq["positive_d_identities"]["min_ok"]
-    ok3 = ok3 and all(dq["optimal_checks"][k] for k in ("P(1) = X**2 w (w - 120/X)**2/8", "P(-1) > 0 on w >= 0", "real moments along the family"))
+    ok3 = ok3 and all(v for dx in (dc, dq) for v in dx["optimal_checks"].values() if isinstance(v, bool))
     ok3 = ok3 and dc["pade_1_2"]["pade_1_2"] and dq["pade_2_3"]["pade_2_3"]
+    # the least-rpe members at rho_inf = 0 beat the L-stable Pade members in rpe and in low-frequency damping
+    for dx, ref in ((dc, dc["pade_1_2"]), (dq, dq["pade_2_3"])):
+        best = dx["optimal_table"][0]
+        ok3 = ok3 and best["rpe_coefficient"] < ref["rpe_coefficient"] and best["adr_coefficient"] < ref["adr_coefficient"]
+    # and none of the dissipative ones has a positive D rule
+    ok3 = ok3 and not any(r["d_rule_positive"] for dx in (dc, dq) for r in dx["optimal_table"] if r["rho_inf_target"] != "1")
     cands, ctrls = [], []
     for name, dx, interp in (("cubic", dc, "cubic"), ("quintic", dq, "quintic")):
         for row in dx["optimal_table"]:

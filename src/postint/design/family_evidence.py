@@ -137,7 +137,8 @@ def markdown(data: dict) -> str:
               f"- Schur-Cohn: {dx['jury']}.", f"- Stability: {dx['stability_conditions']}.",
               f"- Real moments: {dx['real_moments']}.", f"- Same rule: {dx['same_rule']}: {dx['same_rule_conclusion']}.",
               f"- rpe {dx['rpe']}; adr {dx['adr']}; {dx['rpe_bound']}.", f"- At infinity: {dx['infinity_cayley']}.",
-              f"- Best for a given rho_inf ({dx['optimal_family_parameter']}): {dx['optimal_family']}.", ""]
+              f"- Best for a given rho_inf ({dx['optimal_family_parameter']}): {dx['optimal_family']}.",
+              "- Exact checks of that family: " + "; ".join(f"{k}: {v}" for k, v in dx["optimal_checks"].items()) + ".", ""]
         if "positive_d_conclusion" in dx:
             L += [f"- Positive D rule: {dx['positive_d_conclusion']}.", ""]
         keys = ("alpha", "beta", "d") if "alpha_value" in dx["optimal_table"][0] else ("X", "Y", "d")
