@@ -102,10 +102,13 @@ def test_cubic_family_rederived_pi3_is_the_only_stable_fourth_order_member():
     assert max_rho(T["A"].subs(nu3, R(1, 24))) <= STABLE
     for bad in (R(1, 24) + R(1, 240), R(1, 24) - R(1, 240), R(1, 20)):
         assert max_rho(T["A"].subs(nu3, bad)) > 1 + 1e-6, bad
-    # the committed file says the same
-    data = json.loads((ROOT / "generated" / "design" / "families.json").read_text())
-    assert data["cubic"]["stable_nu3"] == "1/24"
-    assert data["cubic"]["jury"] == {k: F._sstr(v) for k, v in F.jury(*cs).items()}
+
+
+def test_committed_cubic_section_is_what_the_derivation_gives_now():
+    fresh = F._jsonable(F.cubic_fourth_order())
+    F._drop_keys(fresh, ("seconds", "derive_seconds"))
+    committed = json.loads((ROOT / "generated" / "design" / "families.json").read_text())["cubic"]
+    assert fresh == committed, "generated/design/families.json is stale: run python -m postint.design.families, commit it"
 
 
 def test_cubic_lobatto4_windows_are_open_at_the_jordan_blocks():

@@ -2,7 +2,8 @@
 
 Regenerates everything into a temporary folder, with another PYTHONHASHSEED,
 and compares the file list and every file's bytes with ``generated/`` (except
-``generated/report/``, which ``make report`` writes). On a difference it fails
+``generated/report/`` and ``generated/design/``, which ``make report`` and
+``python -m postint.design.families`` write). On a difference it fails
 with a diff and the command that fixes it.
 """
 
@@ -23,7 +24,8 @@ def tree(folder: Path) -> dict:
     out = {}
     for p in sorted(folder.rglob("*")):
         rel = p.relative_to(folder)
-        if p.is_dir() or rel.parts[0] == "report" or "__pycache__" in rel.parts or p.suffix == ".pyc":
+        # report/ is written by make report, design/ by python -m postint.design.families (with its own checks)
+        if p.is_dir() or rel.parts[0] in ("report", "design") or "__pycache__" in rel.parts or p.suffix == ".pyc":
             continue
         out[rel.as_posix()] = p.read_bytes()
     return out

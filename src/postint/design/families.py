@@ -1021,7 +1021,15 @@ def cubic_dissipation() -> dict:
         ),
         "rpe": sp.sstr(rpe_lead) + " * Omega**4",
         "adr": sp.sstr(adr_lead) + " * Omega**3",
-        "rpe_bound": "10 alpha + 15 beta - 3 >= 10 alpha + 5 (2 - alpha)**2/4 - 3 = 2 + 5 alpha + 5 alpha**2/4 >= 2: rpe >= Omega**4/720 (PI3), equality iff alpha = 0, beta = 1/3",
+        "rpe_bound": "10 alpha + 15 beta - 3 >= 10 alpha + 5 (2 - alpha)**2/4 - 3 = 2 + 5 alpha + 5 alpha**2/4 >= 2 for alpha < 2 (>= 17 for alpha >= 2): rpe >= Omega**4/720 (PI3), equality iff alpha = 0, beta = 1/3",
+        "optimality": (
+            "rpe grows with alpha and beta; stability needs beta >= (2 - alpha)**2/12 (alpha < 2). At Omega = oo the roots "
+            "solve alpha + 2 d z + beta z**2 = 0 in z = (x - 1)/(x + 1), z1 z2 = alpha/beta: complex roots have "
+            "|x|**2 = (1 + |z|**2 + 2 Re z)/(1 + |z|**2 - 2 Re z), least at the double root d = sqrt(alpha beta); of real "
+            "roots one has |z| <= r = sqrt(alpha/beta); so rho_inf >= |1 - r|/(1 + r), and rho_inf <= rho needs "
+            "k <= r <= 1/k. The least rpe: beta = (2 - alpha)**2/12 and the least alpha with alpha >= k**2 beta, "
+            "i.e. 2 sqrt(3) s = k (2 - s**2), s = sqrt(alpha): the family, which has real moments"
+        ),
         "infinity_cayley": "4 (c2 x**2 + c1 x + c0) at Omega -> oo = alpha (x + 1)**2 + beta (x - 1)**2 + 2 d (x**2 - 1)",
         "infinity_cayley_identity": bool(cayley),
         "optimal_family": "s = (sqrt(3 + 2 k**2) - sqrt(3))/k, alpha = s**2, beta = (2 - s**2)**2/12, d = s (2 - s**2)/(2 sqrt(3)): "
@@ -1206,6 +1214,14 @@ def quintic_dissipation() -> dict:
         "rpe": sp.sstr(rpe_lead) + " * Omega**6",
         "adr": sp.sstr(adr_lead) + " * Omega**5",
         "rpe_bound": "27 + 70 Y - 14 X >= 27 + 7 X**2/4 - 14 X >= 6 on 0 < X <= 2 (Y >= X**2/40 and 5 X + 10 Y <= 11 give X <= 2); X <= 0: >= 27. So rpe >= Omega**6/100800 (the [3/3] member), equality iff X = 2, Y = 1/10",
+        "optimality": (
+            "rpe grows with Y and falls with X. At Omega = oo the roots solve a + 2 c z + b z**2 = 0 in z = (x - 1)/(x + 1) "
+            "with a = 30 Y, b = 11 - 5 X - 10 Y, c = 30 d, so as for the cubic rho_inf >= |1 - r|/(1 + r), "
+            "r**2 = 30 Y/(11 - 5 X - 10 Y), and rho_inf <= rho needs r <= 1/k: Y (30 k**2 + 10) <= 11 - 5 X. With "
+            "Y >= X**2/40 (P(1), X > 0) the least rpe is at Y = X**2/40 (7 X**2/4 - 14 X falls for X < 4) and the largest "
+            "X with (3 k**2 + 1) X**2/4 + 5 X - 11 <= 0: the family, on which P(-1) > 0 and the moments are real, so it "
+            "is feasible; X <= 0 gives rpe >= 27/604800, above the whole family"
+        ),
         "infinity_cayley": "24 (c2 x**2 + c1 x + c0) at Omega -> oo = 30 Y (x + 1)**2 + (11 - 5 X - 10 Y) (x - 1)**2 + 60 d (x**2 - 1)",
         "infinity_cayley_identity": bool(cayley),
         "optimal_family": "X = 2 (sqrt(36 + 33 k**2) - 5)/(1 + 3 k**2), Y = X**2/40, d = k Y: double root -rho_inf of A at "

@@ -138,6 +138,7 @@ def markdown(data: dict) -> str:
               f"- Real moments: {dx['real_moments']}.", f"- Same rule: {dx['same_rule']}: {dx['same_rule_conclusion']}.",
               f"- rpe {dx['rpe']}; adr {dx['adr']}; {dx['rpe_bound']}.", f"- At infinity: {dx['infinity_cayley']}.",
               f"- Best for a given rho_inf ({dx['optimal_family_parameter']}): {dx['optimal_family']}.",
+              f"- Why it is the best: {dx['optimality']}.",
               "- Exact checks of that family: " + "; ".join(f"{k}: {v}" for k, v in dx["optimal_checks"].items()) + ".", ""]
         if "positive_d_conclusion" in dx:
             L += [f"- Positive D rule: {dx['positive_d_conclusion']}.", ""]
