@@ -249,6 +249,37 @@ def test_positive_d_rules_give_no_dissipative_third_order_cubic_member():
         assert radius.max() > 1 + 1e-9, (c, weights, m3)
 
 
+def test_positive_d_rules_give_no_stable_fifth_order_quintic_member():
+    # the quintic counterpart: random D rules with nonnegative weights on nodes in [0, 1] (nu_0..nu_3 exact)
+    # and random m_5; none is unconditionally stable (dissipative or not)
+    import random
+
+    import numpy as np
+
+    rng = random.Random(2)
+    w = np.logspace(-3, 8, 2000)
+    tried = 0
+    while tried < 50:
+        c = sorted(R(rng.randint(0, 999), 1000) for _ in range(5))
+        w5 = R(rng.randint(0, 100), 2000)
+        rhs = sp.Matrix([F.exact_nu(k) for k in range(4)]) - w5 * sp.Matrix([(1 - c[4]) * c[4] ** k for k in range(4)])
+        V = sp.Matrix([[(1 - x) * x**k for x in c[:4]] for k in range(4)])
+        if V.det() == 0:
+            continue
+        weights = [*V.LUsolve(rhs), w5]
+        if any(x < 0 for x in weights):
+            continue
+        tried += 1
+        nu = [sum(wi * (1 - x) * x**k for wi, x in zip(weights, c)) for k in range(6)]
+        m5 = R(rng.randint(160, 175), 1000)
+        inv = {"d": 3 * m5 + 15 * nu[4] - 1, "X": 180 * m5 + 900 * nu[4] - 360 * nu[5] - 49,
+               "Y": 1080 * m5 * nu[4] - 18 * m5 - 90 * nu[4] - 36 * nu[5] + 1}
+        c2, c1, c0 = (np.polyval([float(x) for x in sp.Poly(p, F.W).all_coeffs()], w) for p in F.closed_characteristic("quintic", inv))
+        disc = np.sqrt((c1 * c1 - 4 * c2 * c0).astype(complex))
+        radius = np.maximum(abs((-c1 + disc) / (2 * c2)), abs((-c1 - disc) / (2 * c2)))
+        assert radius.max() > 1 + 1e-9, (c, weights, m5)
+
+
 def test_quintic_pade_23_member_is_l_stable_fifth_order():
     inv = {"X": R(7, 5), "Y": R(1, 10), "d": R(1, 10)}
     nu, m = F.moments_of("quintic", inv)

@@ -51,7 +51,9 @@ def _claim(entry: dict, verdict: dict) -> dict:
         "numeric_criterion_met": bool(verdict["criterion_met"]),
         "max_rho_minus_1": {label: r["max_rho_minus_1"] for label, r in verdict["candidates"] + verdict["controls"]},
     }
-    control = entry["control"]
+    shown = [f"{label}: max rho - 1 = {r['max_rho_minus_1']:.3g}" for label, r in verdict["controls"]]
+    shown += [f"{label}: rho - 1 in the gaps {', '.join(f'{x:.3g}' for x in r['unstable_points_w'])}" for label, r in verdict["windows"]]
+    control = entry["control"] + (" (" + "; ".join(shown) + ")" if shown else "")
     if "criterion" in inspect.signature(claim).parameters:  # claims that carry criterion and negative control
         return claim(entry["id"], ok, detail, measured, criterion=entry["criterion"], control=control,
                      control_fails=verdict["control_fails"])
