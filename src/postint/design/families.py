@@ -1238,6 +1238,59 @@ def quintic_dissipation() -> dict:
     }
 
 
+def positive_search(interp: str, orders=(3, 4, 5), samples: int = 400, seed: int = 0) -> dict:
+    """A numeric search (not a proof) over rules with nonnegative weights and nodes in [0, 1].
+
+    For each order ``k``: random D rules (D moments ``nu_j`` exact for ``j <= k - 2``) and V rules
+    (``m_j`` exact for ``j <= k - 1``), each on ``k + 2`` random nodes with the weights of the
+    constrained moments solved and the rest random, kept when every weight is >= 0; the general
+    family's characteristic polynomial is evaluated in floats on ``w`` in ``[1e-4, 1e8]`` and a
+    member counts as stable when ``rho <= 1 + 1e-9`` there. Deterministic (fixed seed).
+    """
+    import numpy as np
+
+    g = general_family(interp)
+    nu, m = g["nu"], g["m"]
+    params = [*nu[1:], *m[1:]]
+    cs = characteristic(g["A"])
+    f = sp.lambdify([W, *params], list(cs), modules="numpy")
+    top = INTERPOLANTS[interp][1]
+    rng = np.random.default_rng(seed)
+    w = np.logspace(-4, 8, 3000)
+
+    def measure(kernel, fixed, n_nodes):
+        for _ in range(10000):
+            c = rng.uniform(0, 1, n_nodes)
+            free_w = rng.uniform(0, 1, n_nodes - len(fixed)) * rng.uniform(0, 0.3)
+            V = np.array([[kernel(x) * x**j for x in c] for j in range(len(fixed))])
+            rhs = np.array(fixed, dtype=float) - V[:, len(fixed):] @ free_w
+            try:
+                w_fixed = np.linalg.solve(V[:, :len(fixed)], rhs)
+            except np.linalg.LinAlgError:
+                continue
+            weights = np.concatenate([w_fixed, free_w])
+            if (weights >= 0).all():
+                return [float(np.sum(weights * kernel(c) * c**j)) for j in range(top + 1)]
+        raise RuntimeError("no positive rule found")
+
+    out = {}
+    for k in orders:
+        stable = dissipative = 0
+        for _ in range(samples):
+            nu_v = measure(lambda x: 1 - x, [float(exact_nu(j)) for j in range(max(k - 1, 1))], k + 2)
+            m_v = measure(lambda x: 1 + 0 * x, [float(exact_m(j)) for j in range(k)], k + 2)
+            c2, c1, c0 = (np.broadcast_to(np.asarray(v, dtype=float), w.shape) for v in f(w, *nu_v[1:], *m_v[1:]))
+            if (c2 <= 0).any():
+                continue
+            disc = np.sqrt((c1 * c1 - 4 * c2 * c0).astype(complex))
+            radius = np.maximum(abs((-c1 + disc) / (2 * c2)), abs((-c1 - disc) / (2 * c2)))
+            if radius.max() <= 1 + 1e-9:
+                stable += 1
+                dissipative += bool((c0 / c2).min() < 1 - 1e-9)
+        out[str(k)] = {"samples": samples, "stable": stable, "stable_and_dissipative": dissipative}
+    return out
+
+
 # ---------------------------------------------------------------- numeric evidence, claims, output
 
 
@@ -1278,7 +1331,7 @@ def _window_probe(label: str, interp: str, rule_name: str, top: int) -> dict:
     return out
 
 
-def claims_data(q1: dict, q2: dict, dc: dict, dq: dict) -> list:
+def claims_data(q1: dict, q2: dict, dc: dict, dq: dict, search: dict) -> list:
     """The claims with their criteria, controls and the numbers a scene checks again (mpmath)."""
     T4, T6 = top_order_family("cubic"), top_order_family("quintic")
     (nu3,), (nu5,) = T4["free"], T6["free"]
@@ -1398,7 +1451,11 @@ def claims_data(q1: dict, q2: dict, dc: dict, dq: dict) -> list:
         "detail": (
             f"cubic: ADR {dc['adr']}, rpe {dc['rpe']}; at rho_inf = 0 rpe {dc['optimal_table'][0]['rpe_coefficient']:.4g} Omega**4 "
             f"vs Pade [1/2] {dc['pade_1_2']['rpe_coefficient']:.4g}; quintic: ADR {dq['adr']}, rpe {dq['rpe']}; at rho_inf = 0 "
-            f"rpe {dq['optimal_table'][0]['rpe_coefficient']:.4g} Omega**6 vs Pade [2/3] {dq['pade_2_3']['rpe_coefficient']:.4g}."
+            f"rpe {dq['optimal_table'][0]['rpe_coefficient']:.4g} Omega**6 vs Pade [2/3] {dq['pade_2_3']['rpe_coefficient']:.4g}. "
+            "Not proven: quintic members of order 3 and 4 with positive rules. A numeric search over random positive "
+            "rule pairs (it sees open sets only, not e.g. PI3's single point) finds stable members at order 1 only: "
+            + "; ".join(f"{name} order {k}: {v['stable']} of {v['samples']} stable ({v['stable_and_dissipative']} dissipative)"
+                        for name, part in search.items() for k, v in part.items()) + "."
         ),
         "candidates": cands,
         "controls": ctrls,
@@ -1433,7 +1490,8 @@ def analyse_all() -> dict:
     q2 = quintic_sixth_order()
     dc = cubic_dissipation()
     dq = quintic_dissipation()
-    claims = claims_data(q1, q2, dc, dq)
+    search = {"cubic": positive_search("cubic", orders=(1, 2, 3)), "quintic": positive_search("quintic", orders=(1, 2, 3, 4, 5))}
+    claims = claims_data(q1, q2, dc, dq, search)
     return {
         "about": (
             "Parametric postintegration families (cubic and quintic Hermite x any D rule x any V rule), exact. "
@@ -1444,6 +1502,7 @@ def analyse_all() -> dict:
         "cubic": q1,
         "quintic": q2,
         "dissipation": {"cubic": dc, "quintic": dq},
+        "positive_search": search,
         "claims": claims,
         "seconds": round(time.perf_counter() - t0, 1),
     }
