@@ -18,7 +18,7 @@ import pytest
 import sympy as sp
 
 from postint.design import families as F
-from postint.design import family_evidence as E
+from postint.numeric import family_evidence as E
 from postint.symbolic import symbols as S
 from postint.symbolic.methods import quadrature as Q
 from postint.symbolic.methods.interpolants import CubicHermite
@@ -319,3 +319,20 @@ def test_scene_presents_the_committed_file(tmp_path):
     assert all(c["status"] == "reproduced" for c in claims.values())
     verdicts = stored["data"]["verdicts"]
     assert all(v["criterion_met"] and v["control_fails"] for v in verdicts.values())
+
+
+def test_scene_runs_without_sympy(tmp_path):
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from pathlib import Path\n"
+        "from postint.report.scene import Context\n"
+        "from postint.report.scenes import design_families as D\n"
+        f"r = D.run_design_families(Context(D.SCENES[0], Path({str(tmp_path)!r})))\n"
+        "assert len(r.claims) == 4\n"
+        "assert 'sympy' not in sys.modules, 'the scene imported sympy'\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr[-2000:]

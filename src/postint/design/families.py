@@ -1534,7 +1534,7 @@ def _drop_keys(obj, keys) -> None:
 def main(argv=None) -> int:
     import argparse
 
-    from postint.design import family_evidence
+    from postint.numeric import family_evidence
 
     ap = argparse.ArgumentParser(prog="python -m postint.design.families",
                                  description="Derive the parametric families exactly; write generated/design/families.json and .md")

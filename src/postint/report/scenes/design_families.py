@@ -14,7 +14,7 @@ The derivation (SymPy, about a minute) runs on the derive side,
 ``python -m postint.design.families``, and writes
 ``generated/design/families.json``; this scene reads that file -- its hash is a
 declared parameter, so a changed file re-runs the scene -- and re-checks every
-claim numerically (mpmath, :mod:`postint.design.family_evidence`): the spectral
+claim numerically (mpmath, :mod:`postint.numeric.family_evidence`): the spectral
 radius of each candidate member over Omega, and of each control, which must fail.
 """
 
@@ -108,7 +108,7 @@ def _tables(data: dict) -> dict:
 
 
 def run_design_families(ctx) -> Result:
-    from postint.design import family_evidence
+    from postint.numeric import family_evidence
 
     if not FAMILIES_JSON.exists():
         raise FileNotFoundError(f"{FAMILIES_JSON} does not exist: run `python -m postint.design.families` first")
@@ -133,6 +133,6 @@ SCENES = [
         outputs=("verdicts",),
         run=run_design_families,
         order=90,
-        sources=("postint.design.family_evidence",),
+        sources=("postint.numeric.family_evidence",),
     ),
 ]

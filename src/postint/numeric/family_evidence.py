@@ -1,4 +1,4 @@
-"""Numeric evidence and text for ``generated/design/families.json``, without SymPy.
+"""Numeric evidence and text for ``generated/design/families.json``, without SymPy (run side).
 
 The exact conclusions of :mod:`postint.design.families` are stored with the
 characteristic polynomials ``c2 x**2 + c1 x + c0`` (coefficients in
