@@ -10,6 +10,7 @@ import importlib
 
 MODULES = (
     "advise",
+    "design_families",
     "design_space",
     "direct",
     "dissipative",
