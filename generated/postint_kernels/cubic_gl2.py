@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from . import _checks, _dd, _frequency, _step
 
-__all__ = ["STATES", "SAMPLES", "PARAMS", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
+__all__ = ["STATES", "SAMPLES", "PARAMS", "MATRIX_FORM", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
 
 #: the state labels: displacement, velocity (and acceleration)
 STATES = ('u', 'v')
@@ -28,6 +28,35 @@ STATES = ('u', 'v')
 SAMPLES = (0.2113248654051871, 0.7886751345948129)
 #: the method's parameters and their defaults
 PARAMS = {}
+#: the step for M u'' + C u' + K u = p(t) (eq. 1): its block coefficients in M, dt C, dt**2 K,
+#: exact strings, and how it is solved (postint.symbolic.matrix_form; read by postint.mdof.solve_direct)
+MATRIX_FORM = {'convention': 'row: sum_z (a M + b dt C + c dt**2 K) z = sum_y (a M + b dt C + c dt**2 K) y + sum_i d_i '
+               'dt**2 p_i, triples [a, b, c]; z, y scaled: dt**scale times the displacement, velocity or '
+               'acceleration',
+ 'first_order': None,
+ 'knowns': ['u_n', 'v_n'],
+ 'parameters': [],
+ 'reparametrisations': [],
+ 'rows': [{'lhs': {'u_n1': ['1', '1/2', '5/36'], 'v_n1': ['0', '-1/12', '-1/36']},
+           'load': ['sqrt(3)/12 + 1/4', '1/4 - sqrt(3)/12'],
+           'rhs': {'u_n': ['1', '1/2', '-13/36'], 'v_n': ['1', '-1/12', '-1/18']}},
+          {'lhs': {'u_n1': ['0', '1', '1/2'], 'v_n1': ['1', '0', '-1/12']},
+           'load': ['1/2', '1/2'],
+           'rhs': {'u_n': ['0', '1', '-1/2'], 'v_n': ['1', '0', '-1/12']}}],
+ 'samples': ['1/2 - sqrt(3)/6', 'sqrt(3)/6 + 1/2'],
+ 'scale': {'u_n': 0, 'u_n1': 0, 'v_n': 1, 'v_n1': 1},
+ 'solve': {'blocks': [{'kind': 'coupled',
+                       'matrix': [[['1', '1/2', '5/36'], ['0', '-1/12', '-1/36']],
+                                  [['0', '1', '1/2'], ['1', '0', '-1/12']]],
+                       'rhs': [{'load': ['sqrt(3)/12 + 1/4', '1/4 - sqrt(3)/12'],
+                                'rhs': {'u_n': ['1', '1/2', '-13/36'], 'v_n': ['1', '-1/12', '-1/18']}},
+                               {'load': ['1/2', '1/2'],
+                                'rhs': {'u_n': ['0', '1', '-1/2'], 'v_n': ['1', '0', '-1/12']}}],
+                       'unknowns': ['u_n1', 'v_n1']}],
+           'eliminated': {},
+           'nonzero': []},
+ 'states': ['u', 'v'],
+ 'unknowns': ['u_n1', 'v_n1']}
 
 
 def _A(Omega, dt, xi, small):

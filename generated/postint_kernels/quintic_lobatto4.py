@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from . import _checks, _dd, _frequency, _step
 
-__all__ = ["STATES", "SAMPLES", "PARAMS", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
+__all__ = ["STATES", "SAMPLES", "PARAMS", "MATRIX_FORM", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
 
 #: the state labels: displacement, velocity (and acceleration)
 STATES = ('u', 'v')
@@ -28,6 +28,58 @@ STATES = ('u', 'v')
 SAMPLES = (0.0, 0.276393202250021, 0.7236067977499789, 1.0)
 #: the method's parameters and their defaults
 PARAMS = {}
+#: the step for M u'' + C u' + K u = p(t) (eq. 1): its block coefficients in M, dt C, dt**2 K,
+#: exact strings, and how it is solved (postint.symbolic.matrix_form; read by postint.mdof.solve_direct)
+MATRIX_FORM = {'convention': 'row: sum_z (a M + b dt C + c dt**2 K) z = sum_y (a M + b dt C + c dt**2 K) y + sum_i d_i '
+               'dt**2 p_i, triples [a, b, c]; z, y scaled: dt**scale times the displacement, velocity or '
+               'acceleration',
+ 'first_order': None,
+ 'knowns': ['u_n', 'v_n'],
+ 'parameters': [],
+ 'reparametrisations': [],
+ 'rows': [{'lhs': {'a_n': ['0', '1/120', '1/200'],
+                   'a_n1': ['0', '1/120', '1/300'],
+                   'u_n1': ['1', '1/2', '7/50'],
+                   'v_n1': ['0', '-1/10', '-11/300']},
+           'load': ['1/12', 'sqrt(5)/24 + 5/24', '5/24 - sqrt(5)/24', '0'],
+           'rhs': {'u_n': ['1', '1/2', '-9/25'], 'v_n': ['1', '-1/10', '-19/300']}},
+          {'lhs': {'a_n': ['0', '0', '1/120'],
+                   'a_n1': ['0', '0', '1/120'],
+                   'u_n1': ['0', '1', '1/2'],
+                   'v_n1': ['1', '0', '-1/10']},
+           'load': ['1/12', '5/12', '5/12', '1/12'],
+           'rhs': {'u_n': ['0', '1', '-1/2'], 'v_n': ['1', '0', '-1/10']}},
+          {'lhs': {'a_n': ['1', '0', '0']},
+           'load': ['1', '0', '0', '0'],
+           'rhs': {'u_n': ['0', '0', '-1'], 'v_n': ['0', '-1', '0']}},
+          {'lhs': {'a_n1': ['1', '0', '0'], 'u_n1': ['0', '0', '1'], 'v_n1': ['0', '1', '0']},
+           'load': ['0', '0', '0', '1'],
+           'rhs': {}}],
+ 'samples': ['0', '1/2 - sqrt(5)/10', 'sqrt(5)/10 + 1/2', '1'],
+ 'scale': {'a_n': 2, 'a_n1': 2, 'u_n': 0, 'u_n1': 0, 'v_n': 1, 'v_n1': 1},
+ 'solve': {'blocks': [{'kind': 'factor',
+                       'matrix': ['1', '0', '0'],
+                       'rhs': [{'load': ['1', '0', '0', '0'],
+                                'rhs': {'u_n': ['0', '0', '-1'], 'v_n': ['0', '-1', '0']}}],
+                       'unknowns': ['a_n']},
+                      {'kind': 'coupled',
+                       'matrix': [[['1', '1/2', '7/50'], ['0', '-1/10', '-11/300'], ['0', '1/120', '1/300']],
+                                  [['0', '1', '1/2'], ['1', '0', '-1/10'], ['0', '0', '1/120']],
+                                  [['0', '0', '1'], ['0', '1', '0'], ['1', '0', '0']]],
+                       'rhs': [{'load': ['1/12', 'sqrt(5)/24 + 5/24', '5/24 - sqrt(5)/24', '0'],
+                                'rhs': {'a_n': ['0', '-1/120', '-1/200'],
+                                        'u_n': ['1', '1/2', '-9/25'],
+                                        'v_n': ['1', '-1/10', '-19/300']}},
+                               {'load': ['1/12', '5/12', '5/12', '1/12'],
+                                'rhs': {'a_n': ['0', '0', '-1/120'],
+                                        'u_n': ['0', '1', '-1/2'],
+                                        'v_n': ['1', '0', '-1/10']}},
+                               {'load': ['0', '0', '0', '1'], 'rhs': {}}],
+                       'unknowns': ['u_n1', 'v_n1', 'a_n1']}],
+           'eliminated': {},
+           'nonzero': []},
+ 'states': ['u', 'v'],
+ 'unknowns': ['u_n1', 'v_n1', 'a_n', 'a_n1']}
 
 
 def _A(Omega, dt, xi, small):
