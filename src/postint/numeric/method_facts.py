@@ -59,7 +59,15 @@ def parameters(method, params: dict | None = None) -> dict:
     rec = record(method)
     names = [p["name"] for p in rec.get("parameters", [])]
     out = {p["name"]: evaluate(p["default"]) for p in rec.get("parameters", []) if p.get("default") is not None}
-    for k, v in (params or {}).items():
+    params = dict(params or {})
+    for rp in rec.get("reparametrisations", []):  # e.g. generalized-alpha's rho_inf: its map, exactly
+        own = [q["name"] for q in rp["parameters"]]
+        given = {k: params.pop(k) for k in own if k in params}
+        if given:
+            at = {q["name"]: evaluate(q["default"]) for q in rp["parameters"]}
+            at.update(given)
+            out.update({k: evaluate(v, at) for k, v in rp["values"].items()})
+    for k, v in params.items():
         if k not in names:
             raise ValueError(f"method {rec['method']!r} has no parameter {k!r} (it has: {', '.join(names) or 'none'})")
         out[k] = v
