@@ -129,7 +129,7 @@ def methods_from(spec) -> list[Method]:
             raise ValueError(f"methods: unknown method {name!r}; registered: {', '.join(names)}")
         module = importlib.import_module(f"postint_kernels.{name}")
         allowed = dict(getattr(module, "PARAMS", {}))
-        for rp in _record(name).get("reparametrisations", []):  # e.g. generalized-alpha's rho_inf
+        for rp in (_record(name) or {}).get("reparametrisations", []):  # e.g. generalized-alpha's rho_inf
             allowed.update({q["name"]: q["default"] for q in rp["parameters"]})
         for k, v in params.items():
             if k not in allowed:
