@@ -271,16 +271,18 @@ def _ms(x) -> str:
 def step_table(results: list) -> str:
     """Markdown: per model and size, factor time and ms per step, and the ratios of the goals."""
     head = ("| model | DOF | nnz(K) | plain splu solve (ms) | trapezoidal (ms) | PI3 (ms) | PI3, coupled 2N (ms) | "
-            "GA (ms) | trapezoidal / plain | PI3 / trapezoidal | factor: trapezoidal, PI3, PI3 coupled (s) |")
-    lines = [head, "|" + "---|" * 11]
+            "GA (ms) | trapezoidal / plain | PI3 / trapezoidal | factor: trapezoidal, PI3, PI3 coupled (s) | "
+            "1e4 steps with the factorisation: trapezoidal, PI3 (s) |")
+    lines = [head, "|" + "---|" * 12]
     for r in results:
         s, f = r["step_s"], r["factor_s"]
         ratio = lambda a, b: f"{s[a] / s[b]:.2f}" if a in s and b in s else "n/a"  # noqa: E731
         fac = ", ".join(f"{f[k]:.3g}" if k in f else "n/a" for k in ("trapezoidal", "pi3", "pi3_coupled"))
+        run = ", ".join(f"{f[k] + 1e4 * s[k]:.3g}" if k in f and k in s else "n/a" for k in ("trapezoidal", "pi3"))
         lines.append(
             f"| {r['model']} | {r['n_dof']} | {r['nnz']['K']} | {_ms(s.get('plain'))} | {_ms(s.get('trapezoidal'))} | "
             f"{_ms(s.get('pi3'))} | {_ms(s.get('pi3_coupled'))} | {_ms(s.get('generalized_alpha'))} | "
-            f"{ratio('trapezoidal', 'plain')} | {ratio('pi3', 'trapezoidal')} | {fac} |"
+            f"{ratio('trapezoidal', 'plain')} | {ratio('pi3', 'trapezoidal')} | {fac} | {run} |"
         )
     return "\n".join(lines) + "\n"
 
