@@ -6,7 +6,11 @@ in floats, so it is itself only accurate to the cancellation in them: the
 comparison is relative to the largest entry of the dimensionless matrix
 (D A D^-1, D B / dt**2, D = diag(1, dt)), at seeded random points in a
 moderate range where the naive forms neither overflow nor lose more than a few
-digits.
+digits. Where that naive reference and the kernel disagree by more than the
+tolerance, the reference itself is the suspect (bathe near gamma = 1 at large
+Omega: its expanded forms cancel by three digits), so those points are
+evaluated again from the same expressions in 40 digits and the kernel is
+judged against that.
 """
 
 from __future__ import annotations
@@ -42,7 +46,32 @@ def record(name):
 def naive(name, which):
     rec = record(name)
     M = sp.Matrix([[S.parse(e) for e in row] for row in rec[which]])
-    return sp.lambdify((S.Omega, S.dt, S.xi, *(S.parse(p) for p in rec["params"])), M, modules="numpy")
+    args = (S.Omega, S.dt, S.xi, *(S.parse(p) for p in rec["params"]))
+    fs = [[sp.lambdify(args, M[i, j], modules="numpy") for j in range(M.shape[1])] for i in range(M.shape[0])]
+
+    def f(*xs):
+        # entry by entry, broadcast: a constant entry (0) is a scalar, the others arrays
+        shape = np.broadcast(*xs).shape
+        return [[np.broadcast_to(g(*xs), shape) for g in row] for row in fs]
+
+    return f
+
+
+@lru_cache(maxsize=None)
+def accurate(name, which):
+    """The record's matrix at one point (floats, taken exactly), in 40-digit arithmetic, rounded to floats."""
+    import mpmath
+
+    rec = record(name)
+    M = sp.Matrix([[S.parse(e) for e in row] for row in rec[which]])
+    args = (S.Omega, S.dt, S.xi, *(S.parse(p) for p in rec["params"]))
+    g = sp.lambdify(args, M, modules="mpmath")
+
+    def f(*xs):
+        with mpmath.workdps(40):
+            return np.array(g(*(mpmath.mpf(float(x)) for x in xs)).tolist(), dtype=float)
+
+    return f
 
 
 def random_params(name, rng, n):
@@ -92,9 +121,15 @@ def test_kernels_match_lambdify(name, which):
     args = [np.broadcast_to(x, Om.shape) for x in (Om, dt, xi, *params.values())]
     want = np.moveaxis(np.array(f(*args), dtype=float), -1, 0)
     want = np.broadcast_to(want, got.shape) if want.shape != got.shape else want
+    want = np.array(want)
     g, w = dimensionless(got, dt, which), dimensionless(want, dt, which)
     scale = np.abs(w).reshape(N, -1).max(axis=1)
     err = np.abs(g - w).reshape(N, -1).max(axis=1) / scale
+    for k in np.flatnonzero(~(err < TOL)):
+        # the naive reference is suspect here: judge the kernel against 40 digits at this point
+        want[k] = accurate(name, which)(*(x[k] for x in args))
+        w = dimensionless(want[k : k + 1], dt[k : k + 1], which)
+        err[k] = np.abs(g[k] - w[0]).max() / np.abs(w).max()
     assert err.max() < TOL, f"{name} {which}: worst relative error {err.max():.2e} at Omega = {Om[err.argmax()]!r}"
 
 
@@ -140,13 +175,32 @@ def test_c_and_numpy_fallback_agree_bitwise(name, monkeypatch):
     if _native.library(name) is None:
         pytest.skip("no C accelerator here")
     Om, dt, xi, params = random_inputs(name, 99)
-    Om = np.concatenate([Om, [0.0, 1.0, np.nextafter(1.0, 2.0), 1e-100, 1e100, 1e-300]])
-    dt = np.concatenate([dt, [1e-6, 1.0, 1.0, 1e3, 1e-6, 1.0]])
-    xi = np.concatenate([xi, [0.0, 0.05, 1.0, 5.0, 0.0, 0.0]])
-    params = {k: np.concatenate([v, np.full(6, kern.PARAMS[k])]) for k, v in params.items()}
-    c = [kern.amplification(Om, dt, xi=xi, **params), kern.load_matrix(Om, dt, xi=xi, **params)]
+    edges = [(0.0, 1e-6, 0.0), (1.0, 1.0, 0.05), (np.nextafter(1.0, 2.0), 1.0, 1.0), (1e-100, 1e3, 5.0),
+             (1e100, 1e-6, 0.0), (1e-300, 1.0, 0.0)]
+
+    def both(o, h, z, **ps):
+        return [kern.amplification(o, h, xi=z, **ps), kern.load_matrix(o, h, xi=z, **ps)]
+
+    # an edge where an exact entry exceeds float64 (central difference's A ~ Omega**4/dt at Omega = 1e100)
+    # is refused by both backends alike; the others join the random points
+    refused = []
+    for e in list(edges):
+        try:
+            both(*e, **kern.PARAMS)
+        except ValueError as exc:
+            assert "not finite" in str(exc), exc
+            refused.append(e)
+            edges.remove(e)
+    Om = np.concatenate([Om, [e[0] for e in edges]])
+    dt = np.concatenate([dt, [e[1] for e in edges]])
+    xi = np.concatenate([xi, [e[2] for e in edges]])
+    params = {k: np.concatenate([v, np.full(len(edges), kern.PARAMS[k])]) for k, v in params.items()}
+    c = both(Om, dt, xi, **params)
     monkeypatch.setenv("POSTINT_KERNELS_BACKEND", "numpy")
     assert _native.library(name) is None
+    for e in refused:
+        with pytest.raises(ValueError, match="not finite"):
+            both(*e, **kern.PARAMS)
     py = [kern.amplification(Om, dt, xi=xi, **params), kern.load_matrix(Om, dt, xi=xi, **params)]
     for a, b in zip(c, py):
         assert np.array_equal(a, b)

@@ -59,7 +59,15 @@ def parameters(method, params: dict | None = None) -> dict:
     rec = record(method)
     names = [p["name"] for p in rec.get("parameters", [])]
     out = {p["name"]: evaluate(p["default"]) for p in rec.get("parameters", []) if p.get("default") is not None}
-    for k, v in (params or {}).items():
+    params = dict(params or {})
+    for rp in rec.get("reparametrisations", []):  # e.g. generalized-alpha's rho_inf: its map, exactly
+        own = [q["name"] for q in rp["parameters"]]
+        given = {k: params.pop(k) for k in own if k in params}
+        if given:
+            at = {q["name"]: evaluate(q["default"]) for q in rp["parameters"]}
+            at.update(given)
+            out.update({k: evaluate(v, at) for k, v in rp["values"].items()})
+    for k, v in params.items():
         if k not in names:
             raise ValueError(f"method {rec['method']!r} has no parameter {k!r} (it has: {', '.join(names) or 'none'})")
         out[k] = v
@@ -85,32 +93,53 @@ def order(method, params: dict | None = None) -> int:
         return best
     p = parameters(rec, params)
 
-    def holds(sol) -> bool:
-        try:
-            return all(k in p and same_value(p[k], evaluate(v, p)) for k, v in sol.items())
-        except ValueError:  # the solution is undefined at these parameters (a zero denominator)
-            return False
-
     for cond in conditions:  # cumulative: the solutions of order k satisfy every lower order
-        if any(holds(sol) for sol in cond["solutions"]):
+        if any(_satisfies(sol, p) for sol in cond["solutions"]):
             best = max(best, int(cond["order"]))
     return best
+
+
+def _satisfies(solution: dict, p: dict) -> bool:
+    """Whether the parameter values ``p`` lie on one solution branch of an order condition.
+
+    A branch is written as some parameters in terms of the others; where its expression
+    cannot be evaluated at ``p`` (a zero denominator: generalized-alpha's third-order branch
+    at gamma = 1/2), ``p`` is not on that branch.
+    """
+    for k, v in solution.items():
+        if k not in p:
+            return False
+        try:
+            if not same_value(p[k], evaluate(v, p)):
+                return False
+        except ZeroDivisionError:
+            return False
+        except ValueError as exc:
+            if "division by zero" not in str(exc):
+                raise
+            return False
+    return True
 
 
 def unconditionally_stable(method, params: dict | None = None) -> bool | None:
     """Whether ``rho(A) <= 1`` for every ``Omega`` (undamped) at ``params``; None if the record does not say.
 
     A record with parameters lists ``stability_conditions`` (all must hold); a
-    record without, ``unconditionally_stable``.
+    record without, ``unconditionally_stable``. Conditions that are sufficient
+    only (``stability_conditions_exact`` false) decide True where they all hold
+    and nothing (None) where one fails.
     """
     rec = record(method)
     conditions = rec.get("stability_conditions")
     if rec.get("parameters") and conditions:
         p = parameters(rec, params)
         try:
-            return all(bool(evaluate(c, p)) for c in conditions)
+            holds = all(bool(evaluate(c, p)) for c in conditions)
         except ValueError:
             return None
+        if holds:
+            return True
+        return False if rec.get("stability_conditions_exact", True) else None
     flag = rec.get("unconditionally_stable")
     return None if flag is None else bool(flag)
 

@@ -10,6 +10,8 @@ import importlib
 
 MODULES = (
     "advise",
+    "design_families",
+    "design_space",
     "direct",
     "dissipative",
     "equations",
