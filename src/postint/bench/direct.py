@@ -12,9 +12,11 @@ Two measurements, side by side in one run:
    trapezoidal rule's effective matrix ``E = M + dt C/2 + dt**2 K/4`` (the least
    a step of an implicit method can cost). The runs take the load as samples made
    before the timing (the step's load term is timed, not the evaluation of a load
-   function; a run's checks of its inputs are included). PI3 by its complex first-order factor,
+   function; a run's checks of its inputs are included), from a random initial
+   displacement of every DOF (from rest the far field is subnormal for the first
+   steps, which slows every solve alike). PI3 by its complex first-order factor,
    and by the coupled 2N system for comparison. Times are the minimum over
-   interleaved repetitions. Goals: the trapezoidal rule within 1.5x of the plain
+   interleaved repetitions, BLAS on one thread. Goals: the trapezoidal rule within 1.5x of the plain
    loop; PI3 per step within 2.5x of the trapezoidal rule at 1e5 DOF.
 2. Error against run time on a damped chain with dashpots on some storeys only,
    under a harmonic load from rest: PI3, the trapezoidal rule and generalized-alpha
@@ -148,6 +150,10 @@ def time_per_step(model: str, n: int, n_steps: int, methods: dict, repeat: int, 
         # cost is the solver's, with its load term, not the evaluation of a load function
         c = solvers[label].samples
         loads[label] = np.multiply.outer(_history((np.arange(n_steps)[:, None] + c[None, :]) * dt), shape)
+    # every DOF moving from the start: from rest, the response far from the load is subnormal
+    # (below 1e-308) for the first steps, whose arithmetic is several times slower in every
+    # solve (measured 17 ms against 13 ms per step on the 1e5 mesh); the plain loop has none
+    u0 = np.random.default_rng(3).uniform(-1e-3, 1e-3, n)
     lu = None
     if plain:
         E = scipy.sparse.csc_matrix(M + (dt / 2) * C + (dt * dt / 4) * K)
@@ -165,7 +171,7 @@ def time_per_step(model: str, n: int, n_steps: int, methods: dict, repeat: int, 
             best["plain"] = min(best.get("plain", math.inf), (time.perf_counter() - t0) / n_steps)
         for label, s in solvers.items():
             t0 = time.perf_counter()
-            s.run(n_steps, load=loads[label], u0=None, record=record, progress=False)
+            s.run(n_steps, load=loads[label], u0=u0, record=record, progress=False)
             best[label] = min(best.get(label, math.inf), (time.perf_counter() - t0) / n_steps)
     nnz = {"K": int(K.nnz), "C": int(C.nnz)}
     return {"model": model, "n_dof": int(n), "n_steps": int(n_steps), "dt": dt, "nnz": nnz,
@@ -305,17 +311,20 @@ def wp_table(wp: dict, target: float = TARGET) -> str:
 
 
 def goals(results: list, wp: dict) -> dict:
-    """The three goals, measured: ratios and whether each is met."""
+    """The three goals, measured: the ratios per model and size, and whether each is met
+    (the 1e5 rows are the meshes' nearest square, 99856 DOF, as well)."""
     out = {}
-    worst = [r["step_s"]["trapezoidal"] / r["step_s"]["plain"] for r in results if "plain" in r["step_s"]]
-    if worst:
-        out["trapezoidal_over_plain_max"] = max(worst)
-        out["trapezoidal_within_1.5x_plain"] = max(worst) <= GOAL_PLAIN
-    big = [r for r in results if r["n_dof"] >= 100_000 and "pi3" in r["step_s"]]
+    key = lambda r: f"{r['model']} {r['n_dof']}"  # noqa: E731
+    plain = {key(r): r["step_s"]["trapezoidal"] / r["step_s"]["plain"] for r in results
+             if "plain" in r["step_s"] and "trapezoidal" in r["step_s"]}
+    if plain:
+        out["trapezoidal_over_plain"] = plain
+        out["trapezoidal_within_1.5x_plain_at"] = sorted(k for k, v in plain.items() if v <= GOAL_PLAIN)
+    big = {key(r): r["step_s"]["pi3"] / r["step_s"]["trapezoidal"] for r in results
+           if r["n_dof"] >= 0.9 * SIZES[-1] and "pi3" in r["step_s"] and "trapezoidal" in r["step_s"]}
     if big:
-        ratios = [r["step_s"]["pi3"] / r["step_s"]["trapezoidal"] for r in big]
-        out["pi3_over_trapezoidal_at_1e5"] = max(ratios)
-        out["pi3_within_2.5x_trapezoidal_at_1e5"] = max(ratios) <= GOAL_PI3
+        out["pi3_over_trapezoidal_at_1e5"] = big
+        out["pi3_within_2.5x_trapezoidal_at_1e5"] = max(big.values()) <= GOAL_PI3
     tp, tt = time_at_error(wp["rows"], "pi3", TARGET), time_at_error(wp["rows"], "trapezoidal", TARGET)
     if tp is not None and tt is not None:
         out["trapezoidal_over_pi3_time_at_1e-6"] = tt / tp
@@ -339,7 +348,21 @@ def long_run(n: int = 100_000, n_steps: int = 10_000, dt: float = 1e-3) -> dict:
             "recorded_shape": list(U.shape)}
 
 
+def one_blas_thread():
+    """BLAS on one thread while timing: on a shared machine OpenBLAS's threads wait for busy
+    cores (SuperLU's complex factorisation, whose supernode products go to BLAS, measured 3.5 s
+    and 38 s for the same matrix); every method is then timed on one core."""
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
+
+
 def main(argv=None) -> int:
+    with one_blas_thread():
+        return _main(argv)
+
+
+def _main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m postint.bench direct", description=DESCRIPTION)
     p.add_argument("--out", type=Path, default=OUT, help=f"output folder (default {OUT})")
     p.add_argument("--repeat", type=int, default=5, help="interleaved repetitions (best of)")

@@ -9,7 +9,7 @@ shear-building chain and a 2-D membrane mesh of 1e3 and 1e4 DOF with dashpots
 at 1 % of the DOFs; and error against run time on a damped chain with
 dashpots on some storeys only, against the matrix exponential: PI3, the
 trapezoidal rule and generalized-alpha (rho_inf = 0.8), with the run time at
-1e-6 relative error. Wall times: this scene is machine dependent.
+1e-6 relative error. Wall times (BLAS on one thread): this scene is machine dependent.
 """
 
 from __future__ import annotations
@@ -21,6 +21,11 @@ METHODS = ("trapezoidal", "pi3", "generalized_alpha")
 
 
 def run(ctx) -> Result:
+    with bench.one_blas_thread():
+        return _run(ctx)
+
+
+def _run(ctx) -> Result:
     p = ctx.params
     have = set(ctx.scene.methods)
     step_methods = {k: v for k, v in bench.STEP_METHODS.items() if v[0] in have}
