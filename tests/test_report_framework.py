@@ -1,4 +1,4 @@
-"""The scene framework (issue 5): skip-if-unchanged, declared outputs, failures keep
+"""The scene framework: skip-if-unchanged, declared outputs, failures keep
 old results, deterministic PNG bytes, atomic stored results."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Accuracy and frequency-domain analysis of a derived scheme: the record keys (issue 3).
+"""Accuracy and frequency-domain analysis of a derived scheme: the record keys (section 4).
 
 ``analyse(d)`` returns the keys of ``generated/derived/<method>.json`` beyond
 ``A``, ``B`` and ``samples`` (docs/interface.md), computed exactly by
