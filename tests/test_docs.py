@@ -99,11 +99,19 @@ def test_every_checked_table_is_there_with_a_status(tables):
             assert r.get("status") in STATUSES, (name, r)
 
 
-def test_repository_points_to_docs_not_to_a_missing_contract():
+def test_repository_points_to_docs_and_its_links_stay_inside():
+    """README and Makefile point to docs/; every relative link of the Markdown documents names a
+    file of this repository (nothing outside it, which a user of a clone does not have)."""
+    import re
+
     for rel in ("README.md", "Makefile"):
-        text = (ROOT / rel).read_text(encoding="utf-8")
-        assert "CONTRACT.md" not in text, rel
-        assert "docs/" in text, rel
+        assert "docs/" in (ROOT / rel).read_text(encoding="utf-8"), rel
+    for doc in [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]:
+        for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", doc.read_text(encoding="utf-8")):
+            if re.match(r"[a-z]+:", target):  # a URL
+                continue
+            path = (doc.parent / target).resolve()
+            assert path.is_relative_to(ROOT) and path.exists(), (doc.name, target)
 
 
 # ---------------------------------------------------------------- commands
