@@ -65,6 +65,19 @@ def test_a_new_record_is_read_by_its_own_facts(tmp_path):
     assert same_value(F.stability_limit(r), math.sqrt(8)) and F.conserves_energy(r)
 
 
+def test_irrational_values_are_the_nearest_float():
+    """A nested radical (quintic_lobatto4's stability limit) is the float nearest its exact value, which
+    float arithmetic throughout misses by an ulp (the cancellation in 66 - 2 sqrt(789))."""
+    mpmath = pytest.importorskip("mpmath")
+    with mpmath.workdps(40):
+        for text, exact in (("sqrt(66 - 2*sqrt(789))", mpmath.sqrt(66 - 2 * mpmath.sqrt(789))),
+                            ("2*sqrt(3)", 2 * mpmath.sqrt(3)), ("pi/3", mpmath.pi / 3), ("2**(3/2)", mpmath.sqrt(8))):
+            got = evaluate(text)
+            assert abs(mpmath.mpf(got) - exact) <= math.ulp(got) / 2, text
+        assert abs(mpmath.mpf(math.sqrt(66 - 2 * math.sqrt(789))) - mpmath.sqrt(66 - 2 * mpmath.sqrt(789))) \
+            > math.ulp(3.0) / 2  # the control: plain floats are not the nearest float here
+
+
 def test_evaluate():
     assert evaluate("2*beta - gamma >= 0", {"beta": 0.25, "gamma": 0.5}) is True
     assert evaluate("2*beta - gamma >= 0", {"beta": 0.25, "gamma": 0.5 + 2**-52}) is False  # exact, no rounding

@@ -8,8 +8,13 @@ parameter values: a stability limit (``"2*sqrt(3)"``), a stability condition
 reads that arithmetic subset from the expression's syntax tree: numbers,
 names the caller binds, ``+ - * / **``, comparisons, ``sqrt``, ``Abs`` and the
 constants ``oo``, ``pi``. Rational arithmetic stays exact (``Fraction``), so
-the sign of a condition at float parameters is decided without rounding;
-``sqrt`` and ``pi`` give floats.
+the sign of a condition at float parameters is decided without rounding.
+An irrational value (``sqrt`` of a non-square, ``pi``) is carried in 50
+significant decimal digits and rounded to a float once, at the end: a nested
+radical such as ``sqrt(66 - 2*sqrt(789))`` (a stability limit) comes out as
+the float nearest the exact value, as SymPy's evaluation of the record gives
+it, where float arithmetic throughout is an ulp off (the cancellation in
+``66 - 2*sqrt(789)``).
 
 Anything else (``Piecewise``, a symbol left free such as ``Omega``) raises
 ``ValueError``: the record does not give a number there.
@@ -18,16 +23,29 @@ Anything else (``Piecewise``, a symbol left free such as ``Omega``) raises
 from __future__ import annotations
 
 import ast
+import decimal
 import math
 import operator
+from decimal import Decimal
 from fractions import Fraction
 
-Number = Fraction | float
+Number = Fraction | Decimal
 
 _BINARY = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv}
 _COMPARE = {ast.GtE: operator.ge, ast.LtE: operator.le, ast.Gt: operator.gt, ast.Lt: operator.lt,
             ast.Eq: operator.eq, ast.NotEq: operator.ne}
-_CONSTANTS = {"oo": math.inf, "pi": math.pi}
+#: 50 digits: an irrational value, rounded once to a float at the end, is the float nearest the exact
+#: value unless it lies within 1e-50 (relative) of a midpoint between two floats
+_CONTEXT = decimal.Context(prec=50)
+_CONSTANTS = {"oo": Decimal("Infinity"),
+              "pi": Decimal("3.14159265358979323846264338327950288419716939937510582097494")}
+
+
+def _dec(x: Number) -> Decimal:
+    """``x`` as a Decimal of the current (50-digit) context."""
+    if isinstance(x, Fraction):
+        return Decimal(x.numerator) / Decimal(x.denominator)
+    return +x  # rounded to the context
 
 
 def _sqrt(x: Number) -> Number:
@@ -37,7 +55,7 @@ def _sqrt(x: Number) -> Number:
         n, d = math.isqrt(x.numerator), math.isqrt(x.denominator)
         if n * n == x.numerator and d * d == x.denominator:
             return Fraction(n, d)
-    return math.sqrt(x)
+    return _dec(x).sqrt()
 
 
 _FUNCTIONS = {"sqrt": _sqrt, "Abs": abs}
@@ -50,7 +68,7 @@ def _number(x) -> Number:
     if isinstance(x, (int, Fraction)):
         return Fraction(x)
     if isinstance(x, float):
-        return Fraction(x) if math.isfinite(x) else x
+        return Fraction(x) if math.isfinite(x) else Decimal(x)
     raise ValueError(f"not a number: {x!r}")
 
 
@@ -59,7 +77,16 @@ def _power(base: Number, exp: Number) -> Number:
         if base == 0 and exp < 0:
             raise ValueError("0 to a negative power")
         return base ** int(exp)
-    return float(base) ** float(exp)
+    if exp == Fraction(1, 2):
+        return _sqrt(base)
+    return _dec(base) ** _dec(exp)
+
+
+def _arithmetic(op, a: Number, b: Number) -> Number:
+    """``a op b``: exact for two Fractions, in the 50-digit context once a Decimal enters."""
+    if isinstance(a, Decimal) or isinstance(b, Decimal):
+        return op(_dec(a), _dec(b))
+    return op(a, b)
 
 
 def _eval(node, names: dict):
@@ -85,7 +112,7 @@ def _eval(node, names: dict):
             raise ValueError(f"operator {type(node.op).__name__} is not arithmetic")
         if isinstance(node.op, ast.Div) and b == 0:
             raise ValueError("division by zero")
-        return op(a, b)
+        return _arithmetic(op, a, b)
     if isinstance(node, ast.Compare):
         left = _eval(node.left, names)
         for op, right_node in zip(node.ops, node.comparators):
@@ -116,7 +143,7 @@ def evaluate(text: str, names: dict | None = None):
     Returns
     -------
     Fraction (exact rational arithmetic), float (where ``sqrt``, ``pi`` or ``oo``
-    entered) or bool (a comparison).
+    entered: the float nearest the 50-digit value) or bool (a comparison).
 
     Raises
     ------
@@ -127,7 +154,12 @@ def evaluate(text: str, names: dict | None = None):
         tree = ast.parse(str(text).strip(), mode="eval")
     except SyntaxError as exc:
         raise ValueError(f"cannot read {text!r}: {exc.msg}") from None
-    return _eval(tree, dict(names or {}))
+    with decimal.localcontext(_CONTEXT):
+        try:
+            value = _eval(tree, dict(names or {}))
+        except decimal.DecimalException as exc:  # e.g. oo - oo, a negative number to a fractional power
+            raise ValueError(f"{text!r} has no real value here ({type(exc).__name__})") from None
+    return float(value) if isinstance(value, Decimal) else value
 
 
 def same_value(a, b) -> bool:
