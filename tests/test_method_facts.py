@@ -10,7 +10,9 @@ import json
 import math
 from fractions import Fraction
 
+import numpy as np
 import pytest
+import registry_cases
 
 from postint.numeric import method_facts as F
 from postint.numeric.expressions import evaluate, same_value
@@ -87,3 +89,24 @@ def test_evaluate():
     for bad in ("Piecewise((1, Omega <= 2), (2, True))", "Omega + 1", "__import__('os')", "1 +", "2**(1/2) if x else 0"):
         with pytest.raises(ValueError):
             evaluate(bad, {"x": 1})
+
+
+@pytest.mark.parametrize("name,params", registry_cases.cases(), ids=registry_cases.case_ids(registry_cases.cases()))
+def test_stability_limit_of_every_registered_method(name, params):
+    """The one reader of the records' stability limits (the report's captions and tables, the advisor,
+    the run side) against the records read with SymPy and against the kernels: at a finite limit the
+    kernel's undamped A is stable 1e-6 inside it and unstable 1e-6 outside it (a stability window
+    beyond the limit, as quintic_lobatto4's, starts later); where the limit is infinite, A is stable over
+    Omega in [1e-6, 1e6]."""
+    kernels = pytest.importorskip("postint_kernels")
+    from postint.numeric.amplification import jury_stable
+
+    limit = F.stability_limit(name, params)
+    sympy_limit = registry_cases.stability_limit(name, params)  # SymPy's evaluation of the record; 0 where it has no number
+    assert (limit is None and sympy_limit == 0) or limit == sympy_limit, (limit, sympy_limit)
+    if limit is None:
+        return
+    kernel = getattr(kernels, name)
+    Omega = np.geomspace(1e-6, 1e6, 1201) if math.isinf(limit) else limit * np.array([1 - 1e-6, 1 + 1e-6])
+    stable = jury_stable(kernel.amplification(Omega, 1.0, **params))
+    assert stable.all() if math.isinf(limit) else (stable[0] and not stable[1]), (name, params, limit)

@@ -4,14 +4,19 @@ Spectral radii are the eigenvalues of the kernels' ``amplification`` (numpy),
 over Omega in [1e-6, 1e6]; the printed eq. (12) is evaluated beside them to
 show its erratum (A[2,2], see ``postint.reference.errata``). A stability limit (the
 linear acceleration method's Omega = 2 sqrt(3)) is read from the derived record,
-where it is exact, never off the sampled grid; the kernel is checked against it
-on both sides (:func:`kernel_agrees`).
+where it is exact, never off the sampled grid, by
+:func:`postint.numeric.method_facts.stability_limit` (:func:`shown_limit` adds
+the record's expression for the caption); the kernel is checked against it on
+both sides (:func:`kernel_agrees`).
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from postint.numeric import method_facts
 from postint.numeric.amplification import jury_stable
 from postint.numeric.amplification import spectral_radius as rho
 from postint.numeric.convergence import local_orders
@@ -20,31 +25,22 @@ from postint.report.claims import claim
 from postint.report.scene import Result, Scene
 
 
+def shown_limit(record: dict, params: dict | None = None) -> tuple[str, float | None]:
+    """The largest stable ``Omega`` (section 4.1) of a derived record, for a caption or table: ``(text, value)``.
 
-def stability_limit(record: dict, params: dict | None = None) -> tuple[str, float | None]:
-    """The largest stable ``Omega`` (section 4.1) from a derived record: ``(text, value)``.
-
-    ``text`` is the record's exact expression (``"2*sqrt(3)"``, ``"oo"``); ``value``
-    its float, ``inf`` for an unconditionally stable method. A method with free
-    parameters has no limit in its record but the exact conditions of unconditional
-    stability: at ``params`` (e.g. ``{"beta": 0.3025, "gamma": 0.6}``, read exactly
-    from their decimal text) they either all hold (``("oo", inf)``) or not
-    (``("-", None)``: the record gives no limit). Needs SymPy.
+    ``value`` is :func:`postint.numeric.method_facts.stability_limit` at ``params``
+    (the record's defaults where not given): ``inf`` for a method unconditionally
+    stable there, e.g. Newmark where its exact conditions ``1/2 <= gamma <= 2 beta``
+    hold at ``{"beta": 0.3025, "gamma": 0.6}``; None where the record gives no
+    number. ``text`` is the record's exact expression for a finite limit
+    (``"2*sqrt(3)"``), ``"oo"`` for ``inf`` and ``"-"`` for None.
     """
-    import sympy as sp
-
-    from postint.symbolic.symbols import BY_NAME, parse
-
-    text = record.get("stability_limit")
-    if text is None:
-        conds = [parse(c) for c in record.get("stability_conditions", [])]
-        if not conds or not params:
-            return "-", None
-        at = {BY_NAME[k]: sp.Rational(repr(float(v))) for k, v in params.items()}
-        held = [bool(c.subs(at)) for c in conds]
-        return ("oo", float("inf")) if all(held) else ("-", None)
-    value = parse(text)
-    return str(text), float("inf") if value == sp.oo else float(value)
+    value = method_facts.stability_limit(record, params)
+    if value is None:
+        return "-", None
+    if math.isinf(value):
+        return "oo", value
+    return str(record["stability_limit"]), value
 
 
 def kernel_agrees(kernel, limit: float, rel: float = 1e-6, **kw) -> bool:
@@ -71,21 +67,13 @@ def run_stability(ctx):
         radii[m] = rho(ctx.kernel(m).amplification(Om, 1.0))
     printed = rho(eq12_printed(Om, 0.25, 0.5))
     dev = {m: float(np.max(np.abs(radii[m] - 1.0))) for m in ("pi3", "trapezoidal")}
-    la_text, la_crit = stability_limit(ctx.record("linear_acceleration"))
+    la_text, la_crit = shown_limit(ctx.record("linear_acceleration"))
     la_crit = la_crit if la_crit is not None and np.isfinite(la_crit) else None
     la_agrees = kernel_agrees(ctx.kernel("linear_acceleration"), la_crit) if la_crit else False
     claims = []
-    rec_flags = {}
-    for m in ("pi3", "trapezoidal"):
-        try:
-            rec_flags[m] = bool(ctx.record(m)["unconditionally_stable"])
-        except (KeyError, FileNotFoundError):
-            rec_flags[m] = None
+    rec_flags = {m: _recorded_unconditionally_stable(ctx, m) for m in ("pi3", "trapezoidal")}
     ok = dev["pi3"] <= p["round_off"] and rec_flags["pi3"] is True
-    try:
-        la_flag = bool(ctx.record("linear_acceleration")["unconditionally_stable"])
-    except (KeyError, FileNotFoundError):
-        la_flag = None
+    la_flag = _recorded_unconditionally_stable(ctx, "linear_acceleration")
     la_dev = float(np.max(np.abs(radii["linear_acceleration"] - 1.0)))
     claims.append(claim(
         "pi3_unconditionally_stable", ok,
@@ -103,11 +91,11 @@ def run_stability(ctx):
     # Newmark: 1/2 <= gamma <= 2 beta unconditionally stable; outside, rho > 1 somewhere
     ctx.progress(3, 4, "newmark")
     nm = ctx.kernel("newmark")
-    inside, outside = {}, {}
-    for beta, gamma in p["newmark_inside"]:
-        inside[f"beta={beta},gamma={gamma}"] = float(np.max(rho(nm.amplification(Om, 1.0, beta=beta, gamma=gamma))))
-    for beta, gamma in p["newmark_outside"]:
-        outside[f"beta={beta},gamma={gamma}"] = float(np.max(rho(nm.amplification(Om, 1.0, beta=beta, gamma=gamma))))
+
+    def max_rho(points):
+        return {f"beta={b},gamma={g}": float(np.max(rho(nm.amplification(Om, 1.0, beta=b, gamma=g)))) for b, g in points}
+
+    inside, outside = max_rho(p["newmark_inside"]), max_rho(p["newmark_outside"])
     okn = all(v <= 1 + p["round_off"] for v in inside.values())
     claims.append(claim(
         "newmark_stability_conditions", okn,
@@ -182,6 +170,15 @@ def run_stability(ctx):
               if la_crit else "ρ(A) against Ω."})
 
 
+def _recorded_unconditionally_stable(ctx, method: str) -> bool | None:
+    """The derived record's verdict (:func:`postint.numeric.method_facts.unconditionally_stable`
+    at the defaults); None where the record is missing or does not say."""
+    try:
+        return method_facts.unconditionally_stable(ctx.record(method))
+    except FileNotFoundError:
+        return None
+
+
 def _dashed(method: str, dashes: tuple) -> dict:
     """The method's plot style with an explicit dash pattern instead of its line style."""
     from .. import plots
@@ -214,6 +211,5 @@ SCENES = [
         run=run_stability,
         order=80,
         sources=("postint.numeric.amplification", "postint.numeric.convergence", "postint.reference.paper"),
-        needs_sympy=True,  # the stability limit of the derived record
     ),
 ]

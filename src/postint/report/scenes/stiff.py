@@ -257,12 +257,12 @@ def _limits(ctx, kernels: dict, p: dict) -> dict:
     """Per method: the stability limit of its derived record (exact, undamped) as
     ``(text, value)``, and per damping ratio of the table whether the kernel's A is
     stable just below it and unstable just above it."""
-    from .stability import kernel_agrees, stability_limit
+    from .stability import kernel_agrees, shown_limit
 
     out = {}
     for m in METHODS:
         mp = _params(m, p)
-        text, value = stability_limit(ctx.record(m), mp)
+        text, value = shown_limit(ctx.record(m), mp)
         agrees = {}
         if value is not None and math.isfinite(value):
             agrees = {xi: kernel_agrees(kernels[m], value, xi=xi, **mp) for xi in p["damping"]["xi"]}
