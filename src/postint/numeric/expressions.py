@@ -103,6 +103,12 @@ def _eval(node, names: dict):
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
         v = _eval(node.operand, names)
         return -v if isinstance(node.op, ast.USub) else v
+    if isinstance(node, ast.BinOp) and isinstance(node.op, (ast.BitOr, ast.BitAnd)):
+        # SymPy prints Or(a, b) as "(a) | (b)" and And(a, b) as "(a) & (b)": only between comparisons
+        a, b = _eval(node.left, names), _eval(node.right, names)
+        if not (isinstance(a, bool) and isinstance(b, bool)):
+            raise ValueError("| and & join comparisons only")
+        return (a or b) if isinstance(node.op, ast.BitOr) else (a and b)
     if isinstance(node, ast.BinOp):
         a, b = _eval(node.left, names), _eval(node.right, names)
         if isinstance(node.op, ast.Pow):

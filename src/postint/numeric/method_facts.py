@@ -121,25 +121,45 @@ def _satisfies(solution: dict, p: dict) -> bool:
     return True
 
 
+def _conditions_verdict(conditions: list, kind: str, names: dict) -> bool | None:
+    """Whether conditions of the given kind decide stability at ``names``: all hold / one fails."""
+    try:
+        holds = all(bool(evaluate(c, names)) for c in conditions)
+    except ValueError:
+        return None
+    if holds:
+        return True if kind in ("necessary and sufficient", "sufficient") else None
+    return False if kind in ("necessary and sufficient", "necessary") else None
+
+
 def unconditionally_stable(method, params: dict | None = None) -> bool | None:
     """Whether ``rho(A) <= 1`` for every ``Omega`` (undamped) at ``params``; None if the record does not say.
 
-    A record with parameters lists ``stability_conditions`` (all must hold); a
-    record without, ``unconditionally_stable``. Conditions that are sufficient
-    only (``stability_conditions_exact`` false) decide True where they all hold
-    and nothing (None) where one fails.
+    A record with parameters lists ``stability_conditions`` (all must hold) of a
+    ``stability_conditions_kind``: necessary and sufficient conditions decide
+    either way; sufficient ones decide True where they all hold, necessary ones
+    False where one fails, and nothing (None) otherwise. Parameters given
+    through a reparametrisation (generalized-alpha's ``rho_inf``) are judged by
+    its own stable set (``reparametrised_stability``) where the record has one.
+    A record without parameters gives ``unconditionally_stable``.
     """
     rec = record(method)
+    given = dict(params or {})
+    for rp in rec.get("reparametrisations", []):
+        own = {q["name"] for q in rp["parameters"]}
+        entry = rec.get("reparametrised_stability", {}).get(rp["name"])
+        if entry and given and set(given) <= own:
+            at = {q["name"]: evaluate(q["default"]) for q in rp["parameters"]}
+            at.update(given)
+            verdict = _conditions_verdict(entry["stability_conditions"], entry["stability_conditions_kind"], at)
+            if verdict is not None:
+                return verdict
     conditions = rec.get("stability_conditions")
     if rec.get("parameters") and conditions:
-        p = parameters(rec, params)
-        try:
-            holds = all(bool(evaluate(c, p)) for c in conditions)
-        except ValueError:
-            return None
-        if holds:
-            return True
-        return False if rec.get("stability_conditions_exact", True) else None
+        kind = rec.get("stability_conditions_kind") or (
+            "necessary and sufficient" if rec.get("stability_conditions_exact", True) else "sufficient"
+        )
+        return _conditions_verdict(conditions, kind, parameters(rec, params))
     flag = rec.get("unconditionally_stable")
     return None if flag is None else bool(flag)
 

@@ -86,12 +86,24 @@ def _order(rec) -> str:
 def _stability(rec) -> str:
     if "unconditionally_stable" not in rec:
         return MISSING
+    conds = rec.get("stability_conditions") or []
+    kind = rec.get("stability_conditions_kind") or (
+        "necessary and sufficient" if rec.get("stability_conditions_exact", True) else "sufficient")
+    extra = "".join(
+        f"; with {_math(name)}: " + ("stable for " + ", ".join(_math(c) for c in e["stability_conditions"])
+                                     if e["stability_conditions"] else "never unconditionally stable")
+        for name, e in sorted(rec.get("reparametrised_stability", {}).items())
+    )
+    if rec.get("parameters") and conds:
+        if kind == "necessary":
+            return (f"unconditionally stable only if {len(conds)} Routh-Hurwitz conditions hold "
+                    f"(necessary; in the record){extra}")
+        head = "unconditionally stable over the parameters' range; stable set " if rec["unconditionally_stable"] \
+            else "unconditionally stable if "
+        note = "" if kind == "necessary and sufficient" else f" ({kind})"
+        return head + ", ".join(_math(c) for c in conds) + note + extra
     if rec["unconditionally_stable"]:
         return "unconditionally stable"
-    conds = rec.get("stability_conditions") or []
-    if rec.get("parameters") and conds:
-        exact = "" if rec.get("stability_conditions_exact", True) else " (sufficient)"
-        return "unconditionally stable if " + ", ".join(_math(c) for c in conds) + exact
     limit = rec.get("stability_limit")
     if limit is None:
         return "conditionally stable (no limit in the record)"

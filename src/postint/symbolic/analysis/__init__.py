@@ -8,9 +8,11 @@ with :func:`postint.symbolic.records.expr_text` (``sympy.sstr``), deterministic.
 
 Contract keys: ``unconditionally_stable``, ``lte_homogeneous``,
 ``lte_particular``, ``adr``, ``rpe``, ``resonance_polynomial``,
-``resonance_eps``, ``eps_series``. For a method with free parameters (the
-symbolic Newmark family) ``unconditionally_stable`` is ``false``: it is not
-stable for every ``beta, gamma``; ``stability_conditions`` says for which.
+``resonance_eps``, ``eps_series``. For a method with free parameters
+``unconditionally_stable`` is ``true`` only where every admissible member (the
+parameters' ranges) is proved stable (HHT on ``[-1/3, 0]``); otherwise
+``false`` (the symbolic Newmark family is not stable for every ``beta,
+gamma``) and ``stability_conditions`` says for which.
 The LTE and adr/rpe of such a method are its generic leading terms (they may
 vanish for special parameter values; ``order_conditions`` lists those).
 Extra keys:
@@ -21,9 +23,18 @@ Extra keys:
     methods with parameters: ``[{"order": k, "solutions": [{param: value}]}]``,
     up to the first order no parameter choice reaches (Newmark: order 2 iff
     ``gamma = 1/2``, order 3 never).
-``stability_conditions``, ``stability_conditions_exact``
-    the parameter conditions (Schur-Cohn on eqs. 28-29) for unconditional
-    stability, and whether they are necessary as well as sufficient.
+``stability_conditions``, ``stability_conditions_exact``, ``stability_conditions_kind``
+    the parameter conditions for unconditional stability (all must hold; an
+    entry may be an ``Or``), whether they are necessary as well as
+    sufficient, and which they are: ``"necessary and sufficient"``,
+    ``"sufficient"`` or ``"necessary"``. Two states: Schur-Cohn on eqs.
+    (28)-(29); one parameter and more states: the family's exact stable set
+    (:mod:`.family_stability`); several parameters and a cubic factor:
+    Routh-Hurwitz after ``x = (1 + z)/(1 - z)`` (necessary).
+``reparametrised_stability``
+    methods with a one-parameter reparametrisation (generalized-alpha's
+    ``rho_inf``): ``{name: {"unconditionally_stable", "stability_conditions",
+    "stability_conditions_kind", "stability_method"}}`` in its parameter.
 ``stability_limit``
     the largest ``Omega`` with ``rho(A) <= 1`` (``"oo"`` if unconditional;
     ``null`` for a method with parameters).
@@ -155,6 +166,7 @@ def analyse(d) -> dict:
         "order": int(order),
         "stability_conditions": [expr_text(c) for c in stab["conditions"]],
         "stability_conditions_exact": bool(stab["exact"]),
+        "stability_conditions_kind": stab.get("kind", "necessary and sufficient"),
         "stability_limit": None if stab["stability_limit"] is None else expr_text(stab["stability_limit"]),
         "stability_method": stab["method"],
         "spectral_radius": _maybe(stab["spectral_radius"]),
@@ -174,6 +186,16 @@ def analyse(d) -> dict:
     out["spurious_roots"] = _spurious(d)
     if eps_note is not None:
         out["resonance_eps_note"] = eps_note
+    if d.reparametrisations:
+        out["reparametrised_stability"] = {
+            name: {
+                "unconditionally_stable": bool(e["unconditionally_stable"]),
+                "stability_conditions": [expr_text(c) for c in e["conditions"]],
+                "stability_conditions_kind": e["kind"],
+                "stability_method": e["method"],
+            }
+            for name, e in accuracy.reparametrised_stability(d)
+        }
     if d.params:
         out["order_conditions"] = [
             {"order": int(kk), "solutions": [{p.name: expr_text(v) for p, v in sol.items()} for sol in sols]}

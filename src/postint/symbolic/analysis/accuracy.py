@@ -32,6 +32,7 @@ import sympy as sp
 
 from postint.symbolic.analysis import characteristic as ch
 from postint.symbolic.analysis import circle
+from postint.symbolic.analysis import family_stability
 from postint.symbolic.analysis import frequency
 from postint.symbolic import symbols as S
 from postint.symbolic.analysis.characteristic import per_derivation
@@ -507,51 +508,151 @@ def _factor_jury(d: DerivedMethod) -> list:
         raise ValueError(f"{d.name}: irrational constants")
     out = []
     for F, _k in ch.factors(d, False):
-        cs = [sp.expand(c) for c in ch.x_coeffs(F)]
-        if len(cs) == 2:
-            c0, c1 = cs
-            out += [("c2 > 0", sp.expand(c1**2)), ("|root| <= 1", sp.expand(c1**2 - c0**2))]
-        elif len(cs) == 3:
-            c0, c1, c2 = cs
-            if sp.sympify(c2).subs(Omega, 0).is_number and sp.sympify(c2).subs(Omega, 0) < 0:
-                c0, c1, c2 = -c0, -c1, -c2
-            out += [
-                ("c2 > 0", c2),
-                ("|det A| <= 1", sp.expand(c2 - c0)),
-                ("P(1) >= 0", sp.expand(c2 + c1 + c0)),
-                ("P(-1) >= 0", sp.expand(c2 - c1 + c0)),
-            ]
-        else:
-            raise ValueError(f"{d.name}: a factor of degree {len(cs) - 1} in x")
+        out += _factor_jury_of(F, d.name)
     return out
+
+
+def _factor_jury_of(F: sp.Poly, name: str = "") -> list:
+    """The Schur-Cohn polynomials of one factor of degree <= 2 in ``x`` (see :func:`_factor_jury`)."""
+    cs = [sp.expand(c) for c in ch.x_coeffs(F)]
+    if len(cs) == 2:
+        c0, c1 = cs
+        return [("c2 > 0", sp.expand(c1**2)), ("|root| <= 1", sp.expand(c1**2 - c0**2))]
+    if len(cs) == 3:
+        c0, c1, c2 = cs
+        if sp.sympify(c2).subs(Omega, 0).is_number and sp.sympify(c2).subs(Omega, 0) < 0:
+            c0, c1, c2 = -c0, -c1, -c2
+        return [
+            ("c2 > 0", c2),
+            ("|det A| <= 1", sp.expand(c2 - c0)),
+            ("P(1) >= 0", sp.expand(c2 + c1 + c0)),
+            ("P(-1) >= 0", sp.expand(c2 - c1 + c0)),
+        ]
+    raise ValueError(f"{name}: a factor of degree {len(cs) - 1} in x")
+
+
+def _factor_hurwitz(d: DerivedMethod) -> list:
+    """Stability polynomials of every factor: Schur-Cohn for degree <= 2 (:func:`_factor_jury`), Routh-Hurwitz
+    for a cubic (:func:`_hurwitz_cubic`). Raises ``ValueError`` for degree > 3 or irrational constants."""
+    if not ch.is_rational(d):
+        raise ValueError(f"{d.name}: irrational constants")
+    out = []
+    for F, _k in ch.factors(d, False):
+        if sp.degree(F.as_expr(), S.x) == 3:
+            out += _hurwitz_cubic(F)
+        else:
+            out += _factor_jury_of(F)
+    return out
+
+
+def _param_rel(c: sp.Expr, params: tuple, op: str):
+    """``c op 0`` normalised: ``c`` as a primitive integer polynomial in the parameters (sign moved into ``op``)."""
+    c = sp.expand(c)
+    rel = {">": c > 0, ">=": c >= 0, "<=": c <= 0, "<": c < 0}[op]
+    if rel in (sp.true, sp.false):
+        return rel
+    content, prim = sp.Poly(c, *params).primitive()
+    e = prim.as_expr()
+    if content < 0:
+        op = {">": "<", ">=": "<=", "<=": ">=", "<": ">"}[op]
+    return {">": e > 0, ">=": e >= 0, "<=": e <= 0, "<": e < 0}[op]
 
 
 def _params_condition(g: sp.Poly, params: tuple, strict: bool) -> tuple:
     """Conditions on ``params`` for ``g(w) >= 0`` (``> 0`` if strict) on ``w > 0``.
 
-    Exact when ``g`` has degree <= 1 in ``w``: ``g(0) >= 0`` (``w -> 0+``) and the
-    slope ``>= 0`` (``w -> oo``), with ``g(0) > 0`` when strict. Returns
-    ``(conditions, exact)``; for higher degree the coefficient signs are a
-    sufficient condition only (``exact = False``).
+    Exact when ``g`` has degree <= 2 in ``w``: ``g(0) >= 0`` (``w -> 0+``), the
+    leading coefficient ``>= 0`` (``w -> oo``) and, for a quadratic
+    ``p0 + p1 w + p2 w**2``, no positive double-sided root: ``p1 >= 0`` or
+    ``p1**2 <= 4 p0 p2``; with ``g(0) > 0`` (and ``p1**2 < 4 p0 p2``) when
+    strict. Returns ``(conditions, exact)``; for higher degree the coefficient
+    signs are a sufficient condition only (``exact = False``).
     """
     coeffs = list(reversed(g.all_coeffs()))  # ascending in w
     conds = []
-    for k, c in enumerate(coeffs):
-        c = sp.expand(c)
-        rel = (c > 0) if (strict and k == 0) else (c >= 0)
+
+    def add(rel):
         if rel is sp.true:
-            continue
+            return True
+        conds.append(rel)
+        return rel is not sp.false
+
+    if len(coeffs) == 3:
+        p0, p1, p2 = (sp.expand(c) for c in coeffs)
+        if not add(_param_rel(p0, params, ">" if strict else ">=")) or not add(_param_rel(p2, params, ">=")):
+            return [sp.false], True
+        slope = _param_rel(p1, params, ">=")
+        disc = _param_rel(p1**2 - 4 * p0 * p2, params, "<" if strict else "<=")
+        either = sp.Or(slope, disc)
+        if either is not sp.true:
+            conds.append(either)
+        return ([sp.false] if sp.false in conds else conds), True
+    for k, c in enumerate(coeffs):
+        rel = _param_rel(c, params, ">" if (strict and k == 0) else ">=")
         if rel is sp.false:
             return [sp.false], True
-        # normalise: primitive integer polynomial in the parameters
-        content, prim = sp.Poly(c, *params).primitive()
-        sign = 1 if content > 0 else -1
-        e = prim.as_expr()
-        rel = (e > 0) if (strict and k == 0) else (e >= 0)
-        if sign < 0:
-            rel = (e < 0) if (strict and k == 0) else (e <= 0)
-        conds.append(rel)
+        if rel is not sp.true:
+            conds.append(rel)
     return conds, g.degree() <= 1
+
+
+def _hurwitz_cubic(F: sp.Poly) -> list:
+    """The Routh-Hurwitz polynomials of a cubic factor ``F(x)`` after ``x = (1 + z)/(1 - z)``.
+
+    The disk ``|x| < 1`` maps to ``Re z < 0``; ``(1 - z)**3 F`` has coefficients
+    ``b_0 .. b_3`` and all its roots there iff the ``b_k`` share a sign and
+    ``b_2 b_1 - b_3 b_0`` has it too (the Hurwitz determinant). Returns
+    ``[(name, polynomial in Omega)]`` oriented so that each must be ``>= 0``
+    (``b_0`` fixes the orientation: it is the value ``8 F(1)`` up to sign).
+    """
+    z = sp.Symbol("z")
+    Q = sp.expand(sp.cancel((1 - z) ** 3 * F.as_expr().subs(S.x, (1 + z) / (1 - z))))
+    b = [sp.expand(Q.coeff(z, k)) for k in range(4)]
+    lead = sp.Poly(b[0], Omega)
+    sign = 1 if lead.LC().is_number and lead.LC() > 0 else -1
+    if not lead.LC().is_number:
+        raise ValueError("the orientation of the Hurwitz polynomials depends on the parameters")
+    b = [sign * c for c in b]
+    return [
+        ("b3 >= 0 (leading)", b[3]),
+        ("b2 >= 0", b[2]),
+        ("b1 >= 0", b[1]),
+        ("b0 >= 0", b[0]),
+        ("b2 b1 - b3 b0 >= 0 (Hurwitz)", sp.expand(b[2] * b[1] - b[3] * b[0])),
+    ]
+
+
+def _family_one_parameter(d: DerivedMethod) -> dict:
+    """The exact stable set of a one-parameter family (:mod:`.family_stability`) as a stability entry."""
+    res = family_stability.stable_set(d)
+    (par,) = d.parameters
+    out = {
+        "conditions": family_stability.conditions(par.symbol, res["intervals"]),
+        "exact": not res["undecided"],
+        "kind": "necessary and sufficient" if not res["undecided"] else "undecided",
+        "unconditionally_stable": bool(family_stability.admissible_within(par, res["intervals"])) and not res["undecided"],
+        "method": res["method"] + (
+            f"; undecided at {', '.join(sp.sstr(r) for r in res['undecided'])}" if res["undecided"] else ""
+        ),
+    }
+    return out
+
+
+def reparametrised_stability(d: DerivedMethod) -> list:
+    """For each one-parameter reparametrisation (e.g. generalized-alpha's ``rho_inf``): its exact stable set.
+
+    Returns ``[(reparametrisation name, entry of :func:`_family_one_parameter`)]``;
+    reparametrisations of more parameters are skipped.
+    """
+    out = []
+    for rp in d.reparametrisations:
+        if len(rp.parameters) != 1:
+            continue
+        try:
+            out.append((rp.name, _family_one_parameter(family_stability.reparametrised(d, rp))))
+        except family_stability.NotDecided:
+            continue
+    return out
 
 
 @per_derivation
@@ -595,6 +696,18 @@ def stability(d: DerivedMethod) -> dict:
                 _w_poly(g, params)
         except ValueError:
             jury = None
+    family = None
+    if params and jury is None and len(params) == 1:
+        try:
+            family = _family_one_parameter(d)
+        except family_stability.NotDecided:
+            family = None
+    hurwitz = None
+    if params and jury is None and family is None:
+        try:
+            hurwitz = _factor_hurwitz(d)
+        except ValueError:
+            hurwitz = None
     if params and jury is not None:
         conds, exact = [], True
         for name, g in jury:
@@ -607,17 +720,42 @@ def stability(d: DerivedMethod) -> dict:
         out["unconditionally_stable"] = False if conds else True
         out["conditions"] = conds
         out["exact"] = exact
+        out["kind"] = "necessary and sufficient" if exact else "sufficient"
         out["stability_limit"] = None
         where = "eqs. (28)-(29)" if jury_route else "each factor of the characteristic polynomial"
         out["method"] = f"Schur-Cohn conditions on {where}, " + ("exact" if exact else "sufficient only")
+    elif family is not None:
+        out.update(family)
+        out["stability_limit"] = None
+    elif hurwitz is not None:
+        conds = []
+        for name, g in hurwitz:
+            gw, w = _w_poly(g, params)
+            c, ex = _params_condition(gw, params, strict=False)
+            if not ex:
+                raise ValueError(f"{d.name}: a Hurwitz polynomial of degree > 2 in Omega**2")
+            for rel in c:
+                if rel not in conds:
+                    conds.append(rel)
+        out["unconditionally_stable"] = False
+        out["conditions"] = conds
+        out["exact"] = False
+        out["kind"] = "necessary"
+        out["stability_limit"] = None
+        out["method"] = (
+            "Routh-Hurwitz conditions (non-strict) on every factor after x = (1 + z)/(1 - z), for every Omega > 0: "
+            "necessary (the limits of strictly stable polynomials), not sufficient where a root sits on the "
+            "unit circle for every Omega"
+        )
     elif params:
         out["unconditionally_stable"] = False
         out["conditions"] = []
         out["exact"] = False
+        out["kind"] = "undecided"
         out["stability_limit"] = None
         out["method"] = (
-            "not decided: a family whose characteristic polynomial has a factor of degree > 2 in x "
-            "or irrational constants (evaluate a member)"
+            "not decided: a family of several parameters whose characteristic polynomial has a factor of "
+            "degree > 3 in x, or irrational constants (evaluate a member)"
         )
     else:
         decided = False
