@@ -166,6 +166,72 @@ def test_section5_claims_carry_numbers_that_meet_the_papers_words(report):
     assert c["eps1_exact_resonance"]["ratio_u"] >= 100 and c["eps1_exact_resonance"]["ratio_v"] >= 100
 
 
+def _max_errors_at(module, eps, params):
+    """:func:`_max_errors` with the kernel's parameters."""
+    import importlib
+
+    k = importlib.import_module(f"postint_kernels.{module}")
+    omega, nu = 1.0 / eps, 1.0
+    dt = 2 * np.pi / omega / 20
+    t, u, v = k.integrate(omega, dt, 400, lambda s: np.sin(nu * s), **params)
+    ue = (-omega * np.sin(nu * t) + nu * np.sin(omega * t)) / (omega * (nu**2 - omega**2))  # eq. (34)
+    ve = nu * (np.cos(omega * t) - np.cos(nu * t)) / (nu**2 - omega**2)
+    return np.max(np.abs(ue - u)), np.max(np.abs(ve - v))
+
+
+def test_section5_methods_walks_the_registry(report):
+    import postint_kernels
+
+    out, _, _ = report
+    d = stored(out, "section5_methods")["data"]
+    run = [r["id"] for r in d["rows"]["run"]]
+    # every method of the package is a row (or left out by name, as unstable at dt = T/20), and so is
+    # every named parameter choice; the table carries them all
+    assert set(postint_kernels.METHODS) <= set(run) | set(d["rows"]["skipped"])
+    assert {rid for rid, _, _ in section5.NAMED} <= set(run)
+    assert set(run) == set(d["max_error"]) == set(d["ratio"])
+    # Omega = 2 pi/20 = 0.31 is inside every registered method's stability limit (central differences': 2)
+    assert not d["rows"]["skipped"]
+    # a method missing from the package drops out with the named rows that use it
+    rows = section5.method_rows(methods=("pi3", "hht"))
+    assert [r[0] for r in rows] == ["pi3", "hht", "hht_01"]
+    md = (out / "REPORT.md").read_text()
+    assert "Section 5 for every method: max |e_u|" in md and "accumulation rate" in md
+
+
+def test_section5_methods_numbers_and_the_ratio_against_the_order(report):
+    from postint.numeric import method_facts
+
+    out, _, _ = report
+    d = stored(out, "section5_methods")["data"]
+    ratio, order = {}, {}
+    tu = _max_errors_at("trapezoidal", 0.9, {})[0]
+    for r in d["rows"]["run"]:
+        eu, ev = _max_errors_at(r["method"], 0.9, r["params"])
+        # the scene (through postint.numeric.exact) against eq. (34) as printed, whose cancellation leaves
+        # ~1e-14 m (an ulp of the 5 m response over 1 - eps**2): 1e-8 relative, 1e-12 m absolute for the
+        # sixth-order member's 1e-6 m error
+        assert d["max_error"][r["id"]]["0.9"]["u"] == pytest.approx(eu, rel=1e-8, abs=1e-12), r
+        assert d["max_error"][r["id"]]["0.9"]["v"] == pytest.approx(ev, rel=1e-8, abs=1e-12), r
+        ratio[r["id"]] = tu / eu
+        order[r["id"]] = method_facts.order(r["method"], r["params"])
+        assert order[r["id"]] == r["order"]
+    groups = {}
+    for r, k in order.items():
+        groups.setdefault(k, []).append(ratio[r])
+    ks = sorted(groups)
+    # the claim's criterion: orders 2, 4, 6 present, and every member of order b above every member of the
+    # next lower order a by Omega**-2 ~ 10 per two orders (what two more powers of Omega give, equal constants)
+    assert ks == [2, 4, 6]
+    for a, b in zip(ks, ks[1:]):
+        assert min(groups[b]) >= 10.0 ** ((b - a) / 2) * max(groups[a]), (a, b, groups)
+    # the control: a second member of order 2 gains far less than that over the trapezoidal rule
+    assert ratio["linear_acceleration"] < 10
+    c = {x["id"]: x for x in json.loads((out / "claims.json").read_text())}["section5_ratio_grows_with_order"]
+    # 1e-6: the same 1e-14 m of eq. (34)'s cancellation against the smallest error, 1.4e-6 m
+    assert c["measured"]["ratio"] == pytest.approx(ratio, rel=1e-6)
+
+
 def test_equation_claims_rest_on_numbers_within_round_off(report):
     out, _, _ = report
     c = {x["id"]: x.get("measured", {}) for x in json.loads((out / "claims.json").read_text())}
