@@ -21,13 +21,18 @@ from postint.report.claims import claim
 from postint.report.markdown import table
 from postint.report.scene import Result, Scene
 
-METHODS = ("linear_acceleration", "newmark", "pi3", "trapezoidal")
+from .section5 import NAMED, method_rows, registered_methods, row_label
+
+#: every registered method (the kernel package's list): a method joins the day it is registered
+METHODS = registered_methods()
 #: the Newmark member shown: dissipative (gamma > 1/2, beta = (gamma + 1/2)**2/4),
 #: since the default (beta, gamma) = (1/4, 1/2) is the trapezoidal rule
 NEWMARK = {"beta": 0.3025, "gamma": 0.6}
 
 PARAMS = {
     "newmark": NEWMARK,
+    # the named parameter choices beside the defaults (section 5's): the dissipative members
+    "named": NAMED,
     "mdof": {"dt": 0.01, "n_steps": 200},
     "decades": {"n_dof": 10, "decades": 12.0, "per_period": 50, "n_periods": 5.0},
     "free": {"Omegas": [10.0**k for k in range(-5, 6)], "n_steps": 1_000_000, "chunk": 250_000},
@@ -70,18 +75,41 @@ def _clean(obj):
     return obj
 
 
-def _label(method: str) -> str:
-    return styles.label(method, NEWMARK if method == "newmark" else None) if method != "-" else method
+def rows_of(p: dict, methods=None) -> list[tuple[str, str, dict]]:
+    """``(row id, kernel module, parameters)`` of every row: each registered method at its defaults
+    (Newmark at ``p["newmark"]``), then the named choices."""
+    out = []
+    for rid, m, par in method_rows(p["named"], METHODS if methods is None else methods):
+        out.append((rid, m, dict(p["newmark"]) if rid == "newmark" else par))
+    return out
 
 
-def _params(method: str, p: dict) -> dict:
-    return dict(p["newmark"]) if method == "newmark" else {}
+_ROW_IDS: dict[str, tuple[str, dict]] = {}
+
+
+def _label(row: str) -> str:
+    if row == "-":
+        return row
+    if row == "newmark":
+        return styles.label(row, NEWMARK)
+    m, par = _ROW_IDS.get(row, (row, {}))
+    return row_label(row, m, par)
+
+
+def unconditional(kern, method: str, params: dict) -> bool:
+    """Whether the row is stable at every Omega: the record's limit where it gives one, else the kernel's
+    spectral radius on Omega = 1e-4 ... 1e8 (undamped)."""
+    from postint.numeric.robustness import conditional
+
+    return math.isinf(conditional.stability_limit(kern, method, params))
 
 
 def run(ctx) -> Result:
     R = robustness
     p = ctx.params
-    kernels = {m: ctx.kernel(m) for m in METHODS}
+    kernels = {m: ctx.kernel(m) for m in ctx.scene.methods}
+    ROWS = rows_of(p, ctx.scene.methods)
+    _ROW_IDS.update({rid: (m, par) for rid, m, par in ROWS})
     rows = []  # the summary table: case, method, measured, criterion, verdict
     detail: dict[str, list] = {k: [] for k in ("mdof", "free", "det", "resonance", "damping", "scale")}
     jobs = []
@@ -89,23 +117,25 @@ def run(ctx) -> Result:
     def add(case, method, fn, summary, section):
         jobs.append((case, method, fn, summary, section))
 
-    for m in METHODS:
-        k, mp = kernels[m], _params(m, p)
-        add("MDOF 3-DOF, Rayleigh, vs 40-digit expm", m,
+    for rid, m, mp in ROWS:
+        k = kernels[m]
+        add("MDOF 3-DOF, Rayleigh, vs 40-digit expm", rid,
             lambda k=k, mp=mp: R.mdof_small(k, dt=p["mdof"]["dt"], n_steps=p["mdof"]["n_steps"], **mp),
             lambda r: f"error u {_g(r['error_u'])}, order {_g(r['order'])}, sum-of-modes {_g(r['sum_of_modes'])}",
             "mdof")
-        add("MDOF free-free (rigid mode), C matrix", m,
+        add("MDOF free-free (rigid mode), C matrix", rid,
             lambda k=k, mp=mp: R.mdof_small(k, rigid=True, damping="C", dt=p["mdof"]["dt"],
                                             n_steps=p["mdof"]["n_steps"], **mp),
             lambda r: f"error u {_g(r['error_u'])}, order {_g(r['order'])}, sum-of-modes {_g(r['sum_of_modes'])}",
             "mdof")
-    for m in ("pi3", "trapezoidal"):
+    # the decades chain puts Omega up to 1e5: the rows stable at every Omega (the conditionally stable
+    # ones are compared at a step inside their limit in the stiff_limit scene)
+    for rid, m, mp in [r for r in ROWS if unconditional(kernels[r[1]], r[1], r[2])]:
         k = kernels[m]
         d = p["decades"]
-        add(f"MDOF {d['n_dof']}-DOF chain, stiffness over {d['decades']:g} decades", m,
-            lambda k=k: R.mdof_decades(k, n_dof=d["n_dof"], decades=d["decades"], per_period=d["per_period"],
-                                       n_periods=d["n_periods"]),
+        add(f"MDOF {d['n_dof']}-DOF chain, stiffness over {d['decades']:g} decades", rid,
+            lambda k=k, mp=mp: R.mdof_decades(k, n_dof=d["n_dof"], decades=d["decades"], per_period=d["per_period"],
+                                              n_periods=d["n_periods"], **mp),
             lambda r: (f"omega {_g(r['omega_min'])} .. {_g(r['omega_max'])} rad/s, Omega {_g(r['Omega_min'])} .. "
                        f"{_g(r['Omega_max'])}; error u {_g(r['error_u'])} (bound {_g(r['bound_u'])}), "
                        f"eig rel. error {_g(r['eig_rel_error'])}"),
@@ -117,10 +147,10 @@ def run(ctx) -> Result:
                    f"lambda_max/lambda_min = {_g(r['unfavourable']['bound'])}); stiff at the ground: "
                    f"{_g(r['favourable']['max_rel_error_lambda'])}"),
         "mdof")
-    for m in METHODS:
-        k, mp = kernels[m], _params(m, p)
+    for rid, m, mp in ROWS:
+        k = kernels[m]
         f = p["free"]
-        add(f"free vibration, Omega 1e-5 .. 1e5, {f['n_steps']:.0e} steps", m,
+        add(f"free vibration, Omega 1e-5 .. 1e5, {f['n_steps']:.0e} steps", rid,
             lambda k=k, mp=mp: R.free_vibration(k, Omegas=f["Omegas"], n_steps=f["n_steps"], chunk=f["chunk"], **mp),
             lambda r: "max drift of u^2+(v/omega)^2 {}; of the invariant {}; non-finite/raised at Omega {}".format(
                 _g(max((x["drift_energy"] for x in r["rows"] if x["drift_energy"] is not None), default=None)),
@@ -136,40 +166,40 @@ def run(ctx) -> Result:
                 lambda r: (f"det-1 = {_g(r['det_ulps'])} eps; det^n-1 = {_g(r['predicted'])}; 30-digit A_f^n "
                            f"{_g(r['growth_exact_Af'])}; kernel {_g(r['growth_kernel'])} (E: {_g(r['growth_kernel_E'])})"),
                 "det")
-    for m in METHODS:
-        k, mp = kernels[m], _params(m, p)
+    for rid, m, mp in ROWS:
+        k = kernels[m]
         rp = p["resonance"]
-        add("resonance eps = 1, 1 +- 1e-6", m,
+        add("resonance eps = 1, 1 +- 1e-6", rid,
             lambda k=k, mp=mp: R.resonance(k, rp["eps"], per_period=rp["per_period"], n_periods=rp["n_periods"], **mp),
             lambda r: "error u {} (eps=1); reference error {}; continuity {}".format(
                 _g(next(x["error_u"] for x in r["rows"] if x["eps"] == 1.0)),
                 _g(max(x["ref_error_u"] for x in r["rows"])), _g(r["continuity"])),
             "resonance")
-    for m in METHODS:
-        k, mp = kernels[m], _params(m, p)
+    for rid, m, mp in ROWS:
+        k = kernels[m]
         dmp = p["damping"]
         for xi in dmp["xi"]:
-            add(f"damping xi = {_g(xi)}", m,
+            add(f"damping xi = {_g(xi)}", rid,
                 lambda k=k, mp=mp, xi=xi: R.damping_case(k, xi, per_period=tuple(dmp["per_period"]),
                                                          n_periods=dmp["n_periods"], **mp),
                 lambda r: (f"orders u {', '.join(_g(o, 3) for o in r['orders'])}, v "
                            f"{', '.join(_g(o, 3) for o in r['orders_v'])}; stable {_g(r['stable'])}, "
                            f"max rho - 1 = {_g(r['rho_max'] - 1, 2)}"),
                 "damping")
-    for m in METHODS:
-        k, mp = kernels[m], _params(m, p)
+    for rid, m, mp in ROWS:
+        k = kernels[m]
         st, ss, sl = p["scale_time"], p["scale_step"], p["scale_load"]
-        add("scale: dt 1e-100 .. 1e100 at fixed Omega, load 1/dt^2", m,
+        add("scale: dt 1e-100 .. 1e100 at fixed Omega, load 1/dt^2", rid,
             lambda k=k, mp=mp: R.scale_time(k, Omega=st["Omega"], dts=st["dts"], n_steps=st["n_steps"], **mp),
             lambda r: f"max diff from dt = 1: {_g(max(max(x['diff_u'], x['diff_v']) for x in r['rows']))}",
             "scale")
-        add("scale: dt/T 1e-200 .. 1e150", m,
+        add("scale: dt/T 1e-200 .. 1e150", rid,
             lambda k=k, mp=mp: R.scale_step(k, ratios=ss["ratios"], n_steps=ss["n_steps"], **mp),
             lambda r: "free drift max {}; not finite at dt/T {}".format(
                 _g(max((x["drift"] for x in r["rows"] if x["drift"] is not None), default=None)),
                 ", ".join(_g(x["ratio"]) for x in r["rows"] if x["outcome"] != "finite") or "none"),
             "scale")
-        add("scale: loads 1e-200, 1e200", m,
+        add("scale: loads 1e-200, 1e200", rid,
             lambda k=k, mp=mp: R.scale_load(k, loads=sl["loads"], n_steps=sl["n_steps"], **mp),
             lambda r: f"max diff of u/L from L = 1: {_g(max(max(x['diff_u'], x['diff_v']) for x in r['rows']))}",
             "scale")
@@ -187,7 +217,7 @@ def run(ctx) -> Result:
             verdict, measured, crit = "FAIL", f"raised {type(exc).__name__}: {exc}", "-"
         rows.append([case, _label(method), measured, crit, verdict])
         results.append({"case": case, "method": method, "passed": verdict == "PASS", "measured": measured})
-        detail[section].append(_clean(dict(r, case=case)))
+        detail[section].append(_clean(dict(r, case=case, row=method)))
     ctx.progress(len(jobs), len(jobs), "done")
 
     tables = {}
@@ -201,7 +231,7 @@ def run(ctx) -> Result:
     )
     tables["Free vibration: drift per Omega"] = _free_table(detail["free"])
     tables["Growth from det A != 1 in floating point"] = _det_table(detail["det"])
-    tables["Damping: observed orders"] = _damping_table(detail["damping"], _limits(ctx, kernels, p))
+    tables["Damping: observed orders"] = _damping_table(detail["damping"], _limits(ctx, kernels, ROWS, p))
 
     claims = _claims(results, detail, kernels)
     data = {}
@@ -225,7 +255,7 @@ def _free_table(free: list) -> str:
         if "rows" not in r:
             continue
         by = {x["Omega"]: x for x in r["rows"]}
-        m = _label(r["method"])
+        m = _label(r.get("row", r["method"]))
         out.append([m, "drift u^2+(v/omega)^2"] + [_g(by[o]["drift_energy"], 2) if o in by else "-" for o in Oms])
         out.append([m, "drift invariant"] + [_g(by[o]["drift_invariant"], 2) if o in by else "-" for o in Oms])
         out.append([m, "det A_f - 1 (eps)"] + [_g(by[o]["det_minus_1"] / robustness.EPS, 2) if o in by
@@ -243,7 +273,7 @@ def _det_table(det: list) -> str:
     for r in det:
         if "det_ulps" not in r:
             continue
-        out.append([_label(r["method"]), _g(r["Omega"]), _g(r["n_steps"]), _g(r["det_ulps"]), _g(r["predicted"]),
+        out.append([_label(r.get("row", r["method"])), _g(r["Omega"]), _g(r["n_steps"]), _g(r["det_ulps"]), _g(r["predicted"]),
                     _g(r["growth_exact_Af"]), _g(r["growth_kernel"]), _g(r["growth_kernel_E"]),
                     _g(r["max_drift_kernel_E"]), _g(r["rounding_part"])])
     note = ("A_f: the matrix the kernel applies (read off one step). Its det - 1 is exact (rational arithmetic); "
@@ -253,20 +283,19 @@ def _det_table(det: list) -> str:
                          "kernel E_Q", "kernel E", "max drift E", "kernel - det^n"], out)
 
 
-def _limits(ctx, kernels: dict, p: dict) -> dict:
+def _limits(ctx, kernels: dict, rows: list, p: dict) -> dict:
     """Per method: the stability limit of its derived record (exact, undamped) as
     ``(text, value)``, and per damping ratio of the table whether the kernel's A is
     stable just below it and unstable just above it."""
     from .stability import kernel_agrees, stability_limit
 
     out = {}
-    for m in METHODS:
-        mp = _params(m, p)
+    for rid, m, mp in rows:
         text, value = stability_limit(ctx.record(m), mp)
         agrees = {}
         if value is not None and math.isfinite(value):
             agrees = {xi: kernel_agrees(kernels[m], value, xi=xi, **mp) for xi in p["damping"]["xi"]}
-        out[m] = (text, value, agrees)
+        out[rid] = (text, value, agrees)
     return out
 
 
@@ -287,11 +316,11 @@ def _damping_table(damp: list, limits: dict | None = None) -> str:
     for r in damp:
         if "orders" not in r:
             continue
-        out.append([_label(r["method"]), _g(r["xi"]), ", ".join(str(n) for n in r["per_period"]),
+        out.append([_label(r.get("row", r["method"])), _g(r["xi"]), ", ".join(str(n) for n in r["per_period"]),
                     ", ".join(_g(e, 2) for e in r["errors"]), ", ".join(_g(o, 3) for o in r["orders"]),
                     ", ".join(_g(o, 3) for o in r["orders_v"]),
                     _g(r["nominal_order"]), _g(r["stable"])]
-                   + _limit_cells((limits or {}).get(r["method"]), r["xi"]))
+                   + _limit_cells((limits or {}).get(r.get("row", r["method"])), r["xi"]))
     checks = [ok for _, _, agrees in (limits or {}).values() for ok in agrees.values()]
     note = ("omega = 1, f = sin(0.7 t), u0 = 1, v0 = 0.5 over two periods; error = max |u - u_exact| / max |u_exact| "
             "(exact: `postint.numeric.exact`, damped). Stable: Jury conditions on A over Omega in [1e-4, 1e4] (for the "
@@ -375,7 +404,157 @@ SCENES = [
         outputs=("cases", "mdof", "free", "det", "resonance", "damping", "scale"),
         run=run,
         order=900,
-        sources=robustness.MODULES + ("postint.report.scenes.stability",),
+        sources=robustness.MODULES + ("postint.report.scenes.stability", "postint.numeric.robustness.conditional",
+                                      "postint.report.scenes.section5"),
         needs_sympy=True,  # the stability limits of the derived records
     )
 ]
+
+
+# ------------------------------------------------------------------ conditionally stable members on the stiff chain
+
+#: the gain the best unconditionally stable row must have over a conditionally stable member, in steps at the
+#: same target, to call the limit not worth it: an order of magnitude, so that the cost of a step (2-4 load
+#: samples, 2 or 3 states) cannot reverse the verdict
+NOT_WORTH = 10.0
+
+LIMIT_PARAMS = {
+    "named": NAMED,
+    "newmark": NEWMARK,
+    "chain": {"n_dof": 10, "decades": 12.0},
+    "control": {"n_dof": 1, "decades": 0.0},
+    "n_periods": 5,
+    "tol": 1e-6,
+    "chunk": 500_000,
+}
+
+
+def _limit_runs(ctx, rows, chain, p, progress=""):
+    from postint.numeric.robustness import conditional as C
+
+    ch = C.stiff_chain(chain["n_dof"], chain["decades"])
+    t_f = p["n_periods"] * ch["T_soft"]
+    out = {}
+    for i, (rid, m, par) in enumerate(rows):
+        ctx.progress(i, len(rows), f"{progress}{rid}")
+        out[rid] = C.steps_to_tolerance(ctx.kernel(m), ch, t_f, p["tol"], method=m, params=par, chunk=p["chunk"])
+    ctx.progress(len(rows), len(rows), f"{progress}done")
+    return ch, t_f, out
+
+
+def _verdict(res: dict) -> dict:
+    """The members the claim is about (finite limit, order >= 4), the best unconditionally stable row, ratios."""
+    members = [r for r, x in res.items() if math.isfinite(x["limit"]) and x["order"] >= 4]
+    free = {r: x["n_steps"] for r, x in res.items() if math.isinf(x["limit"]) and x["n_steps"]}
+    best = min(free, key=free.get) if free else None
+    ratio = {r: (res[r]["n_steps"] / free[best]) if best and res[r]["n_steps"] else None for r in members}
+    return {"members": members, "best": best, "ratio": ratio,
+            "holds": bool(members and best and all(v is not None and v >= NOT_WORTH for v in ratio.values()))}
+
+
+def run_limit(ctx) -> Result:
+    from postint.numeric.robustness import conditional as C
+
+    p = ctx.params
+    rows = rows_of(p, ctx.scene.methods)
+    _ROW_IDS.update({rid: (m, par) for rid, m, par in rows})
+    ch, t_f, res = _limit_runs(ctx, rows, p["chain"], p)
+    cch, ct_f, cres = _limit_runs(ctx, rows, p["control"], p, "control ")
+    v, cv = _verdict(res), _verdict(cres)
+    best = v["best"]
+    # equal work: the best unconditional row and the trapezoidal rule at each member's step count
+    equal = {}
+    for r in v["members"]:
+        n = res[r]["n_steps"]
+        if not n:
+            continue
+        equal[r] = {"n_steps": n, r: res[r]["error"]}
+        for o in dict.fromkeys([best, "trapezoidal"]):
+            if o in _ROW_IDS:
+                m, par = _ROW_IDS[o]
+                equal[r][o] = C.model_error(ctx.kernel(m), ch, t_f, n, chunk=p["chunk"], **par)
+
+    def lim(x):
+        return "∞" if math.isinf(x) else f"{x:.4g}"
+
+    trows = []
+    for rid, m, par in rows:
+        x, c = res[rid], cres[rid]
+        trows.append([_label(rid), x["order"], lim(x["limit"]), _g(x["n_stab"]), _g(x["n_steps"]),
+                      _g(x["limit_bound"]), _g(x["error"], 2), _g(x["load_evaluations"]),
+                      _g(x["n_steps"] / res[best]["n_steps"], 3) if best and x["n_steps"] else "-",
+                      _g(c["n_steps"]), _g(c["n_steps"] / cres[cv["best"]]["n_steps"], 3)
+                      if cv["best"] and c["n_steps"] else "-"])
+    note = (f"The stiff chain of the robustness cases: {p['chain']['n_dof']} DOF, spring stiffnesses over "
+            f"{p['chain']['decades']:g} decades (stiff at the ground), load sin(0.5 t) at the soft end, from rest, "
+            f"t_f = {p['n_periods']} periods of the softest mode (ω = {ch['omega_min']:.4g} ... {ch['omega_max']:.4g} "
+            f"rad/s). Steps: the fewest (within 2%) that keep max |u - u_exact| / max |u_exact| <= {p['tol']:g} over "
+            "every step and DOF (exact: eq. (34) per mode), never fewer than n_stab = t_f ω_max / Ω*. Control: the "
+            f"soft mode alone ({p['control']['n_dof']} DOF, ω = {cch['omega_min']:.4g} rad/s), same target.\n\n")
+    table_md = note + table(
+        ["method", "order", "Ω*", "n_stab", "steps at target", "limit binds", "error", "load evaluations",
+         "steps / best unconditional", "control: steps", "control: / best"], trows)
+    if equal:
+        table_md += "\n\nEqual work (the member's steps): max relative error of u\n\n" + table(
+            ["member", "steps"] + [f"error {o}" for o in dict.fromkeys([*v["members"], best, "trapezoidal"])
+                                   if any(o in e for e in equal.values())],
+            [[r, _g(e["n_steps"])] + [_g(e.get(o), 2) for o in dict.fromkeys([*v["members"], best, "trapezoidal"])
+                                      if any(o in x for x in equal.values())] for r, e in equal.items()])
+    cond2 = [r for r, x in res.items() if math.isfinite(x["limit"]) and x["order"] < 4]
+    detail = (
+        "Beyond the paper: is a conditionally stable member worth its limit on a stiff problem? On the stiff chain "
+        f"(ω_max/ω_min = {ch['omega_max'] / ch['omega_min']:.3g}) at the target {p['tol']:g}: "
+        + "; ".join(f"{r} (order {res[r]['order']}, Ω* = {res[r]['limit']:.4g}) {_g(res[r]['n_steps'])} steps "
+                    f"(n_stab {_g(res[r]['n_stab'])}, error there {res[r]['error']:.2g})" for r in v["members"])
+        + f"; the best unconditionally stable row, {best}, {_g(res[best]['n_steps']) if best else '-'} steps; "
+        "members over it: " + ", ".join(f"{r} {_g(x, 3)}" for r, x in v["ratio"].items())
+        + ". The trapezoidal rule needs " + _g(res.get("trapezoidal", {}).get("n_steps"))
+        + ", the dissipative rows " + ", ".join(f"{r} {_g(res[r]['n_steps'])}" for r, _, _ in rows
+                                                if r.startswith(("generalized_alpha_", "hht_")) or r == "bathe")
+        + "; the second-order conditionally stable members " + ", ".join(
+            f"{r} {_g(res[r]['n_steps'])} (n_stab {_g(res[r]['n_stab'])})" for r in cond2)
+        + ". Equal work, at each member's steps: " + "; ".join(
+            f"{r} {e['n_steps']} steps: " + ", ".join(f"{o} {e[o]:.2g}" for o in e if o != "n_steps")
+            for r, e in equal.items())
+        + ": with the limit binding, the member spends its steps resolving modes nobody needs; at that work it is "
+        "as accurate as the unconditional higher-order method or more, far below the target."
+    )
+    c = claim(
+        "conditional_limit_not_worth_on_stiff", v["holds"], detail,
+        {"steps": {r: x["n_steps"] for r, x in res.items()}, "n_stab": {r: x["n_stab"] for r, x in res.items()},
+         "limit": {r: (x["limit"] if math.isfinite(x["limit"]) else "inf") for r, x in res.items()},
+         "order": {r: x["order"] for r, x in res.items()}, "error": {r: x["error"] for r, x in res.items()},
+         "members": v["members"], "best": best, "ratio": v["ratio"], "equal_work": equal,
+         "control": {"steps": {r: x["n_steps"] for r, x in cres.items()}, "best": cv["best"], "ratio": cv["ratio"]}},
+        criterion=f"every conditionally stable member of order >= 4 (finite Ω*, from the records) needs at least "
+                  f"{NOT_WORTH:g} times the steps of the best unconditionally stable row to reach max relative error "
+                  f"{p['tol']:g} on the stiff chain (its limit not worth it); the members must exist",
+        control=f"the same criterion on the soft mode alone (no stiff modes), where the limit does not bind: "
+                + ", ".join(f"{r} {_g(cres[r]['n_steps'])} steps" for r in cv["members"])
+                + f" against {cv['best']} {_g(cres[cv['best']]['n_steps']) if cv['best'] else '-'}: ratios "
+                + ", ".join(f"{r} {_g(x, 3)}" for r, x in cv["ratio"].items()) + ".",
+        control_fails=not cv["holds"], check="stiff_conditional_limit",
+    )
+    data = {}
+    if ctx.wants("steps"):
+        data["steps"] = _clean({r: {k: x[k] for k in ("order", "limit", "n_stab", "n_steps", "error", "limit_bound",
+                                                        "load_evaluations", "Omega_max", "Omega_min")}
+                                for r, x in res.items()})
+    if ctx.wants("control"):
+        data["control"] = _clean({r: {k: x[k] for k in ("n_stab", "n_steps", "error")} for r, x in cres.items()})
+    if ctx.wants("equal_work"):
+        data["equal_work"] = equal
+    return Result(data=data, tables={"Conditionally stable members on the stiff chain: steps at equal accuracy":
+                                     table_md}, claims=[c])
+
+
+SCENES.append(Scene(
+    name="stiff_limit",
+    title="Stiff chain: is a conditionally stable member worth its limit?",
+    methods=METHODS,
+    params=LIMIT_PARAMS,
+    outputs=("steps", "control", "equal_work"),
+    run=run_limit,
+    order=905,
+    sources=robustness.MODULES + ("postint.numeric.robustness.conditional", "postint.report.scenes.section5"),
+))
