@@ -10,11 +10,19 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+import math
+
 import mpmath as mp
 import numpy as np
 
 from postint.numeric import method_facts
 from postint.numeric.robustness.common import DRIFT_TOL, EPS, check_count, kernel, name, zero_force
+
+#: the principal mode's log amplitude against n ln|lambda|: the rounding of A's entries moves ln|lambda| by
+#: about an ulp, the run adds about an ulp a step: DRIFT_TOL's rate, 1e-15 per step
+DECAY_TOL_PER_STEP = DRIFT_TOL / 1e6
+#: the modes at which the record's leading damping term is compared with the run: low ones
+ADR_OMEGA = 0.1
 
 
 def invariant_form(A: np.ndarray) -> np.ndarray:
@@ -86,6 +94,64 @@ def run_free(kern, omega, dt, n_steps, *, u0, v0, chunk: int = 200_000, xi=0.0, 
     return u, v
 
 
+
+def principal_modes(kern, Omegas, **params) -> list[dict | None]:
+    """Per ``Omega`` (``dt = 1``, undamped): the principal eigenvalue of the kernel's A and the real basis of
+    its ``(u, v)`` components, so that ``(u, v) = R (Re z, Im z)`` with ``z_n = lambda**n z_0`` once the
+    spurious roots have died out; None where the principal roots are real (no oscillation to follow).
+
+    The principal eigenvalue is the one of positive imaginary part nearest ``exp(i Omega)``; the
+    transient is the number of steps after which the largest spurious root has fallen by 1e-17
+    against it (0 for two states); None also where a spurious root is as large as the principal one.
+    ``kappa``: cond(V) ||A|| / |lambda|, the sensitivity of ln|lambda| to a relative change of A's entries.
+    """
+    Om = np.atleast_1d(np.asarray(Omegas, dtype=float))
+    A = np.asarray(kern.amplification(Om, 1.0, **params))
+    out = []
+    for i, om in enumerate(Om):
+        # the eigenproblem in the scaled states (u, v/omega, a/omega**2): a similarity (the same
+        # eigenvalues) whose entries and eigenvector components are alike in size, so that the v part of
+        # an eigenvector is accurate to eps relative even at Omega = 1e-5
+        D = np.diag([om ** -k for k in range(A.shape[-1])])
+        As = D @ A[i] @ np.linalg.inv(D)
+        lam, vs = np.linalg.eig(As)
+        cand = [j for j in range(lam.size) if lam[j].imag > 0]
+        if not cand:
+            out.append(None)
+            continue
+        j = min(cand, key=lambda j: abs(np.log(lam[j]) - 1j * om))
+        conj = int(np.argmin(np.abs(lam - np.conj(lam[j]))))
+        others = [abs(lam[k]) for k in range(lam.size) if k not in (j, conj)]
+        r3 = max(others, default=0.0)
+        ratio = r3 / abs(lam[j])
+        if ratio >= 1:  # a spurious root as large as the principal pair: no principal mode to follow alone
+            out.append(None)
+            continue
+        transient = 0 if ratio == 0 else int(math.ceil(math.log(1e-17) / math.log(ratio)))
+        w = vs[:2, j] * np.array([1.0, om])  # (u, v) = 2 Re(z w) = R (Re z, Im z)
+        R = np.array([[2 * w[0].real, -2 * w[0].imag], [2 * w[1].real, -2 * w[1].imag]])
+        # Bauer-Fike: entries rounded to an ulp move lambda by up to cond(V) eps ||A|| (scaled states)
+        kappa = float(np.linalg.cond(vs)) * float(np.linalg.norm(As, 2)) / abs(lam[j])
+        out.append({"lam": complex(lam[j]), "R": R, "transient": transient, "spurious_modulus": float(r3),
+                    "kappa": kappa})
+    return out
+
+
+def record_adr(method, Omega, params: dict | None = None) -> float | None:
+    """The leading term of the derived record's algorithmic damping ratio, ``c Omega**p`` (None if the
+    record has none or it vanishes)."""
+    from postint.numeric.expressions import evaluate
+
+    rec = method_facts.record(method)
+    term = rec.get("adr") or {}
+    if term.get("power") is None:
+        return None
+    c = float(evaluate(term["coefficient"], method_facts.parameters(rec, params)))
+    # a generic term that vanishes at these parameters (generalized-alpha's first-order one on Chung and
+    # Hulbert's family): the record does not give the leading one
+    return c * float(Omega) ** int(term["power"]) if c != 0 else None
+
+
 def free_vibration(kern, Omegas=tuple(10.0**k for k in range(-5, 6)), n_steps: int = 1_000_000,
                    chunk: int = 200_000, **params) -> dict:
     """Free vibration of one mode per ``Omega`` (``dt = 1``, ``omega = Omega``) over ``n_steps``.
@@ -124,11 +190,37 @@ def free_vibration(kern, Omegas=tuple(10.0**k for k in range(-5, 6)), n_steps: i
     e20, eq0 = energies(u0, v0)
     worst2 = np.zeros_like(Om)
     worstq = np.zeros_like(Om)
+    conserving = method_facts.conserves_energy(method, params)
+    modes = principal_modes(kern, Om, **params)
+    two_states = np.shape(kern.amplification(1.0, 1.0, **params))[-1] == 2
+    # the decay is followed from the end of the transient to the last step (two states: the chunks
+    # continue the recurrence exactly), or to the end of the first chunk (a method carrying the
+    # acceleration restarts it from equilibrium at each chunk), and no further than where the
+    # predicted amplitude has fallen by 1e-200 (before underflow)
+    marks = []
+    for mo in modes:
+        if mo is None or conserving:
+            marks.append(None)
+            continue
+        end = n_steps if two_states else min(n_steps, chunk)
+        ln = math.log(abs(mo["lam"]))
+        if ln < 0:
+            end = min(end, int(-200 * math.log(10) / ln))
+        n1 = mo["transient"]
+        marks.append((n1, end) if n1 < end else None)
+    zs: dict[int, dict[int, complex]] = {i: {} for i in range(Om.size)}
+    pos = [0]
 
     def on_chunk(u, v):
         e2, eq = energies(u, v)
         np.maximum(worst2, np.max(np.abs(e2 - e20), axis=0) / e20, out=worst2)
         np.maximum(worstq, np.max(np.abs(eq - eq0), axis=0) / np.abs(eq0), out=worstq)
+        for i, mk in enumerate(marks):
+            for n in mk or ():
+                if pos[0] <= n <= pos[0] + u.shape[0] - 1:
+                    x = np.linalg.solve(modes[i]["R"], [u[n - pos[0], i], v[n - pos[0], i]])
+                    zs[i][n] = complex(x[0], x[1])
+        pos[0] += u.shape[0] - 1
 
     rows = []
     # one call for every mode, unless the kernel refuses (overflow): then one Omega at a time
@@ -138,17 +230,26 @@ def free_vibration(kern, Omegas=tuple(10.0**k for k in range(-5, 6)), n_steps: i
         finite = [bool(np.isfinite(uf[i]) and np.isfinite(vf[i])) for i in range(Om.size)]
     except Exception:  # noqa: BLE001 - some mode overflowed; find which, one by one
         outcome, finite = [], []
+        for i in zs:  # the decay is measured only where the one-by-one run below finds it
+            zs[i].clear()
         worst2[:] = 0
         worstq[:] = 0
         for i, om in enumerate(Om):
             w2 = np.zeros(1)
             wq = np.zeros(1)
 
-            def one(u, v, i=i, w2=w2, wq=wq):
+            at = [0]
+
+            def one(u, v, i=i, w2=w2, wq=wq, at=at):
                 e2 = u[:, 0] ** 2 + (v[:, 0] / om) ** 2
                 eq = quadratic(Q[i], u[:, 0], v[:, 0])
                 w2[0] = max(w2[0], float(np.max(np.abs(e2 - e20[i]))) / e20[i])
                 wq[0] = max(wq[0], float(np.max(np.abs(eq - eq0[i]))) / abs(eq0[i]))
+                for n in marks[i] or ():
+                    if at[0] <= n <= at[0] + u.shape[0] - 1:
+                        x = np.linalg.solve(modes[i]["R"], [u[n - at[0], 0], v[n - at[0], 0]])
+                        zs[i][n] = complex(x[0], x[1])
+                at[0] += u.shape[0] - 1
 
             try:
                 uf, vf = run_free(kern, om, 1.0, n_steps, u0=u0[i], v0=v0[i], chunk=chunk, on_chunk=one, **params)
@@ -160,27 +261,60 @@ def free_vibration(kern, Omegas=tuple(10.0**k for k in range(-5, 6)), n_steps: i
                 outcome.append(f"raised {type(exc).__name__}: {exc}")
                 finite.append(False)
                 worst2[i] = worstq[i] = float("nan")
-    stable = np.abs(np.trace(A, axis1=-2, axis2=-1)) < 2 + 1e-12  # elliptic: |tr A| <= 2 with det A = 1
+    # stable: the kernel's own A (every state, undamped) has spectral radius <= 1; 1e-12: entries
+    # rounded to about an ulp
+    Afull = np.asarray(kern.amplification(Om, 1.0, **params))
+    stable = np.max(np.abs(np.linalg.eigvals(Afull)), axis=-1) <= 1 + 1e-12
     for i, om in enumerate(Om):
-        rows.append(
-            {
-                "Omega": float(om),
-                "outcome": outcome[i],
-                "finite": finite[i],
-                "stable": bool(stable[i]),
-                "drift_energy": None if not finite[i] else float(worst2[i]),
-                "drift_invariant": None if not finite[i] else float(worstq[i]),
-                "det_minus_1": float(exact_det(A[i]) - 1),
-            }
-        )
-    if method_facts.conserves_energy(method, params):
+        row = {
+            "Omega": float(om),
+            "outcome": outcome[i],
+            "finite": finite[i],
+            "stable": bool(stable[i]),
+            "drift_energy": None if not finite[i] else float(worst2[i]),
+            "drift_invariant": None if not finite[i] else float(worstq[i]),
+            "det_minus_1": float(exact_det(A[i]) - 1),
+        }
+        mk = marks[i]
+        if mk is not None and finite[i] and len(zs[i]) == 2 and mk[1] > mk[0] and abs(zs[i][mk[0]]) > 0:
+            n1, n2 = mk
+            lam = modes[i]["lam"]
+            measured = math.log(abs(zs[i][n2]) / abs(zs[i][n1]))
+            predicted = (n2 - n1) * math.log(abs(lam))
+            per_step = measured / (n2 - n1)
+            adr = record_adr(method, om, params)
+            row.update({
+                "decay_steps": [n1, n2],
+                "log_decay": measured,
+                "log_decay_predicted": predicted,
+                "decay_error": abs(measured - predicted),
+                "decay_tol": (DECAY_TOL_PER_STEP + 4 * EPS * modes[i]["kappa"]) * (n2 - n1),
+                "adr_measured": -per_step / float(np.angle(lam)),
+                "adr_kernel": -math.log(abs(lam)) / float(np.angle(lam)),
+                "adr_record": adr,
+            })
+            # the record's leading term against the run, for a low mode whose decay is measured well above
+            # the tolerance: within 10 Omega**2 relative (the next term of the series is smaller by about
+            # Omega**2), plus the measurement's own relative error (decay_tol over the decay)
+            if adr is not None and om <= ADR_OMEGA and abs(predicted) >= 1e3 * row["decay_tol"]:
+                row["adr_rel_error"] = abs(row["adr_measured"] / adr - 1)
+                row["adr_tol"] = 10 * om**2 + row["decay_tol"] / abs(predicted)
+        rows.append(row)
+    decay_rows = [r for r in rows if "decay_error" in r]
+    if conserving:
         passed = all(r["finite"] and r["drift_invariant"] < DRIFT_TOL for r in rows)
         crit = (f"all finite; drift of the conserved form y^T Q y (u^2 + (v/omega)^2 for pi3 and the trapezoidal "
                 f"rule) < {DRIFT_TOL:g} over {n_steps} steps")
     else:
-        # others: finite where stable, and an unstable mode reported by the kernel, never silently inf
+        # others: finite where stable, an unstable mode reported by the kernel (never silently inf), and the
+        # amplitude of a stable mode decaying as |lambda|**n, lambda the kernel's principal eigenvalue
         passed = all((r["finite"] if r["stable"] else r["outcome"].startswith("raised")) for r in rows)
-        crit = "finite where |tr A| <= 2 (stable); where unstable the kernel raises instead of returning inf"
+        passed = passed and all(r["decay_error"] <= r["decay_tol"] for r in decay_rows)
+        passed = passed and all(r["adr_rel_error"] <= r["adr_tol"] for r in decay_rows if "adr_rel_error" in r)
+        crit = ("finite where rho(A) <= 1 (stable); where unstable the kernel raises instead of returning inf; "
+                f"the principal mode's log amplitude falls by n ln|lambda| (the kernel's A) within "
+                f"{DECAY_TOL_PER_STEP:g} + 4 eps cond per step; at Omega <= {ADR_OMEGA:g} the damping ratio within "
+                "10 Omega^2 (+ the measurement's error) of the record's leading adr term")
     return {"method": method, "params": dict(params), "n_steps": n_steps, "rows": rows, "passed": bool(passed),
             "criterion": crit}
 
