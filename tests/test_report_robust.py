@@ -10,6 +10,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import json
+import math
 import os
 import subprocess
 import sys
@@ -308,6 +309,78 @@ def test_stiff_scene_runs_and_stores_its_table(tmp_path, stiff_scene):
     assert not failed, failed
     md = (tmp_path / "r" / "REPORT.md").read_text()
     assert "| verdict |" in md and "PASS" in md
+    # the registry walk: every method of the kernel package, and every named parameter choice, has its
+    # free vibration, resonance, damping and scale rows
+    import postint_kernels
+    from postint.report.scenes import section5
+
+    rows = set(postint_kernels.METHODS) | {rid for rid, m, _ in section5.NAMED if m in postint_kernels.METHODS}
+    for case in ("free vibration", "resonance", "damping xi = 0", "scale: loads"):
+        assert {c["method"] for c in cases if c["case"].startswith(case)} == rows, case
+    # the dissipative rows' long runs: the amplitude decay of the principal mode was measured and judged
+    free = {r["row"]: r for r in stored["data"]["free"]}
+    for rid in ("generalized_alpha_08", "generalized_alpha_05", "hht_01"):
+        judged = [x for x in free[rid]["rows"] if "decay_error" in x]
+        assert judged and all(x["decay_error"] <= x["decay_tol"] for x in judged), rid
+
+
+@pytest.fixture(scope="module")
+def stiff_limit(tmp_path_factory):
+    """The stiff_limit scene on a chain over 6 decades (omega_max/omega_min = 1.3e3), run once."""
+    pytest.importorskip("postint_kernels.pi3")
+    import io
+
+    from postint.report.scenes import stiff
+
+    sc = next(s for s in stiff.SCENES if s.name == "stiff_limit")
+    p = copy.deepcopy(sc.params)
+    p["chain"]["decades"] = 6.0
+    p["max_steps"] = 2**17
+    out = tmp_path_factory.mktemp("limit")
+    runner.run(None, scenes=[dataclasses.replace(sc, params=p)], out_dir=out, log=io.StringIO())
+    return store.load(out, "stiff_limit"), p
+
+
+def test_stiff_limit_walks_the_registry_and_respects_each_limit(stiff_limit):
+    import postint_kernels
+
+    from postint.numeric import method_facts
+    from postint.report.scenes import section5
+
+    stored, p = stiff_limit
+    assert stored is not None
+    steps = stored["data"]["steps"]
+    rows = set(postint_kernels.METHODS) | {rid for rid, m, _ in section5.NAMED if m in postint_kernels.METHODS}
+    assert set(steps) == rows == set(stored["data"]["control"])
+    for rid, x in steps.items():
+        m = rid if rid in postint_kernels.METHODS else next(mm for r, mm, _ in section5.NAMED if r == rid)
+        lim = method_facts.stability_limit(m)
+        if lim is not None and math.isfinite(lim) and rid == m:
+            # a conditionally stable member runs inside its record's limit: omega_max dt <= Omega*
+            assert x["Omega_max"] <= lim and x["n_steps"] >= x["n_stab"], rid
+        if x["n_steps"] is not None:
+            assert x["error"] <= p["tol"], rid
+
+
+def test_stiff_limit_claim_numbers(stiff_limit):
+    stored, p = stiff_limit
+    steps = stored["data"]["steps"]
+    c = next(x for x in stored["claims"] if x["id"] == "conditional_limit_not_worth_on_stiff")
+    best = min((x["n_steps"] for x in steps.values() if x["limit"] == "inf" and x["n_steps"]))
+    # the claim's criterion, from the steps: the conditionally stable members of order >= 4 need at least
+    # ten times the steps of the best unconditionally stable row (an order of magnitude: the cost per step
+    # differs by 2-4 load samples, it cannot reverse that); at 6 decades their limit binds
+    members = [r for r, x in steps.items() if x["limit"] != "inf" and x["order"] >= 4]
+    assert {"quintic_lobatto4", "cubic_gl2"} <= set(members)
+    for r in members:
+        assert steps[r]["limit_bound"] and steps[r]["n_steps"] >= 10 * best, (r, steps[r], best)
+    # the control, the soft mode alone: there the sixth-order member needs fewer steps than the best
+    # unconditionally stable row, so the criterion fails
+    ctl = stored["data"]["control"]
+    cbest = min(x["n_steps"] for r, x in ctl.items() if steps[r]["limit"] == "inf" and x["n_steps"])
+    assert ctl["quintic_lobatto4"]["n_steps"] < cbest
+    assert c["measured"]["best"] in steps and c["measured"]["ratio"]["quintic_lobatto4"] == pytest.approx(
+        steps["quintic_lobatto4"]["n_steps"] / best)
 
 
 def test_stiff_scene_bad_parameter_is_a_failed_row_naming_it(tmp_path, stiff_scene):

@@ -329,3 +329,31 @@ def test_mdof_cases(m):
 def test_nominal_order_bad_method():
     with pytest.raises(ValueError, match="method"):
         R.nominal_order("rk4")
+
+
+#: the dissipative parameter choices the report runs by name (section 5's and the stiff scene's rows)
+DISSIPATIVE = [("generalized_alpha", {"rho_inf": 0.8}), ("generalized_alpha", {"rho_inf": 0.5}),
+               ("hht", {"alpha": -0.1}), ("newmark", {"beta": 0.3025, "gamma": 0.6}), ("bathe", {})]
+
+
+@pytest.mark.parametrize("method,params", DISSIPATIVE)
+def test_free_vibration_dissipative_decay_as_the_amplification_predicts(method, params):
+    r = R.free_vibration(method, Omegas=(1e-3, 0.01, 0.1, 1.0, 10.0), n_steps=20_000, chunk=7_000, **params)
+    rows = {x["Omega"]: x for x in r["rows"]}
+    for om, x in rows.items():
+        assert x["finite"] and x["stable"], x
+        # the principal mode's log amplitude falls by n ln|lambda| of the kernel's A: rounding of the
+        # entries moves ln|lambda| by cond(V) eps ||A|| (Bauer-Fike, scaled states) and the run adds about
+        # an ulp a step, 1e-15
+        assert x["decay_error"] <= x["decay_tol"], x
+        assert x["decay_tol"] <= 1e-13 * x["decay_steps"][1], x  # the bound is a few ulp a step, not vacuous
+    # numerical damping, not just no growth: at Omega = 0.1 the decay is far above the tolerance
+    assert rows[0.1]["log_decay"] < -1e3 * rows[0.1]["decay_tol"], rows[0.1]
+    for om in (0.01, 0.1):
+        x = rows[om]
+        if x["adr_record"] is not None:
+            # the record's leading adr term c Omega**p: the next term is about Omega**2 smaller, 10 Omega**2
+            # allows for its constant; plus the measurement's own relative error
+            tol = 10 * om**2 + x["decay_tol"] / abs(x["log_decay_predicted"])
+            assert abs(x["adr_measured"] / x["adr_record"] - 1) <= tol, x
+

@@ -23,7 +23,7 @@ The run flow: numpy, scipy, mpmath; never sympy.
 
 from postint.numeric.models import chain
 from postint.numeric.robustness.common import DRIFT_TOL, EPS, nominal_order
-from postint.numeric.robustness.damping import damping_case
+from postint.numeric.robustness.damping import damping_case, damping_case_above_rounding, rounding_floor
 from postint.numeric.robustness.extremes import scale_load, scale_step, scale_time
 from postint.numeric.robustness.long_runs import (_power_exact, det_growth, exact_det, free_vibration, invariant_form,
                                                   quadratic, run_free, used_matrix)
@@ -33,12 +33,12 @@ from postint.numeric.robustness.structures import (decades_model, eigen_accuracy
 
 #: the modules whose code decides a case's result (a scene's ``sources``)
 MODULES = tuple(f"{__name__}.{m}" for m in ("common", "damping", "extremes", "long_runs", "resonance",
-                                            "structures")) + (
+                                            "structures", "conditional")) + (
     __name__, "postint.numeric.amplification", "postint.numeric.expressions", "postint.numeric.mdof",
     "postint.numeric.method_facts", "postint.numeric.models", "postint.numeric.convergence")
 
 __all__ = [
-    "DRIFT_TOL", "EPS", "MODULES", "chain", "damping_case", "decades_model", "det_growth", "eigen_accuracy",
+    "DRIFT_TOL", "EPS", "MODULES", "chain", "damping_case", "damping_case_above_rounding", "rounding_floor", "decades_model", "det_growth", "eigen_accuracy",
     "eigen_case", "exact_det", "first_order_reference", "free_vibration", "invariant_form", "mdof_decades",
     "mdof_small", "nominal_order", "quadratic", "resonance", "resonance_reference_error", "run_free", "scale_load",
     "scale_step", "scale_time", "small_model", "used_matrix", "_power_exact",

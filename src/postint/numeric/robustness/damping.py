@@ -84,3 +84,29 @@ def damping_case(kern, xi: float, *, per_period=(40, 80, 160, 320), n_periods: f
         "passed": passed,
         "criterion": f"Jury-stable over Omega in [1e-4, 1e4]{below}; order of u and v within 0.3 of {p}",
     }
+
+
+def rounding_floor(steps_per_period: int, n_periods: float = 2.0) -> float:
+    """The smallest relative error an order is read from: rounding adds at most about an ulp a step
+    (in practice it grows like sqrt(n) eps), so at 10 n eps it is a small share of the error."""
+    return 10 * n_periods * steps_per_period * float(np.finfo(float).eps)
+
+
+def damping_case_above_rounding(kern, xi: float, *, per_period=(40, 80, 160, 320), n_periods: float = 2.0,
+                                **params) -> dict:
+    """:func:`damping_case`, with the steps per period halved while the finest error of u or v is below
+    :func:`rounding_floor` (a sixth-order method reaches rounding before 320 steps a period), the
+    coarsest step kept below the stability limit (the order is read where the method is stable)."""
+    kern = kernel(kern)
+    limit = method_facts.stability_limit(name(kern), params)
+    per_period = tuple(per_period)
+    r = damping_case(kern, xi, per_period=per_period, n_periods=n_periods, **params)
+    while (min(r["errors"][-1], r["errors_v"][-1]) < rounding_floor(r["per_period"][-1], n_periods)
+           and all(N % 2 == 0 for N in per_period)):
+        halved = tuple(N // 2 for N in per_period)
+        scale = r["per_period"][0] / per_period[0]
+        if limit is not None and 2 * math.pi / (halved[0] * scale) >= limit:
+            break
+        per_period = halved
+        r = damping_case(kern, xi, per_period=per_period, n_periods=n_periods, **params)
+    return r

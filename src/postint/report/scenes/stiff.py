@@ -180,8 +180,8 @@ def run(ctx) -> Result:
         dmp = p["damping"]
         for xi in dmp["xi"]:
             add(f"damping xi = {_g(xi)}", rid,
-                lambda k=k, mp=mp, xi=xi: R.damping_case(k, xi, per_period=tuple(dmp["per_period"]),
-                                                         n_periods=dmp["n_periods"], **mp),
+                lambda k=k, mp=mp, xi=xi: R.damping_case_above_rounding(k, xi, per_period=tuple(dmp["per_period"]),
+                                                                        n_periods=dmp["n_periods"], **mp),
                 lambda r: (f"orders u {', '.join(_g(o, 3) for o in r['orders'])}, v "
                            f"{', '.join(_g(o, 3) for o in r['orders_v'])}; stable {_g(r['stable'])}, "
                            f"max rho - 1 = {_g(r['rho_max'] - 1, 2)}"),
@@ -426,6 +426,8 @@ LIMIT_PARAMS = {
     "n_periods": 5,
     "tol": 1e-6,
     "chunk": 500_000,
+    # the search gives up beyond this many steps (or n_stab): a first-order row at the target
+    "max_steps": 2**20,
 }
 
 
@@ -437,7 +439,8 @@ def _limit_runs(ctx, rows, chain, p, progress=""):
     out = {}
     for i, (rid, m, par) in enumerate(rows):
         ctx.progress(i, len(rows), f"{progress}{rid}")
-        out[rid] = C.steps_to_tolerance(ctx.kernel(m), ch, t_f, p["tol"], method=m, params=par, chunk=p["chunk"])
+        out[rid] = C.steps_to_tolerance(ctx.kernel(m), ch, t_f, p["tol"], method=m, params=par, chunk=p["chunk"],
+                                        max_steps=p["max_steps"])
     ctx.progress(len(rows), len(rows), f"{progress}done")
     return ch, t_f, out
 
