@@ -455,6 +455,18 @@ def _verdict(res: dict) -> dict:
             "holds": bool(members and best and all(v is not None and v >= NOT_WORTH for v in ratio.values()))}
 
 
+def _equal_work_text(member: str, e: dict) -> str:
+    """What the errors at equal work say: the same to a factor 2 (then the rounding of n steps, n eps,
+    is the comparison's floor), or their order."""
+    errs = {o: x for o, x in e.items() if o != "n_steps"}
+    n = e["n_steps"]
+    if max(errs.values()) <= 2 * min(errs.values()):
+        return (f"at {member}'s {n} steps every error is {min(errs.values()):.2g} to a factor 2, below the "
+                f"rounding bound n eps = {n * robustness.EPS:.2g}: at that work no method is more accurate")
+    return f"at {member}'s {n} steps, from the smallest error: " + ", ".join(
+        f"{o} {x:.2g}" for o, x in sorted(errs.items(), key=lambda kv: kv[1]))
+
+
 def run_limit(ctx) -> Result:
     from postint.numeric.robustness import conditional as C
 
@@ -519,8 +531,8 @@ def run_limit(ctx) -> Result:
         + ". Equal work, at each member's steps: " + "; ".join(
             f"{r} {e['n_steps']} steps: " + ", ".join(f"{o} {e[o]:.2g}" for o in e if o != "n_steps")
             for r, e in equal.items())
-        + ": with the limit binding, the member spends its steps resolving modes nobody needs; at that work it is "
-        "as accurate as the unconditional higher-order method or more, far below the target."
+        + ". " + "; ".join(_equal_work_text(r, e) for r, e in equal.items())
+        + ". With the limit binding, the member spends its steps on modes the target does not need."
     )
     c = claim(
         "conditional_limit_not_worth_on_stiff", v["holds"], detail,
