@@ -206,7 +206,7 @@ def _eigen_measures(name, O, xiv=0, values=None):
     with mpmath.workdps(40):
         xv = mpmath.mpf(sp.Rational(xiv).p) / sp.Rational(xiv).q
         M = mpmath.matrix([[sp.lambdify((Om, dt, xi), A[i, j], "mpmath")(mpmath.mpf(O), 1, xv)
-                            for j in range(2)] for i in range(2)])
+                            for j in range(A.shape[1])] for i in range(A.shape[0])])
         lam = max(mpmath.eig(M)[0], key=lambda z: mpmath.im(z))
         z = mpmath.log(lam)
         Obar = abs(z)
@@ -254,7 +254,8 @@ def test_rpe_against_eigenvalues(name, params):
     c = c.subs(values or {})
     O = mpmath.mpf("1e-2")
     _, _, phi = _eigen_measures(name, O, values=values)
-    got = O / phi - 1  # Hughes 1987, section 9.3: lambda = exp(Obar (-xibar +- I)), Obar = arg(lambda)
+    with mpmath.workdps(40):  # rpe ~ 3e-18 for quintic_lobatto4: the difference needs the digits
+        got = O / phi - 1  # Hughes 1987, section 9.3: lambda = exp(Obar (-xibar +- I)), Obar = arg(lambda)
     # next term O(Omega**2) relative; abs: the coefficient is negative for a method whose period shortens
     # (central difference: -1/24)
     assert abs(got / O**p - float(c)) < 1e-2 * abs(float(c))

@@ -115,31 +115,27 @@ def test_generalized_alpha_conditions_are_chung_hulberts_on_the_second_order_sur
     assert disagree == 0 and held[True] > 20 and held[False] > 20, held
 
 
-def test_generalized_alpha_conditions_are_necessary_for_sampled_members():
-    """Every member the exact scan finds stable meets the record's conditions; off the second-order
-    surface too. The scan is the judge: the conditions are derived from the Hurwitz polynomials."""
+def test_generalized_alpha_conditions_against_the_exact_scan_of_sampled_members():
+    """The exact scan judges sampled members, off the second-order surface too. Stable members must meet
+    the record's (necessary) conditions; and members meeting them are stable: for a cubic with b0 > 0 the
+    non-strict Hurwitz conditions put every root in the closed disk, so a member meeting them and found
+    unstable would need a defective double root -1, which random members do not have."""
     d = _family("generalized_alpha")
     rec = _record("generalized_alpha")
     am_s, af_s, b_s, g_s = d.params
     rng = np.random.default_rng(11)
-    stable_seen = unstable_seen = 0
-    for _ in range(24):
+    seen = {True: 0, False: 0}
+    for _ in range(30):
         am, af = (sp.Rational(int(k), 4) for k in rng.integers(-3, 3, size=2))
         beta = sp.Rational(int(rng.integers(1, 9)), 8)
         gamma = sp.Rational(int(rng.integers(2, 9)), 8)
-        try:
-            stable = circle.scan(fs.member(d, {am_s: am, af_s: af, b_s: beta, g_s: gamma}))["stable"]
-        except (circle.NotDecided, ValueError, ZeroDivisionError):
-            continue
+        stable = circle.scan(fs.member(d, {am_s: am, af_s: af, b_s: beta, g_s: gamma}))["stable"]
         p = {"alpha_m": Fraction(str(am)), "alpha_f": Fraction(str(af)), "beta": Fraction(str(beta)),
              "gamma": Fraction(str(gamma))}
         meets = all(evaluate(c, p) for c in rec["stability_conditions"])
-        if stable:
-            stable_seen += 1
-            assert meets, p
-        else:
-            unstable_seen += 1
-    assert stable_seen >= 3 and unstable_seen >= 3, (stable_seen, unstable_seen)
+        assert meets == stable, (p, stable)
+        seen[stable] += 1
+    assert seen[True] >= 3 and seen[False] >= 3, seen
 
 
 def test_quadratic_condition_is_exact():

@@ -68,9 +68,10 @@ def test_observed_order(name, params):
     assert e[-1] >= roundoff_floor(steps[-1]), f"{name} {params}: errors {e} reach round-off"
     p = local_orders(PERIOD / np.asarray(steps, dtype=float), e)
     # The error is C_k dt**k + C_{k+1} dt**(k+1) + ...; where C_{k+1}/C_k is large (a strongly dissipative
-    # member, e.g. Newmark at gamma near 2) the asymptotic range starts below T/320: halve further while the
-    # local order still moves by more than 0.02, down to T/FINEST, and while above the round-off floor
-    while abs(p[-1] - p[-2]) > 0.02 and steps[-1] < FINEST:
+    # member, e.g. Newmark at gamma near 2, or wbz at alpha = -3/2 with 1.89, 1.98, 1.995 at T/80 .. T/320)
+    # the asymptotic range starts below T/320: halve further while the local order still moves by more than
+    # 0.02 or one of the last three is 0.1 or more from the order, down to T/FINEST and above the round-off floor
+    while (abs(p[-1] - p[-2]) > 0.02 or np.any(np.abs(p[-3:] - order) >= 0.1)) and steps[-1] < FINEST:
         finer = errors(name, params, (2 * steps[-1],))
         if finer[0] < roundoff_floor(2 * steps[-1]):
             break

@@ -54,7 +54,9 @@ def test_one_row_per_method_from_its_record(tmp_path):
         assert r["samples"] == ", ".join(rec["samples"]) and r["states"] == ", ".join(rec["states"])
         assert r["order"].split(" ")[0] == str(rec["order"])
         if rec["unconditionally_stable"]:
-            assert r["stability"] == "unconditionally stable"
+            # a family proved stable over its range also shows its stable set
+            assert r["stability"].startswith("unconditionally stable")
+            assert (r["stability"] == "unconditionally stable") == (not rec["parameters"])
         else:
             assert r["stability"] != "unconditionally stable"
         if not rec["parameters"]:

@@ -420,7 +420,7 @@ NOT_WORTH = 10.0
 LIMIT_PARAMS = {
     "named": NAMED,
     "newmark": NEWMARK,
-    "chain": {"n_dof": 10, "decades": 12.0},
+    "chain": {"n_dof": 10, "decades": 8.0},
     "control": {"n_dof": 1, "decades": 0.0},
     "n_periods": 5,
     "tol": 1e-6,

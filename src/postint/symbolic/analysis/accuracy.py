@@ -744,8 +744,9 @@ def stability(d: DerivedMethod) -> dict:
         out["stability_limit"] = None
         out["method"] = (
             "Routh-Hurwitz conditions (non-strict) on every factor after x = (1 + z)/(1 - z), for every Omega > 0: "
-            "necessary (the limits of strictly stable polynomials), not sufficient where a root sits on the "
-            "unit circle for every Omega"
+            "necessary (limits of strictly stable polynomials); for a cubic with b0 > 0 they also give every root "
+            "in the closed disk, but a double root x = -1 (b3 = b2 = 0 at one Omega) may be defective, which they "
+            "do not see: recorded as necessary"
         )
     elif params:
         out["unconditionally_stable"] = False
