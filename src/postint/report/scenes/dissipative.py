@@ -21,6 +21,9 @@ alpha_f, beta, gamma); rho_inf is mapped here by Chung & Hulbert's eqs. (25)-(27
 
 from __future__ import annotations
 
+import re
+from fractions import Fraction
+
 import numpy as np
 
 from postint.report.claims import claim
@@ -319,6 +322,104 @@ def run_cost(ctx):
     return Result(data=data, tables={f"Accuracy at ε = {e} (section 5's problem)": md}, claims=claims)
 
 
+# ------------------------------------------------------------------ where the families are unconditionally stable
+
+#: comparisons in a record's stable-set conditions: "alpha >= -1/2", "rho_inf > -1"
+_REL = re.compile(r"^\s*([a-z_]+)\s*(>=|>|<=|<)\s*(-?[0-9/]+)\s*$")
+
+
+def as_generalized_alpha(family: str, value: float) -> dict:
+    """The generalized-alpha parameters of a member of ``family`` (hht, wbz: alpha; rho_inf: Chung & Hulbert):
+    the three families are generalized-alpha's step equations with these four values (the registry), so the
+    generalized-alpha kernel runs members outside the hht and wbz kernels' admissible ranges."""
+    if family == "rho_inf":
+        return chung_hulbert(value)
+    a = value
+    am, af = (0.0, -a) if family == "hht" else (a, 0.0)
+    return {"alpha_m": am, "alpha_f": af, "beta": (1 - a) ** 2 / 4, "gamma": 0.5 - a}
+
+
+def stable_set_ends(conditions: list) -> list[tuple[str, float, int]]:
+    """``(text, end, side)`` of each comparison: side -1 where the set lies below the end, +1 above."""
+    out = []
+    for c in conditions:
+        m = _REL.match(c)
+        if m is None:
+            raise ValueError(f"not a simple comparison: {c!r}")
+        _, op, num = m.groups()
+        out.append((c, float(Fraction(num)), 1 if op.startswith(">") else -1))
+    return out
+
+
+def run_stable_sets(ctx):
+    from postint.numeric.method_facts import record
+
+    p = ctx.params
+    Om = np.geomspace(*p["Omega_range"], p["n"])
+    ga = ctx.kernel("generalized_alpha")
+    step = p["step"]
+
+    def max_rho(family, value):
+        return float(np.max(spectral_radius(ga, Om, as_generalized_alpha(family, value))))
+
+    fams = {"hht": record("hht"), "wbz": record("wbz")}
+    sets = {
+        "hht": fams["hht"]["stability_conditions"],
+        "wbz": fams["wbz"]["stability_conditions"],
+        "rho_inf": record("generalized_alpha")["reparametrised_stability"]["rho_inf"]["stability_conditions"],
+    }
+    rows, checks = [], {}
+    for fam, conds in sets.items():
+        for text, end, side in stable_set_ends(conds):
+            inside = max_rho(fam, end + side * step)
+            try:
+                outside = max_rho(fam, end - side * step)
+            except ValueError as exc:  # beyond the kernel's parameter ranges: the step is not defined there
+                outside, why = None, str(exc).split(" (")[0]
+            if outside is None:
+                ok = inside <= 1 + p["inside_tol"]
+                shown = f"not admissible ({why})"
+            else:
+                ok = inside <= 1 + p["inside_tol"] and outside > 1 + p["outside_min"]
+                shown = f"{outside:.6g}"
+            checks[f"{fam}: {text}"] = {"end": end, "max_rho_inside": inside, "max_rho_outside": outside, "ok": ok}
+            rows.append([f"{fam}", f"`{text}`", f"{inside:.12f}", shown, "yes" if ok else "no"])
+    # control: HHT's published range ends at alpha = -1/3; beyond it the members are still stable
+    ctl_end = p["control_end"]
+    ctl = {"end": ctl_end, "max_rho_inside": max_rho("hht", ctl_end + step),
+           "max_rho_outside": max_rho("hht", ctl_end - step)}
+    ctl_ok = ctl["max_rho_inside"] <= 1 + p["inside_tol"] and ctl["max_rho_outside"] > 1 + p["outside_min"]
+    rows.append(["hht (control)", f"`alpha >= {ctl_end:.6g}` (HHT 1977's range)", f"{ctl['max_rho_inside']:.12f}",
+                 f"{ctl['max_rho_outside']:.6g}", "yes" if ctl_ok else "no"])
+    ok = all(v["ok"] for v in checks.values())
+    md = table(["family", "end of the derived stable set", f"max ρ just inside (±{step:g})",
+                f"max ρ just outside", "a boundary"], rows)
+    note = (f"\n\nmax ρ: the spectral radius of the undamped A over Ω in [{p['Omega_range'][0]:g}, "
+            f"{p['Omega_range'][1]:g}] ({p['n']} points), from the generalized-alpha kernel at each member's four "
+            "parameters. Derived (exact) stable sets: " + "; ".join(f"{k}: {', '.join(v)}" for k, v in sets.items())
+            + f". Generalized-alpha's four parameters: {len(record('generalized_alpha')['stability_conditions'])} "
+              "Routh-Hurwitz conditions (necessary), which on the second-order surface are Chung & Hulbert's "
+              "alpha_m <= alpha_f <= 1/2, beta >= 1/4 + (alpha_f - alpha_m)/2 (tested).")
+    claims = [claim(
+        "family_stable_sets", ok,
+        "The exact stable sets of the one-parameter families, checked at their ends: "
+        + "; ".join(f"{k}: inside {v['max_rho_inside']:.12f}, outside "
+                    + ("not admissible" if v["max_rho_outside"] is None else f"{v['max_rho_outside']:.6g}")
+                    for k, v in checks.items())
+        + ". HHT is unconditionally stable on [-1/2, 0], wider than the [-1/3, 0] Hilber, Hughes & Taylor give "
+          "(a choice for accuracy and dissipation, not the stability boundary; alpha_f = -alpha <= 1/2 is Chung & "
+          "Hulbert's condition); WBZ for every alpha <= 0; the optimal generalized-alpha family for rho_inf in (-1, 1].",
+        {"ends": checks, "control": ctl},
+        criterion=f"at every finite end: max ρ <= 1 + {p['inside_tol']:g} at {step:g} inside and > 1 + "
+                  f"{p['outside_min']:g} at {step:g} outside (where the step is defined there: rho_inf = -1 is a "
+                  "pole, alpha_m = (2 rho_inf - 1)/(rho_inf + 1) leaves alpha_m < 1)",
+        control=f"HHT's published end alpha = {ctl_end:.6g}: max ρ {ctl['max_rho_inside']:.12f} inside, "
+                f"{ctl['max_rho_outside']:.12f} outside (still stable: not a boundary).",
+        control_fails=not ctl_ok, check="family_stable_sets")]
+    data = {"ends": {**checks, "control (HHT 1977)": ctl}} if ctx.wants("ends") else {}
+    return Result(data=data, tables={"Where the families are unconditionally stable": md + note}, claims=claims)
+
+
 COMMON = {"rhos": list(RHOS), "hht": [-0.1, -1.0 / 3.0], "wbz": [-0.1]}
 
 SCENES = [
@@ -332,4 +433,8 @@ SCENES = [
     Scene("dissipative_cost", "Dissipative methods: the cost in accuracy at eps = 0.9", METHODS,
           {**COMMON, "nu": 1.0, "eps": 0.9, "steps_per_period": 20, "periods": 20, "cost_tol": 0.01},
           ("max_error",), run_cost, order=82),
+    Scene("dissipative_stability", "Dissipative methods: where the families are unconditionally stable", METHODS,
+          {"Omega_range": [1e-3, 1e4], "n": 701, "step": 0.01, "inside_tol": 1e-9, "outside_min": 1e-4,
+           "control_end": -1.0 / 3.0},
+          ("ends",), run_stable_sets, order=83),
 ]
