@@ -206,7 +206,12 @@ def run_case(kern, lib, n_modes, n_steps: int, per_mode: bool, repeat: int, para
     S = len(kern.SAMPLES)
     dt = 0.01
     rng = np.random.default_rng(20240611)
-    omega = 2 * np.pi * 0.2 / dt if n_modes is None else np.linspace(1.0, 0.8 * np.pi / dt, n_modes)
+    # modes up to Omega = 0.8 pi, or 0.95 of a smaller stability limit (central difference: 2)
+    from postint.numeric.method_facts import stability_limit
+
+    limit = stability_limit(kern.__name__.rsplit(".", 1)[-1], params or None)
+    top = 0.8 * np.pi if limit is None or limit >= 0.8 * np.pi else 0.95 * limit
+    omega = 2 * np.pi * 0.2 / dt if n_modes is None else np.linspace(1.0, top / dt, n_modes)
     M = 1 if n_modes is None else n_modes
     shape = (n_steps, S) if not per_mode else (n_steps, S, M)
     F = np.ascontiguousarray(rng.standard_normal(shape))
