@@ -114,6 +114,21 @@ MUTATIONS: tuple[Mutation, ...] = (
         "rule undamped (A[0,0] = A[1,1]), wrong for the linear acceleration method and Newmark with "
         "gamma != 1/2",
     ),
+    Mutation(
+        "family_leading_coefficient", "postint.symbolic.analysis.family_stability:critical_values",
+        "        add(fw.LC())\n",
+        "",
+        "a family's critical parameter values forget where a boundary candidate's root in Omega**2 escapes "
+        "to infinity: HHT's alpha = -1/2 (alpha**2 (2 alpha + 1) w + 4) is lost, and the interval test point "
+        "lands on it",
+    ),
+    Mutation(
+        "quadratic_condition", "postint.symbolic.analysis.accuracy:_params_condition",
+        "disc = _param_rel(p1**2 - 4 * p0 * p2, params",
+        "disc = _param_rel(p1**2 - 2 * p0 * p2, params",
+        "a quadratic p0 + p1 w + p2 w**2 >= 0 on w > 0 judged by p1**2 <= 2 p0 p2 (the discriminant's 4 "
+        "halved): too strict, Bathe's and the quadratic Schur-Cohn conditions change",
+    ),
 )
 
 

@@ -93,10 +93,23 @@ def unconditionally_stable(name: str, params: dict | None = None) -> bool:
     if rec["unconditionally_stable"]:
         return True
     conds = rec.get("stability_conditions") or []
-    if not rec["parameters"] or not conds or not rec.get("stability_conditions_exact"):
+    kind = rec.get("stability_conditions_kind", "necessary and sufficient")
+    if not rec["parameters"] or not conds or kind not in ("necessary and sufficient", "necessary"):
         return False
     values = _full(name, params or {})
-    return all(bool(_at(_expr(c), values)) for c in conds)
+    if not all(bool(_at(_expr(c), values)) for c in conds):
+        return False
+    # necessary conditions met: the exact scan of the member decides (generalized-alpha's four parameters)
+    return kind == "necessary and sufficient" or _member_scan_stable(name, tuple(sorted(values.items())))
+
+
+@lru_cache(maxsize=None)
+def _member_scan_stable(name: str, values: tuple) -> bool:
+    from derived_schemes import derived
+    from postint.symbolic.analysis import circle, family_stability
+
+    d = derived(name)
+    return bool(circle.scan(family_stability.member(d, {S.BY_NAME[k]: sp.nsimplify(v) for k, v in values}))["stable"])
 
 
 def stability_limit(name: str, params: dict | None = None) -> float:

@@ -103,7 +103,14 @@ def test_stability_limit_of_every_registered_method(name, params):
 
     limit = F.stability_limit(name, params)
     sympy_limit = registry_cases.stability_limit(name, params)  # SymPy's evaluation of the record; 0 where it has no number
-    assert (limit is None and sympy_limit == 0) or limit == sympy_limit, (limit, sympy_limit)
+    rec = registry_cases.record(name)
+    if rec.get("stability_conditions_kind") == "necessary" and sympy_limit == math.inf:
+        # necessary conditions that hold decide nothing from the record (the tests' exact member scan did):
+        # the reader must say so rather than guess, and the kernel must agree with the scan
+        assert limit is None, limit
+        limit = sympy_limit
+    else:
+        assert (limit is None and sympy_limit == 0) or limit == sympy_limit, (limit, sympy_limit)
     if limit is None:
         return
     kernel = getattr(kernels, name)

@@ -207,9 +207,10 @@ def run_case(kern, lib, n_modes, n_steps: int, per_mode: bool, repeat: int, para
     dt = 0.01
     rng = np.random.default_rng(20240611)
     # modes up to Omega = 0.8 pi, or 0.95 of a smaller stability limit (central difference: 2)
-    from postint.numeric.method_facts import stability_limit
+    from postint.numeric import method_facts
 
-    limit = stability_limit(kern.__name__.rsplit(".", 1)[-1], params or None)
+    name = kern.__name__.rsplit(".", 1)[-1]
+    limit = method_facts.stability_limit(name, params or None) if method_facts.known(name) else None
     top = 0.8 * np.pi if limit is None or limit >= 0.8 * np.pi else 0.95 * limit
     omega = 2 * np.pi * 0.2 / dt if n_modes is None else np.linspace(1.0, top / dt, n_modes)
     M = 1 if n_modes is None else n_modes

@@ -245,23 +245,9 @@ def _align_degenerate(lam: np.ndarray, phi: np.ndarray, C: np.ndarray) -> np.nda
 
 def _initial(name: str, x, M: np.ndarray, phi: np.ndarray) -> np.ndarray:
     """Modal initial values ``phi^T M x`` of a physical vector (or scalar, every DOF)."""
-    n = M.shape[0]
-    if x is None:
-        return np.zeros(phi.shape[1])
-    try:
-        a = np.asarray(x)
-    except Exception as exc:  # noqa: BLE001
-        raise TypeError(f"{name} must be a vector of {n} real numbers: {exc}") from None
-    if a.dtype == object or np.iscomplexobj(a) or not (np.issubdtype(a.dtype, np.number) or a.dtype == bool):
-        raise TypeError(f"{name} must be real numbers, got dtype {a.dtype}")
-    a = a.astype(float)
-    if a.ndim == 0:
-        a = np.full(n, float(a))
-    if a.shape != (n,):
-        raise ValueError(f"{name} must have shape ({n},) (one value per DOF), got {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} has non-finite entries")
-    return phi.T @ (M @ a)
+    from postint.numeric.direct import _vector  # the same checks as the direct solver's initial values
+
+    return phi.T @ (M @ _vector(name, x, M.shape[0]))
 
 
 def _modal_load(load, phi: np.ndarray, n_steps: int, n_samples: int) -> Callable | np.ndarray:
