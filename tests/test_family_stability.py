@@ -157,3 +157,28 @@ def test_every_parametric_record_states_its_kind():
         if rec.get("parameters"):
             assert rec["stability_conditions_kind"] in ("necessary and sufficient", "sufficient", "necessary", "undecided")
             assert rec["stability_conditions"], rec["method"]
+
+
+def test_bathe_conditions_against_the_exact_scan():
+    """Bathe's (two-parameter) Schur-Cohn conditions, now exact with the quadratic branch, against the exact scan
+    of sampled members inside and outside the admissible box; inside it every member is stable (Noh & Bathe 2019:
+    unconditionally stable for 0 <= rho_inf <= 1, 0 < gamma < 1)."""
+    d = _family("bathe")
+    rec = _record("bathe")
+    assert rec["stability_conditions_kind"] == "necessary and sufficient"
+    r_s, g_s = d.params
+    rng = np.random.default_rng(5)
+    seen = {True: 0, False: 0}
+    for _ in range(24):
+        r = sp.Rational(int(rng.integers(-16, 25)), 8)
+        g = sp.Rational(int(rng.integers(1, 25)), 8)
+        if 2 * g * (r - 1) + 4 == 0:
+            continue  # q1's pole
+        stable = circle.scan(fs.member(d, {r_s: r, g_s: g}))["stable"]
+        meets = all(evaluate(c, {"rho_inf": Fraction(str(r)), "gamma": Fraction(str(g))})
+                    for c in rec["stability_conditions"])
+        assert meets == stable, (r, g, stable)
+        seen[stable] += 1
+    assert seen[True] >= 3 and seen[False] >= 3, seen
+    box = [(Fraction(i, 8), Fraction(j, 8)) for i in range(9) for j in range(1, 8)]
+    assert all(method_facts.unconditionally_stable("bathe", {"rho_inf": r, "gamma": g}) for r, g in box)
