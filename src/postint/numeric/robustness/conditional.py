@@ -25,6 +25,7 @@ import numpy as np
 from postint.numeric import exact, mdof, method_facts
 from postint.numeric.robustness.common import check_count, kernel, name
 from postint.numeric.robustness.structures import decades_model
+from postint.numeric.workprecision.methods import load_evaluations
 
 #: time steps per block when comparing with the exact solution (bounds the memory)
 BLOCK = 100_000
@@ -66,15 +67,6 @@ def stability_limit(kern, method: str | None = None, params: dict | None = None)
         c = 0.5 * (a + b)
         a, b = (c, b) if spectral_radius(kern, c, **params) <= 1 + 1e-12 else (a, c)
     return a
-
-
-def load_evaluations(kern, n_steps: int, params: dict | None = None) -> int:
-    """Distinct load sample times of ``n_steps`` steps: the interior samples of every step, and
-    ``n_steps + 1`` shared end points if the rule samples ``t_n`` or ``t_n + dt`` (eqs. 14, 24)."""
-    c = kern.samples(**(params or {})) if hasattr(kern, "samples") else kern.SAMPLES
-    interior = sum(1 for x in c if 0.0 < x < 1.0)
-    ends = any(x in (0.0, 1.0) for x in c)
-    return n_steps * interior + (n_steps + 1 if ends else 0)
 
 
 def model_error(kern, model: dict, t_f: float, n_steps: int, *, chunk: int = 500_000, **params) -> float:

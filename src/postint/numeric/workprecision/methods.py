@@ -108,10 +108,16 @@ def kernel_for(method: Method, kernels: dict | None = None):
     return (kernels or {}).get(method.module) or importlib.import_module(f"postint_kernels.{method.module}")
 
 
-def load_evaluations(kernel, n_steps: int) -> int:
-    """The distinct load sample times of ``n_steps`` steps, ``n_steps * (len(SAMPLES) - 1) + 1``
-    (consecutive steps share their end and start samples, eqs. 14 and 24)."""
-    return n_steps * (len(getattr(kernel, "SAMPLES", (0.0, 1.0))) - 1) + 1
+def load_evaluations(kernel, n_steps: int, params: dict | None = None) -> int:
+    """The distinct load sample times of ``n_steps`` steps (eqs. 14 and 24): every step's interior samples,
+    and its samples at ``t_n`` and ``t_n + dt``, which consecutive steps share when both are sampled
+    (``n_steps * (len(SAMPLES) - 1) + 1`` for the trapezoidal rule and PI3; ``2 n_steps`` for two
+    Gauss-Legendre nodes)."""
+    c = kernel.samples(**(params or {})) if hasattr(kernel, "samples") else getattr(kernel, "SAMPLES", (0.0, 1.0))
+    interior = sum(1 for x in c if 0.0 < x < 1.0)
+    start, end = any(x == 0.0 for x in c), any(x == 1.0 for x in c)
+    ends = n_steps + 1 if (start and end) else n_steps * (int(start) + int(end))
+    return n_steps * interior + ends
 
 
 @dataclass
