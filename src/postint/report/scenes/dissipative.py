@@ -378,12 +378,12 @@ def run_stable_sets(ctx):
                 outside, why = None, str(exc).split(" (")[0]
             if outside is None:
                 ok = inside <= 1 + p["inside_tol"]
-                shown = f"not admissible ({why})"
+                shown, verdict = f"step not defined ({why})", "stable inside" if ok else "no"
             else:
                 ok = inside <= 1 + p["inside_tol"] and outside > 1 + p["outside_min"]
-                shown = f"{outside:.6g}"
+                shown, verdict = f"{outside:.6g}", "yes" if ok else "no"
             checks[f"{fam}: {text}"] = {"end": end, "max_rho_inside": inside, "max_rho_outside": outside, "ok": ok}
-            rows.append([f"{fam}", f"`{text}`", f"{inside:.12f}", shown, "yes" if ok else "no"])
+            rows.append([f"{fam}", f"`{text}`", f"{inside:.12f}", shown, verdict])
     # control: HHT's published range ends at alpha = -1/3; beyond it the members are still stable
     ctl_end = p["control_end"]
     ctl = {"end": ctl_end, "max_rho_inside": max_rho("hht", ctl_end + step),
