@@ -98,7 +98,7 @@ def _chung_hulbert(am, af, beta) -> bool:
 
 def test_generalized_alpha_conditions_are_chung_hulberts_on_the_second_order_surface():
     rec = _record("generalized_alpha")
-    assert rec["stability_conditions_kind"] == "necessary"
+    assert rec["stability_conditions_kind"] == "necessary and sufficient"
     rng = np.random.default_rng(7)
     agree = disagree = 0
     held = {True: 0, False: 0}
@@ -116,10 +116,9 @@ def test_generalized_alpha_conditions_are_chung_hulberts_on_the_second_order_sur
 
 
 def test_generalized_alpha_conditions_against_the_exact_scan_of_sampled_members():
-    """The exact scan judges sampled members, off the second-order surface too. Stable members must meet
-    the record's (necessary) conditions; and members meeting them are stable: for a cubic with b0 > 0 the
-    non-strict Hurwitz conditions put every root in the closed disk, so a member meeting them and found
-    unstable would need a defective double root -1, which random members do not have."""
+    """The exact scan judges sampled members, off the second-order surface too: a member meets the record's
+    Routh-Hurwitz conditions iff it is stable (necessary: limits of stable polynomials; sufficient: the
+    certificate of accuracy._hurwitz_cubic, b0 = 2 Omega**2 free of the parameters, b2 = 8 at Omega = 0)."""
     d = _family("generalized_alpha")
     rec = _record("generalized_alpha")
     am_s, af_s, b_s, g_s = d.params
@@ -182,3 +181,18 @@ def test_bathe_conditions_against_the_exact_scan():
     assert seen[True] >= 3 and seen[False] >= 3, seen
     box = [(Fraction(i, 8), Fraction(j, 8)) for i in range(9) for j in range(1, 8)]
     assert all(method_facts.unconditionally_stable("bathe", {"rho_inf": r, "gamma": g}) for r, g in box)
+
+
+def test_hurwitz_certificate_needs_a_parameter_free_b0():
+    """The sufficiency certificate of a cubic's Routh-Hurwitz conditions: generalized-alpha's factor has it
+    (b0 = 2 Omega**2 up to sign, b2 = 8 at Omega = 0); a cubic whose b0 depends on a parameter does not."""
+    from postint.symbolic.analysis import characteristic as ch
+
+    d = _family("generalized_alpha")
+    ((F, _),) = ch.factors(d, False)
+    _, certified = accuracy._hurwitz_cubic(F)
+    assert certified
+    a = sp.Symbol("a")
+    G = sp.Poly(S.x**3 + S.x**2 + S.x + a - 1 + S.Omega**2, S.x, S.Omega, a)  # b0 = F(1) = 2 + a + Omega**2
+    _, certified = accuracy._hurwitz_cubic(G)
+    assert not certified

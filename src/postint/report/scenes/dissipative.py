@@ -398,7 +398,7 @@ def run_stable_sets(ctx):
             f"{p['Omega_range'][1]:g}] ({p['n']} points), from the generalized-alpha kernel at each member's four "
             "parameters. Derived (exact) stable sets: " + "; ".join(f"{k}: {', '.join(v)}" for k, v in sets.items())
             + f". Generalized-alpha's four parameters: {len(record('generalized_alpha')['stability_conditions'])} "
-              "Routh-Hurwitz conditions (necessary), which on the second-order surface are Chung & Hulbert's "
+              "Routh-Hurwitz conditions (necessary and sufficient), which on the second-order surface are Chung & Hulbert's "
               "alpha_m <= alpha_f <= 1/2, beta >= 1/4 + (alpha_f - alpha_m)/2 (tested).")
     claims = [claim(
         "family_stable_sets", ok,

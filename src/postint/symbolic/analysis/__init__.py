@@ -30,7 +30,8 @@ Extra keys:
     ``"sufficient"`` or ``"necessary"``. Two states: Schur-Cohn on eqs.
     (28)-(29); one parameter and more states: the family's exact stable set
     (:mod:`.family_stability`); several parameters and a cubic factor:
-    Routh-Hurwitz after ``x = (1 + z)/(1 - z)`` (necessary).
+    Routh-Hurwitz after ``x = (1 + z)/(1 - z)`` (necessary, and sufficient
+    where certified: generalized-alpha).
 ``reparametrised_stability``
     methods with a one-parameter reparametrisation (generalized-alpha's
     ``rho_inf``): ``{name: {"unconditionally_stable", "stability_conditions",

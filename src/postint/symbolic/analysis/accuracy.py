@@ -531,18 +531,22 @@ def _factor_jury_of(F: sp.Poly, name: str = "") -> list:
     raise ValueError(f"{name}: a factor of degree {len(cs) - 1} in x")
 
 
-def _factor_hurwitz(d: DerivedMethod) -> list:
+def _factor_hurwitz(d: DerivedMethod) -> tuple:
     """Stability polynomials of every factor: Schur-Cohn for degree <= 2 (:func:`_factor_jury`), Routh-Hurwitz
-    for a cubic (:func:`_hurwitz_cubic`). Raises ``ValueError`` for degree > 3 or irrational constants."""
+    for a cubic (:func:`_hurwitz_cubic`). Returns ``(polynomials, certified)``: whether every cubic's
+    non-strict conditions are certified sufficient. Raises ``ValueError`` for degree > 3 or irrational
+    constants."""
     if not ch.is_rational(d):
         raise ValueError(f"{d.name}: irrational constants")
-    out = []
+    out, certified = [], True
     for F, _k in ch.factors(d, False):
         if sp.degree(F.as_expr(), S.x) == 3:
-            out += _hurwitz_cubic(F)
+            polys, ok = _hurwitz_cubic(F)
+            out += polys
+            certified = certified and ok
         else:
             out += _factor_jury_of(F)
-    return out
+    return out, certified
 
 
 def _param_rel(c: sp.Expr, params: tuple, op: str):
@@ -596,14 +600,26 @@ def _params_condition(g: sp.Poly, params: tuple, strict: bool) -> tuple:
     return conds, g.degree() <= 1
 
 
-def _hurwitz_cubic(F: sp.Poly) -> list:
+def _hurwitz_cubic(F: sp.Poly) -> tuple:
     """The Routh-Hurwitz polynomials of a cubic factor ``F(x)`` after ``x = (1 + z)/(1 - z)``.
 
     The disk ``|x| < 1`` maps to ``Re z < 0``; ``(1 - z)**3 F`` has coefficients
     ``b_0 .. b_3`` and all its roots there iff the ``b_k`` share a sign and
     ``b_2 b_1 - b_3 b_0`` has it too (the Hurwitz determinant). Returns
-    ``[(name, polynomial in Omega)]`` oriented so that each must be ``>= 0``
-    (``b_0`` fixes the orientation: it is the value ``8 F(1)`` up to sign).
+    ``([(name, polynomial in Omega)], certified)``, the polynomials oriented so
+    that each must be ``>= 0`` (``b_0``, ``8 F(1)`` up to sign, fixes the
+    orientation).
+
+    Non-strict, these conditions are necessary for every root in the closed
+    disk (limits of strictly stable polynomials). ``certified``: they are also
+    sufficient, with every root on the circle simple, because ``b_0`` is free
+    of the parameters and positive for ``Omega > 0`` and ``b_2`` is a positive
+    number at ``Omega = 0`` and (by its own condition) linear in ``Omega**2``:
+    then ``b_1 = 0`` or ``b_2 = 0`` would make the determinant ``-b_3 b_0 < 0``;
+    with ``b_3 > 0`` and determinant 0 the cubic is
+    ``(b_3 z + b_2)(z**2 + b_1/b_3)``, roots ``-b_2/b_3`` and a simple pair on
+    the axis; ``b_3`` vanishing (a root ``x = -1``) leaves ``b_2 > 0``, so
+    ``-1`` is simple.
     """
     z = sp.Symbol("z")
     Q = sp.expand(sp.cancel((1 - z) ** 3 * F.as_expr().subs(S.x, (1 + z) / (1 - z))))
@@ -613,13 +629,20 @@ def _hurwitz_cubic(F: sp.Poly) -> list:
     if not lead.LC().is_number:
         raise ValueError("the orientation of the Hurwitz polynomials depends on the parameters")
     b = [sign * c for c in b]
+    w = sp.Symbol("w", positive=True)
+    b0w, b2w = (sp.Poly(sp.expand(c.subs(Omega, sp.sqrt(w))), w) for c in (b[0], b[2]))
+    certified = (
+        not b0w.free_symbols_in_domain and b0w.free_symbols <= {w} and not b0w.is_zero
+        and _nonneg_on_positive_axis(b0w, w) and not _positive_roots(b0w)
+        and b2w.degree() <= 1 and sp.sympify(b2w.eval(0)).is_number and b2w.eval(0) > 0
+    )
     return [
         ("b3 >= 0 (leading)", b[3]),
         ("b2 >= 0", b[2]),
         ("b1 >= 0", b[1]),
         ("b0 >= 0", b[0]),
         ("b2 b1 - b3 b0 >= 0 (Hurwitz)", sp.expand(b[2] * b[1] - b[3] * b[0])),
-    ]
+    ], bool(certified)
 
 
 def _family_one_parameter(d: DerivedMethod) -> dict:
@@ -728,8 +751,9 @@ def stability(d: DerivedMethod) -> dict:
         out.update(family)
         out["stability_limit"] = None
     elif hurwitz is not None:
+        polys, certified = hurwitz
         conds = []
-        for name, g in hurwitz:
+        for name, g in polys:
             gw, w = _w_poly(g, params)
             c, ex = _params_condition(gw, params, strict=False)
             if not ex:
@@ -739,14 +763,15 @@ def stability(d: DerivedMethod) -> dict:
                     conds.append(rel)
         out["unconditionally_stable"] = False
         out["conditions"] = conds
-        out["exact"] = False
-        out["kind"] = "necessary"
+        out["exact"] = certified
+        out["kind"] = "necessary and sufficient" if certified else "necessary"
         out["stability_limit"] = None
         out["method"] = (
             "Routh-Hurwitz conditions (non-strict) on every factor after x = (1 + z)/(1 - z), for every Omega > 0: "
-            "necessary (limits of strictly stable polynomials); for a cubic with b0 > 0 they also give every root "
-            "in the closed disk, but a double root x = -1 (b3 = b2 = 0 at one Omega) may be defective, which they "
-            "do not see: recorded as necessary"
+            "necessary (limits of strictly stable polynomials)"
+            + ("; sufficient, with the roots on the unit circle simple, as b0 is positive and free of the "
+               "parameters and b2 a positive number at Omega = 0 (see accuracy._hurwitz_cubic)" if certified else
+               "; not certified sufficient (a double root on the circle may be defective): recorded as necessary")
         )
     elif params:
         out["unconditionally_stable"] = False
