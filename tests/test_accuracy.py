@@ -247,10 +247,19 @@ def _exact(name, params):
 GENERIC = registry_cases.generic_cases()
 
 
+def _recorded(name, key):
+    """``(coefficient, power)`` of a leading term as the derived record ships it (``accuracy`` wrote it at
+    ``make derive``; test_generated_fresh keeps the record equal to a fresh derivation)."""
+    term = registry_cases.record(name)[key]
+    if term is None or term.get("coefficient") is None:
+        return sp.Integer(0), None
+    return S.parse(term["coefficient"]), term["power"]
+
+
 @pytest.mark.parametrize("name,params", GENERIC, ids=registry_cases.case_ids(GENERIC))
 def test_rpe_against_eigenvalues(name, params):
     values = _exact(name, params)
-    c, p = accuracy.rpe(derived(name))
+    c, p = _recorded(name, "rpe")
     c = c.subs(values or {})
     O = mpmath.mpf("1e-2")
     _, _, phi = _eigen_measures(name, O, values=values)
@@ -278,13 +287,12 @@ def test_newmark_adr_rpe_against_eigenvalues():
 @pytest.mark.parametrize("name,params", GENERIC, ids=registry_cases.case_ids(GENERIC))
 def test_damped_adr_rpe_against_eigenvalues(name, params):
     values = _exact(name, params)
-    d = derived(name)
-    (ca, pa), (cr, pr) = accuracy.adr_damped(d), accuracy.rpe_damped(d)
+    (ca, pa), (cr, pr) = _recorded(name, "adr_damped"), _recorded(name, "rpe_damped")
     xiv = sp.Rational(1, 10)
     subs = {**(values or {}), xi: xiv}
     ca_v, cr_v = float(ca.subs(subs)), float(cr.subs(subs))
     # at xi = 0 they reduce to the undamped measures
-    for (c, p), (uc, up) in (((ca, pa), accuracy.adr(d)), ((cr, pr), accuracy.rpe(d))):
+    for (c, p), (uc, up) in (((ca, pa), _recorded(name, "adr")), ((cr, pr), _recorded(name, "rpe"))):
         if up == p:
             assert zero(c.subs(xi, 0) - uc)
         else:  # the damped leading term vanishes with xi (Newmark, gamma != 1/2: O(xi Omega))

@@ -393,7 +393,7 @@ def run_stable_sets(ctx):
                  f"{ctl['max_rho_outside']:.6g}", "yes" if ctl_ok else "no"])
     ok = all(v["ok"] for v in checks.values())
     md = table(["family", "end of the derived stable set", f"max ρ just inside (±{step:g})",
-                f"max ρ just outside", "a boundary"], rows)
+                "max ρ just outside", "a boundary"], rows)
     note = (f"\n\nmax ρ: the spectral radius of the undamped A over Ω in [{p['Omega_range'][0]:g}, "
             f"{p['Omega_range'][1]:g}] ({p['n']} points), from the generalized-alpha kernel at each member's four "
             "parameters. Derived (exact) stable sets: " + "; ".join(f"{k}: {', '.join(v)}" for k, v in sets.items())

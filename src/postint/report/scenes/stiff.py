@@ -543,7 +543,7 @@ def run_limit(ctx) -> Result:
         criterion=f"every conditionally stable member of order >= 4 (finite Ω*, from the records) needs at least "
                   f"{NOT_WORTH:g} times the steps of the best unconditionally stable row to reach max relative error "
                   f"{p['tol']:g} on the stiff chain (its limit not worth it); the members must exist",
-        control=f"the same criterion on the soft mode alone (no stiff modes), where the limit does not bind: "
+        control="the same criterion on the soft mode alone (no stiff modes), where the limit does not bind: "
                 + ", ".join(f"{r} {_g(cres[r]['n_steps'])} steps" for r in cv["members"])
                 + f" against {cv['best']} {_g(cres[cv['best']]['n_steps']) if cv['best'] else '-'}: ratios "
                 + ", ".join(f"{r} {_g(x, 3)}" for r, x in cv["ratio"].items()) + ".",
