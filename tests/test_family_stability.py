@@ -80,8 +80,9 @@ def test_hht_admissible_range_is_inside_its_stable_set():
 def test_generalized_alpha_rho_inf_stable_set():
     d = _family("generalized_alpha")
     fam = fs.reparametrised(d, d.reparametrisations[0])
+    assert fam.undefined_at == (-1,)  # alpha_m = (2 rho_inf - 1)/(rho_inf + 1): no member there
     res = fs.stable_set(fam)
-    assert res["intervals"] == [(-1, 1, False, True)]
+    assert res["intervals"] == [(-1, 1, False, True)] and res["undecided"] == []
     (r,) = fam.params
     assert _max_rho(fam, {r: sp.Rational(99, 100)}) <= 1 + ROUND
     assert _max_rho(fam, {r: sp.Rational(101, 100)}) > 1 + 1e-4

@@ -63,6 +63,7 @@ def member(d, values: dict):
         samples=tuple(sp.sympify(s).subs(sub) for s in d.samples),
         reparametrisations=(),
         expected={},
+        undefined_at=(),
     )
 
 
@@ -70,7 +71,15 @@ def reparametrised(d, rp):
     """The family ``d`` in the parameters of the reparametrisation ``rp`` (e.g. generalized-alpha's rho_inf)."""
     sub = {k: sp.sympify(v) for k, v in rp.values.items()}
     m = member(d, sub)
-    return replace(m, name=f"{d.name}[{rp.name}]", parameters=tuple(rp.parameters))
+    poles = set()
+    if len(rp.parameters) == 1:  # where the map itself is undefined (its entries' denominators vanish)
+        (q,) = (par.symbol for par in rp.parameters)
+        for v in sub.values():
+            den = sp.denom(sp.cancel(v))
+            if den.has(q):
+                poles |= {r for r in sp.Poly(den, q).real_roots()}
+    return replace(m, name=f"{d.name}[{rp.name}]", parameters=tuple(rp.parameters),
+                   undefined_at=tuple(sorted(poles, key=lambda r: sp.N(r, 50))))
 
 
 def _in_w(e: sp.Expr) -> sp.Expr:
@@ -154,14 +163,18 @@ def critical_values(d) -> list:
 
 
 def _member_stable(d, p, value) -> bool | None:
-    """The exact scan of the member at ``p = value``; None where the member is degenerate."""
+    """The exact scan of the member at ``p = value``: False where the step is not defined there (a pivot
+    vanishes), None where the scan cannot decide."""
+    if any(value == u for u in d.undefined_at):
+        return False  # a pole of the reparametrisation: no member there
     m = member(d, {p: value})
     if m.A.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
-        return None  # the step is not defined there (a pivot vanishes)
+        return False
     try:
         return bool(circle.scan(m)["stable"])
-    except (circle.NotDecided, ValueError, ZeroDivisionError, NotImplementedError,
-            sp.polys.polyerrors.BasePolynomialError):
+    except (ZeroDivisionError, sp.polys.polyerrors.BasePolynomialError):
+        return False  # an indeterminate entry (0/0) that substitution did not show
+    except (circle.NotDecided, ValueError, NotImplementedError):
         return None
 
 
@@ -220,8 +233,9 @@ def stable_set(d) -> dict:
             (``lo`` = ``-oo`` / ``hi`` = ``oo`` where unbounded; a single point
             has ``lo == hi``);
         ``critical`` : the critical values, sorted;
-        ``undecided`` : critical values the scan could not decide (their
-            number field is out of reach); empty when the result is exact;
+        ``undecided`` : parameter values the scan could not decide (a
+            critical value whose number field is out of reach, or a member the
+            scan refuses); empty when the result is exact;
         ``method`` : how it was decided.
     Raises :class:`NotDecided` where it does not apply.
     """
@@ -233,15 +247,15 @@ def stable_set(d) -> dict:
     bounds = [None] + crit + [None]
     pieces, undecided = [], []
     for i, (lo, hi) in enumerate(zip(bounds[:-1], bounds[1:])):
-        pieces.append(("open", lo, hi, _member_stable(d, p, _between(lo, hi))))
+        q = _between(lo, hi)
+        ok = _member_stable(d, p, q)
+        if ok is None:
+            undecided.append(q)
+        pieces.append(("open", lo, hi, bool(ok)))
         if i < len(crit):
             c = crit[i]
-            if _exact_field(c):
-                ok = _member_stable(d, p, c)
-            elif _unstable_witness(d, p, c):
-                ok = False
-            else:
-                ok = None
+            ok = _member_stable(d, p, c) if _exact_field(c) else (False if _unstable_witness(d, p, c) else None)
+            if ok is None:
                 undecided.append(c)
             pieces.append(("point", crit[i], crit[i], bool(ok)))
     intervals = []

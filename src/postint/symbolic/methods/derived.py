@@ -262,6 +262,9 @@ class DerivedMethod:
     source : the definition it was derived from (a registry entry).
     reparametrisations : other ways to give the parameters
         (:class:`Reparametrisation`, e.g. generalized-alpha's ``rho_inf``).
+    undefined_at : parameter values (one-parameter families) where the method is
+        not defined although ``A`` has a finite limit there: the poles of a
+        reparametrisation's map (generalized-alpha's ``rho_inf = -1``).
     """
 
     name: str
@@ -277,6 +280,7 @@ class DerivedMethod:
     producer: str = ""
     source: object = None
     reparametrisations: tuple = ()
+    undefined_at: tuple = ()
 
     def __post_init__(self):
         n = len(self.states)
