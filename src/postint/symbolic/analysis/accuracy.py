@@ -600,6 +600,20 @@ def _params_condition(g: sp.Poly, params: tuple, strict: bool) -> tuple:
     return conds, g.degree() <= 1
 
 
+def _conditions(polys: list, params: tuple, strict: tuple = ()) -> tuple:
+    """``(conditions, exact)`` on ``params`` for every named polynomial (in Omega) to be ``>= 0`` for
+    ``Omega > 0`` (``> 0`` at ``Omega -> 0`` for the names in ``strict``), without repeats
+    (:func:`_params_condition`)."""
+    conds, exact = [], True
+    for name, g in polys:
+        c, ex = _params_condition(_w_poly(g, params)[0], params, strict=name in strict)
+        exact = exact and ex
+        for rel in c:
+            if rel not in conds:
+                conds.append(rel)
+    return conds, exact
+
+
 def _hurwitz_cubic(F: sp.Poly) -> tuple:
     """The Routh-Hurwitz polynomials of a cubic factor ``F(x)`` after ``x = (1 + z)/(1 - z)``.
 
@@ -632,7 +646,7 @@ def _hurwitz_cubic(F: sp.Poly) -> tuple:
     w = sp.Symbol("w", positive=True)
     b0w, b2w = (sp.Poly(sp.expand(c.subs(Omega, sp.sqrt(w))), w) for c in (b[0], b[2]))
     certified = (
-        not b0w.free_symbols_in_domain and b0w.free_symbols <= {w} and not b0w.is_zero
+        b0w.free_symbols <= {w} and not b0w.is_zero  # free of the parameters, not identically 0
         and _nonneg_on_positive_axis(b0w, w) and not _positive_roots(b0w)
         and b2w.degree() <= 1 and sp.sympify(b2w.eval(0)).is_number and b2w.eval(0) > 0
     )
@@ -732,14 +746,7 @@ def stability(d: DerivedMethod) -> dict:
         except ValueError:
             hurwitz = None
     if params and jury is not None:
-        conds, exact = [], True
-        for name, g in jury:
-            gw, w = _w_poly(g, params)
-            c, ex = _params_condition(gw, params, strict=(name == "c2 > 0"))
-            exact = exact and ex
-            for rel in c:
-                if rel not in conds:
-                    conds.append(rel)
+        conds, exact = _conditions(jury, params, strict=("c2 > 0",))
         out["unconditionally_stable"] = False if conds else True
         out["conditions"] = conds
         out["exact"] = exact
@@ -752,15 +759,9 @@ def stability(d: DerivedMethod) -> dict:
         out["stability_limit"] = None
     elif hurwitz is not None:
         polys, certified = hurwitz
-        conds = []
-        for name, g in polys:
-            gw, w = _w_poly(g, params)
-            c, ex = _params_condition(gw, params, strict=False)
-            if not ex:
-                raise ValueError(f"{d.name}: a Hurwitz polynomial of degree > 2 in Omega**2")
-            for rel in c:
-                if rel not in conds:
-                    conds.append(rel)
+        conds, exact = _conditions(polys, params)
+        if not exact:
+            raise ValueError(f"{d.name}: a Hurwitz polynomial of degree > 2 in Omega**2")
         out["unconditionally_stable"] = False
         out["conditions"] = conds
         out["exact"] = certified

@@ -254,11 +254,16 @@ def _rational_between(lo, hi, even: bool):
     raise NotDecided("could not separate two boundary candidates by a rational point")
 
 
-def _scan_factors(d):
-    """``(factors [(F, k, self_reciprocal)], candidate polys in Omega)`` of the undamped ``P``."""
+def boundary_factors(d):
+    """``(P, factors [(F, k, self_reciprocal)], boundary candidates)`` of the undamped ``P``.
+
+    The candidates are expressions in ``Omega`` (and a family's parameters): the
+    leading coefficient (a root through infinity), ``Res_x(F, F*)`` of each
+    factor that is not self-reciprocal, the discriminant of each one that is.
+    """
     P = ch.char_poly(d, False)
     facs = []
-    cands = [sp.Poly(ch.x_coeffs(P)[-1], Omega, domain=P.domain)]  # leading coefficient: a root through oo
+    cands = [ch.x_coeffs(P)[-1]]  # leading coefficient: a root through oo
     for F, k in ch.factors(d, False):
         Fs = _reciprocal(F)
         sr = Fs == F or Fs == -F
@@ -269,11 +274,17 @@ def _scan_factors(d):
             if m % 2 and m > 1:
                 raise NotDecided("self-reciprocal factor of odd degree > 1")
             if m >= 2:
-                cands.append(_in_omega(F.discriminant(), P.domain))
+                cands.append(F.discriminant())
         else:
-            cands.append(_in_omega(F.resultant(Fs), P.domain))
+            cands.append(F.resultant(Fs))
         facs.append((F, k, sr))
     return P, facs, cands
+
+
+def _scan_factors(d):
+    """``(P, factors [(F, k, self_reciprocal)], candidate polys in Omega)`` of the undamped ``P``."""
+    P, facs, cands = boundary_factors(d)
+    return P, facs, [_in_omega(c, P.domain) for c in cands]
 
 
 def _in_omega(g, dom) -> sp.Poly:

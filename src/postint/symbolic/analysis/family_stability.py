@@ -59,7 +59,7 @@ def member(d, values: dict):
         d,
         parameters=left,
         A=d.A.subs(sub).applyfunc(sp.cancel),  # one fraction per entry: the determinant stays small
-        B=d.B.subs(sub).applyfunc(sp.cancel),
+        B=d.B.subs(sub),
         samples=tuple(sp.sympify(s).subs(sub) for s in d.samples),
         reparametrisations=(),
         expected={},
@@ -91,28 +91,16 @@ def _in_w(e: sp.Expr) -> sp.Expr:
     return sp.expand(sum(c * _w ** (m[0] // 2) for m, c in zip(poly.monoms(), poly.coeffs())))
 
 
-def _reciprocal(F: sp.Expr, m: int) -> sp.Expr:
-    return sp.expand(x**m * F.subs(x, 1 / x))
-
-
 def candidates(d) -> list:
     """The boundary candidates ``C(w, p)`` of the family (irreducible over ``QQ``, non-constant)."""
-    P = ch.char_poly(d, False)
+    try:
+        P, _facs, polys = circle.boundary_factors(d)
+    except circle.NotDecided as exc:
+        raise NotDecided(str(exc)) from None
     if not (P.domain.is_ZZ or P.domain.is_QQ):
         raise NotDecided("irrational constants")
+    polys = [c.as_expr() if isinstance(c, sp.Poly) else c for c in polys]
     Pe = P.as_expr()
-    polys = [ch.x_coeffs(P)[-1]]  # leading coefficient: a root through infinity
-    for F, _k in ch.factors(d, False):
-        Fe = F.as_expr()
-        m = sp.degree(Fe, x)
-        if m < 1:
-            continue
-        Fs = _reciprocal(Fe, m)
-        if sp.expand(Fs - Fe) == 0 or sp.expand(Fs + Fe) == 0:
-            if m >= 2:
-                polys.append(sp.discriminant(Fe, x))
-        else:
-            polys.append(sp.resultant(Fe, Fs, x))
     for s in (1, -1):  # +-1 a multiple root: possibly defective
         val, der = _in_w(Pe.subs(x, s)), _in_w(sp.diff(Pe, x).subs(x, s))
         g = sp.gcd(val, der)
