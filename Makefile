@@ -24,8 +24,10 @@ $(STAMP): pyproject.toml
 derive: $(STAMP)
 	$(BIN)/python -m derivations.derive $(if $(METHOD),--method $(METHOD)) $(if $(FORCE),--force) $(if $(VERBOSE),--verbose)
 
+# the suite runs on every core (pytest-xdist; JOBS=1 runs it in one process, in order)
+JOBS ?= auto
 test: $(STAMP)
-	$(BIN)/python -m pytest -q $(PYTEST_ARGS)
+	$(BIN)/python -m pytest -q -n $(JOBS) $(PYTEST_ARGS)
 
 # ruff with the rules of pyproject.toml [tool.ruff]; FIX=1 applies ruff's safe fixes
 lint: $(STAMP)
