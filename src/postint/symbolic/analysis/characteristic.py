@@ -258,10 +258,8 @@ def spurious_factor(d, damped: bool = False):
 @per_derivation
 def _char2(d, damped: bool):
     """``(p, q) = (trace(A)/2, det(A))`` of a two-state method, so that ``lambda = p +- I sqrt(q - p**2)``."""
-    A = d.A if damped else d.A.subs(xi, 0)
-    p = sp.cancel(sp.together(A.trace() / 2))
-    q = sp.cancel(sp.together(A.det(method="berkowitz")))
-    return p, q
+    c0, c1, c2 = (sp.sympify(c) for c in x_coeffs(char_poly(d, damped)))  # c2 x**2 + c1 x + c0
+    return sp.cancel(-c1 / (2 * c2)), sp.cancel(c0 / c2)
 
 
 @per_derivation
