@@ -85,7 +85,14 @@ def is_zero(expr) -> bool:
     Cancelling decides it for rational coefficients; with algebraic numbers
     (where cancelling may leave, e.g., ``sqrt(2)*sqrt(3) - sqrt(6)``) every
     coefficient of the numerator is decided by its minimal polynomial."""
-    e = sp.cancel(sp.together(sp.sympify(expr)))
+    expr = sp.sympify(expr)
+    if expr == 0:
+        return True
+    K, (elem,) = sp.construct_domain([expr], field=True)
+    if (K.is_QQ or K.is_ZZ or K.is_FractionField or K.is_PolynomialRing) and all(
+            g.is_Symbol for g in getattr(K, "symbols", ())):
+        return not elem  # rational coefficients in symbols: the field's zero test, no cancelling of trees
+    e = sp.cancel(sp.together(expr))
     if e == 0:
         return True
     num = sp.expand(sp.fraction(sp.together(e))[0])
