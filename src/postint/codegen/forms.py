@@ -28,6 +28,8 @@ from functools import reduce
 
 import sympy as sp
 
+from postint.symbolic.taylor import is_rational_function_domain
+
 
 class CodegenError(ValueError):
     """An expression codegen cannot emit (wrong symbols, not of the expected form)."""
@@ -89,8 +91,7 @@ def is_zero(expr) -> bool:
     if expr == 0:
         return True
     K, (elem,) = sp.construct_domain([expr], field=True)
-    if (K.is_QQ or K.is_ZZ or K.is_FractionField or K.is_PolynomialRing) and all(
-            g.is_Symbol for g in getattr(K, "symbols", ())):
+    if is_rational_function_domain(K):
         return not elem  # rational coefficients in symbols: the field's zero test, no cancelling of trees
     e = sp.cancel(sp.together(expr))
     if e == 0:

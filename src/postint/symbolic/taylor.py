@@ -28,7 +28,25 @@ from dataclasses import dataclass
 
 import sympy as sp
 from sympy.polys.fields import FracField
+from sympy.polys.matrices import DomainMatrix
 from sympy.polys.polyerrors import BasePolynomialError, CoercionFailed
+
+
+def is_rational_function_domain(K) -> bool:
+    """``K`` (a SymPy domain) is ``ZZ``, ``QQ``, or polynomials or rational functions over them in
+    symbols only: ``sqrt(3)`` taken as a generator does not count (its relations would be lost)."""
+    return bool(K.is_QQ or K.is_ZZ or K.is_FractionField or K.is_PolynomialRing) and all(
+        g.is_Symbol for g in getattr(K, "symbols", ()))
+
+
+def field_matrix(M: sp.Matrix):
+    """``M`` as a ``DomainMatrix`` over the field of rational functions of its entries, or ``None`` where
+    they need SymPy's expression domain (irrational constants). Its arithmetic is exact and much
+    faster than cancelling expression trees (``det``, ``charpoly``, ``lu_solve``)."""
+    dM = DomainMatrix.from_Matrix(M)
+    if not is_rational_function_domain(dM.domain):
+        return None
+    return dM if dM.domain.is_Field else dM.convert_to(dM.domain.get_field())
 
 
 def coefficient_field(*symbols: sp.Symbol, constants=()):

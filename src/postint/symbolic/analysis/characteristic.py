@@ -24,11 +24,10 @@ from __future__ import annotations
 import functools
 
 import sympy as sp
-from sympy.polys.matrices import DomainMatrix
 
 from postint.symbolic import symbols as S
 from postint.symbolic.root_modulus import MaxAbsRoot
-from postint.symbolic.taylor import Taylor, algebraic_numbers, coefficient_field, number_field
+from postint.symbolic.taylor import Taylor, algebraic_numbers, coefficient_field, field_matrix, number_field
 
 Omega, x, xi, dt = S.Omega, S.x, S.xi, S.dt
 
@@ -156,15 +155,10 @@ def _charpoly_numerator(A: sp.Matrix):
     result canonical, so it is the same polynomial as the expression route.
     ``None`` where the entries need SymPy's expression domain (irrational constants).
     """
-    dM = DomainMatrix.from_Matrix(A)
+    dM = field_matrix(A)
+    if dM is None:
+        return None
     K = dM.domain
-    if not (K.is_FractionField or K.is_PolynomialRing or K.is_QQ or K.is_ZZ):
-        return None
-    if not all(g.is_Symbol for g in getattr(K, "symbols", ())):  # sqrt(3) as a generator: not numbers
-        return None
-    if not K.is_Field:
-        dM = dM.convert_to(K.get_field())
-        K = dM.domain
     cp = dM.charpoly()  # highest power first
     if K.is_QQ:
         lcm = 1

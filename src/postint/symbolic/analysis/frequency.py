@@ -28,13 +28,12 @@ from __future__ import annotations
 import functools
 
 import sympy as sp
-from sympy.polys.matrices import DomainMatrix
 
 from postint.symbolic import symbols as S
 from postint.symbolic.analysis import characteristic as ch
 from postint.symbolic.analysis.characteristic import per_derivation
 from postint.symbolic.methods.derived import DerivedMethod
-from postint.symbolic.taylor import Taylor
+from postint.symbolic.taylor import Taylor, field_matrix
 
 Omega, dt, eps, x = S.Omega, S.dt, S.eps, S.x
 
@@ -313,14 +312,9 @@ def _solve(M: sp.Matrix, rhs: sp.Matrix):
     """``M^{-1} rhs`` over the fraction field of the entries (``DomainMatrix``), or ``None`` where they
     need SymPy's expression domain (irrational constants). Exact; the callers ``factor`` each entry,
     which makes the result the same as ``adjugate(M) rhs / det(M)``, at a fraction of its cost."""
-    dM = DomainMatrix.from_Matrix(M.row_join(rhs))
-    K = dM.domain
-    if not (K.is_FractionField or K.is_PolynomialRing or K.is_QQ or K.is_ZZ):
+    dM = field_matrix(M.row_join(rhs))
+    if dM is None:
         return None
-    if not all(g.is_Symbol for g in getattr(K, "symbols", ())):  # sqrt(3) as a generator: not numbers
-        return None
-    if not K.is_Field:
-        dM = dM.convert_to(K.get_field())
     n = M.shape[0]
     return dM[:, :n].lu_solve(dM[:, n:]).to_Matrix()
 
