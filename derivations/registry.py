@@ -45,6 +45,7 @@ from postint.symbolic.methods.interpolants import CubicHermite, LinearLagrange, 
 from postint.symbolic.methods.postintegration import INTERPOLATED, SAMPLED, Scheme
 from postint.symbolic.methods.quadrature import exact, gauss_legendre, gauss_lobatto, one_point, simpson
 from postint.symbolic.methods.step_equations import (
+    Startup,
     StepMethod,
     a_n,
     a_n1,
@@ -52,8 +53,12 @@ from postint.symbolic.methods.step_equations import (
     force,
     u_n,
     u_n1,
+    u_nm1,
+    u_nm2,
     v_n,
     v_n1,
+    v_nm1,
+    v_nm2,
 )
 
 half = sp.Rational(1, 2)
@@ -287,3 +292,101 @@ METHODS: dict[str, Scheme | StepMethod] = {
         description="cubic Hermite interpolant with 2-point Gauss-Legendre (fourth order, two force samples)",
     ),
 }
+
+
+# ---------------------------------------------------------------- OpenSees' linear multistep methods
+#
+# Houbolt, ParkLMS3 and BackwardEuler as OpenSees applies them (SRC/analysis/integrator/
+# Houbolt.cpp, ParkLMS3.cpp, BackwardEuler.cpp): equilibrium at t_{n+1} with the load
+# p(t_{n+1}) (TransientIntegrator's unbalance), velocity and acceleration at t_{n+1} from
+# backward differences of the displacements (and velocities), and the first two steps of
+# every run the trapezoidal rule (OpenSees' "step < 2": Newmark 1/2, 1/4 written with the
+# committed acceleration, a_{n+1} = 4 (u_{n+1} - u_n)/dt**2 - 4 v_n/dt - a_n), whatever
+# history the method needs. The state carries a (for those start-up steps; the multistep
+# step does not read it) and the history; the sample at 0 gives a_0 by equilibrium.
+
+
+def opensees_trapezoidal_startup() -> Startup:
+    """OpenSees' start-up of its multistep integrators: two trapezoidal steps in (u, v, a)."""
+    h = S.dt
+    return Startup(
+        step=(
+            sp.Eq(v_n1, 2 * (u_n1 - u_n) / h - v_n),
+            sp.Eq(a_n1, 4 * (u_n1 - u_n) / h**2 - 4 * v_n / h - a_n),
+            equilibrium(a_n1, v_n1, u_n1, force(1)),
+        ),
+        steps=2,
+        doc="OpenSees' trapezoidal start-up",
+    )
+
+
+def houbolt_step() -> tuple:
+    """Houbolt (1950): third-order backward differences of u for v and a at t_{n+1}."""
+    h = S.dt
+    return (
+        sp.Eq(v_n1, (11 * u_n1 - 18 * u_n + 9 * u_nm1 - 2 * u_nm2) / (6 * h)),
+        sp.Eq(a_n1, (2 * u_n1 - 5 * u_n + 4 * u_nm1 - u_nm2) / h**2),
+        equilibrium(a_n1, v_n1, u_n1, force(1)),
+    )
+
+
+def park_step() -> tuple:
+    """Park (1975): Gear's three-step backward formula for v from u and for a from v."""
+    h = S.dt
+    return (
+        sp.Eq(v_n1, (10 * u_n1 - 15 * u_n + 6 * u_nm1 - u_nm2) / (6 * h)),
+        sp.Eq(a_n1, (10 * v_n1 - 15 * v_n + 6 * v_nm1 - v_nm2) / (6 * h)),
+        equilibrium(a_n1, v_n1, u_n1, force(1)),
+    )
+
+
+def backward_euler_step(option) -> tuple:
+    """OpenSees' BackwardEuler: v_{n+1} by the three-point backward difference (BDF2) of u;
+    a_{n+1} by the same of v (option 0, as in Bathe's composite step) or, option 1 (Liu et
+    al. 2012), 2 (u_{n+1} - u_n - dt v_n)/dt**2; between 0 and 1 the two weighted."""
+    h = S.dt
+    a3 = (3 * v_n1 - 4 * v_n + v_nm1) / (2 * h)
+    a2 = 2 * (u_n1 - u_n - h * v_n) / h**2
+    return (
+        sp.Eq(v_n1, (3 * u_n1 - 4 * u_n + u_nm1) / (2 * h)),
+        sp.Eq(a_n1, (1 - option) * a3 + option * a2),
+        equilibrium(a_n1, v_n1, u_n1, force(1)),
+    )
+
+
+MULTISTEP_NOTE = (
+    "\nAs OpenSees applies it: equilibrium at t_{{n+1}} with f(t_{{n+1}}); the first two steps are\n"
+    "OpenSees' trapezoidal start-up (from a_0 by equilibrium at t = 0, the acceleration OpenSees\n"
+    "commits when the initial state is in equilibrium); {ref}\n"
+)
+
+METHODS["houbolt"] = StepMethod(
+    "houbolt",
+    states=("u", "v", "a", "u_1", "u_2"),
+    samples=(0, 1),
+    step=houbolt_step(),
+    startup=(opensees_trapezoidal_startup(),),
+    description="Houbolt's method (Houbolt 1950), OpenSees' Houbolt with its trapezoidal start-up",
+    note=MULTISTEP_NOTE.format(ref="J. C. Houbolt, J. Aeronaut. Sci. 17 (1950) 540-550."),
+)
+METHODS["park_lms3"] = StepMethod(
+    "park_lms3",
+    states=("u", "v", "a", "u_1", "v_1", "u_2", "v_2"),
+    samples=(0, 1),
+    step=park_step(),
+    startup=(opensees_trapezoidal_startup(),),
+    description="Park's three-step method (Park 1975), OpenSees' ParkLMS3 with its trapezoidal start-up",
+    note=MULTISTEP_NOTE.format(ref="K. C. Park, J. Appl. Mech. 42 (1975) 464-470."),
+)
+METHODS["backward_euler"] = StepMethod(
+    "backward_euler",
+    states=("u", "v", "a", "u_1", "v_1"),
+    samples=(0, 1),
+    step=backward_euler_step(S.option),
+    params=(Param(S.option, 0, 0, 1, doc="OpenSees' option: 0 three-point backward a (Bathe), 1 two-point (Liu et al. 2012); "
+                                          "values between weight the two acceleration formulas (no OpenSees option)"),),
+    startup=(opensees_trapezoidal_startup(),),
+    description="backward Euler (three-point backward differences), OpenSees' BackwardEuler with its trapezoidal start-up",
+    note=MULTISTEP_NOTE.format(ref="option 0: K.-J. Bathe, M. M. I. Baig, Comput. Struct. 83 (2005) 2513-2524; "
+                                   "option 1: T. Liu et al., Comput. Struct. 106-107 (2012) 20-28."),
+)

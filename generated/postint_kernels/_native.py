@@ -193,8 +193,9 @@ def bind(so, name: str, n_params: int, n_states: int = 2, varying: bool = False)
     """The entry points of method ``name`` in ``so`` (from :func:`library`), with
     ``argtypes`` and ``restype`` declared once: ctypes then converts Python floats
     and ints directly, instead of every call building ``c_long``/``c_void_p`` objects.
-    A three-state method's ``integrate1`` takes ``a0`` after ``u0, v0``, and its
-    ``integrate_modes`` an array of the accelerations, carried in place. ``varying``:
+    A method of three or more states takes the initial states after ``u, v`` as one array:
+    ``integrate1`` the N - 2 values after ``u0, v0``, ``integrate_modes`` an (N - 2) x M array,
+    carried in place. ``varying``:
     the sample fractions depend on the parameters, and ``times`` takes the block's
     positions (``tnum``, ``tden``) before its output."""
     import ctypes
@@ -211,9 +212,9 @@ def bind(so, name: str, n_params: int, n_states: int = 2, varying: bool = False)
         one.restype = I
         setattr(fns, which, loop)
         setattr(fns, which + "1", one)
-    extra = n_states - 2
+    extra = 1 if n_states > 2 else 0  # the states after u, v: one array
     fn = getattr(so, f"postint_{name}_integrate1")
-    fn.argtypes = [L, D, D, D] + [D] * n_params + [P, L, I, D, D] + [D] * extra + [P, P, P]
+    fn.argtypes = [L, D, D, D] + [D] * n_params + [P, L, I, D, D] + [P] * extra + [P, P, P]
     fn.restype = I
     fns.integrate1 = fn
     fn = getattr(so, f"postint_{name}_integrate_modes")

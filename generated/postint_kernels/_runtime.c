@@ -3,7 +3,8 @@
  */
 /* The C accelerator of postint_kernels: double-word arithmetic for the entries
  * of A and B, and the time advance scheme y_{n+1} = A y_n + B r_n (eq. 10)
- * for N = 2 states (u, v) or 3 (u, v, a).
+ * for N = 2 states (u, v), 3 (u, v, a) or up to POSTINT_MAX_STATES (a multistep
+ * method's history states after them).
  *
  * Included by every method's source (<method>.c). Compiled on first use with
  * `cc -O3 -shared -fPIC -ffp-contract=off` (no -ffast-math, no -march=native):
@@ -101,14 +102,17 @@ static inline dd dd_recip_d(double b) { dd one = {1.0, 0.0}; return dd_div_d(one
 
 #define POSTINT_INLINE static inline __attribute__((always_inline))
 
+/* the most states a method may carry (u, v, a and a multistep method's history) */
+#define POSTINT_MAX_STATES 8
+
 /* One oscillator: a = A row-major (N x N), b = B row-major (N x S), S <= 8; y0 the
- * initial state (N values). U and V receive u and v; a three-state method's
- * acceleration is carried, not stored. */
+ * initial state (N values). U and V receive u and v; the other states (a
+ * three-state method's acceleration, a multistep method's history) are carried, not stored. */
 POSTINT_INLINE void advance1_impl(const int N, const int S, long n, const double *a, const double *b,
                                   const double *restrict f, long sn, const long *off, double dt,
                                   const double *y0, double *restrict t, double *restrict U,
                                   double *restrict V) {
-    double A[9], Bm[3][8], y[3];
+    double A[POSTINT_MAX_STATES * POSTINT_MAX_STATES], Bm[POSTINT_MAX_STATES][8], y[POSTINT_MAX_STATES];
     long o[8];
     for (int k = 0; k < N * N; k++) A[k] = a[k];
     for (int k = 0; k < N; k++)
@@ -118,7 +122,7 @@ POSTINT_INLINE void advance1_impl(const int N, const int S, long n, const double
     t[0] = 0.0; U[0] = y[0]; V[0] = y[1];
     for (long i = 0; i < n; i++) {
         const double *fi = f + i * sn;
-        double l[3], yn[3];
+        double l[POSTINT_MAX_STATES], yn[POSTINT_MAX_STATES];
         double r = fi[o[0]];
         for (int k = 0; k < N; k++) l[k] = Bm[k][0] * r;
         for (int j = 1; j < S; j++) {
@@ -137,14 +141,14 @@ POSTINT_INLINE void advance1_impl(const int N, const int S, long n, const double
 }
 
 /* M modes: a (N*N x M) and b (N*S x M) coefficient-major (row k*N + c of a is A[k, c]
- * of every mode); U, V (n + 1) x M with row 0 the initial state; Y2 (M) the initial
- * accelerations of a three-state method, updated in place; modal = 0: one load for
- * every mode. */
+ * of every mode); U, V (n + 1) x M with row 0 the initial state; Y2 ((N - 2) x M) the
+ * initial states after u and v (a three-state method's accelerations, a multistep
+ * method's history), updated in place; modal = 0: one load for every mode. */
 POSTINT_INLINE void advance_modes_impl(const int N, const int S, const int modal, long n, long M,
                                        const double *a, const double *b, const double *f, long sn,
                                        const long *off, double dt, double *t, double *U,
                                        double *V, double *restrict Y2) {
-    const double *restrict ak[9], *restrict bk[3][8];
+    const double *restrict ak[POSTINT_MAX_STATES * POSTINT_MAX_STATES], *restrict bk[POSTINT_MAX_STATES][8];
     long o[8];
     for (int k = 0; k < N * N; k++) ak[k] = a + k * M;
     for (int k = 0; k < N; k++)
@@ -162,8 +166,10 @@ POSTINT_INLINE void advance_modes_impl(const int N, const int S, const int modal
             rv[j] = modal ? 0.0 : fi[o[j]];
         }
         for (long m = 0; m < M; m++) {
-            double l[3], yn[3];
-            const double y[3] = {Ui[m], Vi[m], N > 2 ? Y2[m] : 0.0};
+            double l[POSTINT_MAX_STATES], yn[POSTINT_MAX_STATES], y[POSTINT_MAX_STATES];
+            y[0] = Ui[m];
+            y[1] = Vi[m];
+            for (int c = 2; c < N; c++) y[c] = Y2[(c - 2) * M + m];
             for (int k = 0; k < N; k++) l[k] = bk[k][0][m] * (modal ? rp[0][m] : rv[0]);
             for (int j = 1; j < S; j++)
                 for (int k = 0; k < N; k++) l[k] = l[k] + bk[k][j][m] * (modal ? rp[j][m] : rv[j]);
@@ -173,7 +179,7 @@ POSTINT_INLINE void advance_modes_impl(const int N, const int S, const int modal
                 yn[k] = s + l[k];
             }
             Un[m] = yn[0]; Vn[m] = yn[1];
-            if (N > 2) Y2[m] = yn[2];
+            for (int c = 2; c < N; c++) Y2[(c - 2) * M + m] = yn[c];
         }
         t[i + 1] = (double)(i + 1) * dt;
     }
@@ -290,7 +296,7 @@ POSTINT_INLINE void postint_sample_times(long n, const int K, const double *num,
 POSTINT_INLINE int postint_integrate1(postint_ab_fn ab, const int N, const int S, const long *grid,
                                       const double *x, long n, const double *f, long sn, int on_grid,
                                       const double *y0, double *t, double *U, double *V) {
-    double a[9], b[24];
+    double a[POSTINT_MAX_STATES * POSTINT_MAX_STATES], b[POSTINT_MAX_STATES * 8];
     long off[8];
     ab(x, a, b);
     if (!postint_all_finite(a, N * N)) return 1;
@@ -302,14 +308,14 @@ POSTINT_INLINE int postint_integrate1(postint_ab_fn ab, const int N, const int S
 
 /* M modes: x[1] = dt and x[3...] the parameters are set by the caller; x[0] and x[2]
  * are set here per mode (omega[m]*dt and xi[m]). Row 0 of U and V holds the initial
- * state, Y2 a three-state method's initial accelerations (updated in place; NULL for
+ * state, Y2 the initial states after u and v, (N - 2) x M (updated in place; NULL for
  * two states). The offsets are those of postint_integrate1 times M for one load per mode. */
 POSTINT_INLINE int postint_integrate_modes(postint_ab_fn ab, const int N, const int S, const long *grid,
                                            double *x, long n, long M, const double *omega,
                                            const double *xi, const double *f, long sn, int on_grid,
                                            int modal, double *t, double *U, double *V, double *Y2) {
     const double dt = x[1];
-    double a[9], b[24];
+    double a[POSTINT_MAX_STATES * POSTINT_MAX_STATES], b[POSTINT_MAX_STATES * 8];
     long off[8];
     int bad_a = 0, bad_b = 0, status = 0;
     const long na = N * N, nb = N * S;

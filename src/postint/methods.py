@@ -16,6 +16,9 @@ Names
     the two kinds of definition, a parameter and another way to give them.
 ``u_n``, ``v_n``, ``a_n``, ``u_n1``, ``v_n1``, ``a_n1``
     the old and new states (displacement, velocity, acceleration).
+``u_nm1``, ``u_nm2``, ``v_nm1``, ``v_nm2``, ``old(label)``, ``Startup``
+    a linear multistep method's history states in the old state (``u_{n-1}``, ...; states
+    ``u_1``, ``u_2``, ``v_1``, ...; ``old("u_3")`` for any), and its start-up steps.
 ``force(i)``, ``equilibrium(a, v, u, f)``
     the ``i``-th force sample of a step; the residual of eq. (4).
 ``dt``, ``omega``, ``xi``, ``Omega``
@@ -46,21 +49,28 @@ from postint.symbolic.methods.quadrature import (
     trapezoid,
 )
 from postint.symbolic.methods.step_equations import (
+    Startup,
     StepMethod,
     a_n,
     a_n1,
     equilibrium,
     force,
+    old,
     u_n,
     u_n1,
+    u_nm1,
+    u_nm2,
     v_n,
     v_n1,
+    v_nm1,
+    v_nm2,
 )
 from postint.symbolic.symbols import Omega, alpha, alpha_f, alpha_m, beta, dt, gamma, omega, rho_inf, xi
 
 __all__ = [
     "StepMethod", "Scheme", "Param", "Reparametrisation", "NotDerivableError",
     "u_n", "v_n", "a_n", "u_n1", "v_n1", "a_n1", "force", "equilibrium",
+    "u_nm1", "u_nm2", "v_nm1", "v_nm2", "old", "Startup",
     "dt", "omega", "xi", "Omega", "beta", "gamma", "alpha", "alpha_m", "alpha_f", "rho_inf",
     "LinearLagrange", "CubicHermite", "QuinticHermite",
     "one_point", "trapezoid", "simpson", "simpson38", "gauss_legendre", "gauss_lobatto", "exact",

@@ -55,19 +55,31 @@ def stable(k, Om, params) -> np.ndarray:
 
 
 def initial_state(k, F0, w, xi, u0, v0):
-    """(u0, v0) or, with the acceleration as a state, (u0, v0, a0): equilibrium at t = 0."""
-    if len(k.STATES) == 2:
-        return (u0, v0)
-    return (u0, v0, (F0 - ((2.0 * xi) * w) * v0) - (w * w) * u0)
+    """(u0, v0), then a0 from equilibrium at t = 0 for the acceleration and 0 for a history
+    state (u_1, ...), as integrate documents its start."""
+    a0 = (F0 - ((2.0 * xi) * w) * v0) - (w * w) * u0
+    return (u0, v0) + tuple(a0 if q == "a" else 0.0 for q in k.STATES[2:])
 
 
-def recursion(A, B, r, y0, documented=True):
-    """y_{n+1} = A y_n + B r_n in Python floats; r has shape (n, S); returns u, v."""
+def step_matrices(k, Om, dt, xi, params, n):
+    """Per step, the (A, B) integrate documents: its start-up steps' first, then its own."""
+    out = [(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+           for a, b, steps in k.startup_matrices(Om, dt, xi=xi, **params) for _ in range(steps)]
+    A = k.amplification(Om, dt, xi=xi, **params)
+    B = k.load_matrix(Om, dt, xi=xi, **params)
+    return (out + [(A, B)] * n)[:n]
+
+
+def recursion(A, B, r, y0, documented=True, steps=None):
+    """y_{n+1} = A y_n + B r_n in Python floats; r has shape (n, S); returns u, v.
+    ``steps``: per step its own (A, B) (a method's start-up), instead of A, B."""
     a, b = np.asarray(A, dtype=float), np.asarray(B, dtype=float)
     N, S_ = b.shape
     y = [float(x) for x in y0]
     us, vs = [y[0]], [y[1]]
-    for rn in np.asarray(r, dtype=float).tolist():
+    for i, rn in enumerate(np.asarray(r, dtype=float).tolist()):
+        if steps is not None:
+            a, b = (np.asarray(x, dtype=float) for x in steps[i])
         if documented:
             lk = [b[k, 0] * rn[0] for k in range(N)]
             for j in range(1, S_):
@@ -120,11 +132,12 @@ def test_one_mode_matches_the_plain_recursion(name, params):
     t, u, v = k.integrate(w, dt, n, F, u0=0.5, v0=-1.25, xi=xi, **params)
     A = k.amplification(w * dt, dt, xi=xi, **params)
     B = k.load_matrix(w * dt, dt, xi=xi, **params)
-    y0 = initial_state(k, F[0, 0], w, xi, 0.5, -1.25)
-    ur, vr = recursion(A, B, F, y0)
+    y0 = initial_state(k, F[0, list(k.SAMPLES).index(0.0)] if 0.0 in k.SAMPLES else 0.0, w, xi, 0.5, -1.25)
+    steps = step_matrices(k, w * dt, dt, xi, params, n)
+    ur, vr = recursion(A, B, F, y0, steps=steps)
     assert np.array_equal(u, ur) and np.array_equal(v, vr)
     assert np.array_equal(t, np.arange(n + 1) * dt)
-    un, vn = recursion(A, B, F, y0, documented=False)
+    un, vn = recursion(A, B, F, y0, documented=False, steps=steps)
     # another summation order: a few eps of the state per step, at most linear growth (stable)
     tol = 8 * n * EPS
     assert np.max(np.abs(u - un)) <= tol * np.max(np.abs(un))

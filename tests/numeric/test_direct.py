@@ -320,17 +320,71 @@ def test_singular_effective_matrix(sparse):
 def test_unstable_explicit_step_is_refused():
     M, C, K = _ok()
     wmax = math.sqrt(scipy.linalg.eigh(K, M, eigvals_only=True)[-1])
-    with pytest.raises(ValueError, match=r"unstable explicit step.*omega_max"):
+    with pytest.raises(ValueError, match=r"unstable step: .*conditionally stable, for Omega = dt \* omega <= 2\b.*mode 4 of 4"):
         mdof.solve_direct(M, K, C=C, dt=2.01 / wmax, n_steps=10, method="central_difference")
     _, U, _ = mdof.solve_direct(M, K, C=C, dt=1.99 / wmax, n_steps=10, method="central_difference", u0=0.01)
     assert np.all(np.isfinite(U))
 
 
-def test_overflow_is_an_error_not_a_partial_result():
-    """An indefinite K (no stability limit applies) grows without bound: an error, no result."""
+@pytest.mark.skipif(not has_kernel("quintic_lobatto4"), reason="no quintic_lobatto4 kernel")
+def test_implicit_conditionally_stable_step_is_not_called_explicit():
+    """quintic_lobatto4 is implicit and conditionally stable: the refusal names the limit in Omega,
+    the mode and its Omega, not an 'explicit step'."""
     M, C, K = _ok()
-    with pytest.raises(ValueError, match="overflowed"):
+    wmax = math.sqrt(scipy.linalg.eigh(K, M, eigvals_only=True)[-1])
+    with pytest.raises(ValueError, match=r"unstable step: method 'quintic_lobatto4' is only conditionally stable") as err:
+        mdof.solve_direct(M, K, C=C, dt=4.0 / wmax, n_steps=10, method="quintic_lobatto4")
+    assert "explicit" not in str(err.value)
+    assert f"omega = {wmax:.6g} rad/s, has Omega = {4.0:.6g}" in str(err.value)
+
+
+def test_overflow_is_an_error_not_a_partial_result():
+    """An indefinite K (no stability limit applies) grows without bound: said at once (a warning
+    naming the growth rate), then an error, no result."""
+    M, C, K = _ok()
+    lam = scipy.linalg.eigh(-K, M, eigvals_only=True)[0]
+    growth = rf"negative eigenvalue .* {lam:.6g}\): that mode grows as exp\({math.sqrt(-lam):.6g} t\)"
+    with pytest.warns(RuntimeWarning, match=growth), pytest.raises(ValueError, match="overflowed"):
         mdof.solve_direct(M, -K, C=C, dt=0.5, n_steps=100_000, u0=1.0, record=[0], method="trapezoidal")
+
+
+@pytest.mark.parametrize("sparse", [False, True], ids=["dense", "sparse"])
+def test_indefinite_and_non_symmetric_stiffness_are_said(sparse):
+    """A non-symmetric K is used as given, with a warning saying so; an indefinite K is named by
+    its negative eigenvalue (exactly for a small model, by the inertia of K above 200 DOF: 240
+    sparse DOF here). A definite symmetric K warns of nothing."""
+    import warnings
+
+    M, C, K = _ok()
+    wrap = scipy.sparse.csr_matrix if sparse else np.asarray
+    Kn = K.copy()
+    Kn[0, 1] += 0.5
+    with pytest.warns(RuntimeWarning, match=r"K is not symmetric \(largest \|K - K.T\| = 0.5"):
+        mdof.solve_direct(wrap(M), wrap(Kn), dt=0.01, n_steps=2, method="trapezoidal")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mdof.solve_direct(wrap(M), wrap(K), dt=0.01, n_steps=2, method="trapezoidal")
+    Ki = K.copy()
+    Ki[0, 0] -= 2 * scipy.linalg.eigh(K, M, eigvals_only=True)[-1] * M[0, 0]
+    with pytest.warns(RuntimeWarning, match="K has a negative eigenvalue"):
+        mdof.solve_direct(wrap(M), wrap(Ki), dt=0.01, n_steps=2, method="trapezoidal")
+    if sparse:
+        big = scipy.sparse.block_diag([scipy.sparse.csr_matrix(Ki)] * 60, format="csr")
+        bigM = scipy.sparse.block_diag([scipy.sparse.csr_matrix(M)] * 60, format="csr")
+        with pytest.warns(RuntimeWarning, match="K has a negative eigenvalue"):
+            mdof.solve_direct(bigM, big, dt=0.01, n_steps=1, method="trapezoidal")
+
+
+def test_non_finite_load_names_the_time():
+    M, C, K = _ok()
+
+    def load(t):
+        f = np.zeros(t.shape + (4,))
+        f[t > 0.0299, 2] = np.nan
+        return f
+
+    with pytest.raises(ValueError, match=r"non-finite value \(nan\) at t = 0.03\d*, DOF 2"):
+        mdof.solve_direct(M, K, C=C, dt=0.01, n_steps=10, load=load, method="pi3")
 
 
 @pytest.mark.parametrize("kwargs, error, match", [
@@ -345,7 +399,8 @@ def test_overflow_is_an_error_not_a_partial_result():
     ({"record": [7]}, ValueError, "record: DOF indices"),
     ({"record": np.zeros((2, 3))}, ValueError, "record as a projection matrix"),
     ({"beta": 0.3}, TypeError, "unexpected keyword argument.*'beta'"),
-    ({"method": "newmark", "beta": -0.1}, ValueError, "beta = -0.1 is outside"),
+    ({"method": "newmark", "beta": -0.1}, ValueError, r"'newmark': beta must be >= 0, got -0.1$"),
+    ({"method": "generalized_alpha", "rho_inf": 1.5}, ValueError, r"rho_inf must be in \[0, 1\], got 1.5$"),
     ({"method": "newmark", "gamma": 0.0}, ValueError, "divides by gamma = 0"),
     ({"progress": "yes"}, TypeError, "progress must be"),
 ])

@@ -144,12 +144,17 @@ def test_used_matrix_is_the_amplification_matrix():
         kern = __import__(f"postint_kernels.{m}", fromlist=["x"])
         Om = np.array([1e-4, 0.3, 3.0, 1e4])
         A = kern.amplification(Om, 1.0)
+        first = kern.startup_matrices(Om, 1.0)
+        if first:  # a multistep method's first step is its start-up step's
+            A = first[0][0]
         if len(kern.STATES) == 2:
             np.testing.assert_array_equal(R.used_matrix(kern, Om, 1.0), A)
         else:
-            E = np.zeros((Om.size, 3, 2))
+            # (u0, v0) as the full initial state: a0 = -omega**2 u0 (no force), history states 0
+            E = np.zeros((Om.size, len(kern.STATES), 2))
             E[:, 0, 0] = E[:, 1, 1] = 1.0
-            E[:, 2, 0] = -Om**2
+            if "a" in kern.STATES:
+                E[:, list(kern.STATES).index("a"), 0] = -Om**2
             want = A[:, :2, :] @ E
             got = R.used_matrix(kern, Om, 1.0)
             scale = np.abs(A[:, :2, :]) @ np.abs(E)

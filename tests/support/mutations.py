@@ -77,8 +77,8 @@ MUTATIONS: tuple[Mutation, ...] = (
     ),
     Mutation(
         "end_acceleration", "postint.symbolic.methods.postintegration:derive",
-        "a_end = (force_at(sp.Integer(0)) - 2 * xi * w * vn - w**2 * un, force_at(sp.Integer(1)) - 2 * xi * w * v1 - w**2 * u1)",
-        "a_end = (force_at(sp.Integer(0)) - xi * w * vn - w**2 * un, force_at(sp.Integer(1)) - xi * w * v1 - w**2 * u1)",
+        "motion = (force_at(sp.Integer(0)) - 2 * xi * w * vn - w**2 * un, force_at(sp.Integer(1)) - 2 * xi * w * v1 - w**2 * u1)",
+        "motion = (force_at(sp.Integer(0)) - xi * w * vn - w**2 * un, force_at(sp.Integer(1)) - xi * w * v1 - w**2 * u1)",
         "the end accelerations a_n, a_{n+1} from eq. (4) with xi in place of 2 xi, as the quintic Hermite "
         "interpolant uses them (quintic_lobatto4)",
     ),

@@ -128,3 +128,53 @@ def bathe(omega, xi, dt, n, force, rho_inf, gamma):
         v[i + 1] = (pv + s * (f1 - k * pu)) / (1 + s * c + s * s * k)
         u[i + 1] = pu + s * v[i + 1]
     return np.arange(n + 1) * dt, u, v
+
+
+def opensees_multistep(name, omega, xi, dt, n, force, u0=0.0, v0=0.0, option=0):
+    """OpenSees' ``Houbolt``, ``ParkLMS3`` or ``BackwardEuler`` (``option``) for one oscillator
+    of unit mass, transcribed from ``newStep`` and ``update`` in
+    ``SRC/analysis/integrator/<name>.cpp``: the trial velocity and acceleration from the
+    stored history, then one linear solve for the increment ``dU`` of equilibrium at
+    ``t_{n+1}`` (the ``Linear`` algorithm), ``U += dU``, ``Udot += c2 dU``, ``Udotdot += c3 dU``.
+    The first two steps (``step < 2``) are its trapezoidal start-up. Starts from ``u0, v0``
+    and the acceleration in equilibrium at ``t = 0`` (the state committed before the run);
+    the history vectors start at zero, as ``domainChanged`` creates them."""
+    c, k = 2 * xi * omega, omega**2
+    t, F = _grid(dt, n, force)
+    U, Ud, Udd = float(u0), float(v0), F[0] - c * v0 - k * u0
+    Ut = Utd = Utm1 = Utm1d = Utm2 = Utm2d = 0.0
+    us, vs = [U], [Ud]
+    h = dt
+    for step in range(n):
+        Utm2, Utm2d = Utm1, Utm1d
+        Utm1, Utm1d = Ut, Utd
+        Ut, Utd = U, Ud  # (Utdotdot is Udotdot until the trial below overwrites it)
+        if step < 2:  # trapezoidal
+            c2, c3 = 2.0 / h, 4.0 / (h * h)
+            Ud = -Ud
+            Udd = -Udd + (-4.0 / h) * Utd
+        elif name == "Houbolt":
+            c2, c3 = 11.0 / (6.0 * h), 2.0 / (h * h)
+            Ud = -1.0 / (3.0 * h) * Utm2 + 3.0 / (2.0 * h) * Utm1 - 7.0 / (6.0 * h) * Ut
+            Udd = -1.0 / (h * h) * Utm2 + 4.0 / (h * h) * Utm1 - 3.0 / (h * h) * Ut
+        elif name == "ParkLMS3":
+            c2, c3 = 10.0 / (6.0 * h), 25.0 / (9.0 * h * h)
+            Ud = -1.0 / (6.0 * h) * Utm2 + 1.0 / h * Utm1 - 5.0 / (6.0 * h) * Ut
+            Udd = (-5.0 / (18.0 * h * h) * Utm2 + 5.0 / (3.0 * h * h) * Utm1 - 25.0 / (18.0 * h * h) * Ut
+                   - 1.0 / (6.0 * h) * Utm2d + 1.0 / h * Utm1d - 5.0 / (2.0 * h) * Utd)
+        elif name == "BackwardEuler":
+            c2 = 3.0 / (2.0 * h)
+            c3 = 9.0 / (4.0 * h * h) if option == 0 else 2.0 / (h * h)
+            Ud = 1.0 / (2.0 * h) * Utm1 - 1.0 / (2.0 * h) * Ut
+            if option == 0:
+                Udd = 3.0 / (4.0 * h * h) * Utm1 - 3.0 / (4.0 * h * h) * Ut + 1.0 / (2.0 * h) * Utm1d - 2.0 / h * Utd
+            else:
+                Udd = -2.0 / h * Utd
+        else:
+            raise ValueError(name)
+        # the trial displacement is U = Ut; the unbalance at t_{n+1} and the tangent k + c2 c + c3
+        dU = (F[step + 1] - Udd - c * Ud - k * U) / (k + c2 * c + c3)
+        U, Ud, Udd = U + dU, Ud + c2 * dU, Udd + c3 * dU
+        us.append(U)
+        vs.append(Ud)
+    return t, np.array(us), np.array(vs)

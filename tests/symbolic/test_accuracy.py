@@ -205,7 +205,9 @@ def _eigen_measures(name, O, xiv=0, values=None):
         xv = mpmath.mpf(sp.Rational(xiv).p) / sp.Rational(xiv).q
         M = mpmath.matrix([[sp.lambdify((Om, dt, xi), A[i, j], "mpmath")(mpmath.mpf(O), 1, xv)
                             for j in range(A.shape[1])] for i in range(A.shape[0])])
-        lam = max(mpmath.eig(M)[0], key=lambda z: mpmath.im(z))
+        # the principal root: nearest exp(i Omega) (a multistep method's spurious roots may be complex,
+        # Park's (1 +- i sqrt(15)/5)/4 at Omega = 0, with a larger imaginary part)
+        lam = min(mpmath.eig(M)[0], key=lambda z: abs(z - mpmath.expj(mpmath.mpf(O))))
         z = mpmath.log(lam)
         Obar = abs(z)
         return -mpmath.re(z) / Obar, Obar, mpmath.im(z)

@@ -22,7 +22,10 @@ def test_resonance_polynomial_two_routes(name):
     # det(x I - A) cleared (frequency.resonance_polynomial) and the denominator of H_u of eq. (27)
     d = derived(name)
     P = frequency.resonance_polynomial(d)
-    assert zero(frequency.transfer_denominator(d) - P)
+    # the transfer function's denominator lacks only the roots 0 of states that a step overwrites
+    # (a multistep method's v and a: zero columns of A), which no response of u carries
+    k = sum(1 for j in range(d.n_states) if all(e == 0 for e in d.A[:, j]))
+    assert zero(x**k * frequency.transfer_denominator(d) - P)
     # one root per state: a three-state method's cubic has the principal pair and one spurious root
     assert sp.degree(P, x) == d.n_states and not P.has(dt)
     poly = sp.Poly(P, x, Om, *d.params)
@@ -89,9 +92,14 @@ def _numeric_eps_is_a_root(name, rec, P):
     Oms = np.array([top * k / 60 for k in range(1, 60)])
     eps_k = getattr(kernels, name).resonance_eps(Oms)
     with mpmath.workdps(30):
-        for O, ek in zip(Oms, eps_k):
+        A = getattr(kernels, name).amplification(Oms, 1.0)
+        for O, ek, Ak in zip(Oms, eps_k, A):
+            # the principal root has argument O eps; its modulus (below 1 for a dissipative method:
+            # the multistep ones) is that of the kernel's eigenvalue of that argument
+            lam = np.linalg.eigvals(Ak)
+            r = abs(lam[np.argmin(np.abs(np.angle(lam) - O * ek))])
             O = mpmath.mpf(O)
-            root = mpmath.exp(1j * O * mpmath.mpf(ek))
+            root = mpmath.mpf(r) * mpmath.exp(1j * O * mpmath.mpf(ek))
             scale = abs(P(mpmath.mpf(0), O)) + 1
             # 1e-12: the kernel's eps is a double from numpy's eigenvalues (about 1e-16/Omega in eps),
             # far above 30-digit rounding of P, far below the distance to a non-root

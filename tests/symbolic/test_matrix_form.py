@@ -64,6 +64,9 @@ def test_one_degree_of_freedom_gives_the_scalar_A_and_B(name):
     A, B = mfm.matrix_form(d).scalar_step()
     assert _same(A, d.A), name
     assert _same(B, d.B), name
+    for i, st in enumerate(d.startup):  # a multistep method's start-up steps, each its own matrix form
+        A, B = mfm.matrix_form(d, i).scalar_step()
+        assert _same(A, st.A) and _same(B, st.B), (name, i)
 
 
 def _value(text: str, values: dict) -> sp.Expr:

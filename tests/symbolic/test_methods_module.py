@@ -7,7 +7,9 @@ import postint.methods as M
 #: what the public interface promises a method file (CONTRACT: postint.methods)
 PROMISED = ("StepMethod", "Scheme", "Param", "Reparametrisation", "u_n", "v_n", "a_n", "u_n1", "v_n1", "a_n1",
             "force", "equilibrium", "dt", "omega", "xi", "LinearLagrange", "CubicHermite", "QuinticHermite",
-            "one_point", "trapezoid", "simpson", "simpson38", "gauss_legendre", "gauss_lobatto", "exact")
+            "one_point", "trapezoid", "simpson", "simpson38", "gauss_legendre", "gauss_lobatto", "exact",
+            # the symbols of history states (a linear multistep method) and its start-up steps
+            "u_nm1", "u_nm2", "v_nm1", "v_nm2", "old", "Startup")
 
 
 def test_every_promised_name_is_there_and_exported():
@@ -24,6 +26,7 @@ def test_the_names_are_the_derivation_s_own_objects():
 
     assert M.u_n1 is E.u_n1 and M.a_n is E.a_n and M.dt is S.dt and M.omega is S.omega and M.xi is S.xi
     assert M.force(1) == E.force(1)
+    assert M.u_nm1 is E.u_nm1 and M.v_nm2 is E.v_nm2 and M.old("u_1") == E.u_nm1
 
 
 def test_a_method_written_with_these_names_derives():

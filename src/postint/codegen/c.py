@@ -108,8 +108,8 @@ def _integrate(k: Kernels) -> str:
     point_args = ", ".join(f"x[{i}]" for i in range(nx))
     x1 = ", ".join(["omega * dt", "dt", "xi", *params])
     xm = ", ".join(["0.0", "dt", "0.0", *params])
-    y0_decl = ", double a0" if N > 2 else ""
-    y0_vals = "u0, v0, a0" if N > 2 else "u0, v0"
+    y0_decl = ", const double *y2" if N > 2 else ""
+    y0_vals = "u0, v0" + "".join(f", y2[{c}]" for c in range(N - 2))
     if k.parametric:
         # a position that depends on the parameters: the block's positions come with each call
         lines = [
@@ -158,11 +158,11 @@ def _integrate(k: Kernels) -> str:
         "",
         f"int postint_{name}_integrate_modes(long n, long M, const double *omega, double dt, const double *xi{pdecl},",
         "        const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V"
-        + (", double *a0)" if N > 2 else ")"),
+        + (", double *y2)" if N > 2 else ")"),
         "{",
         f"    double x[{nx}] = {{{xm}}};",
         f"    return postint_integrate_modes({name}_AB_point, {N}, {S}, {grid}, x, n, M, omega, xi, f, sn, on_grid, modal,",
-        f"                                   t, U, V, {'a0' if N > 2 else 'NULL'});",
+        f"                                   t, U, V, {'y2' if N > 2 else 'NULL'});",
         "}",
     ]
     return "\n".join(lines) + "\n"

@@ -27,7 +27,7 @@ PACKAGE = "postint_kernels"
 #: the equation references of a method the paper does not print (see DerivedMethod.equations)
 GENERIC_EQUATIONS = {"A": "eq. (10)", "B": "eq. (11)", "samples": "eq. 11", "eps": "eqs. (30)-(31) for this method"}
 
-#: physical units of the states, for docstrings
+#: physical units of the states (and of their history, u_1, v_2, ...), for docstrings
 UNITS = {"u": "m", "v": "m/s", "a": "m/s**2"}
 
 
@@ -88,6 +88,8 @@ class Kernels:
     #: other ways to give the parameters: (name, ParamSpec tuple, per method parameter its
     #: Python expression in them, doc)
     reparams: tuple = ()
+    #: a multistep method's start-up steps: ((A program, B program, steps, doc), ...)
+    startup: tuple = ()
 
     @property
     def parametric(self) -> bool:
@@ -388,8 +390,8 @@ def kernels(d) -> Kernels:
     emitted program does not reproduce its entry exactly, or if a three-state
     method has no sample at 0 (its ``a_0`` comes from equilibrium at ``t = 0``).
     """
-    if d.n_states > 2 and not any(sp.sympify(c) == 0 for c in d.samples):
-        raise CodegenError(f"{d.name}: a three-state method needs a forcing sample at 0 for a_0")
+    if "a" in d.states and not any(sp.sympify(c) == 0 for c in d.samples):
+        raise CodegenError(f"{d.name}: a method that carries a needs a forcing sample at 0 for a_0")
     params = tuple(p.name for p in d.params)
     gens = (S.xi, *d.params)
     inputs = ("Omega", "dt", "xi", *params)
@@ -397,6 +399,11 @@ def kernels(d) -> Kernels:
     progA = _matrix_program(d, d.A, "A", inputs, gens, symbols)
     progB = _matrix_program(d, d.B, "B", inputs, gens, symbols)
     progR, why = _resonance_program(d, ("Omega", *params), tuple(d.params), symbols)
+    startup = tuple(
+        (_matrix_program(d, st.A, f"startup{i}_A", inputs, gens, symbols),
+         _matrix_program(d, st.B, f"startup{i}_B", inputs, gens, symbols), int(st.steps), st.doc)
+        for i, st in enumerate(d.startup)
+    )
     samples, times, offsets = sample_layout(d.samples, d.defaults())
     return Kernels(
         name=d.name,
@@ -416,4 +423,5 @@ def kernels(d) -> Kernels:
         sample_code=sample_code(d),
         sample_text=tuple(str(c) for c in d.samples),
         reparams=reparam_code(d),
+        startup=startup,
     )

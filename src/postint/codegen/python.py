@@ -121,6 +121,21 @@ _LOAD = '''def load_matrix(Omega, dt, *, xi=0.0{kw}, **unknown):
     return _step.matrix(_SPEC, "B", Omega, dt, xi, ({pcall}))
 '''
 
+_STARTUP = '''def startup_matrices(Omega, dt, *, xi=0.0{kw}, **unknown):
+    """The start-up steps ``integrate`` takes before its own step (A, B), in order: a tuple of
+    ``(A, B, steps)``, each step's A and B (shapes as :func:`amplification`,
+    :func:`load_matrix`) taken ``steps`` times; ``()`` for a one-step method.
+
+    Parameters
+    ----------
+    Omega, dt, xi{pnames} : array_like
+        As for :func:`amplification`.
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "startup_matrices", unknown)
+    return _step.startup_matrices(_SPEC, Omega, dt, xi, ({pcall}))
+'''
+
 _INTEGRATE = '''def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0{kw}, out=None, **unknown):
     """Advance ``y_{{n+1}} = A y_n + B r_n`` (eq. 10) from ``t = 0``, ``y_0 = {y0}``.
 {y0doc}
@@ -285,7 +300,7 @@ def _samples_function(k: Kernels) -> str:
 def _states_text(states) -> tuple:
     """``(y, y with units)`` as docstring text."""
     y = "[" + ", ".join(states) + "]"
-    yunits = "[" + ", ".join(f"{s} ({UNITS[s]})" for s in states) + "]"
+    yunits = "[" + ", ".join(f"{s} ({UNITS[s.partition('_')[0]]})" for s in states) + "]"
     return y, yunits
 
 
@@ -296,8 +311,11 @@ def _rows_text(k: Kernels) -> tuple:
         arows = "``A[i, j]``, the new state i per unit of state j, over the states"
     units = {"u": "s**2", "v": "s", "a": "dimensionless"}
     what = {"u": "displacement", "v": "velocity", "a": "acceleration"}
-    parts = [f"row {i} ({what[s]}) in {units[s]}" if units[s] != "dimensionless" else f"row {i} ({what[s]}) dimensionless"
-             for i, s in enumerate(k.states)]
+    parts = []
+    for i, s in enumerate(k.states):
+        base, _, lag = s.partition("_")
+        w = what[base] + (f", {lag} step{'s' if lag != '1' else ''} back" if lag else "")
+        parts.append(f"row {i} ({w}) in {units[base]}" if units[base] != "dimensionless" else f"row {i} ({w}) dimensionless")
     brows = "Per unit force per unit mass: " + ", ".join(parts) + "."
     return arows, brows
 
@@ -332,11 +350,21 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
     arows, brows = _rows_text(k)
     if k.n == 2:
         y0, y0doc = "[u0, v0]", ""
-    else:
+    elif tuple(k.states) == ("u", "v", "a"):
         y0 = "[u0, v0, a0]"
         y0doc = (
             "\n    ``a0 = f(0) - 2 xi omega v0 - omega**2 u0``: equilibrium at ``t = 0`` (``f(0)`` is the\n"
             "    force sample at 0 of the first step). The acceleration is carried, not returned.\n"
+        )
+    else:
+        y0 = "[" + ", ".join(["u0", "v0"] + ["a0" if q == "a" else "0" for q in k.states[2:]]) + "]"
+        y0doc = (
+            ("\n    ``a0 = f(0) - 2 xi omega v0 - omega**2 u0``: equilibrium at ``t = 0`` (``f(0)`` is the\n"
+             "    force sample at 0 of the first step)." if "a" in k.states else "")
+            + "\n    The history states start at 0 and are carried, not returned"
+            + (": the first " + " then ".join(f"{st[2]} step{'s' if st[2] > 1 else ''} ({st[3]})" for st in k.startup)
+               + " are the start-up's (``_startup*``), after which the method's own step reads its history.\n"
+               if k.startup else ".\n")
         )
     if k.resonance is not None:
         eps_how, eps_range = _EPS_CLOSED
@@ -374,10 +402,11 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
     out.append("from __future__ import annotations\n\nfrom . import _checks, _dd, _frequency, _step\n")
     out.append(
         '__all__ = ["STATES", "SAMPLES", "PARAMS", ' + ('"MATRIX_FORM", ' if matrix_form is not None else "")
-        + '"amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"'
+        + '"amplification", "load_matrix", "startup_matrices", "integrate", "transfer_ratio", "resonance_eps"'
         + (', "samples"' if k.parametric else "") + "]\n"
     )
-    out.append("#: the state labels: displacement, velocity (and acceleration)")
+    out.append("#: the state labels: displacement, velocity (and acceleration)" if not k.startup and all("_" not in q for q in k.states)
+               else "#: the state labels: displacement, velocity, then acceleration and history (u_1: u one step back)")
     out.append(f"STATES = ({', '.join(repr(s) for s in k.states)})")
     at_defaults = ", at the parameter defaults (see samples)" if k.parametric else ""
     out.append(f"#: forcing sample times within a step, fractions of dt ({eqs['samples']}){at_defaults}")
@@ -393,6 +422,11 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
     out.append(function("_A", k.A, f"Entries of A (eq. 10), row-major ({k.n} x {k.n}), at 1-D float inputs; ``small``: all Omega <= 1."))
     out.append("")
     out.append(function("_B", k.B, f"Entries of B (eq. 11), row-major ({k.n} x {nS}); as :func:`_A`."))
+    for i, (pa, pb, steps, doc) in enumerate(k.startup):
+        out.append("")
+        out.append(function(f"_startup{i}_A", pa, f"Entries of A of start-up step {i} ({doc}, taken {steps} times); as :func:`_A`."))
+        out.append("")
+        out.append(function(f"_startup{i}_B", pb, f"Entries of B of start-up step {i}; as :func:`_A`."))
     if k.parametric:
         out.append("")
         out.append(_samples_function(k))
@@ -403,7 +437,7 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
     out.append(_spec(k))
     if k.reparams:
         out.append(_reparams(k))
-    templates = (_AMPLIFICATION, _LOAD, _INTEGRATE, _TRANSFER, _RESONANCE) + ((_SAMPLES,) if k.parametric else ())
+    templates = (_AMPLIFICATION, _LOAD, _STARTUP, _INTEGRATE, _TRANSFER, _RESONANCE) + ((_SAMPLES,) if k.parametric else ())
     for tpl in templates:
         out.append("")
         text = tpl.format(**fmt)
@@ -480,6 +514,8 @@ def _spec(k: Kernels) -> str:
         "    _B,",
         f"    {'_resonance' if k.resonance is not None else 'None'},",
         *(["    _samples,"] if k.parametric else []),
+        *([f"    startup={_tuple(f'(_startup{i}_A, _startup{i}_B, {st[2]})' for i, st in enumerate(k.startup))},"]
+          if k.startup else []),
         ")",
     ]
     return "\n".join(lines) + "\n"

@@ -249,6 +249,12 @@ def _admits(p: dict, v) -> bool:
     return True
 
 
+def _outside(method: str, name: str, value, range_text: str) -> str:
+    """``method 'newmark': beta must be >= 0, got -0.1`` (a range such as ``[0, 1]``: "in [0, 1]")."""
+    where = f"in {range_text}" if range_text[:1] in "[(" else range_text
+    return f"method {method!r}: {name} must be {where}, got {float(value)!r}"
+
+
 def method_parameters(name: str, form: dict, params: dict) -> dict:
     """The method's own parameters at the caller's values (exact where the values are):
     defaults, or a reparametrisation's parameters (``rho_inf``) mapped to them.
@@ -279,13 +285,14 @@ def method_parameters(name: str, form: dict, params: dict) -> dict:
         given = {p["name"]: values.get(p["name"], evaluate(p["default"])) for p in rep["parameters"]}
         for p in rep["parameters"]:
             if not _admits(p, given[p["name"]]):
-                raise ValueError(f"method {name!r}: {p['name']} = {float(given[p['name']])!r} is outside {p['range']}")
+                raise ValueError(_outside(name, p["name"], given[p["name"]], p["range"]))
         out = {k: evaluate(text, given) for k, text in rep["values"].items()}
     else:
         out = {k: values.get(k, evaluate(p["default"])) for k, p in own.items()}
     for k, p in own.items():
         if not _admits(p, out[k]):
-            raise ValueError(f"method {name!r}: {k} = {float(out[k])!r} is outside {p['range']}")
+            how = "" if not used else f" (from {', '.join(f'{q} = {float(v)!r}' for q, v in given.items())})"
+            raise ValueError(_outside(name, k, out[k], p["range"]) + how)
     return out
 
 
@@ -461,6 +468,13 @@ def _axpy(y: np.ndarray, a: float, x: np.ndarray, tmp: np.ndarray) -> None:
 
 
 
+class _Form:
+    """A matrix form as a method (a start-up step's, for :class:`DirectSolver`)."""
+
+    def __init__(self, name: str, form: dict):
+        self.__name__, self.MATRIX_FORM = name, form
+
+
 class DirectSolver:
     """``M u'' + C u' + K u = p(t)`` with one method and step, every matrix factored once.
 
@@ -469,7 +483,7 @@ class DirectSolver:
     first-order factors. ``factor_seconds`` is the time the factorisations took.
     """
 
-    def __init__(self, M, K, *, C=None, dt: float, method="pi3", coupled: bool = False, **params):
+    def __init__(self, M, K, *, C=None, dt: float, method="pi3", coupled: bool = False, _check: bool = True, **params):
         dt, _ = _check_step(dt, 0)
         self.name, form = _method(method)
         self.form = form
@@ -506,10 +520,19 @@ class DirectSolver:
             for k, expr in form["solve"]["eliminated"].items()
         }
         self.mass = None
-        if len(self.states) == 3:  # the initial acceleration from equilibrium at t = 0
+        if "a" in self.states:  # the initial acceleration from equilibrium at t = 0
             self.mass = self._factor((1.0, 0.0, 0.0), "mass matrix M")
+        # a multistep method's start-up steps: their own matrix forms, on the same states
+        self.startup = []
+        for entry in form.get("startup", ()):
+            holder = _Form(self.name, {**entry, "parameters": form.get("parameters", []),
+                                       "reparametrisations": form.get("reparametrisations", [])})
+            sub = DirectSolver(M, K, C=C, dt=dt, method=holder, coupled=coupled, _check=False, **params)
+            self.startup.append((sub, int(entry["steps"])))
         self.factor_seconds = time.perf_counter() - t0
-        self._check_stability()
+        if _check:
+            self._check_stiffness(Kx)
+            self._check_stability()
 
     # -- matrices and factors
 
@@ -740,10 +763,53 @@ class DirectSolver:
         wmax = self.omega_max()
         if wmax is not None and self.dt * wmax > limit:
             raise ValueError(
-                f"unstable explicit step: method {self.name!r} is stable for dt * omega_max <= {limit:.6g}, "
-                f"but dt = {self.dt!r} and omega_max = {wmax:.6g} (the largest natural frequency of (K, M)) give "
-                f"{self.dt * wmax:.6g}; use dt <= {limit / wmax:.6g}"
+                f"unstable step: method {self.name!r} is only conditionally stable, for Omega = dt * omega <= "
+                f"{limit:.6g} (its spectral radius exceeds 1 just beyond); the highest mode of (K, M), mode {self.n} "
+                f"of {self.n} with omega = {wmax:.6g} rad/s, has Omega = {self.dt * wmax:.6g} at dt = {self.dt!r}: "
+                f"use dt <= {limit / wmax:.6g}, or an unconditionally stable method"
             )
+
+    def _check_stiffness(self, K) -> None:
+        """Say so (a RuntimeWarning) when K is not symmetric, or has a negative eigenvalue
+        (a mode that grows as exp(sqrt(-lambda) t), physically), rather than run on silently."""
+        import warnings
+
+        if not _symmetric(K):
+            warnings.warn(
+                f"solve_direct: K is not symmetric (largest |K - K.T| = {_asymmetry(K):.3g}, max |K| = "
+                f"{_max_abs(K):.3g}); it is used as given, but the stability check (omega_max of (K, M)) "
+                "is skipped and the factorisations do not use symmetry",
+                RuntimeWarning, stacklevel=4,
+            )
+            return
+        lam = self.omega2_min()
+        if lam is not None and lam < 0:
+            warnings.warn(
+                f"solve_direct: K has a negative eigenvalue (the lowest omega**2 of (K, M) is {lam:.6g}): that mode "
+                f"grows as exp({math.sqrt(-lam):.6g} t) in the exact solution too, and every method follows it",
+                RuntimeWarning, stacklevel=4,
+            )
+
+    def omega2_min(self) -> float | None:
+        """The lowest eigenvalue omega**2 of ``(K, M)`` (symmetric K): exactly for up to 200 DOF,
+        else its sign from the inertia of K (Sylvester: the LDL^T pivots of a symmetric ordering),
+        as -1.0 when one is negative; None when undecided."""
+        M, K = self.mats["M"], self.mats["K"] / (self.dt * self.dt)
+        if self.n <= 200:
+            Md = M.toarray() if self.sparse else M
+            Kd = K.toarray() if self.sparse else K
+            return float(scipy.linalg.eigh(Kd, Md, eigvals_only=True, subset_by_index=[0, 0])[0])
+        d = K.diagonal()
+        if np.any(d < 0):
+            return -1.0
+        try:
+            lu = scipy.sparse.linalg.splu(scipy.sparse.csc_matrix(K), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                                          options={"SymmetricMode": True})
+        except RuntimeError:
+            return None  # singular: a zero eigenvalue (a rigid-body mode), not growth
+        if not np.array_equal(lu.perm_r, lu.perm_c):
+            return None
+        return -1.0 if np.any(lu.U.diagonal() < 0) else 0.0
 
     def omega_max(self) -> float | None:
         """The largest natural frequency of ``(K, M)`` (symmetric K), or None."""
@@ -894,13 +960,16 @@ class DirectSolver:
         project = _recorder(record, n, n_steps)
         knowns = self.form["knowns"]
         state = {knowns[0]: u, knowns[1]: dt * v}
-        if len(self.states) == 3:
+        if "a" in self.states:
             if self.samples[0] != 0.0:
                 raise ValueError(f"method {self.name!r}: a state with the acceleration needs a sample at 0")
             p0 = loads.first() if n_steps else (loads.at_zero())
             Cv = self.mats["C"] @ v / dt if self.mats["C"] is not None else 0.0
             a0 = self.mass.solve(p0 - Cv - (self.mats["K"] @ u) / (dt * dt))
-            state[knowns[2]] = dt * dt * a0
+            state[knowns[self.states.index("a")]] = dt * dt * a0
+        for name in knowns:
+            if name not in state:  # a history state: zero until the start-up steps have written it
+                state[name] = np.zeros(n)
         t = np.arange(n_steps + 1) * dt
         U = np.empty((n_steps + 1, project.width))
         V = np.empty((n_steps + 1, project.width))
@@ -914,8 +983,9 @@ class DirectSolver:
     def _loop(self, loads, state, U, V, project, report, n_steps) -> None:
         dt = self.dt
         uname, vname = self.form["knowns"][0], self.form["knowns"][1]
+        steppers = [sub.step for sub, steps in self.startup for _ in range(steps)]
         for i, P in enumerate(loads.steps()):
-            state = self.step(state, P)
+            state = (steppers[i] if i < len(steppers) else self.step)(state, P)
             if (i & 7 == 7 or i == n_steps - 1) and not math.isfinite(float(state[uname].sum()) + float(state[vname].sum())):
                 raise ValueError(
                     f"solve_direct: the solution overflowed at step {i + 1} (t = {(i + 1) * dt:.6g}) with method "
@@ -976,8 +1046,13 @@ class _Loads:
             f = f[..., None]
         if f.shape != t.shape + (self.n,):
             raise ValueError(f"load(t) must return shape t.shape + (n_dof,) = {t.shape + (self.n,)}, got {f.shape}")
-        if not np.all(np.isfinite(f)):
-            raise ValueError("load(t) returned non-finite values (NaN or inf)")
+        bad = ~np.isfinite(f)
+        if bad.any():
+            k = np.unravel_index(int(np.argmax(bad)), f.shape)
+            raise ValueError(
+                f"load(t) returned a non-finite value ({float(f[k])!r}) at t = {float(t[k[:-1]])!r}, DOF {k[-1]} "
+                f"({int(bad.sum())} non-finite of {f.size} in this call)"
+            )
         return f
 
     def _times(self, k0: int, k1: int) -> np.ndarray:

@@ -7,7 +7,10 @@ exact SymPy identity on the derived ``A`` and ``B`` (eqs. 10-11), for a state
 
 For a state with the acceleration, a *consistent* state is one in
 equilibrium, ``a = f - 2 xi omega v - omega**2 u`` (the kernels start from
-one at ``t = 0``); the checks feed such states.
+one at ``t = 0``); the checks feed such states. A history state ``u_k`` of a
+multistep method is consistent when it is the solution ``k`` steps back (its
+Taylor polynomial in ``dt`` where the solution is not a polynomial). A
+method's start-up steps pass the same checks as its own step.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from __future__ import annotations
 import sympy as sp
 
 from postint.symbolic import symbols as S
-from postint.symbolic.methods.derived import DerivedMethod, exact_zero
+from postint.symbolic.methods.derived import DerivedMethod, exact_zero, state_label
 
 
 class DerivationCheckError(RuntimeError):
@@ -26,11 +29,29 @@ def _zero(expr) -> bool:
     return exact_zero(expr)
 
 
-def _consistent(d: DerivedMethod, u, v, F, w) -> sp.Matrix:
-    """The state ``[u, v]`` or ``[u, v, a]`` with ``a`` from equilibrium under the force F."""
-    y = [u, v]
-    if d.n_states == 3:
-        y.append(F - 2 * S.xi * w * v - w**2 * u)
+#: the Taylor degree in dt of a consistent history state (its step's entries divide by dt**2 at most)
+HISTORY_DEGREE = 5
+
+
+def _consistent(d: DerivedMethod, u, v, F, w, x=None) -> sp.Matrix:
+    """The state ``[u, v]`` or ``[u, v, a]`` with ``a`` from equilibrium under the force F;
+    a history state ``u_k`` (``v_k``, ``a_k``) is the solution through ``(u, v)`` at
+    ``-k x``: exact where it is a polynomial (``omega = 0``, or the static ``v = 0``),
+    else its Taylor polynomial of degree :data:`HISTORY_DEGREE`."""
+    if not d.history:
+        y = [u, v]
+        if d.n_states == 3:
+            y.append(F - 2 * S.xi * w * v - w**2 * u)
+        return sp.Matrix(y)
+    x = S.dt if x is None else x
+    derivs = [u, v, F - 2 * S.xi * w * v - w**2 * u]  # u, u', u'' at t_n
+    while len(derivs) < HISTORY_DEGREE + 3:
+        derivs.append(sp.expand(-2 * S.xi * w * derivs[-1] - w**2 * derivs[-2]))
+    y = []
+    for q in d.states:
+        base, lag = state_label(q)
+        b = "uva".index(base)
+        y.append(sum(derivs[b + j] * (-lag * x) ** j / sp.factorial(j) for j in range(HISTORY_DEGREE + 1)))
     return sp.Matrix(y)
 
 
@@ -46,15 +67,23 @@ def _fail(d, what, i, residual):
     raise DerivationCheckError(f"{d.name}: {what} (row {label}: residual {sp.simplify(residual)})")
 
 
+def _steps(d: DerivedMethod):
+    """``(A, B, what)`` of the method's step and of each start-up step."""
+    yield d.A, d.B, ""
+    for i, st in enumerate(d.startup):
+        yield st.A, st.B, f" (start-up step {i})"
+
+
 def static_fixed_point(d: DerivedMethod) -> None:
     """A constant force F has the static solution ``u = F/omega**2, v = 0`` (and ``a = 0``)
     as a fixed point: ``A y* + B [F, ..., F] = y*``."""
     F = sp.Symbol("F")
     w = S.Omega / S.dt
     ystar = _consistent(d, F / w**2, 0, F, w)  # a = F - omega**2 (F/omega**2) = 0
-    for i, e in enumerate(_step(d, ystar, F) - ystar):
-        if not _zero(e):
-            _fail(d, "the static solution is not a fixed point", i, e)
+    for A, B, what in _steps(d):
+        for i, e in enumerate(_step(d, ystar, F, A, B) - ystar):
+            if not _zero(e):
+                _fail(d, "the static solution is not a fixed point" + what, i, e)
 
 
 def _at_zero(e, x):
@@ -70,11 +99,12 @@ def free_fall(d: DerivedMethod) -> None:
     F = sp.Symbol("F")
     y0 = _consistent(d, S.u0, S.v0, F, 0)
     exact = _consistent(d, S.u0 + S.v0 * S.dt + F * S.dt**2 / 2, S.v0 + F * S.dt, F, 0)
-    A0 = d.A.applyfunc(lambda e: _at_zero(e, S.Omega))
-    B0 = d.B.applyfunc(lambda e: _at_zero(e, S.Omega))
-    for i, e in enumerate(_step(d, y0, F, A0, B0) - exact):
-        if not _zero(e):
-            _fail(d, "with omega = 0 a constant force is not integrated exactly", i, e)
+    for A, B, what in _steps(d):
+        A0 = A.applyfunc(lambda e: _at_zero(e, S.Omega))
+        B0 = B.applyfunc(lambda e: _at_zero(e, S.Omega))
+        for i, e in enumerate(_step(d, y0, F, A0, B0) - exact):
+            if not _zero(e):
+                _fail(d, "with omega = 0 a constant force is not integrated exactly" + what, i, e)
 
 
 def _laurent(expr, x, upto: int) -> dict:
@@ -131,6 +161,10 @@ def consistency(d: DerivedMethod) -> None:
        ``p = -alpha_m/(1 - alpha_m)``): an inconsistent ``a`` must not grow,
        ``|p| <= 1`` (at the parameters' defaults where ``p`` has parameters).
     """
+    if d.history:
+        for A, B, what in _steps(d):
+            _consistency_history(d, A, B, what)
+        return
     F, u, v = sp.symbols("F u v")
     w, x = S.omega, S.dt
     y = _consistent(d, u, v, F, w)
@@ -164,6 +198,40 @@ def consistency(d: DerivedMethod) -> None:
                 else:
                     what = f"d{d.states[i]}/dt does not tend to the equation of motion's as dt -> 0"
                 raise DerivationCheckError(f"{d.name}: {what}: {sp.factor(c)}")
+
+
+def _consistency_history(d: DerivedMethod, A, B, what: str) -> None:
+    """:func:`consistency` for a state with history (u_k, v_k, ...: the solution k steps
+    back, :func:`_consistent`): every row but the acceleration's advances to first
+    order, ``(y_1 - y)/dt -> y'``; the acceleration is slaved to equilibrium (its
+    column may be zero, as in Houbolt's step) or advanced like the others when
+    ``lim A[a, a] = 1``."""
+    F, u, v = sp.symbols("F u v")
+    w, x = S.omega, S.dt
+    y = _consistent(d, u, v, F, w)
+    sub = {S.Omega: w * x}
+    acc = F - 2 * S.xi * w * v - w**2 * u
+    derivative = {"u": v, "v": acc, "a": -2 * S.xi * w * acc - w**2 * v}
+    y1 = (A.subs(sub) * y + B.subs(sub) * sp.ones(B.shape[1], 1) * F)
+    for i, q in enumerate(d.states):
+        base, lag = state_label(q)
+        rate = derivative[base]
+        if q == "a":
+            p = _laurent(A[i, i].subs(sub), x, 1)
+            if any(k < 0 and not _zero(c) for k, c in p.items()):
+                raise DerivationCheckError(f"{d.name}: A[a, a] is unbounded as dt -> 0{what}")
+            if not _zero(p.get(0, sp.Integer(0)) - 1):
+                rate = None  # slaved to equilibrium: reproduced to O(dt) only
+        upto = 1 if rate is None else 2
+        series = _laurent(sp.expand(y1[i] - y[i]), x, upto)
+        for k in sorted(set(series) | ({1} if rate is not None else set())):
+            c = series.get(k, 0) - (rate if k == 1 and rate is not None else 0)
+            if k < upto and not _zero(c):
+                if k < 1:
+                    why = f"a consistent state's {q} is not reproduced as dt -> 0 (dt**{k} term)"
+                else:
+                    why = f"d{q}/dt does not tend to the equation of motion's as dt -> 0"
+                raise DerivationCheckError(f"{d.name}: {why}{what}: {sp.factor(c)}")
 
 
 def newmark_parameters(d: DerivedMethod) -> dict:

@@ -107,9 +107,17 @@ class MatrixFormError(NotDerivableError):
     """A method's step equations have no matrix form (the message names the method and why)."""
 
 
-def step_system(definition) -> tuple:
-    """``(unknowns, knowns, forces, residuals)`` of a registry definition (its producer's hook)."""
-    return definition.step_system()
+def step_system(definition, startup: int | None = None) -> tuple:
+    """``(unknowns, knowns, forces, residuals)`` of a registry definition (its producer's hook);
+    ``startup``: of that start-up step of a multistep method instead of its own step."""
+    if startup is None:
+        return definition.step_system()
+    return definition.step_system(startup=startup)
+
+
+def _dim(label: str) -> int:
+    """The time dimension of a state label (a history state's is its base's: ``u_2`` is a displacement)."""
+    return STATE_DIM[label.partition("_")[0]]
 
 
 # ------------------------------------------------------------------ exact arithmetic
@@ -360,7 +368,7 @@ def _dims(what: str, terms: list, known_dims: dict, unknown_names: set) -> tuple
     return dims, row_dim
 
 
-def matrix_form(d) -> MatrixForm:
+def matrix_form(d, startup: int | None = None) -> MatrixForm:
     """The exact matrix form of a derived method ``d`` (its ``source`` gives the step equations).
 
     Raises
@@ -370,8 +378,8 @@ def matrix_form(d) -> MatrixForm:
         ``omega**2`` and ``2 xi omega`` (a product of the two, a power), a force
         multiplied by them, an equation that is not homogeneous in time.
     """
-    what = f"matrix form of {d.name!r}"
-    unknowns, knowns, forces, eqs = step_system(d.source)
+    what = f"matrix form of {d.name!r}" + ("" if startup is None else f", start-up step {startup}")
+    unknowns, knowns, forces, eqs = step_system(d.source, startup)
     if len(forces) != len(d.samples):
         raise MatrixFormError(f"{what}: {len(forces)} force symbols for {len(d.samples)} samples")
     n = len(d.states)
@@ -379,8 +387,8 @@ def matrix_form(d) -> MatrixForm:
     names_k = tuple(str(x) for x in knowns)
     variables = list(unknowns) + list(knowns) + list(forces)
     name_of = {x: str(x) for x in variables}
-    known_dims = {str(x): STATE_DIM[q] for x, q in zip(knowns, d.states)}
-    known_dims.update({str(x): STATE_DIM[q] for x, q in zip(unknowns[:n], d.states)})
+    known_dims = {str(x): _dim(q) for x, q in zip(knowns, d.states)}
+    known_dims.update({str(x): _dim(q) for x, q in zip(unknowns[:n], d.states)})
     known_dims.update({str(f): -2 for f in forces})
 
     gens = variables + [K_SYM, C_SYM]
@@ -944,7 +952,13 @@ def first_order_form(mf: MatrixForm) -> tuple:
 def record_entry(d, mf: MatrixForm | None = None) -> dict:
     """The record key ``matrix_form``: the block coefficients, the first-order form where the
     step has one, the parameters, and the solve plan, all as exact strings (JSON-able)."""
-    mf = mf or matrix_form(d)
+    entry = _entry(mf or matrix_form(d))
+    if getattr(d, "startup", ()):
+        entry["startup"] = [{**_entry(matrix_form(d, i)), "steps": int(st.steps)} for i, st in enumerate(d.startup)]
+    return entry
+
+
+def _entry(mf: MatrixForm) -> dict:
     plan = solve_plan(mf)
     n = len(mf.states)
     fo = None

@@ -31,11 +31,13 @@ alpha_m = sp.Symbol("alpha_m", real=True)
 alpha_f = sp.Symbol("alpha_f", real=True)
 alpha = sp.Symbol("alpha", real=True)
 rho_inf = sp.Symbol("rho_inf", real=True)
+#: OpenSees' BackwardEuler option (0: three-point backward acceleration, 1: Liu et al.'s two-point)
+option = sp.Symbol("option", real=True)
 
 #: every public symbol by name, so that record strings parse back to these objects
 BY_NAME: dict[str, sp.Symbol] = {
     sym.name: sym
-    for sym in (Omega, dt, omega, nu, xi, beta, gamma, x, eps, u0, v0, s, alpha_m, alpha_f, alpha, rho_inf)
+    for sym in (Omega, dt, omega, nu, xi, beta, gamma, x, eps, u0, v0, s, alpha_m, alpha_f, alpha, rho_inf, option)
 }
 
 

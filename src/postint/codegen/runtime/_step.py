@@ -3,11 +3,15 @@ A and B (eqs. 10-11) and ``integrate``, dispatched between the C accelerator
 (``_native``) and the numpy fallback, which compute the same operations in
 the same order and so give the same bits.
 
-The state is ``y = [u, v]`` or ``[u, v, a]`` (``Spec.states``); ``integrate``
-returns ``(t, u, v)`` for every method. A three-state method starts from
-equilibrium at ``t = 0``: ``a_0 = f(0) - 2 xi omega v_0 - omega**2 u_0``, with
-``f(0)`` the sample at 0 of the first step, computed once here for both
-backends.
+The state is ``y = [u, v]``, ``[u, v, a]`` or ``u, v`` followed by a multistep
+method's other states (``Spec.states``: ``a`` and history states ``u_1``,
+``v_1``, ...); ``integrate`` returns ``(t, u, v)`` for every method. A method
+that carries ``a`` starts from equilibrium at ``t = 0``: ``a_0 = f(0) - 2 xi
+omega v_0 - omega**2 u_0``, with ``f(0)`` the sample at 0 of the first step,
+computed once here for both backends; history states start at 0 (OpenSees'
+zero vectors) and are first read after the method's start-up steps
+(``Spec.startup``: their own A and B, run here in numpy for both backends,
+then the method's own recursion continues from the state they reach).
 
 A method module (``pi3.py``, ...) holds its generated entry kernels and a
 :class:`Spec`; its public functions call the ones here (and in ``_frequency``).
@@ -23,7 +27,7 @@ from . import _native
 _as_float = C.as_float  # on every call's fast path: a global, not a module attribute
 
 _MAX_SAMPLES = 8  # the C loop keeps B and the sample offsets of a step in registers
-_MAX_STATES = 3
+_MAX_STATES = 8  # POSTINT_MAX_STATES of _runtime.c
 _INF = float("inf")
 _DT64 = np.dtype(np.float64)
 
@@ -45,7 +49,8 @@ class Spec:
     parameters of each call.
     """
 
-    def __init__(self, name, states, samples, times, offsets, ranges, A, B, resonance=None, samples_at=None):
+    def __init__(self, name, states, samples, times, offsets, ranges, A, B, resonance=None, samples_at=None,
+                 startup=()):
         self.name = name
         self.states = states
         self.n = len(states)
@@ -63,6 +68,8 @@ class Spec:
         self.f0 = samples.index(0.0) if 0.0 in samples else None  # the sample at t_n
         self._c = (None, None)  # (the loaded library, its bound entry points), see _c_functions
         self.samples_at = samples_at
+        self.startup = tuple(startup)  # ((A, B, steps), ...): the first steps' own kernels
+        self.carries_a = "a" in states  # its initial value from equilibrium
         self.varying = samples_at is not None  # the sample fractions depend on the parameters
         # per block position, the sample at it (None: t_n added for a sample at 1)
         self.position_sample = tuple(offsets.index(k) if k in offsets else None for k in range(self.block))
@@ -71,9 +78,9 @@ class Spec:
         if len(samples) > _MAX_SAMPLES:
             raise ValueError(f"{name}: at most {_MAX_SAMPLES} forcing samples per step")
         if not 2 <= self.n <= _MAX_STATES:
-            raise ValueError(f"{name}: 2 or 3 states, got {states}")
-        if self.n > 2 and self.f0 is None:
-            raise ValueError(f"{name}: a three-state method needs a sample at 0 (a_0 from equilibrium)")
+            raise ValueError(f"{name}: 2 to {_MAX_STATES} states, got {states}")
+        if self.carries_a and self.f0 is None:
+            raise ValueError(f"{name}: a method that carries a needs a sample at 0 (a_0 from equilibrium)")
 
 
 def c_functions(spec: Spec):
@@ -151,6 +158,30 @@ def matrix(spec: Spec, which: str, Omega, dt, xi, params) -> np.ndarray:
     out = entries(spec, which, flat)
     check_entries(spec, which, out, flat, names)
     return out.reshape(shape + (spec.n, out.shape[1] // spec.n))
+
+
+def startup_matrices(spec: Spec, Omega, dt, xi, params) -> tuple:
+    """``((A, B, steps), ...)`` of the start-up steps, shapes as :func:`matrix` (numpy kernels)."""
+    names = ["Omega", "dt", "xi", *spec.params]
+    arrays = [C.nonnegative(Omega, "Omega"), C.positive(dt, "dt"), C.nonnegative(xi, "xi"), *C.params(spec, params)]
+    shape, flat = C.broadcast(arrays, names)
+    if not spec.startup:
+        return ()
+    out = []
+    for A_fn, B_fn, steps in spec.startup:
+        mats = []
+        for which, fn, k in (("A", A_fn, spec.n * spec.n), ("B", B_fn, spec.n * len(spec.samples))):
+            res = np.empty((flat[0].size, k))
+            small = flat[0] <= 1.0
+            for sel, is_small in ((np.flatnonzero(small), True), (np.flatnonzero(~small), False)):
+                if sel.size:
+                    vals = fn(*(a[sel] for a in flat), is_small)
+                    for j in range(k):
+                        res[sel, j] = vals[j]
+            check_entries(spec, f"the start-up step's {which}", res, flat, names)
+            mats.append(res.reshape(shape + (spec.n, k // spec.n)))
+        out.append((mats[0], mats[1], steps))
+    return tuple(out)
 
 
 # ---------------------------------------------------------------- the samples
@@ -281,6 +312,12 @@ def _f0(spec: Spec, F, n: int, on_grid: bool):
 def initial_acceleration(f0, omega, xi, u0, v0):
     """``a_0 = f(0) - 2 xi omega v_0 - omega**2 u_0``: equilibrium at t = 0, in this order."""
     return (f0 - ((2.0 * xi) * omega) * v0) - (omega * omega) * u0
+
+
+def initial_extra(spec: Spec, f0, omega, xi, u0, v0) -> list:
+    """The initial states after u and v: ``a_0`` from equilibrium, 0 for a history state."""
+    zero = 0.0 if np.ndim(u0) == 0 else np.zeros(np.shape(u0))
+    return [initial_acceleration(f0, omega, xi, u0, v0) if q == "a" else zero for q in spec.states[2:]]
 
 
 # ---------------------------------------------------------------- the recursion (numpy)
@@ -453,17 +490,20 @@ def integrate(spec: Spec, omega, dt, n_steps, force, u0, v0, xi, params, out=Non
     three = spec.n > 2
     for Fp, Up, Vp, a0, b0 in runs:
         Fc = Fp if Fp.flags.c_contiguous else np.ascontiguousarray(Fp)
-        if single:
+        if spec.startup:
+            st = _run_with_startup(spec, fns, n, om, dt, xi_m, pars, Fc, sn, on_grid, modal, a0, b0, t, Up, Vp, single, M)
+        elif single:
             if three:
-                acc = initial_acceleration(float(_f0(spec, Fc, n, on_grid)), om, xi_v, a0, b0)
-                st = fns.integrate1(n, om, dt, xi_v, *pars, p(Fc), sn, on_grid, a0, b0, acc, p(t), p(Up), p(Vp))
+                ext = np.array(initial_extra(spec, float(_f0(spec, Fc, n, on_grid)), om, xi_v, a0, b0), dtype=np.float64)
+                st = fns.integrate1(n, om, dt, xi_v, *pars, p(Fc), sn, on_grid, a0, b0, p(ext), p(t), p(Up), p(Vp))
             else:
                 st = fns.integrate1(n, om, dt, xi_v, *pars, p(Fc), sn, on_grid, a0, b0, p(t), p(Up), p(Vp))
         else:
             Up[0], Vp[0] = a0, b0
-            if three:  # the accelerations, carried through the steps in place
-                acc = np.array(np.broadcast_to(initial_acceleration(_f0(spec, Fp, n, on_grid), om, xi_m, a0, b0), (M,)), dtype=np.float64)
-                st = fns.integrate_modes(n, M, p(om), dt, p(xi_m), *pars, p(Fc), sn, on_grid, modal, p(t), p(Up), p(Vp), p(acc))
+            if three:  # the states after u, v, carried through the steps in place
+                ext = np.array([np.broadcast_to(e, (M,)) for e in initial_extra(spec, _f0(spec, Fp, n, on_grid), om, xi_m, a0, b0)],
+                               dtype=np.float64)
+                st = fns.integrate_modes(n, M, p(om), dt, p(xi_m), *pars, p(Fc), sn, on_grid, modal, p(t), p(Up), p(Vp), p(ext))
             else:
                 st = fns.integrate_modes(n, M, p(om), dt, p(xi_m), *pars, p(Fc), sn, on_grid, modal, p(t), p(Up), p(Vp))
         if st:
@@ -497,8 +537,14 @@ def _integrate_numpy(spec, om, dt, n, F, sn, on_grid, modal, xi_m, pars, u0c, v0
         if spec.n == 2:
             return ()
         f0 = _f0(spec, Fp, n, on_grid)
-        return (initial_acceleration(float(f0) if single else f0, om if single else np.reshape(om, M),
-                                     float(xi_m[0]) if single else xi_m, u0, v0),)
+        return tuple(initial_extra(spec, float(f0) if single else f0, om if single else np.reshape(om, M),
+                                   float(xi_m[0]) if single else xi_m, u0, v0))
+
+    run = _run
+    if spec.startup:
+        def run(spec, n, a, b, Fp, sn, off, modal, dt, t, Up, Vp, single, ext):
+            _run_with_startup(spec, None, n, om, dt, xi_m, pars, Fp, sn, on_grid, modal, Up[0], Vp[0], t, Up, Vp,
+                              single, M, main=(a, b, off))
 
     t, U, V = _outputs(out, n, n_modes)
     U2, V2 = U.reshape(n + 1, M), V.reshape(n + 1, M)
@@ -509,7 +555,7 @@ def _integrate_numpy(spec, om, dt, n, F, sn, on_grid, modal, xi_m, pars, u0c, v0
         Ur[0], Vr[0] = u0c, v0c
         Ui, Vi = np.zeros((n + 1, M)), np.zeros((n + 1, M))
         for Fp, Up, Vp, a0, b0 in ((F.real, Ur, Vr, u0c, v0c), (F.imag, Ui, Vi, 0.0, 0.0)):
-            _run(spec, n, a, b, Fp, sn, off, modal, dt, t, Up[:, 0] if single else Up, Vp[:, 0] if single else Vp,
+            run(spec, n, a, b, Fp, sn, off, modal, dt, t, Up[:, 0] if single else Up, Vp[:, 0] if single else Vp,
                  single, extra(Fp, a0, b0))
         _check_run(spec, Ur, Vr, F.real, om, dt, A)
         _check_run(spec, Ui, Vi, F.imag, om, dt, A)
@@ -517,9 +563,91 @@ def _integrate_numpy(spec, om, dt, n, F, sn, on_grid, modal, xi_m, pars, u0c, v0
         shape = (n + 1,) if single else (n + 1, M)
         return t, U.reshape(shape), V.reshape(shape)
     U2[0], V2[0] = u0c, v0c
-    _run(spec, n, a, b, F, sn, off, modal, dt, t, U if single else U2, V if single else V2, single, extra(F, u0c, v0c))
+    run(spec, n, a, b, F, sn, off, modal, dt, t, U if single else U2, V if single else V2, single, extra(F, u0c, v0c))
     _check_run(spec, U2, V2, F, om, dt, A)
     return t, U, V
+
+
+def _startup_entries(spec: Spec, A_fn, B_fn, om, dt, xi_m, pars, M: int):
+    """A start-up step's A and B, shapes (M, n*n) and (M, n*S), checked finite."""
+    Om = np.reshape(om, M) * dt
+    flat = [np.ascontiguousarray(Om), np.full(M, dt), xi_m, *(np.full(M, x) for x in pars)]
+    names = ["omega*dt", "dt", "xi", *spec.params]
+    out = []
+    for which, fn, k in (("A", A_fn, spec.n * spec.n), ("B", B_fn, spec.n * len(spec.samples))):
+        res = np.empty((M, k))
+        small = flat[0] <= 1.0
+        for sel, is_small in ((np.flatnonzero(small), True), (np.flatnonzero(~small), False)):
+            if sel.size:
+                vals = fn(*(x[sel] for x in flat), is_small)
+                for j in range(k):
+                    res[sel, j] = vals[j]
+        check_entries(spec, f"the start-up step's {which}", res, flat, names)
+        out.append(res)
+    return out
+
+
+def _run_with_startup(spec, fns, n, om, dt, xi_m, pars, F, sn, on_grid, modal, u0, v0, t, U, V, single, M, main=None):
+    """integrate's recursion for a method with start-up steps (``spec.startup``): those
+    steps in numpy (the same operations in the same order as the recursion), then the
+    method's own recursion from the state they reach, by ``fns`` (C) or, with ``main``
+    (its numpy coefficients and offsets), by the numpy loop. Returns the C status (0)."""
+    N, S = spec.n, len(spec.samples)
+    Fflat = np.ascontiguousarray(F, dtype=np.float64).reshape(-1)
+    off = offsets(spec, on_grid, modal, M)
+    U2, V2 = np.reshape(U, (n + 1, M)), np.reshape(V, (n + 1, M))
+    U2[0], V2[0] = u0, v0
+    om_m = np.reshape(np.asarray(om, dtype=np.float64), -1) * np.ones(M)
+    f0 = _f0(spec, F, n, on_grid)
+    y = [np.array(U2[0], dtype=np.float64), np.array(V2[0], dtype=np.float64)]
+    y += [np.array(np.broadcast_to(e, (M,)), dtype=np.float64)
+          for e in initial_extra(spec, np.broadcast_to(np.asarray(f0, dtype=np.float64), (M,)), om_m, xi_m, y[0], y[1])]
+    i = 0
+    for A_fn, B_fn, steps in spec.startup:
+        if i >= n:
+            break
+        As, Bs = _startup_entries(spec, A_fn, B_fn, om, dt, xi_m, pars, M)
+        for _ in range(min(steps, n - i)):
+            base = i * sn
+            rs = [Fflat[base + o : base + o + M] if modal else np.full(M, Fflat[base + o]) for o in off]
+            lk = [Bs[:, k * S] * rs[0] for k in range(N)]
+            for j in range(1, S):
+                lk = [lk[k] + Bs[:, k * S + j] * rs[j] for k in range(N)]
+            yn = []
+            for k in range(N):
+                acc = As[:, k * N] * y[0] + As[:, k * N + 1] * y[1]
+                for c in range(2, N):
+                    acc = acc + As[:, k * N + c] * y[c]
+                yn.append(acc + lk[k])
+            y = yn
+            i += 1
+            U2[i], V2[i] = y[0], y[1]
+    t[:] = np.arange(n + 1) * dt
+    rest = n - i
+    if rest == 0:
+        return 0
+    Frest = Fflat[i * sn :]
+    tr = np.empty(rest + 1)
+    Ur, Vr = U2[i:], V2[i:]  # views: the recursion writes the steps after the start-up in place
+    if main is not None:
+        a, b, off_main = main
+        ext = [float(e[0]) for e in y[2:]] if single else [e.copy() for e in y[2:]]
+        _advance_numpy(rest, N, S, a, b, Frest, sn, off_main, modal, dt, tr,
+                       Ur[:, 0] if single else Ur, Vr[:, 0] if single else Vr, single, ext)
+        return 0
+    p = _native.ptr
+    ext = np.ascontiguousarray(np.array(y[2:], dtype=np.float64))
+    if single:
+        Uv, Vv = np.empty(rest + 1), np.empty(rest + 1)
+        st = fns.integrate1(rest, float(om_m[0]), dt, float(xi_m[0]), *pars, p(Frest), sn, on_grid, float(y[0][0]), float(y[1][0]),
+                            p(ext), p(tr), p(Uv), p(Vv))
+        Ur[:, 0], Vr[:, 0] = Uv, Vv
+        return st
+    Uc, Vc = np.ascontiguousarray(Ur), np.ascontiguousarray(Vr)
+    st = fns.integrate_modes(rest, M, p(np.ascontiguousarray(om_m)), dt, p(xi_m), *pars, p(Frest), sn, on_grid, modal,
+                             p(tr), p(Uc), p(Vc), p(ext))
+    Ur[:], Vr[:] = Uc, Vc
+    return st
 
 
 def spectral_radius(a, n: int) -> float:

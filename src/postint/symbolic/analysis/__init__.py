@@ -9,10 +9,11 @@ with :func:`postint.symbolic.records.expr_text` (``sympy.sstr``), deterministic.
 Contract keys: ``unconditionally_stable``, ``lte_homogeneous``,
 ``lte_particular``, ``adr``, ``rpe``, ``resonance_polynomial``,
 ``resonance_eps``, ``eps_series``. For a method with free parameters
-``unconditionally_stable`` is ``true`` only where every admissible member (the
-parameters' ranges) is proved stable (HHT on ``[-1/3, 0]``); otherwise
-``false`` (the symbolic Newmark family is not stable for every ``beta,
-gamma``) and ``stability_conditions`` says for which.
+``unconditionally_stable`` is ``true`` where every admissible member (the
+parameters' ranges) is proved stable (HHT on ``[-1/3, 0]``, rho_inf-Bathe on its
+box), ``false`` where an admissible member is proved unstable (the symbolic Newmark
+family at ``gamma < 1/2``), and ``null`` where neither is proved
+(:mod:`.admissible`); ``stability_conditions`` says for which members.
 The LTE and adr/rpe of such a method are its generic leading terms (they may
 vanish for special parameter values; ``order_conditions`` lists those).
 Extra keys:
@@ -124,6 +125,15 @@ def _spurious(d) -> dict:
     return out
 
 
+def _yes_no(v) -> str:
+    return "not decided" if v is None else ("yes" if v else "no")
+
+
+def _flag(v):
+    """A stability flag for the record: true, false, or null (a family not decided either way)."""
+    return None if v is None else bool(v)
+
+
 def _windows(stab: dict):
     if stab.get("windows") is None:
         return None
@@ -184,7 +194,7 @@ def analyse(d, timings: dict | None = None) -> dict:
     with _timed(times, "adr_rpe_damped"):
         adr_damped, rpe_damped = _term(*accuracy.adr_damped(d)), _term(*accuracy.rpe_damped(d))
     out = {
-        "unconditionally_stable": bool(stab["unconditionally_stable"]),
+        "unconditionally_stable": _flag(stab["unconditionally_stable"]),
         "lte_homogeneous": _lte(hom),
         "lte_particular": _lte(part),
         "adr": adr,
@@ -218,7 +228,7 @@ def analyse(d, timings: dict | None = None) -> dict:
         with _timed(times, "reparametrised"):
             out["reparametrised_stability"] = {
                 name: {
-                    "unconditionally_stable": bool(e["unconditionally_stable"]),
+                    "unconditionally_stable": _flag(e["unconditionally_stable"]),
                     "stability_conditions": [expr_text(c) for c in e["conditions"]],
                     "stability_conditions_kind": e["kind"],
                     "stability_method": e["method"],
@@ -294,7 +304,7 @@ def tex(d, results: dict) -> str:
           [r"\rho(\mathbf{A}) &= " + L(S.parse(r["spectral_radius"] or "nan")) + r" \\"]),
         r"\lim_{\Omega\to\infty}\rho(\mathbf{A}) &= " + L(S.parse(r["spectral_radius_infinity"] or "nan")),
         r"\end{align}",
-        f"% unconditionally stable: {'yes' if r['unconditionally_stable'] else 'no'}"
+        f"% unconditionally stable: {_yes_no(r['unconditionally_stable'])}"
         + (f"; stable for Omega <= {r['stability_limit']}" if r["stability_limit"] not in (None, "oo") else "")
         + f"; order of accuracy {r['order']}",
     ]

@@ -30,13 +30,14 @@ from __future__ import annotations
 
 import sympy as sp
 
+from postint.symbolic.analysis import admissible
 from postint.symbolic.analysis import characteristic as ch
 from postint.symbolic.analysis import circle
 from postint.symbolic.analysis import family_stability
 from postint.symbolic.analysis import frequency
 from postint.symbolic import symbols as S
 from postint.symbolic.analysis.characteristic import per_derivation
-from postint.symbolic.methods.derived import DerivedMethod
+from postint.symbolic.methods.derived import DerivedMethod, state_label
 from postint.symbolic.taylor import Taylor, trig_series
 
 Omega, dt, omega, nu, xi = S.Omega, S.dt, S.omega, S.nu, S.xi
@@ -88,9 +89,17 @@ def particular_solution(t: sp.Symbol) -> tuple:
 
 
 def _exact_state(d: DerivedMethod, u: sp.Expr, t: sp.Symbol) -> list:
-    """The exact state ``(u, v, a)[:n]`` of a displacement history: ``v = u'``, ``a = u''``."""
-    out = [u, sp.diff(u, t), sp.diff(u, t, 2)]
-    return out[: d.n_states]
+    """The exact state ``(u, v, a)[:n]`` of a displacement history: ``v = u'``, ``a = u''``;
+    a history state ``u_k`` (``v_k``, ``a_k``) is the same ``k`` steps back, at ``t - k dt``."""
+    if not d.history:
+        out = [u, sp.diff(u, t), sp.diff(u, t, 2)]
+        return out[: d.n_states]
+    out = []
+    for q in d.states:
+        base, lag = state_label(q)
+        e = sp.diff(u, t, "uva".index(base))
+        out.append(e.subs(t, t - lag * dt) if lag else e)
+    return out
 
 
 @per_derivation
@@ -104,9 +113,23 @@ def _lte_homogeneous_series(d: DerivedMethod, prec: int) -> list:
     uh, _ = homogeneous_solution(dt)
     y = [trig_series(c, dt, prec, K) for c in _exact_state(d, uh, dt)]
     one = y[0].const(1)
-    y0 = [u0, v0, -(omega**2) * u0][: d.n_states]
-    Ay = _mat_vec(A, [one * c for c in y0])
+    if d.history:
+        y0 = [_history_series(d, q, uh, prec, K, one) for q in d.states]
+        Ay = _mat_vec(A, y0)
+    else:
+        y0 = [u0, v0, -(omega**2) * u0][: d.n_states]
+        Ay = _mat_vec(A, [one * c for c in y0])
     return [y[i] - Ay[i] for i in range(d.n_states)]
+
+
+def _history_series(d: DerivedMethod, q: str, u: sp.Expr, prec: int, K, one, to_kappa=None):
+    """The exact state ``q`` at ``t_n = 0`` of the history ``u`` (written in ``dt`` as the
+    time): ``u(0)``, ``u'(0)``, ..., and ``u(-k dt)`` for a history label ``u_k``."""
+    base, lag = state_label(q)
+    e = sp.diff(u, dt, "uva".index(base))
+    if not lag:
+        return one * sp.simplify(e.subs(dt, 0))
+    return trig_series(e.subs(dt, -lag * dt), dt, prec, K, to_kappa)
 
 
 @per_derivation
@@ -127,6 +150,11 @@ def _lte_particular_series(d: DerivedMethod, prec: int, load_sign: int = -1) -> 
     r = [trig_series(sp.exp(sp.I * nu * c * dt), dt, prec, K, to_kappa) for c in d.samples]
     Br = _mat_vec(B, r)
     tau = [y[i] + Br[i] * load_sign for i in range(d.n_states)]
+    if d.history:  # A y_p(0): the particular solution's earlier steps are not zero
+        A = _matrix_series(d.A.subs(xi, 0), prec, K)
+        y0 = [_history_series(d, q, up, prec, K, y[0].const(1), to_kappa) for q in d.states]
+        Ay = _mat_vec(A, y0)
+        return [tau[i] - Ay[i] for i in range(d.n_states)]
     if d.n_states > 2:  # A y_p(0) with y_p(0) = (0, 0, 1): the last column of A
         A = _matrix_series(d.A.subs(xi, 0), prec, K)
         tau = [tau[i] - A[i][2] for i in range(d.n_states)]
@@ -140,9 +168,11 @@ def _from_kappa(c: sp.Expr) -> sp.Expr:
 def _lte_leading(series_of, d: DerivedMethod) -> dict:
     for prec in (4, 7, MAX_POWER + 1):
         tau = series_of(d, prec)
-        lead = [(_from_kappa(c), p) for c, p in (t.leading() for t in tau)]
+        # a history state's row is the shift, exact: its error is the earlier step's
+        own = [i for i, q in enumerate(d.states) if not state_label(q)[1]]
+        lead = [(_from_kappa(c), p) for c, p in (tau[i].leading() for i in own)]
         if all(p is not None for _, p in lead):
-            return dict(zip(d.states, lead))
+            return dict(zip([d.states[i] for i in own], lead))
     raise ValueError(f"{d.name}: local truncation error vanishes to O(dt**{MAX_POWER})")
 
 
@@ -667,7 +697,10 @@ def _family_one_parameter(d: DerivedMethod) -> dict:
         "conditions": family_stability.conditions(par.symbol, res["intervals"]),
         "exact": not res["undecided"],
         "kind": "necessary and sufficient" if not res["undecided"] else "undecided",
-        "unconditionally_stable": bool(family_stability.admissible_within(par, res["intervals"])) and not res["undecided"],
+        # True: every admissible member in the exact stable set; False: an admissible interval outside
+        # it (its members proved unstable); None: inside but with undecided critical values
+        "unconditionally_stable": (None if res["undecided"] else True)
+        if family_stability.admissible_within(par, res["intervals"]) else False,
         "method": res["method"] + (
             f"; undecided at {', '.join(sp.sstr(r) for r in res['undecided'])}" if res["undecided"] else ""
         ),
@@ -747,10 +780,10 @@ def stability(d: DerivedMethod) -> dict:
             hurwitz = None
     if params and jury is not None:
         conds, exact = _conditions(jury, params, strict=("c2 > 0",))
-        out["unconditionally_stable"] = False if conds else True
         out["conditions"] = conds
         out["exact"] = exact
         out["kind"] = "necessary and sufficient" if exact else "sufficient"
+        out["unconditionally_stable"] = admissible.family_flag(d.parameters, conds, out["kind"])
         out["stability_limit"] = None
         where = "eqs. (28)-(29)" if jury_route else "each factor of the characteristic polynomial"
         out["method"] = f"Schur-Cohn conditions on {where}, " + ("exact" if exact else "sufficient only")
@@ -762,10 +795,10 @@ def stability(d: DerivedMethod) -> dict:
         conds, exact = _conditions(polys, params)
         if not exact:
             raise ValueError(f"{d.name}: a Hurwitz polynomial of degree > 2 in Omega**2")
-        out["unconditionally_stable"] = False
         out["conditions"] = conds
         out["exact"] = certified
         out["kind"] = "necessary and sufficient" if certified else "necessary"
+        out["unconditionally_stable"] = admissible.family_flag(d.parameters, conds, out["kind"])
         out["stability_limit"] = None
         out["method"] = (
             "Routh-Hurwitz conditions (non-strict) on every factor after x = (1 + z)/(1 - z), for every Omega > 0: "
@@ -775,7 +808,7 @@ def stability(d: DerivedMethod) -> dict:
                "; not certified sufficient (a double root on the circle may be defective): recorded as necessary")
         )
     elif params:
-        out["unconditionally_stable"] = False
+        out["unconditionally_stable"] = None
         out["conditions"] = []
         out["exact"] = False
         out["kind"] = "undecided"
@@ -809,6 +842,7 @@ def stability(d: DerivedMethod) -> dict:
             _, rhos = spectral_radius_sweep(d)
             ok, limit = sweep_stable(rhos), None
             out["method"] = "numeric sweep, Omega in [1e-6, 1e6], 2001 points, 30 digits"
+            out["kind"] = "sweep"  # not a proof: the record says so
         out["unconditionally_stable"] = ok
         out["conditions"] = []
         out["exact"] = decided

@@ -339,6 +339,27 @@ def _defective_at(d, P: sp.Poly, s: int, value: sp.Expr) -> bool:
     return n - rank < mult
 
 
+def _multiple_root_candidates(facs: list, dom) -> list:
+    """Polynomials in ``Omega`` that vanish where the characteristic polynomial may have a
+    multiple root other than ``0`` and ``+-1`` (checked separately): the discriminant of
+    each factor of degree >= 2, the resultant of each pair of factors, and the boundary
+    candidates of a repeated factor. With four or more states a complex pair can meet on
+    the unit circle (a double root of a real quartic and its conjugate) where a cubic
+    cannot; :func:`scan` refuses to decide such an edge rather than call it stable."""
+    nontrivial = [(F, k) for F, k, _sr in facs if F.degree(x) >= 1 and F.as_expr() != x]
+    out = []
+    for i, (F, k) in enumerate(nontrivial):
+        if F.degree(x) >= 2:
+            out.append(F.discriminant())
+        if k > 1:
+            out.append(F.resultant(_reciprocal(F)))
+        for G, _ in nontrivial[i + 1:]:
+            out.append(F.resultant(G))
+    if out and not (dom.is_ZZ or dom.is_QQ):
+        raise NotDecided("four or more states with irrational constants: multiple roots on the circle not checked")
+    return [g for g in (_in_omega(c, dom) for c in out) if not g.is_zero]
+
+
 def scan(d) -> dict:
     """The exact stability scan of an undamped method without parameters.
 
@@ -365,8 +386,12 @@ def scan(d) -> dict:
         if not g.is_zero and g.degree() > 0:
             defect.append((s, g))
             cands.append(g)
+    multiple = _multiple_root_candidates(facs, dom) if d.n_states >= 4 else []
     if d.n_states >= 4:
-        raise NotDecided("four or more states: complex double roots on the unit circle are not checked")
+        # two self-reciprocal factors (roots on the circle) can share a root anywhere on it, with
+        # no other candidate there: their resultant's zeros are edges too (refused below)
+        srs = [F for F, _k, sr in facs if sr and F.degree(x) >= 2]
+        cands = cands + [_in_omega(F.resultant(G), dom) for i, F in enumerate(srs) for G in srs[i + 1:]]
     qq = [_norm(_in_var(c, var, even, dom), dom) for c in cands if not c.is_zero]
     edges = _edges(qq)
     lead = _norm(_in_var(cands[0], var, even, dom), dom)
@@ -384,6 +409,13 @@ def scan(d) -> dict:
             gq = _norm(_in_var(g, var, even, dom), dom)
             if gq.rem(e.h).is_zero and _defective_at(d, P, s, omega_value(e)):
                 return True
+        for g in multiple:
+            gq = _norm(_in_var(g, var, even, dom), dom)
+            if gq.rem(e.h).is_zero:
+                raise NotDecided(
+                    f"a multiple root of the characteristic polynomial at the boundary candidate Omega = "
+                    f"{omega_value(e)}: whether it is on the unit circle and defective is not checked"
+                )
         return False
 
     bounds = [None] + edges + [None]

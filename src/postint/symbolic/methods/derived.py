@@ -34,8 +34,46 @@ def to_Omega(expr: sp.Expr) -> sp.Expr:
     return sp.factor_terms(sp.cancel(sp.together(sp.sympify(expr).subs(S.omega, S.Omega / S.dt))))
 
 
-#: the state labels a method may carry, in this order: displacement, velocity, acceleration
+#: the state labels of a one-step method, in this order: displacement, velocity, acceleration
 STATE_LABELS = ("u", "v", "a")
+
+
+def state_label(label: str) -> tuple:
+    """``(base, lag)`` of a state label: ``"u"`` is ``("u", 0)``, the displacement at
+    ``t_n``; ``"u_2"`` is ``("u", 2)``, the displacement two steps back, ``u_{n-2}``
+    (a history state of a linear multistep method). ValueError for another label."""
+    base, _, lag = label.partition("_")
+    if base not in STATE_LABELS or (lag and not (lag.isdigit() and lag[0] != "0")):
+        raise ValueError(f"state label {label!r}: must be u, v or a, optionally with _k (k >= 1 steps back)")
+    return base, int(lag) if lag else 0
+
+
+def history_label(base: str, lag: int) -> str:
+    """The label of ``base`` (u, v or a) ``lag`` steps back: ``u``, ``u_1``, ``u_2``, ..."""
+    return base if lag == 0 else f"{base}_{lag}"
+
+
+def check_states(states, what: str) -> str:
+    """Why ``states`` is not a valid tuple of state labels (empty text when it is).
+
+    Valid: ``u``, ``v`` first (``integrate`` returns them), then any of ``a`` and the
+    history labels (:func:`state_label`), each once, every ``x_k`` with ``x_{k-1}``
+    (``x`` for ``k = 1``) present: the state at ``t_{n+1}`` holds ``x_k`` as the old
+    ``x_{k-1}``. ``("u", "v")``, ``("u", "v", "a")``, ``("u", "v", "a", "u_1", "u_2")``.
+    """
+    states = tuple(states)
+    if states[:2] != ("u", "v"):
+        return f"{what}: states must start with ('u', 'v'), got {states}"
+    if len(set(states)) != len(states):
+        return f"{what}: states repeat a label: {states}"
+    for q in states:
+        try:
+            base, lag = state_label(q)
+        except ValueError as exc:
+            return f"{what}: {exc}"
+        if lag and history_label(base, lag - 1) not in states:
+            return f"{what}: state {q} needs {history_label(base, lag - 1)} (it is the old one shifted)"
+    return ""
 
 
 @dataclass(frozen=True)
@@ -238,6 +276,18 @@ def same_sample(a, b, parameters=()) -> bool:
     return _sign(sp.sympify(a) - sp.sympify(b), _interior(parameters)) == 0
 
 
+@dataclass(frozen=True)
+class StartupStep:
+    """A step a multistep method takes before its own (e.g. OpenSees' trapezoidal steps
+    that start Houbolt's method): exact ``A``, ``B`` on the method's states and
+    samples, taken ``steps`` times; ``doc`` says what it is."""
+
+    A: sp.Matrix
+    B: sp.Matrix
+    steps: int = 1
+    doc: str = ""
+
+
 @dataclass
 class DerivedMethod:
     """The exact result of a derivation: eqs. (10)-(11) for one method.
@@ -245,7 +295,8 @@ class DerivedMethod:
     Parameters
     ----------
     name : the method's name, shared by its record, kernel module and tests.
-    states : state labels, ``("u", "v")`` or ``("u", "v", "a")``.
+    states : state labels, ``("u", "v")``, ``("u", "v", "a")`` or with history states
+        (:func:`check_states`): ``("u", "v", "a", "u_1", "u_2")`` for Houbolt.
     parameters : the method's free parameters (:class:`Param`), in order.
     A : sympy.Matrix, n x n, in ``Omega``, ``dt``, ``xi`` and the parameters.
     B : sympy.Matrix, n x len(samples).
@@ -265,6 +316,10 @@ class DerivedMethod:
     undefined_at : parameter values (one-parameter families) where the method is
         not defined although ``A`` has a finite limit there: the poles of a
         reparametrisation's map (generalized-alpha's ``rho_inf = -1``).
+    startup : the steps a method with history states takes first, in order
+        (:class:`StartupStep`: its own A and B on the same states and samples, taken
+        ``steps`` times); ``A`` and ``B`` are the steps after them. Empty for a
+        one-step method.
     """
 
     name: str
@@ -281,17 +336,27 @@ class DerivedMethod:
     source: object = None
     reparametrisations: tuple = ()
     undefined_at: tuple = ()
+    startup: tuple = ()
 
     def __post_init__(self):
         n = len(self.states)
-        if tuple(self.states) != STATE_LABELS[:n] or n < 2:
-            raise ValueError(f"{self.name}: states must be {STATE_LABELS[:2]} or {STATE_LABELS}, got {self.states}")
+        why = check_states(self.states, self.name)
+        if why:
+            raise ValueError(why)
         if self.A.shape != (n, n):
             raise ValueError(f"{self.name}: A is {self.A.shape}, expected ({n}, {n}) for states {self.states}")
         if self.B.shape != (n, len(self.samples)):
             raise ValueError(f"{self.name}: B is {self.B.shape}, expected ({n}, {len(self.samples)})")
         for rp in self.reparametrisations:
             self._check_reparametrisation(rp)
+        for st in self.startup:
+            if st.A.shape != self.A.shape or st.B.shape != self.B.shape or st.steps < 1:
+                raise ValueError(f"{self.name}: a start-up step must have A {self.A.shape}, B {self.B.shape}, steps >= 1")
+
+    @property
+    def history(self) -> bool:
+        """Some state is an earlier step's (a linear multistep method)."""
+        return any(state_label(q)[1] for q in self.states)
 
     def _check_reparametrisation(self, rp: "Reparametrisation") -> None:
         """Every parameter given, in the new parameters only; the new defaults give the defaults."""

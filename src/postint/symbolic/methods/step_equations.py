@@ -26,6 +26,15 @@ For a state ``(u, v)`` the old acceleration is not a state: it is an
 intermediate unknown that the equations determine (equilibrium at ``t_n``).
 For a state ``(u, v, a)`` it is known, and the kernel starts from
 equilibrium at ``t = 0``.
+
+A linear multistep method carries earlier steps' values as history states,
+labelled ``u_1``, ``u_2``, ``v_1``, ... (``u_k`` is ``u_{n-k}``, see
+:func:`~.derived.check_states`); its equations read them as :data:`u_nm1`,
+:data:`u_nm2`, :data:`v_nm1`, :data:`v_nm2` (:func:`old`), and the shift of
+the history (the new ``u_1`` is the old ``u``, ...) is added here, not written
+by the method. Its first steps, before enough history exists, are
+:class:`Startup` steps on the same states (OpenSees starts Houbolt's method
+with two trapezoidal steps).
 """
 
 from __future__ import annotations
@@ -37,13 +46,16 @@ from sympy.polys.matrices import DomainMatrix
 
 from postint.symbolic import symbols as S
 from postint.symbolic.methods.derived import (
-    STATE_LABELS,
     DerivedMethod,
     NotDerivableError,
+    StartupStep,
+    check_states,
     exact_samples,
     exact_zero,
+    history_label,
     param_fingerprint,
     same_sample,
+    state_label,
     to_Omega,
 )
 
@@ -52,6 +64,34 @@ u_n, v_n, a_n = sp.symbols("u_n v_n a_n", real=True)
 u_n1, v_n1, a_n1 = sp.symbols("u_n1 v_n1 a_n1", real=True)
 OLD = {"u": u_n, "v": v_n, "a": a_n}
 NEW = {"u": u_n1, "v": v_n1, "a": a_n1}
+
+
+def old(label: str) -> sp.Symbol:
+    """The old state's symbol of a label: ``u_n`` for ``u``, ``u_nm1`` (``u_{n-1}``) for
+    ``u_1``, ``v_nm2`` (``v_{n-2}``) for ``v_2``, ..."""
+    base, lag = state_label(label)
+    return OLD[base] if lag == 0 else sp.Symbol(f"{base}_nm{lag}", real=True)
+
+
+def new(label: str) -> sp.Symbol:
+    """The new state's symbol of a label: ``u_n1`` for ``u``; for a history label an
+    unknown that the shift equation sets (the new ``u_1`` is :data:`u_n`)."""
+    base, lag = state_label(label)
+    return NEW[base] if lag == 0 else sp.Symbol(f"{base}_n1m{lag}", real=True)
+
+
+#: the history states' symbols in the old state: u_{n-1}, u_{n-2}, v_{n-1}, v_{n-2}
+u_nm1, u_nm2, v_nm1, v_nm2 = old("u_1"), old("u_2"), old("v_1"), old("v_2")
+
+
+def _shifts(states) -> list:
+    """The history's shift equations: the new ``x_k`` is the old ``x_{k-1}``."""
+    out = []
+    for q in states:
+        base, lag = state_label(q)
+        if lag:
+            out.append(new(q) - old(history_label(base, lag - 1)))
+    return out
 
 
 def force(i: int) -> sp.Symbol:
@@ -69,13 +109,33 @@ def _residual(eq) -> sp.Expr:
 
 
 @dataclass(frozen=True)
+class Startup:
+    """Steps a multistep method takes first, written like :class:`StepMethod`'s ``step``
+    on the same states and samples (the history shift is added), taken ``steps`` times."""
+
+    step: tuple
+    intermediates: tuple = ()
+    steps: int = 1
+    doc: str = ""
+
+    def fingerprint(self) -> str:
+        return "|".join([
+            ";".join(sp.srepr(_residual(e)) for e in self.step),
+            ";".join(sp.srepr(x) for x in self.intermediates),
+            str(self.steps),
+            self.doc,
+        ])
+
+
+@dataclass(frozen=True)
 class StepMethod:
     """A method written as its defining step equations (see the module docstring).
 
     Parameters
     ----------
     name : the method's name, shared by its record, kernel module and tests.
-    states : ``("u", "v")`` or ``("u", "v", "a")``.
+    states : ``("u", "v")``, ``("u", "v", "a")``, or with history states
+        (:func:`~.derived.check_states`): ``("u", "v", "a", "u_1", "u_2")``.
     samples : the force sample fractions ``c_i`` of a step, exact, sorted,
         in [0, 1]; they may contain the parameters (a sub-step's position).
     step : the equations, each a ``sympy.Eq`` or an expression equal to 0.
@@ -84,6 +144,7 @@ class StepMethod:
     reparametrisations : other ways to give the parameters
         (:class:`~.derived.Reparametrisation`).
     description, equations, note, expected : as in :class:`~.derived.DerivedMethod`.
+    startup : the :class:`Startup` steps taken before ``step`` (a method with history).
     """
 
     name: str
@@ -97,11 +158,12 @@ class StepMethod:
     equations: dict = field(default_factory=dict)
     note: str = ""
     expected: dict = field(default_factory=dict)
+    startup: tuple = ()
 
     def __post_init__(self):
-        n = len(self.states)
-        if n < 2 or tuple(self.states) != STATE_LABELS[:n]:
-            raise NotDerivableError(f"step method {self.name!r}: states must be ('u', 'v') or ('u', 'v', 'a'), got {self.states}")
+        why = check_states(self.states, f"step method {self.name!r}")
+        if why:
+            raise NotDerivableError(why)
 
     def fingerprint(self) -> str:
         """Canonical text of every input (``srepr``, in the order given: no hash or set order)."""
@@ -118,15 +180,17 @@ class StepMethod:
             self.note,
             repr(sorted((k, sp.srepr(sp.sympify(v))) for k, v in self.expected.items())),
         ]
+        if self.startup:
+            parts.append("startup:" + "/".join(st.fingerprint() for st in self.startup))
         return "|".join(parts)
 
     def derive(self) -> DerivedMethod:
         """The exact A, B and samples: :func:`derive`."""
         return derive(self)
 
-    def step_system(self) -> tuple:
+    def step_system(self, startup: int | None = None) -> tuple:
         """The given equations, unsolved: :func:`step_system`."""
-        return step_system(self)
+        return step_system(self, startup)
 
 
 # ------------------------------------------------------------------ exact linear algebra
@@ -175,23 +239,46 @@ def _solve(M: list, m: int, what: str, names: list) -> list:
 def derive(defn: StepMethod) -> DerivedMethod:
     """Solve a method's step equations for the new state: exact A (n x n) and B (n x k)."""
     what = f"step method {defn.name!r}"
-    n = len(defn.states)
     given = [sp.sympify(c) for c in defn.samples]
     samples = exact_samples(given, defn.params, what=what)
     if len(samples) != len(given) or not all(same_sample(a, b, defn.params) for a, b in zip(samples, given)):
         raise NotDerivableError(f"{what}: samples {tuple(given)} must be distinct and sorted, as {samples}")
-    k = len(samples)
+    A, B = _solve_step(defn, defn.step, defn.intermediates, len(samples), what)
+    startup = []
+    for i, st in enumerate(defn.startup):
+        As, Bs = _solve_step(defn, st.step, st.intermediates, len(samples), f"{what}, start-up step {i}")
+        startup.append(StartupStep(As, Bs, int(st.steps), st.doc))
+    return DerivedMethod(
+        name=defn.name,
+        states=tuple(defn.states),
+        parameters=tuple(defn.params),
+        A=A,
+        B=B,
+        samples=samples,
+        description=defn.description,
+        equations=dict(defn.equations),
+        note=defn.note,
+        expected=dict(defn.expected),
+        producer="step_equations",
+        source=defn,
+        reparametrisations=tuple(defn.reparametrisations),
+        startup=tuple(startup),
+    )
 
-    old = [OLD[q] for q in defn.states]
-    new = [NEW[q] for q in defn.states]
+
+def _solve_step(defn: StepMethod, step: tuple, intermediates: tuple, k: int, what: str) -> tuple:
+    """A and B of one set of step equations (with the history's shift added), exactly."""
+    n = len(defn.states)
+    olds = [old(q) for q in defn.states]
+    news = [new(q) for q in defn.states]
     forces = [force(i) for i in range(k)]
-    unknowns = new + list(defn.intermediates)
-    knowns = old + forces
+    unknowns = news + list(intermediates)
+    knowns = olds + forces
     constants = {S.omega, S.xi, S.dt} | {p.symbol for p in defn.params}
     if len(set(unknowns)) != len(unknowns) or set(unknowns) & (set(knowns) | constants):
-        raise NotDerivableError(f"{what}: the intermediates {defn.intermediates} repeat or shadow a state, force or constant")
+        raise NotDerivableError(f"{what}: the intermediates {intermediates} repeat or shadow a state, force or constant")
 
-    eqs = [sp.expand(_residual(e)) for e in defn.step]
+    eqs = [sp.expand(_residual(e)) for e in step] + _shifts(defn.states)
     if len(eqs) != len(unknowns):
         raise NotDerivableError(
             f"{what}: {len(eqs)} equations for {len(unknowns)} unknowns ({', '.join(map(str, unknowns))})"
@@ -222,31 +309,20 @@ def derive(defn: StepMethod) -> DerivedMethod:
     sol = _solve(M, m, what, [str(x) for x in unknowns])[:n]
     A = sp.Matrix(n, n, lambda i, j: to_Omega(sol[i][j]))
     B = sp.Matrix(n, k, lambda i, j: to_Omega(sol[i][n + j]))
-    return DerivedMethod(
-        name=defn.name,
-        states=tuple(defn.states),
-        parameters=tuple(defn.params),
-        A=A,
-        B=B,
-        samples=samples,
-        description=defn.description,
-        equations=dict(defn.equations),
-        note=defn.note,
-        expected=dict(defn.expected),
-        producer="step_equations",
-        source=defn,
-        reparametrisations=tuple(defn.reparametrisations),
-    )
+    return A, B
 
 
-def step_system(defn: StepMethod) -> tuple:
+def step_system(defn: StepMethod, startup: int | None = None) -> tuple:
     """The given step equations, unsolved: ``(unknowns, knowns, forces, residuals)``.
 
     Unknowns: the new state, then the intermediates; knowns: the old state;
     forces: :func:`force` ``(i)`` for each sample; each residual ``= 0``, as
-    given (:func:`derive` checks that they are linear and determine the step).
+    given (:func:`derive` checks that they are linear and determine the step),
+    then the history's shift. ``startup``: the equations of that start-up step.
     """
-    unknowns = tuple(NEW[q] for q in defn.states) + tuple(defn.intermediates)
-    knowns = tuple(OLD[q] for q in defn.states)
+    step, intermediates = (defn.step, defn.intermediates) if startup is None else (
+        defn.startup[startup].step, defn.startup[startup].intermediates)
+    unknowns = tuple(new(q) for q in defn.states) + tuple(intermediates)
+    knowns = tuple(old(q) for q in defn.states)
     forces = tuple(force(i) for i in range(len(defn.samples)))
-    return unknowns, knowns, forces, tuple(sp.expand(_residual(e)) for e in defn.step)
+    return unknowns, knowns, forces, tuple(sp.expand(_residual(e)) for e in step) + tuple(_shifts(defn.states))
