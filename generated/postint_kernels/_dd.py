@@ -16,6 +16,8 @@ Only ``+ - * /`` are used, so every function works elementwise on arrays.
 Valid while magnitudes stay below about 1e300 (the split multiplies by 2**27).
 """
 
+import numpy as _np
+
 _SPLIT = 134217729.0  # 2**27 + 1, Veltkamp's constant
 
 
@@ -104,3 +106,18 @@ def div(x, y):
 def recip_d(b):
     """1/b as a double-word."""
     return div_d((1.0, 0.0), b)
+
+
+def mant(a):
+    """The frexp mantissa of the double ``a``: ``a = mant(a) * 2**expo(a)``, in [1/2, 1) (0 at 0)."""
+    return _np.frexp(a)[0]
+
+
+def expo(a):
+    """The frexp exponent of the double ``a`` (an integer, or an integer array)."""
+    return _np.frexp(a)[1]
+
+
+def ldexp(x, e):
+    """``x * 2**e``: exact unless the result is subnormal (then rounded once) or overflows."""
+    return _np.ldexp(x, e)

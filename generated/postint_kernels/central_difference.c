@@ -15,6 +15,8 @@ static void central_difference_A_point(double Omega, double dt, double xi, doubl
     const dd _c1 = dd_two_prod(4.0, xi);
     const dd _c3 = dd_neg(_tmp0);
     if (Omega <= 1.0) { /* Horner in Omega */
+        const int _xOmega = dd_expo(Omega); /* Omega = _mOmega * 2**_xOmega */
+        const int _xdt = dd_expo(dt); /* dt = _mdt * 2**_xdt */
         dd _p1 = dd_from_d(-1.0);
         _p1 = dd_mul_d(_p1, Omega);
         _p1 = dd_add_d(dd_mul_d(_p1, Omega), 2.0);
@@ -33,19 +35,23 @@ static void central_difference_A_point(double Omega, double dt, double xi, doubl
         _p7 = dd_add_d(dd_mul_d(_p7, Omega), 2.0);
         /* A[0,0] = _p1/2 */
         dd _e0 = dd_div_d(_p1, 2.0);
+        /* dt = _mdt * 2**_xdt, _mdt in [1/2, 1) */
+        double _mdt = dd_mant(dt);
         /* A[0,1] = _p3 * dt */
-        dd _e1 = dd_mul_d(_p3, dt);
-        /* Omega/dt = omega */
-        dd _om = dd_div_d(dd_from_d(Omega), dt);
+        dd _e1 = dd_mul_d(_p3, _mdt);
+        /* Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1) */
+        double _mOmega = dd_mant(Omega);
         /* A[1,0] = _p5/_p4 * dt**-1 * Omega**2 */
-        dd _e2 = dd_mul_d(dd_mul(dd_div(_p5, _p4), _om), Omega);
+        dd _e2 = dd_div_d(dd_mul_d(dd_mul_d(dd_div(_p5, _p4), _mOmega), _mOmega), _mdt);
         /* A[1,1] = _p7/_p6 */
         dd _e3 = dd_div(_p7, _p6);
         out[0] = _e0.hi;
-        out[1] = _e1.hi;
-        out[2] = _e2.hi;
+        out[1] = ldexp(_e1.hi, _xdt);
+        out[2] = ldexp(_e2.hi, 2 * _xOmega + -1 * _xdt);
         out[3] = _e3.hi;
     } else { /* Horner in w = 1/Omega */
+        const int _xOmega = dd_expo(Omega); /* Omega = _mOmega * 2**_xOmega */
+        const int _xdt = dd_expo(dt); /* dt = _mdt * 2**_xdt */
         dd _w = dd_recip_d(Omega);
         dd _p1 = dd_from_d(2.0);
         _p1 = dd_mul(_p1, _w);
@@ -63,22 +69,22 @@ static void central_difference_A_point(double Omega, double dt, double xi, doubl
         _p7 = dd_add(dd_mul(_p7, _w), _c3);
         _p7 = dd_add_d(dd_mul(_p7, _w), -1.0);
         _p7 = dd_add_d(dd_mul(_p7, _w), xi);
+        /* Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1) */
+        double _mOmega = dd_mant(Omega);
         /* A[0,0] = _p1/2 * Omega**2 */
-        dd _e0 = dd_mul_d(dd_mul_d(dd_div_d(_p1, 2.0), Omega), Omega);
-        /* Omega*dt */
-        dd _dtz = dd_two_prod(Omega, dt);
+        dd _e0 = dd_mul_d(dd_mul_d(dd_div_d(_p1, 2.0), _mOmega), _mOmega);
+        /* dt = _mdt * 2**_xdt, _mdt in [1/2, 1) */
+        double _mdt = dd_mant(dt);
         /* A[0,1] = _p3 * dt * Omega */
-        dd _e1 = dd_mul(_p3, _dtz);
-        /* Omega/dt = omega */
-        dd _om = dd_div_d(dd_from_d(Omega), dt);
+        dd _e1 = dd_mul_d(dd_mul_d(_p3, _mOmega), _mdt);
         /* A[1,0] = _p5/_p4 * dt**-1 * Omega**3 */
-        dd _e2 = dd_mul_d(dd_mul_d(dd_mul(dd_div(_p5, _p4), _om), Omega), Omega);
+        dd _e2 = dd_div_d(dd_mul_d(dd_mul_d(dd_mul_d(dd_div(_p5, _p4), _mOmega), _mOmega), _mOmega), _mdt);
         /* A[1,1] = _p7/_p6 * Omega**2 */
-        dd _e3 = dd_mul_d(dd_mul_d(dd_div(_p7, _p6), Omega), Omega);
-        out[0] = _e0.hi;
-        out[1] = _e1.hi;
-        out[2] = _e2.hi;
-        out[3] = _e3.hi;
+        dd _e3 = dd_mul_d(dd_mul_d(dd_div(_p7, _p6), _mOmega), _mOmega);
+        out[0] = ldexp(_e0.hi, 2 * _xOmega);
+        out[1] = ldexp(_e1.hi, _xOmega + _xdt);
+        out[2] = ldexp(_e2.hi, 3 * _xOmega + -1 * _xdt);
+        out[3] = ldexp(_e3.hi, 2 * _xOmega);
     }
 }
 
@@ -101,6 +107,7 @@ static void central_difference_B_point(double Omega, double dt, double xi, doubl
     const dd _c0 = dd_two_prod(4.0, xi);
     const dd _c1 = dd_two_prod(2.0, xi);
     if (Omega <= 1.0) { /* Horner in Omega */
+        const int _xdt = dd_expo(dt); /* dt = _mdt * 2**_xdt */
         dd _p2 = _c0;
         _p2 = dd_add_d(dd_mul_d(_p2, Omega), 4.0);
         dd _p3 = dd_from_d(-1.0);
@@ -108,17 +115,21 @@ static void central_difference_B_point(double Omega, double dt, double xi, doubl
         _p3 = dd_add_d(dd_mul_d(_p3, Omega), 2.0);
         dd _p4 = _c1;
         _p4 = dd_add_d(dd_mul_d(_p4, Omega), 2.0);
+        /* dt = _mdt * 2**_xdt, _mdt in [1/2, 1) */
+        double _mdt = dd_mant(dt);
         /* B[0,0] = 1/2 * dt**2 */
-        dd _e0 = dd_mul_d(dd_mul_d(dd_div_d(dd_from_d(1.0), 2.0), dt), dt);
+        dd _e0 = dd_mul_d(dd_mul_d(dd_div_d(dd_from_d(1.0), 2.0), _mdt), _mdt);
         /* B[1,0] = _p3/_p2 * dt */
-        dd _e2 = dd_mul_d(dd_div(_p3, _p2), dt);
+        dd _e2 = dd_mul_d(dd_div(_p3, _p2), _mdt);
         /* B[1,1] = 1/_p4 * dt */
-        dd _e3 = dd_mul_d(dd_div(dd_from_d(1.0), _p4), dt);
-        out[0] = _e0.hi;
+        dd _e3 = dd_mul_d(dd_div(dd_from_d(1.0), _p4), _mdt);
+        out[0] = ldexp(_e0.hi, 2 * _xdt);
         out[1] = 0.0;
-        out[2] = _e2.hi;
-        out[3] = _e3.hi;
+        out[2] = ldexp(_e2.hi, _xdt);
+        out[3] = ldexp(_e3.hi, _xdt);
     } else { /* Horner in w = 1/Omega */
+        const int _xOmega = dd_expo(Omega); /* Omega = _mOmega * 2**_xOmega */
+        const int _xdt = dd_expo(dt); /* dt = _mdt * 2**_xdt */
         dd _w = dd_recip_d(Omega);
         dd _p2 = dd_from_d(4.0);
         _p2 = dd_add(dd_mul(_p2, _w), _c0);
@@ -127,20 +138,20 @@ static void central_difference_B_point(double Omega, double dt, double xi, doubl
         _p3 = dd_add_d(dd_mul(_p3, _w), -1.0);
         dd _p4 = dd_from_d(2.0);
         _p4 = dd_add(dd_mul(_p4, _w), _c1);
+        /* dt = _mdt * 2**_xdt, _mdt in [1/2, 1) */
+        double _mdt = dd_mant(dt);
         /* B[0,0] = 1/2 * dt**2 */
-        dd _e0 = dd_mul_d(dd_mul_d(dd_div_d(dd_from_d(1.0), 2.0), dt), dt);
-        /* Omega*dt */
-        dd _dtz = dd_two_prod(Omega, dt);
+        dd _e0 = dd_mul_d(dd_mul_d(dd_div_d(dd_from_d(1.0), 2.0), _mdt), _mdt);
+        /* Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1) */
+        double _mOmega = dd_mant(Omega);
         /* B[1,0] = _p3/_p2 * dt * Omega */
-        dd _e2 = dd_mul(dd_div(_p3, _p2), _dtz);
-        /* dt/Omega = 1/omega */
-        dd _dtw = dd_mul_d(_w, dt);
+        dd _e2 = dd_mul_d(dd_mul_d(dd_div(_p3, _p2), _mOmega), _mdt);
         /* B[1,1] = 1/_p4 * dt * w */
-        dd _e3 = dd_mul(dd_div(dd_from_d(1.0), _p4), _dtw);
-        out[0] = _e0.hi;
+        dd _e3 = dd_mul_d(dd_div_d(dd_div(dd_from_d(1.0), _p4), _mOmega), _mdt);
+        out[0] = ldexp(_e0.hi, 2 * _xdt);
         out[1] = 0.0;
-        out[2] = _e2.hi;
-        out[3] = _e3.hi;
+        out[2] = ldexp(_e2.hi, _xOmega + _xdt);
+        out[3] = ldexp(_e3.hi, -1 * _xOmega + _xdt);
     }
 }
 

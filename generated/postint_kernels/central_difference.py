@@ -79,6 +79,8 @@ def _A(Omega, dt, xi, small):
     _c3 = _dd.neg(_tmp0)
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p1 = _dd.from_d(-1.0)
         _p1 = _dd.mul_d(_p1, Omega)
         _p1 = _dd.add_d(_dd.mul_d(_p1, Omega), 2.0)
@@ -97,16 +99,20 @@ def _A(Omega, dt, xi, small):
         _p7 = _dd.add_d(_dd.mul_d(_p7, Omega), 2.0)
         # A[0,0] = _p1/2
         _e0 = _dd.div_d(_p1, 2.0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # A[0,1] = _p3 * dt
-        _e1 = _dd.mul_d(_p3, dt)
-        # Omega/dt = omega
-        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        _e1 = _dd.mul_d(_p3, _mdt)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # A[1,0] = _p5/_p4 * dt**-1 * Omega**2
-        _e2 = _dd.mul_d(_dd.mul(_dd.div(_p5, _p4), _om), Omega)
+        _e2 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_p5, _p4), _mOmega), _mOmega), _mdt)
         # A[1,1] = _p7/_p6
         _e3 = _dd.div(_p7, _p6)
-        return (_e0[0], _e1[0], _e2[0], _e3[0])
+        return (_e0[0], _dd.ldexp(_e1[0], _xdt), _dd.ldexp(_e2[0], 2 * _xOmega + -1 * _xdt), _e3[0])
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p1 = _dd.from_d(2.0)
     _p1 = _dd.mul(_p1, _w)
@@ -124,19 +130,19 @@ def _A(Omega, dt, xi, small):
     _p7 = _dd.add(_dd.mul(_p7, _w), _c3)
     _p7 = _dd.add_d(_dd.mul(_p7, _w), -1.0)
     _p7 = _dd.add_d(_dd.mul(_p7, _w), xi)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
     # A[0,0] = _p1/2 * Omega**2
-    _e0 = _dd.mul_d(_dd.mul_d(_dd.div_d(_p1, 2.0), Omega), Omega)
-    # Omega*dt
-    _dtz = _dd.two_prod(Omega, dt)
+    _e0 = _dd.mul_d(_dd.mul_d(_dd.div_d(_p1, 2.0), _mOmega), _mOmega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # A[0,1] = _p3 * dt * Omega
-    _e1 = _dd.mul(_p3, _dtz)
-    # Omega/dt = omega
-    _om = _dd.div_d(_dd.from_d(Omega), dt)
+    _e1 = _dd.mul_d(_dd.mul_d(_p3, _mOmega), _mdt)
     # A[1,0] = _p5/_p4 * dt**-1 * Omega**3
-    _e2 = _dd.mul_d(_dd.mul_d(_dd.mul(_dd.div(_p5, _p4), _om), Omega), Omega)
+    _e2 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.mul_d(_dd.div(_p5, _p4), _mOmega), _mOmega), _mOmega), _mdt)
     # A[1,1] = _p7/_p6 * Omega**2
-    _e3 = _dd.mul_d(_dd.mul_d(_dd.div(_p7, _p6), Omega), Omega)
-    return (_e0[0], _e1[0], _e2[0], _e3[0])
+    _e3 = _dd.mul_d(_dd.mul_d(_dd.div(_p7, _p6), _mOmega), _mOmega)
+    return (_dd.ldexp(_e0[0], 2 * _xOmega), _dd.ldexp(_e1[0], _xOmega + _xdt), _dd.ldexp(_e2[0], 3 * _xOmega + -1 * _xdt), _dd.ldexp(_e3[0], 2 * _xOmega))
 
 
 def _B(Omega, dt, xi, small):
@@ -146,6 +152,7 @@ def _B(Omega, dt, xi, small):
     _c1 = _dd.two_prod(2.0, xi)
     if small:
         # Omega <= 1: Horner in Omega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p2 = _c0
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 4.0)
         _p3 = _dd.from_d(-1.0)
@@ -153,14 +160,18 @@ def _B(Omega, dt, xi, small):
         _p3 = _dd.add_d(_dd.mul_d(_p3, Omega), 2.0)
         _p4 = _c1
         _p4 = _dd.add_d(_dd.mul_d(_p4, Omega), 2.0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # B[0,0] = 1/2 * dt**2
-        _e0 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.from_d(1.0), 2.0), dt), dt)
+        _e0 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.from_d(1.0), 2.0), _mdt), _mdt)
         # B[1,0] = _p3/_p2 * dt
-        _e2 = _dd.mul_d(_dd.div(_p3, _p2), dt)
+        _e2 = _dd.mul_d(_dd.div(_p3, _p2), _mdt)
         # B[1,1] = 1/_p4 * dt
-        _e3 = _dd.mul_d(_dd.div(_dd.from_d(1.0), _p4), dt)
-        return (_e0[0], 0.0 * Omega, _e2[0], _e3[0])
+        _e3 = _dd.mul_d(_dd.div(_dd.from_d(1.0), _p4), _mdt)
+        return (_dd.ldexp(_e0[0], 2 * _xdt), 0.0 * Omega, _dd.ldexp(_e2[0], _xdt), _dd.ldexp(_e3[0], _xdt))
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p2 = _dd.from_d(4.0)
     _p2 = _dd.add(_dd.mul(_p2, _w), _c0)
@@ -169,36 +180,39 @@ def _B(Omega, dt, xi, small):
     _p3 = _dd.add_d(_dd.mul(_p3, _w), -1.0)
     _p4 = _dd.from_d(2.0)
     _p4 = _dd.add(_dd.mul(_p4, _w), _c1)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # B[0,0] = 1/2 * dt**2
-    _e0 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.from_d(1.0), 2.0), dt), dt)
-    # Omega*dt
-    _dtz = _dd.two_prod(Omega, dt)
+    _e0 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.from_d(1.0), 2.0), _mdt), _mdt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
     # B[1,0] = _p3/_p2 * dt * Omega
-    _e2 = _dd.mul(_dd.div(_p3, _p2), _dtz)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    _e2 = _dd.mul_d(_dd.mul_d(_dd.div(_p3, _p2), _mOmega), _mdt)
     # B[1,1] = 1/_p4 * dt * w
-    _e3 = _dd.mul(_dd.div(_dd.from_d(1.0), _p4), _dtw)
-    return (_e0[0], 0.0 * Omega, _e2[0], _e3[0])
+    _e3 = _dd.mul_d(_dd.div_d(_dd.div(_dd.from_d(1.0), _p4), _mOmega), _mdt)
+    return (_dd.ldexp(_e0[0], 2 * _xdt), 0.0 * Omega, _dd.ldexp(_e2[0], _xOmega + _xdt), _dd.ldexp(_e3[0], -1 * _xOmega + _xdt))
 
 
 def _resonance(Omega, small):
     """``(s, R, a)``, ``b = s*sqrt(R)``, of eqs. (30)-(31) for this method; times w**K for Omega > 1."""
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
         _p1 = _dd.from_d(-1.0)
         _p1 = _dd.mul_d(_p1, Omega)
         _p1 = _dd.add_d(_dd.mul_d(_p1, Omega), 4.0)
         _p2 = _dd.from_d(-1.0)
         _p2 = _dd.mul_d(_p2, Omega)
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 2.0)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # s = 1 * Omega
-        _e0 = _dd.mul_d(_dd.from_d(1.0), Omega)
+        _e0 = _dd.mul_d(_dd.from_d(1.0), _mOmega)
         # R = _p1
         _e1 = _p1
         # a = _p2
         _e2 = _p2
-        return (_e0[0], _e1[0], _e2[0])
+        return (_dd.ldexp(_e0[0], _xOmega), _e1[0], _e2[0])
     # Omega > 1: Horner in w = 1/Omega
     _w = _dd.recip_d(Omega)
     _p1 = _dd.from_d(4.0)

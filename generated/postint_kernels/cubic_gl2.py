@@ -72,6 +72,8 @@ def _A(Omega, dt, xi, small):
     _c5 = _dd.neg(_tmp0)
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(1.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c2)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c1)
@@ -97,16 +99,19 @@ def _A(Omega, dt, xi, small):
         _p4 = _dd.add_d(_dd.mul_d(_p4, Omega), 432.0)
         # A[0,0] = _p1/_p0
         _e0 = _dd.div(_p1, _p0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # A[0,1] = _p2/_p0 * dt
-        _e1 = _dd.mul_d(_dd.div(_p2, _p0), dt)
-        # Omega/dt = omega
-        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        _e1 = _dd.mul_d(_dd.div(_p2, _p0), _mdt)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # A[1,0] = _p3/_p0 * dt**-1 * Omega**2
-        _e2 = _dd.mul_d(_dd.mul(_dd.div(_p3, _p0), _om), Omega)
+        _e2 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), _mOmega), _mOmega), _mdt)
         # A[1,1] = _p4/_p0
         _e3 = _dd.div(_p4, _p0)
-        return (_e0[0], _e1[0], _e2[0], _e3[0])
+        return (_e0[0], _dd.ldexp(_e1[0], _xdt), _dd.ldexp(_e2[0], 2 * _xOmega + -1 * _xdt), _e3[0])
     # Omega > 1: Horner in w = 1/Omega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(432.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _tmp0)
@@ -133,13 +138,15 @@ def _A(Omega, dt, xi, small):
     _p4 = _dd.add_d(_dd.mul(_p4, _w), 7.0)
     # A[0,0] = _p1/_p0
     _e0 = _dd.div(_p1, _p0)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # A[0,1] = _p2/_p0 * dt
-    _e1 = _dd.mul_d(_dd.div(_p2, _p0), dt)
+    _e1 = _dd.mul_d(_dd.div(_p2, _p0), _mdt)
     # A[1,0] = _p3/_p0 * dt**-1
-    _e2 = _dd.div_d(_dd.div(_p3, _p0), dt)
+    _e2 = _dd.div_d(_dd.div(_p3, _p0), _mdt)
     # A[1,1] = _p4/_p0
     _e3 = _dd.div(_p4, _p0)
-    return (_e0[0], _e1[0], _e2[0], _e3[0])
+    return (_e0[0], _dd.ldexp(_e1[0], _xdt), _dd.ldexp(_e2[0], -1 * _xdt), _e3[0])
 
 
 def _B(Omega, dt, xi, small):
@@ -162,6 +169,7 @@ def _B(Omega, dt, xi, small):
     _c5 = _dd.mul_d((124.70765814495917, -3.432880396700533e-15), xi)
     if small:
         # Omega <= 1: Horner in Omega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(1.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c2)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c1)
@@ -179,16 +187,20 @@ def _B(Omega, dt, xi, small):
         _p4 = (7.176914536239791, 2.9958320524992015e-17)
         _p4 = _dd.add(_dd.mul_d(_p4, Omega), _c5)
         _p4 = _dd.add_d(_dd.mul_d(_p4, Omega), 216.0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # B[0,0] = _p1/_p0 * dt**2
-        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), dt), dt)
+        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), _mdt), _mdt)
         # B[0,1] = _p2/_p0 * dt**2
-        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_p2, _p0), dt), dt)
+        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_p2, _p0), _mdt), _mdt)
         # B[1,0] = _p3/_p0 * dt
-        _e2 = _dd.mul_d(_dd.div(_p3, _p0), dt)
+        _e2 = _dd.mul_d(_dd.div(_p3, _p0), _mdt)
         # B[1,1] = _p4/_p0 * dt
-        _e3 = _dd.mul_d(_dd.div(_p4, _p0), dt)
-        return (_e0[0], _e1[0], _e2[0], _e3[0])
+        _e3 = _dd.mul_d(_dd.div(_p4, _p0), _mdt)
+        return (_dd.ldexp(_e0[0], 2 * _xdt), _dd.ldexp(_e1[0], 2 * _xdt), _dd.ldexp(_e2[0], _xdt), _dd.ldexp(_e3[0], _xdt))
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(432.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
@@ -207,23 +219,26 @@ def _B(Omega, dt, xi, small):
     _p4 = _dd.from_d(216.0)
     _p4 = _dd.add(_dd.mul(_p4, _w), _c5)
     _p4 = _dd.add(_dd.mul(_p4, _w), (7.176914536239791, 2.9958320524992015e-17))
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # B[0,0] = _p1/_p0 * dt**2 * w**2
-    _e0 = _dd.mul(_dd.mul(_dd.div(_p1, _p0), _dtw), _dtw)
+    _e0 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p1, _p0), _mOmega), _mOmega), _mdt), _mdt)
     # B[0,1] = _p2/_p0 * dt**2 * w**2
-    _e1 = _dd.mul(_dd.mul(_dd.div(_p2, _p0), _dtw), _dtw)
+    _e1 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p2, _p0), _mOmega), _mOmega), _mdt), _mdt)
     # B[1,0] = _p3/_p0 * dt * w**2
-    _e2 = _dd.mul(_dd.mul(_dd.div(_p3, _p0), _dtw), _w)
+    _e2 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p3, _p0), _mOmega), _mOmega), _mdt)
     # B[1,1] = _p4/_p0 * dt * w**2
-    _e3 = _dd.mul(_dd.mul(_dd.div(_p4, _p0), _dtw), _w)
-    return (_e0[0], _e1[0], _e2[0], _e3[0])
+    _e3 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p4, _p0), _mOmega), _mOmega), _mdt)
+    return (_dd.ldexp(_e0[0], -2 * _xOmega + 2 * _xdt), _dd.ldexp(_e1[0], -2 * _xOmega + 2 * _xdt), _dd.ldexp(_e2[0], -2 * _xOmega + _xdt), _dd.ldexp(_e3[0], -2 * _xOmega + _xdt))
 
 
 def _resonance(Omega, small):
     """``(s, R, a)``, ``b = s*sqrt(R)``, of eqs. (30)-(31) for this method; times w**K for Omega > 1."""
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
         _p2 = _dd.from_d(-3.0)
         _p2 = _dd.mul_d(_p2, Omega)
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 171.0)
@@ -236,13 +251,15 @@ def _resonance(Omega, small):
         _p3 = _dd.add_d(_dd.mul_d(_p3, Omega), -192.0)
         _p3 = _dd.mul_d(_p3, Omega)
         _p3 = _dd.add_d(_dd.mul_d(_p3, Omega), 432.0)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # s = 4 * Omega
-        _e0 = _dd.mul_d(_dd.from_d(4.0), Omega)
+        _e0 = _dd.mul_d(_dd.from_d(4.0), _mOmega)
         # R = _p2
         _e1 = _p2
         # a = _p3
         _e2 = _p3
-        return (_e0[0], _e1[0], _e2[0])
+        return (_dd.ldexp(_e0[0], _xOmega), _e1[0], _e2[0])
     # Omega > 1: Horner in w = 1/Omega
     _w = _dd.recip_d(Omega)
     _p2 = _dd.from_d(11664.0)

@@ -18,7 +18,7 @@ or, without a compiler, in numpy.
 
 from __future__ import annotations
 
-from . import _checks, _dd, _frequency, _step
+from . import _checks, _dd, _frequency, _step, _generalized_alpha_rho_inf
 
 __all__ = ["STATES", "SAMPLES", "PARAMS", "MATRIX_FORM", "amplification", "load_matrix", "startup_matrices", "integrate", "transfer_ratio", "resonance_eps"]
 
@@ -145,6 +145,8 @@ def _A(Omega, dt, xi, alpha_m, alpha_f, beta, gamma, small):
     _c18 = _dd.mul(_tmp2, _dd.add_d(_tmp12, -1.0))
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _tmp4
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c1)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _tmp0)
@@ -171,26 +173,30 @@ def _A(Omega, dt, xi, alpha_m, alpha_f, beta, gamma, small):
         _p10 = _dd.add(_dd.mul_d(_p10, Omega), _tmp9)
         # A[0,0] = _p1/_p0
         _e0 = _dd.div(_p1, _p0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # A[0,1] = _p2/_p0 * dt
-        _e1 = _dd.mul_d(_dd.div(_p2, _p0), dt)
+        _e1 = _dd.mul_d(_dd.div(_p2, _p0), _mdt)
         # A[0,2] = _p4/_p3 * dt**2
-        _e2 = _dd.mul_d(_dd.mul_d(_dd.div(_p4, _p3), dt), dt)
-        # Omega/dt = omega
-        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        _e2 = _dd.mul_d(_dd.mul_d(_dd.div(_p4, _p3), _mdt), _mdt)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # A[1,0] = gamma/_p0 * dt**-1 * Omega**2
-        _e3 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(gamma), _p0), _om), Omega)
+        _e3 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(gamma), _p0), _mOmega), _mOmega), _mdt)
         # A[1,1] = _p6/_p0
         _e4 = _dd.div(_p6, _p0)
         # A[1,2] = _p7/_p3 * dt
-        _e5 = _dd.mul_d(_dd.div(_p7, _p3), dt)
+        _e5 = _dd.mul_d(_dd.div(_p7, _p3), _mdt)
         # A[2,0] = 1/_p0 * dt**-2 * Omega**2
-        _e6 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(1.0), _p0), _om), _om)
+        _e6 = _dd.div_d(_dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(1.0), _p0), _mOmega), _mOmega), _mdt), _mdt)
         # A[2,1] = _p9/_p0 * dt**-1 * Omega
-        _e7 = _dd.mul(_dd.div(_p9, _p0), _om)
+        _e7 = _dd.div_d(_dd.mul_d(_dd.div(_p9, _p0), _mOmega), _mdt)
         # A[2,2] = _p10/_p3
         _e8 = _dd.div(_p10, _p3)
-        return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0], _e6[0], _e7[0], _e8[0])
+        return (_e0[0], _dd.ldexp(_e1[0], _xdt), _dd.ldexp(_e2[0], 2 * _xdt), _dd.ldexp(_e3[0], 2 * _xOmega + -1 * _xdt), _e4[0], _dd.ldexp(_e5[0], _xdt), _dd.ldexp(_e6[0], 2 * _xOmega + -2 * _xdt), _dd.ldexp(_e7[0], _xOmega + -1 * _xdt), _e8[0])
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _tmp0
     _p0 = _dd.add(_dd.mul(_p0, _w), _c1)
@@ -218,25 +224,27 @@ def _A(Omega, dt, xi, alpha_m, alpha_f, beta, gamma, small):
     _p10 = _dd.add(_dd.mul(_p10, _w), _c18)
     # A[0,0] = _p1/_p0
     _e0 = _dd.div(_p1, _p0)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # A[0,1] = _p2/_p0 * dt * w
-    _e1 = _dd.mul(_dd.div(_p2, _p0), _dtw)
+    _e1 = _dd.mul_d(_dd.div_d(_dd.div(_p2, _p0), _mOmega), _mdt)
     # A[0,2] = _p4/_p3 * dt**2 * w
-    _e2 = _dd.mul_d(_dd.mul(_dd.div(_p4, _p3), _dtw), dt)
+    _e2 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div(_p4, _p3), _mOmega), _mdt), _mdt)
     # A[1,0] = gamma/_p0 * dt**-1
-    _e3 = _dd.div_d(_dd.div(_dd.from_d(gamma), _p0), dt)
+    _e3 = _dd.div_d(_dd.div(_dd.from_d(gamma), _p0), _mdt)
     # A[1,1] = _p6/_p0
     _e4 = _dd.div(_p6, _p0)
     # A[1,2] = _p7/_p3 * dt
-    _e5 = _dd.mul_d(_dd.div(_p7, _p3), dt)
+    _e5 = _dd.mul_d(_dd.div(_p7, _p3), _mdt)
     # A[2,0] = 1/_p0 * dt**-2
-    _e6 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(1.0), _p0), dt), dt)
+    _e6 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(1.0), _p0), _mdt), _mdt)
     # A[2,1] = _p9/_p0 * dt**-1
-    _e7 = _dd.div_d(_dd.div(_p9, _p0), dt)
+    _e7 = _dd.div_d(_dd.div(_p9, _p0), _mdt)
     # A[2,2] = _p10/_p3
     _e8 = _dd.div(_p10, _p3)
-    return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0], _e6[0], _e7[0], _e8[0])
+    return (_e0[0], _dd.ldexp(_e1[0], -1 * _xOmega + _xdt), _dd.ldexp(_e2[0], -1 * _xOmega + 2 * _xdt), _dd.ldexp(_e3[0], -1 * _xdt), _e4[0], _dd.ldexp(_e5[0], _xdt), _dd.ldexp(_e6[0], -2 * _xdt), _dd.ldexp(_e7[0], -1 * _xdt), _e8[0])
 
 
 def _B(Omega, dt, xi, alpha_m, alpha_f, beta, gamma, small):
@@ -252,42 +260,49 @@ def _B(Omega, dt, xi, alpha_m, alpha_f, beta, gamma, small):
     _c6 = (-alpha_f)
     if small:
         # Omega <= 1: Horner in Omega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _c2
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c1)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # B[0,0] = _c3/_p0 * dt**2
-        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_c3, _p0), dt), dt)
+        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_c3, _p0), _mdt), _mdt)
         # B[0,1] = _c2/_p0 * dt**2
-        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_c2, _p0), dt), dt)
+        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_c2, _p0), _mdt), _mdt)
         # B[1,0] = _c4/_p0 * dt
-        _e2 = _dd.mul_d(_dd.div(_c4, _p0), dt)
+        _e2 = _dd.mul_d(_dd.div(_c4, _p0), _mdt)
         # B[1,1] = _tmp1/_p0 * dt
-        _e3 = _dd.mul_d(_dd.div(_tmp1, _p0), dt)
+        _e3 = _dd.mul_d(_dd.div(_tmp1, _p0), _mdt)
         # B[2,0] = _c6/_p0
         _e4 = _dd.div(_dd.from_d(_c6), _p0)
         # B[2,1] = _tmp0/_p0
         _e5 = _dd.div(_tmp0, _p0)
-        return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0])
+        return (_dd.ldexp(_e0[0], 2 * _xdt), _dd.ldexp(_e1[0], 2 * _xdt), _dd.ldexp(_e2[0], _xdt), _dd.ldexp(_e3[0], _xdt), _e4[0], _e5[0])
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _c0
     _p0 = _dd.add(_dd.mul(_p0, _w), _c1)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c2)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # B[0,0] = _c3/_p0 * dt**2 * w**2
-    _e0 = _dd.mul(_dd.mul(_dd.div(_c3, _p0), _dtw), _dtw)
+    _e0 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_c3, _p0), _mOmega), _mOmega), _mdt), _mdt)
     # B[0,1] = _c2/_p0 * dt**2 * w**2
-    _e1 = _dd.mul(_dd.mul(_dd.div(_c2, _p0), _dtw), _dtw)
+    _e1 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_c2, _p0), _mOmega), _mOmega), _mdt), _mdt)
     # B[1,0] = _c4/_p0 * dt * w**2
-    _e2 = _dd.mul(_dd.mul(_dd.div(_c4, _p0), _dtw), _w)
+    _e2 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_c4, _p0), _mOmega), _mOmega), _mdt)
     # B[1,1] = _tmp1/_p0 * dt * w**2
-    _e3 = _dd.mul(_dd.mul(_dd.div(_tmp1, _p0), _dtw), _w)
+    _e3 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_tmp1, _p0), _mOmega), _mOmega), _mdt)
     # B[2,0] = _c6/_p0 * w**2
-    _e4 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(_c6), _p0), _w), _w)
+    _e4 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(_c6), _p0), _mOmega), _mOmega)
     # B[2,1] = _tmp0/_p0 * w**2
-    _e5 = _dd.mul(_dd.mul(_dd.div(_tmp0, _p0), _w), _w)
-    return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0])
+    _e5 = _dd.div_d(_dd.div_d(_dd.div(_tmp0, _p0), _mOmega), _mOmega)
+    return (_dd.ldexp(_e0[0], -2 * _xOmega + 2 * _xdt), _dd.ldexp(_e1[0], -2 * _xOmega + 2 * _xdt), _dd.ldexp(_e2[0], -2 * _xOmega + _xdt), _dd.ldexp(_e3[0], -2 * _xOmega + _xdt), _dd.ldexp(_e4[0], -2 * _xOmega), _dd.ldexp(_e5[0], -2 * _xOmega))
 
 
 #: the block of distinct sample times per step, the samples' offsets in it, the
@@ -309,12 +324,8 @@ _SPEC = _step.Spec(
     None,
 )
 
-
-def _from_rho_inf(rho_inf):
-    """('alpha_m', 'alpha_f', 'beta', 'gamma') from rho_inf (the optimal family (Chung & Hulbert 1993): second order, high-frequency dissipation rho_inf), in floats."""
-    return (((1.0 / ((1.0 + rho_inf))) * (-1.0 + (2.0 * rho_inf))), (rho_inf * (1.0 / ((1.0 + rho_inf)))), (0.25 * ((1.0 + (rho_inf * (1.0 / ((1.0 + rho_inf)))) + (-1.0 * (1.0 / ((1.0 + rho_inf))) * (-1.0 + (2.0 * rho_inf)))) * (1.0 + (rho_inf * (1.0 / ((1.0 + rho_inf)))) + (-1.0 * (1.0 / ((1.0 + rho_inf))) * (-1.0 + (2.0 * rho_inf)))))), (0.5 + (rho_inf * (1.0 / ((1.0 + rho_inf)))) + (-1.0 * (1.0 / ((1.0 + rho_inf))) * (-1.0 + (2.0 * rho_inf)))),)
-
-_SPEC.reparams["rho_inf"] = ((_checks.Param("rho_inf", 1.0, 0.0, False, 1.0, False, "[0, 1]"),), _from_rho_inf)
+#: rho_inf: the kernels of module _generalized_alpha_rho_inf, derived in these parameters
+_SPEC.reparams["rho_inf"] = ((_checks.Param("rho_inf", 1.0, 0.0, False, 1.0, False, "[0, 1]"),), _generalized_alpha_rho_inf)
 
 
 def amplification(Omega, dt, *, xi=0.0, alpha_m=0.5, alpha_f=0.5, beta=0.25, gamma=0.5, **unknown):
@@ -350,7 +361,8 @@ def amplification(Omega, dt, *, xi=0.0, alpha_m=0.5, alpha_f=0.5, beta=0.25, gam
         ``rho_inf`` may be given (see ``_SPEC.reparams``); not both.
     """
     if unknown:
-        alpha_m, alpha_f, beta, gamma, = _checks.reparametrise(_SPEC, "amplification", unknown, (alpha_m, alpha_f, beta, gamma,))
+        via = _checks.reparametrisation(_SPEC, "amplification", unknown, (alpha_m, alpha_f, beta, gamma,))
+        return via.amplification(Omega, dt, xi=xi, **unknown)
     return _step.matrix(_SPEC, "A", Omega, dt, xi, (alpha_m, alpha_f, beta, gamma, ))
 
 
@@ -377,7 +389,8 @@ def load_matrix(Omega, dt, *, xi=0.0, alpha_m=0.5, alpha_f=0.5, beta=0.25, gamma
         ``rho_inf`` may be given (see ``_SPEC.reparams``); not both.
     """
     if unknown:
-        alpha_m, alpha_f, beta, gamma, = _checks.reparametrise(_SPEC, "load_matrix", unknown, (alpha_m, alpha_f, beta, gamma,))
+        via = _checks.reparametrisation(_SPEC, "load_matrix", unknown, (alpha_m, alpha_f, beta, gamma,))
+        return via.load_matrix(Omega, dt, xi=xi, **unknown)
     return _step.matrix(_SPEC, "B", Omega, dt, xi, (alpha_m, alpha_f, beta, gamma, ))
 
 
@@ -448,7 +461,8 @@ def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0, alpha_m=0.5,
         a force too large for float64).
     """
     if unknown:
-        alpha_m, alpha_f, beta, gamma, = _checks.reparametrise(_SPEC, "integrate", unknown, (alpha_m, alpha_f, beta, gamma,))
+        via = _checks.reparametrisation(_SPEC, "integrate", unknown, (alpha_m, alpha_f, beta, gamma,))
+        return via.integrate(omega, dt, n_steps, force, u0=u0, v0=v0, xi=xi, out=out, **unknown)
     return _step.integrate(_SPEC, omega, dt, n_steps, force, u0, v0, xi, (alpha_m, alpha_f, beta, gamma, ), out)
 
 
@@ -483,7 +497,8 @@ def transfer_ratio(eps, Omega, *, alpha_m=0.5, alpha_f=0.5, beta=0.25, gamma=0.5
         the spurious resonance; an unknown keyword (TypeError).
     """
     if unknown:
-        alpha_m, alpha_f, beta, gamma, = _checks.reparametrise(_SPEC, "transfer_ratio", unknown, (alpha_m, alpha_f, beta, gamma,))
+        via = _checks.reparametrisation(_SPEC, "transfer_ratio", unknown, (alpha_m, alpha_f, beta, gamma,))
+        return via.transfer_ratio(eps, Omega, **unknown)
     return _frequency.transfer_ratio(_SPEC, eps, Omega, (alpha_m, alpha_f, beta, gamma, ))
 
 
@@ -519,5 +534,6 @@ def resonance_eps(Omega, *, alpha_m=0.5, alpha_f=0.5, beta=0.25, gamma=0.5, **un
         unknown keyword (TypeError).
     """
     if unknown:
-        alpha_m, alpha_f, beta, gamma, = _checks.reparametrise(_SPEC, "resonance_eps", unknown, (alpha_m, alpha_f, beta, gamma,))
+        via = _checks.reparametrisation(_SPEC, "resonance_eps", unknown, (alpha_m, alpha_f, beta, gamma,))
+        return via.resonance_eps(Omega, **unknown)
     return _frequency.resonance_eps(_SPEC, Omega, (alpha_m, alpha_f, beta, gamma, ))

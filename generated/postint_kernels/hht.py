@@ -106,6 +106,8 @@ def _A(Omega, dt, xi, alpha, small):
     _c14 = _dd.neg(_dd.mul(_tmp3, _tmp9))
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _c1
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
         _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 4.0)
@@ -128,26 +130,30 @@ def _A(Omega, dt, xi, alpha, small):
         _p9 = _dd.add(_dd.mul_d(_p9, Omega), _c13)
         # A[0,0] = _p1/_p0
         _e0 = _dd.div(_p1, _p0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # A[0,1] = _p2/_p0 * dt
-        _e1 = _dd.mul_d(_dd.div(_p2, _p0), dt)
+        _e1 = _dd.mul_d(_dd.div(_p2, _p0), _mdt)
         # A[0,2] = _p3/_p0 * dt**2
-        _e2 = _dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), dt), dt)
-        # Omega/dt = omega
-        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        _e2 = _dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), _mdt), _mdt)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # A[1,0] = _c6/_p0 * dt**-1 * Omega**2
-        _e3 = _dd.mul_d(_dd.mul(_dd.div(_c6, _p0), _om), Omega)
+        _e3 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_c6, _p0), _mOmega), _mOmega), _mdt)
         # A[1,1] = _p5/_p0
         _e4 = _dd.div(_p5, _p0)
         # A[1,2] = _p6/_p0 * dt
-        _e5 = _dd.mul_d(_dd.div(_p6, _p0), dt)
+        _e5 = _dd.mul_d(_dd.div(_p6, _p0), _mdt)
         # A[2,0] = -4/_p0 * dt**-2 * Omega**2
-        _e6 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-4.0), _p0), _om), _om)
+        _e6 = _dd.div_d(_dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(-4.0), _p0), _mOmega), _mOmega), _mdt), _mdt)
         # A[2,1] = _p8/_p0 * dt**-1 * Omega
-        _e7 = _dd.mul(_dd.div(_p8, _p0), _om)
+        _e7 = _dd.div_d(_dd.mul_d(_dd.div(_p8, _p0), _mOmega), _mdt)
         # A[2,2] = _p9/_p0 * Omega
-        _e8 = _dd.mul_d(_dd.div(_p9, _p0), Omega)
-        return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0], _e6[0], _e7[0], _e8[0])
+        _e8 = _dd.mul_d(_dd.div(_p9, _p0), _mOmega)
+        return (_e0[0], _dd.ldexp(_e1[0], _xdt), _dd.ldexp(_e2[0], 2 * _xdt), _dd.ldexp(_e3[0], 2 * _xOmega + -1 * _xdt), _e4[0], _dd.ldexp(_e5[0], _xdt), _dd.ldexp(_e6[0], 2 * _xOmega + -2 * _xdt), _dd.ldexp(_e7[0], _xOmega + -1 * _xdt), _dd.ldexp(_e8[0], _xOmega))
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(4.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
@@ -171,25 +177,27 @@ def _A(Omega, dt, xi, alpha, small):
     _p9 = _dd.add(_dd.mul(_p9, _w), _c14)
     # A[0,0] = _p1/_p0
     _e0 = _dd.div(_p1, _p0)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # A[0,1] = _p2/_p0 * dt * w
-    _e1 = _dd.mul(_dd.div(_p2, _p0), _dtw)
+    _e1 = _dd.mul_d(_dd.div_d(_dd.div(_p2, _p0), _mOmega), _mdt)
     # A[0,2] = _p3/_p0 * dt**2 * w
-    _e2 = _dd.mul_d(_dd.mul(_dd.div(_p3, _p0), _dtw), dt)
+    _e2 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div(_p3, _p0), _mOmega), _mdt), _mdt)
     # A[1,0] = _c6/_p0 * dt**-1
-    _e3 = _dd.div_d(_dd.div(_c6, _p0), dt)
+    _e3 = _dd.div_d(_dd.div(_c6, _p0), _mdt)
     # A[1,1] = _p5/_p0
     _e4 = _dd.div(_p5, _p0)
     # A[1,2] = _p6/_p0 * dt
-    _e5 = _dd.mul_d(_dd.div(_p6, _p0), dt)
+    _e5 = _dd.mul_d(_dd.div(_p6, _p0), _mdt)
     # A[2,0] = -4/_p0 * dt**-2
-    _e6 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-4.0), _p0), dt), dt)
+    _e6 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-4.0), _p0), _mdt), _mdt)
     # A[2,1] = _p8/_p0 * dt**-1
-    _e7 = _dd.div_d(_dd.div(_p8, _p0), dt)
+    _e7 = _dd.div_d(_dd.div(_p8, _p0), _mdt)
     # A[2,2] = _p9/_p0
     _e8 = _dd.div(_p9, _p0)
-    return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0], _e6[0], _e7[0], _e8[0])
+    return (_e0[0], _dd.ldexp(_e1[0], -1 * _xOmega + _xdt), _dd.ldexp(_e2[0], -1 * _xOmega + 2 * _xdt), _dd.ldexp(_e3[0], -1 * _xdt), _e4[0], _dd.ldexp(_e5[0], _xdt), _dd.ldexp(_e6[0], -2 * _xdt), _dd.ldexp(_e7[0], -1 * _xdt), _e8[0])
 
 
 def _B(Omega, dt, xi, alpha, small):
@@ -210,42 +218,49 @@ def _B(Omega, dt, xi, alpha, small):
     _c6 = _dd.add_d(_tmp5, 4.0)
     if small:
         # Omega <= 1: Horner in Omega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _c1
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
         _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 4.0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # B[0,0] = _c2/_p0 * dt**2
-        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_c2, _p0), dt), dt)
+        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_c2, _p0), _mdt), _mdt)
         # B[0,1] = _c1/_p0 * dt**2
-        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_c1, _p0), dt), dt)
+        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_c1, _p0), _mdt), _mdt)
         # B[1,0] = _c3/_p0 * dt
-        _e2 = _dd.mul_d(_dd.div(_c3, _p0), dt)
+        _e2 = _dd.mul_d(_dd.div(_c3, _p0), _mdt)
         # B[1,1] = _c4/_p0 * dt
-        _e3 = _dd.mul_d(_dd.div(_c4, _p0), dt)
+        _e3 = _dd.mul_d(_dd.div(_c4, _p0), _mdt)
         # B[2,0] = _c5/_p0
         _e4 = _dd.div(_c5, _p0)
         # B[2,1] = _c6/_p0
         _e5 = _dd.div(_c6, _p0)
-        return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0])
+        return (_dd.ldexp(_e0[0], 2 * _xdt), _dd.ldexp(_e1[0], 2 * _xdt), _dd.ldexp(_e2[0], _xdt), _dd.ldexp(_e3[0], _xdt), _e4[0], _e5[0])
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(4.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c1)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # B[0,0] = _c2/_p0 * dt**2 * w**2
-    _e0 = _dd.mul(_dd.mul(_dd.div(_c2, _p0), _dtw), _dtw)
+    _e0 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_c2, _p0), _mOmega), _mOmega), _mdt), _mdt)
     # B[0,1] = _c1/_p0 * dt**2 * w**2
-    _e1 = _dd.mul(_dd.mul(_dd.div(_c1, _p0), _dtw), _dtw)
+    _e1 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_c1, _p0), _mOmega), _mOmega), _mdt), _mdt)
     # B[1,0] = _c3/_p0 * dt * w**2
-    _e2 = _dd.mul(_dd.mul(_dd.div(_c3, _p0), _dtw), _w)
+    _e2 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_c3, _p0), _mOmega), _mOmega), _mdt)
     # B[1,1] = _c4/_p0 * dt * w**2
-    _e3 = _dd.mul(_dd.mul(_dd.div(_c4, _p0), _dtw), _w)
+    _e3 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_c4, _p0), _mOmega), _mOmega), _mdt)
     # B[2,0] = _c5/_p0 * w**2
-    _e4 = _dd.mul(_dd.mul(_dd.div(_c5, _p0), _w), _w)
+    _e4 = _dd.div_d(_dd.div_d(_dd.div(_c5, _p0), _mOmega), _mOmega)
     # B[2,1] = _c6/_p0 * w**2
-    _e5 = _dd.mul(_dd.mul(_dd.div(_c6, _p0), _w), _w)
-    return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0])
+    _e5 = _dd.div_d(_dd.div_d(_dd.div(_c6, _p0), _mOmega), _mOmega)
+    return (_dd.ldexp(_e0[0], -2 * _xOmega + 2 * _xdt), _dd.ldexp(_e1[0], -2 * _xOmega + 2 * _xdt), _dd.ldexp(_e2[0], -2 * _xOmega + _xdt), _dd.ldexp(_e3[0], -2 * _xOmega + _xdt), _dd.ldexp(_e4[0], -2 * _xOmega), _dd.ldexp(_e5[0], -2 * _xOmega))
 
 
 #: the block of distinct sample times per step, the samples' offsets in it, the

@@ -102,6 +102,8 @@ def _A(Omega, dt, xi, beta, gamma, small):
     _c10 = _dd.neg(_tmp3)
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _tmp0
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
         _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 2.0)
@@ -124,16 +126,20 @@ def _A(Omega, dt, xi, beta, gamma, small):
         _p5 = _dd.add_d(_dd.mul_d(_p5, Omega), 1.0)
         # A[0,0] = _p1/_p0
         _e0 = _dd.div(_p1, _p0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # A[0,1] = _p3/_p2 * dt
-        _e1 = _dd.mul_d(_dd.div(_p3, _p2), dt)
-        # Omega/dt = omega
-        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        _e1 = _dd.mul_d(_dd.div(_p3, _p2), _mdt)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # A[1,0] = _p4/_p0 * dt**-1 * Omega**2
-        _e2 = _dd.mul_d(_dd.mul(_dd.div(_p4, _p0), _om), Omega)
+        _e2 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_p4, _p0), _mOmega), _mOmega), _mdt)
         # A[1,1] = _p5/_p2
         _e3 = _dd.div(_p5, _p2)
-        return (_e0[0], _e1[0], _e2[0], _e3[0])
+        return (_e0[0], _dd.ldexp(_e1[0], _xdt), _dd.ldexp(_e2[0], 2 * _xOmega + -1 * _xdt), _e3[0])
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(2.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
@@ -155,17 +161,19 @@ def _A(Omega, dt, xi, beta, gamma, small):
     _p5 = _dd.add(_dd.mul(_p5, _w), _c8)
     _p5 = _dd.add(_dd.mul(_p5, _w), _c9)
     _p5 = _dd.add(_dd.mul(_p5, _w), _c10)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
     # A[0,0] = _p1/_p0 * Omega
-    _e0 = _dd.mul_d(_dd.div(_p1, _p0), Omega)
+    _e0 = _dd.mul_d(_dd.div(_p1, _p0), _mOmega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # A[0,1] = _p3/_p2 * dt
-    _e1 = _dd.mul_d(_dd.div(_p3, _p2), dt)
-    # Omega/dt = omega
-    _om = _dd.div_d(_dd.from_d(Omega), dt)
+    _e1 = _dd.mul_d(_dd.div(_p3, _p2), _mdt)
     # A[1,0] = _p4/_p0 * dt**-1 * Omega**2
-    _e2 = _dd.mul_d(_dd.mul(_dd.div(_p4, _p0), _om), Omega)
+    _e2 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_p4, _p0), _mOmega), _mOmega), _mdt)
     # A[1,1] = _p5/_p2 * Omega
-    _e3 = _dd.mul_d(_dd.div(_p5, _p2), Omega)
-    return (_e0[0], _e1[0], _e2[0], _e3[0])
+    _e3 = _dd.mul_d(_dd.div(_p5, _p2), _mOmega)
+    return (_dd.ldexp(_e0[0], _xOmega), _dd.ldexp(_e1[0], _xdt), _dd.ldexp(_e2[0], 2 * _xOmega + -1 * _xdt), _dd.ldexp(_e3[0], _xOmega))
 
 
 def _B(Omega, dt, xi, beta, gamma, small):
@@ -181,6 +189,7 @@ def _B(Omega, dt, xi, beta, gamma, small):
     _c5 = _dd.add_d(_dd.neg(_tmp2), 2.0)
     if small:
         # Omega <= 1: Horner in Omega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _tmp0
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
         _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 2.0)
@@ -192,16 +201,20 @@ def _B(Omega, dt, xi, beta, gamma, small):
         _p4 = _tmp1
         _p4 = _dd.mul_d(_p4, Omega)
         _p4 = _dd.add(_dd.mul_d(_p4, Omega), _c5)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # B[0,0] = _p1/_p0 * dt**2
-        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), dt), dt)
+        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), _mdt), _mdt)
         # B[0,1] = beta/_p2 * dt**2
-        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(beta), _p2), dt), dt)
+        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(beta), _p2), _mdt), _mdt)
         # B[1,0] = _p4/_p0 * dt
-        _e2 = _dd.mul_d(_dd.div(_p4, _p0), dt)
+        _e2 = _dd.mul_d(_dd.div(_p4, _p0), _mdt)
         # B[1,1] = gamma/_p2 * dt
-        _e3 = _dd.mul_d(_dd.div(_dd.from_d(gamma), _p2), dt)
-        return (_e0[0], _e1[0], _e2[0], _e3[0])
+        _e3 = _dd.mul_d(_dd.div(_dd.from_d(gamma), _p2), _mdt)
+        return (_dd.ldexp(_e0[0], 2 * _xdt), _dd.ldexp(_e1[0], 2 * _xdt), _dd.ldexp(_e2[0], _xdt), _dd.ldexp(_e3[0], _xdt))
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(2.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
@@ -214,17 +227,19 @@ def _B(Omega, dt, xi, beta, gamma, small):
     _p4 = _c5
     _p4 = _dd.mul(_p4, _w)
     _p4 = _dd.add(_dd.mul(_p4, _w), _tmp1)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # B[0,0] = _p1/_p0 * dt**2 * w
-    _e0 = _dd.mul_d(_dd.mul(_dd.div(_p1, _p0), _dtw), dt)
+    _e0 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div(_p1, _p0), _mOmega), _mdt), _mdt)
     # B[0,1] = beta/_p2 * dt**2 * w**2
-    _e1 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(beta), _p2), _dtw), _dtw)
+    _e1 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_dd.from_d(beta), _p2), _mOmega), _mOmega), _mdt), _mdt)
     # B[1,0] = _p4/_p0 * dt
-    _e2 = _dd.mul_d(_dd.div(_p4, _p0), dt)
+    _e2 = _dd.mul_d(_dd.div(_p4, _p0), _mdt)
     # B[1,1] = gamma/_p2 * dt * w**2
-    _e3 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(gamma), _p2), _dtw), _w)
-    return (_e0[0], _e1[0], _e2[0], _e3[0])
+    _e3 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_dd.from_d(gamma), _p2), _mOmega), _mOmega), _mdt)
+    return (_dd.ldexp(_e0[0], -1 * _xOmega + 2 * _xdt), _dd.ldexp(_e1[0], -2 * _xOmega + 2 * _xdt), _dd.ldexp(_e2[0], _xdt), _dd.ldexp(_e3[0], -2 * _xOmega + _xdt))
 
 
 def _resonance(Omega, beta, gamma, small):
@@ -234,19 +249,22 @@ def _resonance(Omega, beta, gamma, small):
     _c1 = _dd.add(_dd.add_d(_dd.two_prod(4.0, beta), -1.0), _dd.two_prod(-2.0, gamma))
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
         _p1 = _c0
         _p1 = _dd.mul_d(_p1, Omega)
         _p1 = _dd.add_d(_dd.mul_d(_p1, Omega), 16.0)
         _p2 = _c1
         _p2 = _dd.mul_d(_p2, Omega)
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 4.0)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # s = 1 * Omega
-        _e0 = _dd.mul_d(_dd.from_d(1.0), Omega)
+        _e0 = _dd.mul_d(_dd.from_d(1.0), _mOmega)
         # R = _p1
         _e1 = _p1
         # a = _p2
         _e2 = _p2
-        return (_e0[0], _e1[0], _e2[0])
+        return (_dd.ldexp(_e0[0], _xOmega), _e1[0], _e2[0])
     # Omega > 1: Horner in w = 1/Omega
     _w = _dd.recip_d(Omega)
     _p1 = _dd.from_d(16.0)

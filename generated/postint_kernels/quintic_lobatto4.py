@@ -111,6 +111,8 @@ def _A(Omega, dt, xi, small):
     _c20 = _dd.neg(_tmp5)
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(1.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c4)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c3)
@@ -157,16 +159,20 @@ def _A(Omega, dt, xi, small):
         _p5 = _dd.add_d(_dd.mul_d(_p5, Omega), 36000.0)
         # A[0,0] = _p1/_p0
         _e0 = _dd.div(_p1, _p0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # A[0,1] = _p2/_p0 * dt
-        _e1 = _dd.mul_d(_dd.div(_p2, _p0), dt)
-        # Omega/dt = omega
-        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        _e1 = _dd.mul_d(_dd.div(_p2, _p0), _mdt)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # A[1,0] = _p4/_p3 * dt**-1 * Omega**2
-        _e2 = _dd.mul_d(_dd.mul(_dd.div(_p4, _p3), _om), Omega)
+        _e2 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_p4, _p3), _mOmega), _mOmega), _mdt)
         # A[1,1] = _p5/_p0
         _e3 = _dd.div(_p5, _p0)
-        return (_e0[0], _e1[0], _e2[0], _e3[0])
+        return (_e0[0], _dd.ldexp(_e1[0], _xdt), _dd.ldexp(_e2[0], 2 * _xOmega + -1 * _xdt), _e3[0])
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(36000.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _tmp0)
@@ -212,17 +218,19 @@ def _A(Omega, dt, xi, small):
     _p5 = _dd.add(_dd.mul(_p5, _w), _c20)
     _p5 = _dd.add_d(_dd.mul(_p5, _w), -7.0)
     _p5 = _dd.add_d(_dd.mul(_p5, _w), xi)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
     # A[0,0] = _p1/_p0 * Omega
-    _e0 = _dd.mul_d(_dd.div(_p1, _p0), Omega)
+    _e0 = _dd.mul_d(_dd.div(_p1, _p0), _mOmega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # A[0,1] = _p2/_p0 * dt
-    _e1 = _dd.mul_d(_dd.div(_p2, _p0), dt)
-    # Omega/dt = omega
-    _om = _dd.div_d(_dd.from_d(Omega), dt)
+    _e1 = _dd.mul_d(_dd.div(_p2, _p0), _mdt)
     # A[1,0] = _p4/_p3 * dt**-1 * Omega**2
-    _e2 = _dd.mul_d(_dd.mul(_dd.div(_p4, _p3), _om), Omega)
+    _e2 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_p4, _p3), _mOmega), _mOmega), _mdt)
     # A[1,1] = _p5/_p0 * Omega
-    _e3 = _dd.mul_d(_dd.div(_p5, _p0), Omega)
-    return (_e0[0], _e1[0], _e2[0], _e3[0])
+    _e3 = _dd.mul_d(_dd.div(_p5, _p0), _mOmega)
+    return (_dd.ldexp(_e0[0], _xOmega), _dd.ldexp(_e1[0], _xdt), _dd.ldexp(_e2[0], 2 * _xOmega + -1 * _xdt), _dd.ldexp(_e3[0], _xOmega))
 
 
 def _B(Omega, dt, xi, small):
@@ -274,6 +282,8 @@ def _B(Omega, dt, xi, small):
     _c26 = _dd.two_prod(190.0, xi)
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(1.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c4)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c3)
@@ -327,26 +337,30 @@ def _B(Omega, dt, xi, small):
         _p9 = _dd.add(_dd.mul_d(_p9, Omega), _c25)
         _p9 = _dd.add(_dd.mul_d(_p9, Omega), _c7)
         _p9 = _dd.add_d(_dd.mul_d(_p9, Omega), 3000.0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # B[0,0] = _p1/_p0 * dt**2
-        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), dt), dt)
+        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), _mdt), _mdt)
         # B[0,1] = _p2/_p0 * dt**2
-        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_p2, _p0), dt), dt)
+        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_p2, _p0), _mdt), _mdt)
         # B[0,2] = _p3/_p0 * dt**2
-        _e2 = _dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), dt), dt)
-        # Omega*dt
-        _dtz = _dd.two_prod(Omega, dt)
+        _e2 = _dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), _mdt), _mdt)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # B[0,3] = _p4/_p0 * dt**2 * Omega**2
-        _e3 = _dd.mul(_dd.mul(_dd.div(_p4, _p0), _dtz), _dtz)
+        _e3 = _dd.mul_d(_dd.mul_d(_dd.mul_d(_dd.mul_d(_dd.div(_p4, _p0), _mOmega), _mOmega), _mdt), _mdt)
         # B[1,0] = _p6/_p5 * dt
-        _e4 = _dd.mul_d(_dd.div(_p6, _p5), dt)
+        _e4 = _dd.mul_d(_dd.div(_p6, _p5), _mdt)
         # B[1,1] = _p7/_p5 * dt
-        _e5 = _dd.mul_d(_dd.div(_p7, _p5), dt)
+        _e5 = _dd.mul_d(_dd.div(_p7, _p5), _mdt)
         # B[1,2] = _p8/_p5 * dt
-        _e6 = _dd.mul_d(_dd.div(_p8, _p5), dt)
+        _e6 = _dd.mul_d(_dd.div(_p8, _p5), _mdt)
         # B[1,3] = _p9/_p0 * dt
-        _e7 = _dd.mul_d(_dd.div(_p9, _p0), dt)
-        return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0], _e6[0], _e7[0])
+        _e7 = _dd.mul_d(_dd.div(_p9, _p0), _mdt)
+        return (_dd.ldexp(_e0[0], 2 * _xdt), _dd.ldexp(_e1[0], 2 * _xdt), _dd.ldexp(_e2[0], 2 * _xdt), _dd.ldexp(_e3[0], 2 * _xOmega + 2 * _xdt), _dd.ldexp(_e4[0], _xdt), _dd.ldexp(_e5[0], _xdt), _dd.ldexp(_e6[0], _xdt), _dd.ldexp(_e7[0], _xdt))
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(36000.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
@@ -401,31 +415,34 @@ def _B(Omega, dt, xi, small):
     _p9 = _dd.add(_dd.mul(_p9, _w), _c25)
     _p9 = _dd.add(_dd.mul(_p9, _w), _c26)
     _p9 = _dd.add_d(_dd.mul(_p9, _w), 8.0)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # B[0,0] = _p1/_p0 * dt**2 * w
-    _e0 = _dd.mul_d(_dd.mul(_dd.div(_p1, _p0), _dtw), dt)
+    _e0 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div(_p1, _p0), _mOmega), _mdt), _mdt)
     # B[0,1] = _p2/_p0 * dt**2 * w**3
-    _e1 = _dd.mul(_dd.mul(_dd.mul(_dd.div(_p2, _p0), _dtw), _dtw), _w)
+    _e1 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div_d(_dd.div(_p2, _p0), _mOmega), _mOmega), _mOmega), _mdt), _mdt)
     # B[0,2] = _p3/_p0 * dt**2 * w**3
-    _e2 = _dd.mul(_dd.mul(_dd.mul(_dd.div(_p3, _p0), _dtw), _dtw), _w)
+    _e2 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div_d(_dd.div(_p3, _p0), _mOmega), _mOmega), _mOmega), _mdt), _mdt)
     # B[0,3] = _p4/_p0 * dt**2 * w**2
-    _e3 = _dd.mul(_dd.mul(_dd.div(_p4, _p0), _dtw), _dtw)
+    _e3 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p4, _p0), _mOmega), _mOmega), _mdt), _mdt)
     # B[1,0] = _p6/_p5 * dt
-    _e4 = _dd.mul_d(_dd.div(_p6, _p5), dt)
+    _e4 = _dd.mul_d(_dd.div(_p6, _p5), _mdt)
     # B[1,1] = _p7/_p5 * dt * w**2
-    _e5 = _dd.mul(_dd.mul(_dd.div(_p7, _p5), _dtw), _w)
+    _e5 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p7, _p5), _mOmega), _mOmega), _mdt)
     # B[1,2] = _p8/_p5 * dt * w**2
-    _e6 = _dd.mul(_dd.mul(_dd.div(_p8, _p5), _dtw), _w)
+    _e6 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p8, _p5), _mOmega), _mOmega), _mdt)
     # B[1,3] = _p9/_p0 * dt * w**2
-    _e7 = _dd.mul(_dd.mul(_dd.div(_p9, _p0), _dtw), _w)
-    return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0], _e6[0], _e7[0])
+    _e7 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p9, _p0), _mOmega), _mOmega), _mdt)
+    return (_dd.ldexp(_e0[0], -1 * _xOmega + 2 * _xdt), _dd.ldexp(_e1[0], -3 * _xOmega + 2 * _xdt), _dd.ldexp(_e2[0], -3 * _xOmega + 2 * _xdt), _dd.ldexp(_e3[0], -2 * _xOmega + 2 * _xdt), _dd.ldexp(_e4[0], _xdt), _dd.ldexp(_e5[0], -2 * _xOmega + _xdt), _dd.ldexp(_e6[0], -2 * _xOmega + _xdt), _dd.ldexp(_e7[0], -2 * _xOmega + _xdt))
 
 
 def _resonance(Omega, small):
     """``(s, R, a)``, ``b = s*sqrt(R)``, of eqs. (30)-(31) for this method; times w**K for Omega > 1."""
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
         _p2 = _dd.from_d(-12.0)
         _p2 = _dd.mul_d(_p2, Omega)
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 2874.0)
@@ -444,13 +461,15 @@ def _resonance(Omega, small):
         _p3 = _dd.add_d(_dd.mul_d(_p3, Omega), -16560.0)
         _p3 = _dd.mul_d(_p3, Omega)
         _p3 = _dd.add_d(_dd.mul_d(_p3, Omega), 36000.0)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # s = 2 * Omega
-        _e0 = _dd.mul_d(_dd.from_d(2.0), Omega)
+        _e0 = _dd.mul_d(_dd.from_d(2.0), _mOmega)
         # R = _p2
         _e1 = _p2
         # a = _p3
         _e2 = _p3
-        return (_e0[0], _e1[0], _e2[0])
+        return (_dd.ldexp(_e0[0], _xOmega), _e1[0], _e2[0])
     # Omega > 1: Horner in w = 1/Omega
     _w = _dd.recip_d(Omega)
     _p2 = _dd.from_d(324000000.0)

@@ -4,15 +4,19 @@ registered method (``derivations.registry.METHODS``).
 The reference is the exact entry of the derived record (``generated/derived``,
 parsed with ``postint.symbols.parse``) evaluated in mpmath at the same float
 inputs (a float converts to mpf exactly), for Omega from 1e-100 to 1e100, dt
-from 1e-6 to 1e3, xi in {0, 0.05, 1, 5}, and each method's parameters at their
+from 1e-6 to 1e3 (and the corners of that range, where entries approach the
+underflow threshold), xi in {0, 0.05, 1, 5}, and each method's parameters at their
 defaults and at the midpoints of their ranges (Newmark also at the cancellation
-cases (0.3025, 0.6) and (1/12, 1/2)).
+cases (0.3025, 0.6) and (1/12, 1/2)); each reparametrisation (generalized-alpha's
+rho_inf) at its defaults and at 1/2 and 4/5 of its range, against the record's
+entries with the map substituted exactly.
 
 The kernels' guarantee: within 16 ulp; for 1e-2 < Omega < 1e2 (where entries
 cross zero) of the largest entry of the dimensionless D A D^-1 and D B / dt**2,
 D = diag(1, dt, dt**2) over the states; entry by entry elsewhere. The kernels
 evaluate in double-word arithmetic and round once, so they are also checked
-entry by entry, everywhere, against a bound of one ulp.
+entry by entry, everywhere, against a bound of one ulp (at a subnormal result,
+one ulp of the smallest normal double).
 
 :func:`check_against_mpmath` is shared with ``test_kernels_built.py``.
 """
@@ -35,7 +39,7 @@ kernels = pytest.importorskip("postint_kernels")
 XIS = (0.0, 0.05, 1.0, 5.0)
 N_OMEGA = 90  # log-spaced over 200 decades, plus the branch points; times 4 xi
 ULP_GUARANTEE = 16  # the kernels' documented accuracy
-ULP_ENTRY = 1  # double-word evaluation, one final rounding: at most one ulp per entry
+ULP_ENTRY = 1  # double-word evaluation, one final rounding (scaled once, at the end): one ulp per entry
 #: extra Newmark points: 2 beta - gamma = 0.005 multiplies Omega**2 (cancellation); beta = 1/12
 NEWMARK_EXTRA = ({"beta": 0.3025, "gamma": 0.6}, {"beta": 1 / 12, "gamma": 0.5})
 
@@ -56,26 +60,61 @@ def parameter_points(rec) -> list:
     return points
 
 
-CASES = [(name, p) for name in METHODS for p in parameter_points(record(name))]
+def reparam_points(rp) -> list:
+    """A reparametrisation's parameters at their defaults, and at 1/2 and 4/5 of the bounded
+    ranges (generalized-alpha: rho_inf = 1, 0.5, 0.8)."""
+    prm = rp["parameters"]
+    default = {p["name"]: float(S.parse(p["default"])) for p in prm}
+    points = [default]
+    for frac in (sp.Rational(1, 2), sp.Rational(4, 5)):
+        at = dict(default)
+        for p in prm:
+            if p["low"] is not None and p["high"] is not None:
+                lo, hi = S.parse(p["low"]), S.parse(p["high"])
+                at[p["name"]] = float(lo + (hi - lo) * frac)
+        if at not in points:
+            points.append(at)
+    return points
+
+
+#: (method, reparametrisation or None, parameters): every registered method at its parameter
+#: points, and every reparametrisation (generalized-alpha's rho_inf) at its own
+CASES = [(name, None, p) for name in METHODS for p in parameter_points(record(name))] + [
+    (name, rp["name"], p) for name in METHODS for rp in record(name).get("reparametrisations", []) for p in reparam_points(rp)
+]
 
 
 def case_id(case):
-    name, p = case
+    name, _, p = case
     return name + "".join(f"-{k}={v:.4g}" for k, v in p.items())
 
 
 @cache
-def mp_functions(name, which):
-    """The record's entries as mpmath functions of (Omega, dt, xi, *params)."""
+def mp_functions(name, which, reparam=None):
+    """The record's entries as mpmath functions of (Omega, dt, xi, *params); with ``reparam``,
+    of (Omega, dt, xi, *its params), the record's map substituted exactly."""
     rec = record(name)
-    args = (S.Omega, S.dt, S.xi, *(S.parse(p) for p in rec["params"]))
-    return [[sp.lambdify(args, S.parse(e), modules="mpmath") for e in row] for row in rec[which]]
+    params = [S.parse(p) for p in rec["params"]]
+    sub = {}
+    if reparam is not None:
+        rp = next(r for r in rec["reparametrisations"] if r["name"] == reparam)
+        sub = {S.parse(k): S.parse(v) for k, v in rp["values"].items()}
+        names = [p["name"] for p in rp["parameters"]]
+        free = {s.name: s for v in sub.values() for s in v.free_symbols}
+        params = [free[n] for n in names]
+    args = (S.Omega, S.dt, S.xi, *params)
+    return [[sp.lambdify(args, S.parse(e).xreplace(sub), modules="mpmath") for e in row] for row in rec[which]]
 
 
 def points(seed):
     rng = np.random.default_rng(seed)
     Om = np.concatenate([10.0 ** rng.uniform(-100, 100, N_OMEGA), [0.0, 1e-2, 1.0, np.nextafter(1.0, 2.0), 1e2, 1e-100, 1e100]])
     dt = 10.0 ** rng.uniform(-6, 3, Om.size)
+    # the corners of the range, where entries such as dt**2 / Omega**4 approach the underflow
+    # threshold (bathe's B[u, f_n] at Omega = 1e78, dt = 1e3) or overflow
+    corner = 10.0 ** np.arange(70.0, 101.0, 2.0)
+    Om = np.concatenate([Om, corner, corner, [1e-100, 1e-100, 1e100, 1e100]])
+    dt = np.concatenate([dt, np.full(corner.size, 1e3), np.full(corner.size, 1e-6), [1e-6, 1e3, 1e-6, 1e3]])
     return Om, dt
 
 
@@ -134,10 +173,12 @@ def check_against_mpmath(fn, fns, which, params, label, seed=1000) -> float:
         with mpmath.workdps(60):
             err = np.abs(to_mp(got) - ref).astype(float)  # exact difference, rounded once
         reff = ref.astype(float)
-        units = ulp(reff)
-        nz = units > 0
-        worst = max(worst, float(np.max(err[nz] / units[nz], initial=0.0)))
-        # entry by entry, everywhere: one ulp
+        # one ulp of the exact value; at a subnormal result, of the smallest normal (an absolute
+        # error of 2**-1074 per ulp: the kernels scale once, at the end, so only the final
+        # rounding to a subnormal costs bits)
+        units = np.maximum(ulp(reff), np.spacing(np.finfo(float).tiny))
+        worst = max(worst, float(np.max(err / units, initial=0.0)))
+        # entry by entry, everywhere
         bad = err > ULP_ENTRY * units
         assert not bad.any(), _report(label, which, xi, Om, dt, got, reff, err, bad)
         # the documented guarantee
@@ -155,10 +196,10 @@ def check_against_mpmath(fn, fns, which, params, label, seed=1000) -> float:
 @pytest.mark.parametrize("which", ["A", "B"])
 @pytest.mark.parametrize("case", CASES, ids=[case_id(c) for c in CASES])
 def test_against_mpmath(case, which):
-    name, params = case
+    name, reparam, params = case
     kern = getattr(kernels, name)
     fn = kern.amplification if which == "A" else kern.load_matrix
-    worst = check_against_mpmath(fn, mp_functions(name, which), which, params, f"{name} {params}")
+    worst = check_against_mpmath(fn, mp_functions(name, which, reparam), which, params, f"{name} {params}")
     print(f"{name} {params} {which}: max {worst:.3f} ulp")
 
 

@@ -108,16 +108,21 @@ def test_section5_error_ratio_is_at_least_two_orders(report, eps):
     assert got["v"] == pytest.approx(tv / pv, rel=1e-8)
 
 
-def _section5_run(method, eps, nu=1.0, spp=20, periods=20):
-    """Independent of the scenes: per-period envelopes of |e_u|, |e_v| and the max of the exact |u| (eq. 34)."""
+def _section5_run(method, eps, nu=1.0, spp=20, periods=20, **params):
+    """Independent of the scenes: per-period envelopes of |e_u|, |e_v| and the max of the exact |u| (eq. 34;
+    at eps = 1 its limit u = (sin wt - wt cos wt)/(2 w**2), v = t sin(wt)/2)."""
     import importlib
 
     k = importlib.import_module(f"postint_kernels.{method}")
     omega = nu / eps
     dt = 2 * np.pi / omega / spp
-    t, u, v = k.integrate(omega, dt, spp * periods, lambda s: np.sin(nu * s))
-    ue = (-omega * np.sin(nu * t) + nu * np.sin(omega * t)) / (omega * (nu**2 - omega**2))  # eq. (34)
-    ve = nu * (np.cos(omega * t) - np.cos(nu * t)) / (nu**2 - omega**2)
+    t, u, v = k.integrate(omega, dt, spp * periods, lambda s: np.sin(nu * s), **params)
+    if eps == 1.0:
+        ue = (np.sin(omega * t) - omega * t * np.cos(omega * t)) / (2 * omega**2)
+        ve = t * np.sin(omega * t) / 2
+    else:
+        ue = (-omega * np.sin(nu * t) + nu * np.sin(omega * t)) / (omega * (nu**2 - omega**2))  # eq. (34)
+        ve = nu * (np.cos(omega * t) - np.cos(nu * t)) / (nu**2 - omega**2)
     env = lambda e: np.abs(e[1:]).reshape(periods, spp).max(axis=1)  # noqa: E731
     T = 2 * np.pi / omega
     rate = np.polyfit(T * np.arange(1, periods + 1), env(ue - u), 1)[0]
@@ -145,25 +150,56 @@ def test_error_accumulation_speeds_up_with_the_response_not_the_method():
         assert max(rel[m]) < 2 * min(rel[m]), m
 
 
+def _statuses(out):
+    return {x["id"]: x["status"] for x in json.loads((out / "claims.json").read_text())}
+
+
 def test_section5_claims_carry_numbers_that_meet_the_papers_words(report):
+    """Each verdict recomputed here from the kernels and eq. (34) (:func:`_section5_run`), not from the
+    numbers the scenes store, against the paper's words; the claim's status must be what they give."""
     out, _, _ = report
-    c = {x["id"]: x.get("measured", {}) for x in json.loads((out / "claims.json").read_text())}
+    st = _statuses(out)
+    run = {(m, e): _section5_run(m, e) for m in ("trapezoidal", "pi3", "linear_acceleration") for e in (0.5, 0.9, 0.99)}
+
+    def ratio(a, b, e, key):
+        return np.max(run[(a, e)][key]) / np.max(run[(b, e)][key])
+
     # "at least two orders of magnitude" at eps = 0.9, 0.99, for u and v; the linear acceleration method,
-    # of the trapezoidal rule's order, is no control unless it stays far below that (a factor 2 here)
-    for e in ("0.9", "0.99"):
-        assert min(c["errors_two_orders_lower"]["ratios"][e].values()) >= 100
-        assert max(c["errors_two_orders_lower"]["control"][e].values()) < 10
-    # Figures 5-6: two orders in every period, not only at the maximum
-    for cid in ("fig5", "fig6"):
-        assert c[cid]["envelope_ratio_min"] >= 100
-    # Figure 3's trapezoidal error is a sizeable part of the response (>= 10%), Figure 4's PI3 error is not (<= 1%)
-    assert min(c["fig3"]["relative_max_error"].values()) >= 0.1
-    assert max(c["fig4"]["relative_max_error"].values()) <= 0.01
-    # the accumulation rates: trapezoidal over PI3 two orders apart at 0.9 and 0.99
-    for e in ("0.9", "0.99"):
-        assert c["pi3_error_accumulation_slow"]["trapezoidal_over_pi3"][e] >= 100
-    # eps = 1: the exact limit is finite and PI3's advantage holds
-    assert c["eps1_exact_resonance"]["ratio_u"] >= 100 and c["eps1_exact_resonance"]["ratio_v"] >= 100
+    # of the trapezoidal rule's order, in place of PI3 must not meet it
+    two = all(ratio("trapezoidal", "pi3", e, k) >= 100 for e in (0.9, 0.99) for k in ("env_u", "env_v"))
+    la = all(ratio("trapezoidal", "linear_acceleration", e, k) >= 100 for e in (0.9, 0.99) for k in ("env_u", "env_v"))
+    assert st["errors_two_orders_lower"] == ("reproduced" if two and not la else "not-reproduced")
+    # Figures 5-6: two orders in every period at eps = 0.9, not only at the maximum
+    for cid, key in (("fig5", "env_u"), ("fig6", "env_v")):
+        every = np.min(run[("trapezoidal", 0.9)][key] / run[("pi3", 0.9)][key]) >= 100
+        assert st[cid] == ("reproduced" if every else "not-reproduced"), cid
+    # Figures 3-4: the error the method's period error predicts (eqs. 32-33's shift Omega**p/c as the
+    # relative period error; the free vibration of eq. (34), eps/(1 + eps) of max |u|, drifting in phase
+    # over 20 periods), within a factor 1.5; Figure 3's also >= 10% of max |u|
+    Om = 2 * np.pi / 20
+
+    def size_ok(m, e, c, p):
+        pred = 2 * np.sin(np.pi * 20 * c * Om**p) * e / (1 + e)
+        return 1 / 1.5 <= np.max(run[(m, e)]["env_u"]) / run[(m, e)]["max_u"] / pred <= 1.5
+
+    fig3 = all(size_ok("trapezoidal", e, 1 / 12, 2) and np.max(run[("trapezoidal", e)]["env_u"])
+               >= 0.1 * run[("trapezoidal", e)]["max_u"] for e in (0.5, 0.9, 0.99))
+    fig3_ctl = all(size_ok("linear_acceleration", e, 1 / 12, 2) for e in (0.5, 0.9, 0.99))
+    assert st["fig3"] == ("interpreted" if fig3 and not fig3_ctl else "not-reproduced")
+    fig4 = all(size_ok("pi3", e, 1 / 720, 4) for e in (0.5, 0.9, 0.99))
+    fg = {e: _section5_run("newmark", e, beta=1 / 12, gamma=0.5) for e in (0.5, 0.9, 0.99)}
+    run.update({("fox_goodwin", e): r for e, r in fg.items()})
+    fig4_ctl = all(size_ok("fox_goodwin", e, 1 / 720, 4) for e in (0.5, 0.9, 0.99))
+    assert st["fig4"] == ("interpreted" if fig4 and not fig4_ctl else "not-reproduced")
+    # the accumulation rates: trapezoidal over PI3 two orders apart at 0.9 and 0.99 (linear acceleration not)
+    slow = all(run[("trapezoidal", e)]["rate"] / run[("pi3", e)]["rate"] >= 100 for e in (0.9, 0.99))
+    slow_la = all(run[("trapezoidal", e)]["rate"] / run[("linear_acceleration", e)]["rate"] >= 100 for e in (0.9, 0.99))
+    assert st["pi3_error_accumulation_slow"] == ("interpreted" if slow and not slow_la else "not-reproduced")
+    # eps = 1: the exact limit is finite and PI3's advantage holds for u and v
+    e1 = {m: _section5_run(m, 1.0) for m in ("trapezoidal", "pi3", "linear_acceleration")}
+    adv = all(np.max(e1["trapezoidal"][k]) / np.max(e1["pi3"][k]) >= 100 for k in ("env_u", "env_v"))
+    adv_la = all(np.max(e1["trapezoidal"][k]) / np.max(e1["linear_acceleration"][k]) >= 100 for k in ("env_u", "env_v"))
+    assert st["eps1_exact_resonance"] == ("reproduced" if adv and not adv_la else "not-reproduced")
 
 
 def _max_errors_at(module, eps, params):
@@ -232,45 +268,154 @@ def test_section5_methods_numbers_and_the_ratio_against_the_order(report):
     assert c["measured"]["ratio"] == pytest.approx(ratio, rel=1e-6)
 
 
+def _printed_pi3_run(omega, dt, n, f, u0, v0):
+    """y_{n+1} = A y_n + B r_n with the printed eqs. (22)-(24) (PI3, undamped), numpy."""
+    from postint.reference import paper
+
+    A = np.array(paper.eq22_A(omega * dt, dt), dtype=float)
+    B = np.array(paper.eq23_B(omega * dt, dt), dtype=float)
+    c = np.array([float(x) for x in paper.SAMPLES24])
+    y, out = np.array([u0, v0]), [np.array([u0, v0])]
+    for j in range(n):
+        y = A @ y + B @ f((j + c) * dt)
+        out.append(y)
+    return np.array(out)
+
+
+def _textbook_trapezoidal_run(omega, dt, n, f, u0, v0, xi=0.0):
+    """The textbook Newmark step, beta = 1/4, gamma = 1/2 (Hughes 1987), one implicit solve per step."""
+    u, v = u0, v0
+    a = f(0.0) - 2 * xi * omega * v - omega**2 * u
+    out = [(u, v)]
+    for j in range(n):
+        # u1 = u + dt v + dt**2/4 (a + a1), v1 = v + dt/2 (a + a1), a1 = f1 - 2 xi omega v1 - omega**2 u1
+        M = np.array([[1.0, 0.0, -dt * dt / 4], [0.0, 1.0, -dt / 2], [omega**2, 2 * xi * omega, 1.0]])
+        rhs = np.array([u + dt * v + dt * dt / 4 * a, v + dt / 2 * a, f((j + 1) * dt)])
+        u, v, a = np.linalg.solve(M, rhs)
+        out.append((u, v))
+    return np.array(out)
+
+
 def test_equation_claims_rest_on_numbers_within_round_off(report):
+    """The verdicts of eqs. (10)-(11), (25) and the LTE definition recomputed here, from the kernels and the
+    printed formulas (postint.reference.paper), not from the numbers the scene stores."""
+    import mpmath
+    import postint_kernels as K
+
     out, _, _ = report
-    c = {x["id"]: x.get("measured", {}) for x in json.loads((out / "claims.json").read_text())}
-    # eq. (10): 200 steps of two floating-point evaluations of one recurrence differ by a few ulp per step;
-    # the methods swapped (the control) differ by the methods' difference, percent level at Omega = 0.27
-    for by_xi in c["eq10"]["max_rel_diff"].values():
-        assert max(by_xi.values()) < 1e-12
-    assert min(c["eq10"]["control"].values()) > 1e-3
-    # eqs. (26)-(27): the steady state from the printed H, 300 steps: round-off of the entries only
-    assert max(c["eq26"]["steady_state_deviation"].values()) < 1e-10
-    assert min(c["eq26"]["control"].values()) > 1e-3
-    # eq. (25): |ratio - 1| shrinks at the methods' orders (4, 2) as Omega halves
-    for m, k in (("pi3", 4), ("trapezoidal", 2)):
-        assert abs(c["eq25"]["convergence"][m]["order"][-1] - k) < 0.1
-    # the printed LTE sign: with +L_n the particular solution's error does not even vanish like dt**2
-    pw = c["lte_definition"]["observed_power"]
-    assert max(pw["pi3 printed +L_n"]) < 2.5 and min(pw["pi3 -L_n"]) > 4.9
+    st = _statuses(out)
+    omega, dt, n = 1.3, 0.21, 200
+    f = lambda t: np.sin(0.7 * t) + 0.3 * np.cos(2.1 * t)  # noqa: E731
+
+    def rel(got, ref):
+        scale = np.max(np.abs(ref), axis=0)
+        return float(max(np.max(np.abs(got[:, k] - ref[:, k])) / scale[k] for k in (0, 1)))
+
+    def kern(m, **kw):
+        t, u, v = getattr(K, m).integrate(omega, dt, n, f, u0=0.4, v0=-0.2, **kw)
+        return np.column_stack([u, v])
+
+    # eq. (10)-(11): integrate is y_{n+1} = A y_n + B r_n: PI3 against the printed A, B and samples; the trapezoidal
+    # rule against the textbook step (with damping too); 200 steps of round-off. Swapped, the methods' difference
+    pi3_ref, tr_ref = _printed_pi3_run(omega, dt, n, f, 0.4, -0.2), _textbook_trapezoidal_run(omega, dt, n, f, 0.4, -0.2)
+    same = max(rel(kern("pi3"), pi3_ref), rel(kern("trapezoidal"), tr_ref),
+               rel(kern("trapezoidal", xi=0.05), _textbook_trapezoidal_run(omega, dt, n, f, 0.4, -0.2, 0.05)))
+    swapped = min(rel(kern("pi3"), tr_ref), rel(kern("trapezoidal"), pi3_ref))
+    assert same < 1e-12 and swapped > 1e-3
+    for cid in ("eq10", "eq11"):
+        assert st[cid] == ("reproduced" if same < 1e-12 and swapped > 1e-12 else "not-reproduced"), cid
+    # eq. (25): |ratio - 1| at fixed eps shrinks at the methods' orders (4, 2) as Omega halves
+    order = {}
+    for m in ("pi3", "trapezoidal"):
+        r = [abs(float(np.asarray(getattr(K, m).transfer_ratio(np.array([0.5]), O))[0]) - 1) for O in (0.1, 0.05)]
+        order[m] = float(np.log2(r[0] / r[1]))
+    ok25 = abs(order["pi3"] - 4) < 0.1 and abs(order["trapezoidal"] - 2) < 0.1
+    assert st["eq25"] == ("reproduced" if ok25 else "not-reproduced"), order
+    # the printed LTE sign: tau = y_p(dt) - A y_p(0) -/+ L_0 for PI3 from the printed matrices, eq. (9)'s y_p
+    # (from rest, f = exp(i nu t)) in 30 digits: with - L_n it vanishes as dt**5, with the printed + L_n not even
+    # as dt**2
+    from postint.reference import paper
+
+    def tau_u(h, sign):
+        with mpmath.workdps(30):
+            w, nu = mpmath.mpf(1), mpmath.mpf("0.7")
+            A = paper.eq22_A(w * h, h)
+            B = paper.eq23_B(w * h, h)
+            r = [mpmath.exp(1j * nu * h * mpmath.mpf(c.numerator) / c.denominator) for c in paper.SAMPLES24]
+            up = paper.eq9_up(w, nu, h, cos=mpmath.cos, sin=mpmath.sin, I=1j)
+            L = sum(B[0][j] * r[j] for j in range(3))
+            return abs(up - sign * L)  # y_p(0) = 0
+
+    hs = [mpmath.mpf("1e-2"), mpmath.mpf("5e-3")]
+    power = {s: float(mpmath.log(tau_u(hs[0], s) / tau_u(hs[1], s), 2)) for s in (1, -1)}
+    lte_erratum = power[1] > 4.9 and power[-1] < 2.5
+    assert st["lte_definition"] == ("erratum" if lte_erratum else "reproduced"), power
 
 
 def test_frequency_claims_rest_on_numbers(report):
+    """The frequency verdicts recomputed here from the kernels, the printed formulas and the records."""
+    import postint_kernels as K
+
+    from postint.reference import paper
+
     out, _, _ = report
-    c = {x["id"]: x.get("measured", {}) for x in json.loads((out / "claims.json").read_text())}
-    # Figures 1-2 against eq. (27) from the printed matrices in 30 digits: double precision, the pole's
-    # condition number factored out; the other method's print differs at the percent level or more
-    assert max(c["fig1"]["curve_error"].values()) < 1e-12 and min(c["fig1"]["control"].values()) > 1e-2
-    assert max(c["fig2"]["curve_error"].values()) < 1e-12 and c["fig2"]["max_end_error"] < 1e-10
-    # "greatly reduced": at least five times narrower at 10% and 100% amplification; a second Newmark
-    # member (the control) is within a factor 2 of the trapezoidal rule
-    w = c["pi3_narrower_disturbance"]
-    assert min(w["trapezoidal_over_pi3"][t] for t in ("0.1", "1.0")) >= 5
-    assert max(w["control_trapezoidal_over_linear_acceleration"].values()) < 2
-    # the shift: powers 4 and 2 (one below the LTE powers 5 and 3); Fox-Goodwin: 4 with order 2
-    rs = c["resonance_shift_order_of_lte"]
-    assert abs(rs["slope"]["pi3"] - 4) < 0.02 and abs(rs["slope"]["trapezoidal"] - 2) < 0.02
-    assert rs["lte_power"] == {"pi3": 5, "trapezoidal": 3}
-    assert abs(rs["control_fox_goodwin_slope"] - 4) < 0.02
-    # below 1 up to Omega = 1 at least; the central difference method resonates above 1
-    assert min(c["resonance_below_one"]["eps_below_one_up_to"].values()) >= 1.0
-    assert c["resonance_below_one"]["control_eps_min"] > 1.0
+    st = _statuses(out)
+    # Figure 1's curves: the kernels' transfer_ratio against eq. (27) from the printed matrices (numpy, at 9
+    # points away from the peak): PI3 (eqs. 22-24) to round-off; the other method's print differs
+    Om, eps = 0.4 * np.pi, np.array([0.2, 0.5, 0.8, 0.95, 1.05, 1.3, 1.6, 1.8, 1.95])
+
+    def printed_ratio(e):
+        A = np.array(paper.eq22_A(Om, 1.0), dtype=complex)
+        B = np.array(paper.eq23_B(Om, 1.0), dtype=complex)
+        out_ = []
+        for x in e:
+            z = np.exp(1j * Om * x)
+            r = np.array([np.exp(1j * Om * x * float(c)) for c in paper.SAMPLES24])
+            Hu = np.linalg.solve(z * np.eye(2) - A, B @ r)[0]
+            out_.append(abs(Hu) * abs(Om**2 - (Om * x) ** 2))  # omega = Omega, dt = 1
+        return np.array(out_)
+
+    ref = printed_ratio(eps)
+    assert np.max(np.abs(np.asarray(K.pi3.transfer_ratio(eps, Om)) / ref - 1)) < 1e-11
+    assert np.max(np.abs(np.asarray(K.trapezoidal.transfer_ratio(eps, Om)) / ref - 1)) > 1e-2
+    # "greatly reduced": the 10% lobe around each peak, on a fine grid: trapezoidal over PI3 >= 5; the control,
+    # a second Newmark member (linear acceleration), within a factor 2 of the trapezoidal rule
+    grid = np.linspace(0.5, 1.2, 700001)
+
+    def width(k, tol):
+        r = np.asarray(k.transfer_ratio(grid, Om), dtype=float)
+        top = int(np.argmax(r))
+        lo, hi = top, top
+        while lo > 0 and r[lo - 1] >= 1 + tol:
+            lo -= 1
+        while hi < grid.size - 1 and r[hi + 1] >= 1 + tol:
+            hi += 1
+        return grid[hi] - grid[lo]
+
+    w = {m: {t: width(getattr(K, m), t) for t in (0.1, 1.0)} for m in ("pi3", "trapezoidal", "linear_acceleration")}
+    narrower = all(w["trapezoidal"][t] / w["pi3"][t] >= 5 for t in (0.1, 1.0))
+    la = all(w["trapezoidal"][t] / w["linear_acceleration"][t] >= 5 for t in (0.1, 1.0))
+    assert st["pi3_narrower_disturbance"] == ("interpreted" if narrower and not la else "not-reproduced"), w
+    # the shift: powers 4 and 2 from the kernels' resonance_eps at small Omega (one below the records' LTE
+    # powers 5 and 3); Fox-Goodwin: 4 with order 2
+    def slope(k, **kw):
+        d = [1 - float(np.asarray(k.resonance_eps(O, **kw))) for O in (0.01, 0.02)]
+        return float(np.log2(d[1] / d[0]))
+
+    sl = {m: slope(getattr(K, m)) for m in ("pi3", "trapezoidal")}
+    fg = slope(K.newmark, beta=1 / 12, gamma=0.5)
+    lte = {m: json.loads((GENERATED / "derived" / f"{m}.json").read_text())["lte_homogeneous"]["u"]["power"]
+           for m in ("pi3", "trapezoidal")}
+    holds_k = abs(sl["pi3"] - 4) < 0.02 and abs(sl["trapezoidal"] - 2) < 0.02 and lte == {"pi3": 5, "trapezoidal": 3}
+    literal = any(abs(sl[m] - lte[m]) < 0.02 for m in sl)
+    assert st["resonance_shift_order_of_lte"] == (
+        "interpreted" if holds_k and not literal and abs(fg - 2) >= 0.02 else "not-reproduced"), (sl, fg, lte)
+    # below 1 up to Omega = 1 at least for both; the central difference member resonates above 1
+    Og = np.geomspace(1e-2, 1.0, 200)
+    below = all(np.all((np.asarray(getattr(K, m).resonance_eps(Og)) > 0) & (np.asarray(getattr(K, m).resonance_eps(Og)) < 1))
+                for m in ("pi3", "trapezoidal"))
+    cd_above = np.all(np.asarray(K.newmark.resonance_eps(Og, beta=0.0, gamma=0.5)) > 1)
+    assert st["resonance_below_one"] == ("reproduced" if below and cd_above else "not-reproduced")
 
 
 def test_fig3_fig4_envelopes_grow_as_section5_says(report):
@@ -289,14 +434,20 @@ def test_fig3_fig4_envelopes_grow_as_section5_says(report):
 
 
 def test_fig5_fig6_and_eps1(report):
+    """The figures' stored data against the same runs recomputed here (kernels and eq. 34 or its limit)."""
     out, _, _ = report
-    for name in ("fig5", "fig6"):
+    for name, key in (("fig5", "env_u"), ("fig6", "env_v")):
         mx = stored(out, name)["data"]["max_error"]
-        assert mx["trapezoidal"] / mx["pi3"] >= 100
+        for m in ("trapezoidal", "pi3"):
+            # 1e-8: eq. (34) as printed loses ~1/(1 - eps) digits to cancellation
+            assert mx[m] == pytest.approx(np.max(_section5_run(m, 0.9)[key]), rel=1e-8), (name, m)
     e1 = stored(out, "eps1")["data"]
     # exact resonance: u = (sin t - t cos t)/2 grows like t/2; over 20 periods its peak is close to 20*pi
     assert 0.95 * 20 * np.pi <= e1["exact_peak"] <= 20 * np.pi + 0.5
-    assert e1["max_error"]["trapezoidal"]["u"] / e1["max_error"]["pi3"]["u"] >= 100
+    for m in ("trapezoidal", "pi3"):
+        r = _section5_run(m, 1.0)
+        assert e1["max_error"][m]["u"] == pytest.approx(np.max(r["env_u"]), rel=1e-9)
+        assert e1["max_error"][m]["v"] == pytest.approx(np.max(r["env_v"]), rel=1e-9)
 
 
 # ------------------------------------------------------------------ figures 1-2
@@ -374,7 +525,12 @@ def test_claims_json_covers_the_ids_in_the_contracts_form(report):
     n_checks = len({c["check"] for c in claims})
     assert n_checks < len(claims)
     md = all_text(out)
-    assert f"**{len(claims)} claims resting on {n_checks} distinct checks:" in md
+    held = len({c["check"] for c in claims if c["status"] in ("reproduced", "interpreted")})
+    assert f"**{len(claims)} claims resting on {n_checks} distinct checks; " in md
+    assert f"interpreted claims rest on {held} of them" in md
+    # a claim that restates another's evidence shares its check: the printed samples with the B matrices
+    by_id = {c["id"]: c for c in claims}
+    assert by_id["eq14"]["check"] == by_id["eq13"]["check"] and by_id["eq24"]["check"] == by_id["eq23"]["check"]
 
 
 def test_printed_eq12_is_unstable_where_the_erratum_says():

@@ -116,6 +116,26 @@ MUTATIONS: tuple[Mutation, ...] = (
         "gamma != 1/2",
     ),
     Mutation(
+        "kernel_scale_once", "generated/postint_kernels/pi3.c",
+        "        out[2] = ldexp(_e2.hi, 2 * _xOmega + -1 * _xdt);\n",
+        "        out[2] = ldexp(_e2.hi, 2 * _xOmega + -1 * _xdt) * (1.0 + 0x1p-50);\n",
+        "the C accelerator's final scaling of PI3's A[1,0] (Omega <= 1) off by 8 ulp: the numpy fallback and "
+        "the accuracy bound of one ulp disagree with it",
+    ),
+    Mutation(
+        "reparam_kernel_coefficient", "generated/postint_kernels/_generalized_alpha_rho_inf.c",
+        "    const dd _tmp10 = dd_mul_d(_tmp1, 2.0);\n",
+        "    const dd _tmp10 = dd_mul_d(_tmp1, 2.0000000001);\n",
+        "a coefficient of generalized-alpha's kernels in rho_inf (the reparametrisation's own module) off by "
+        "5e-11 relative: only the rho_inf route sees it",
+    ),
+    Mutation(
+        "direct_negative_stiffness", "postint.numeric.direct",
+        "        if lam is not None and lam < 0:\n",
+        "        if lam is not None and lam < -1e300:\n",
+        "solve_direct runs a K with a negative eigenvalue into exponential growth without a word again",
+    ),
+    Mutation(
         "family_leading_coefficient", "postint.symbolic.analysis.family_stability:critical_values",
         "        add(fw.LC())\n",
         "",

@@ -43,3 +43,25 @@ def test_eq12_A22_printed_sign_is_wrong():
         assert lowest == order  # printed: tau_v ~ dt^2 (first order); derived: ~ dt^3
     e = next(e for e in ERRATA if e.id == "eq12-A22")
     assert "1.2166" in e.evidence and e.item == "eq12"
+
+
+def test_spectral_radius_condition_is_not_sufficient():
+    """Erratum sec4-spectral-radius, exactly: the Newmark member beta = 0, gamma = 1/2 at Omega = 2 has
+    rho(A) = 1 with a defective eigenvalue -1, and A**n grows as n; the trapezoidal rule at the same
+    Omega has distinct eigenvalues on the circle."""
+    e = next(e for e in ERRATA if e.id == "sec4-spectral-radius")
+    assert e.item == "spectral_radius_stability" and "semisimple" in e.correct
+    from postint.symbolic.methods import derive as derive_any
+
+    newmark = derive_any(METHODS["newmark"])
+    A = newmark.A.subs({S.xi: 0, S.beta: 0, S.gamma: sp.Rational(1, 2), Om: 2})
+    A = A.applyfunc(sp.simplify)
+    assert A == sp.Matrix([[-1, S.dt], [0, -1]])
+    x = sp.Symbol("x")
+    assert sp.factor(A.charpoly(x).as_expr()) == (x + 1) ** 2
+    assert len(A.eigenvects()[0][2]) == 1  # one eigenvector for the double eigenvalue: a Jordan block
+    n = 7
+    assert A**n == (-1) ** n * sp.Matrix([[1, -n * S.dt], [0, 1]])
+    trap = derive_any(METHODS["trapezoidal"]).A.subs({S.xi: 0, Om: 2})
+    ev = trap.eigenvals()
+    assert len(ev) == 2 and all(sp.simplify(sp.Abs(v) - 1) == 0 for v in ev)

@@ -1,6 +1,7 @@
 """Transfer functions and the spurious resonance (eqs. 25-33), checked by second routes."""
 
 
+import numpy as np
 import mpmath
 import pytest
 import registry_cases
@@ -197,6 +198,24 @@ def test_erratum_numerator_zeros_newmark_family():
         assert zero(c - (2 * b - 1) / (2 * b))  # cos(Omega eps) = (2 beta - 1)/(2 beta)
     roots = sp.Poly(N.subs({beta: sp.Rational(1, 6), gamma: half}), z).all_roots()
     assert all(abs(complex(rt)) != 1 for rt in roots)  # linear acceleration: real roots, no zero
+
+
+def test_erratum_numerator_zeros_below_the_aliasing_limit_for_beta_above_a_quarter():
+    """The erratum's own sentence: for gamma = 1/2, beta > 1/4 the zero cos(Omega eps) = (2 beta - 1)/(2 beta)
+    lies below the aliasing limit Omega eps = pi (beta = 1/2: Omega eps = pi/2, eps = 1.25 at Figure 1's
+    Omega), so the statement fails there even near the resonance; at beta = 1/4 the zero is at the limit."""
+    kernels = pytest.importorskip("postint_kernels")
+    e = next(e for e in ERRATA if e.id == "sec42-numerator-zeros")
+    assert "eps = 1.25" in e.correct and "scope overstatement" in e.correct
+    O = 0.4 * np.pi
+    for b in (0.3, 0.5, 1.0):
+        th = np.arccos((2 * b - 1) / (2 * b))
+        assert 0 < th < np.pi
+        at = th / O
+        r = kernels.newmark.transfer_ratio(np.array([at, at * (1 + 1e-3)]), O, beta=b, gamma=0.5)
+        assert r[0] < 1e-12 < r[1]
+    assert np.arccos((2 * 0.5 - 1) / (2 * 0.5)) / O == pytest.approx(1.25, rel=1e-15)
+    assert np.arccos((2 * 0.25 - 1) / (2 * 0.25)) == pytest.approx(np.pi)  # beta = 1/4: at the limit
 
 
 def test_erratum_numerator_zeros_pi3():

@@ -23,7 +23,7 @@ from pathlib import Path
 
 from postint.codegen import c, python
 from postint.codegen.forms import CodegenError
-from postint.codegen.method import PACKAGE, banner, kernels, origin
+from postint.codegen.method import PACKAGE, banner, kernels, origin, reparam_module, reparametrised
 
 __all__ = ["method_files", "package_files", "CodegenError"]
 
@@ -43,10 +43,18 @@ def method_files(d, record: dict | None = None) -> dict[str, str]:
     """
     k = kernels(d)
     where = origin(d)
-    return {
+    files = {
         f"{PACKAGE}/{d.name}.py": python.module(k, where, (record or {}).get("matrix_form")),
         f"{PACKAGE}/{d.name}.c": c.module(k, where),
     }
+    # a reparametrisation's kernels: a module of their own, derived exactly in its parameters
+    for rp in getattr(d, "reparametrisations", ()) or ():
+        lib = reparam_module(d, rp)
+        kr = kernels(reparametrised(d, rp), lib=lib)
+        at = f"{where}, in its parameters {', '.join(q.name for q in rp.parameters)}"
+        files[f"{PACKAGE}/{lib}.py"] = python.module(kr, at)
+        files[f"{PACKAGE}/{lib}.c"] = c.module(kr, at)
+    return files
 
 
 # ---------------------------------------------------------------- package files

@@ -12,6 +12,7 @@ from __future__ import annotations
 from postint.codegen.forms import CodegenError
 from postint.codegen.method import Kernels, banner
 from postint.codegen.program import DD, Program, render
+from postint.codegen.python import scale_exponent
 
 
 def _c_dd(hi: float, lo: float) -> str:
@@ -41,6 +42,8 @@ def function(method: str, which: str, prog: Program, doc: str) -> str:
         else:
             out.append("    } else { /* Horner in w = 1/Omega */")
         declared = set()
+        for x in br.exponents():
+            out.append(f"        const int _x{x} = dd_expo({x}); /* {x} = _m{x} * 2**_x{x} */")
         for s in br.stmts:
             if s.comment:
                 out.append(f"        /* {s.comment} */")
@@ -49,8 +52,9 @@ def function(method: str, which: str, prog: Program, doc: str) -> str:
                 out.append(f"        {'dd' if s.node.kind == DD else 'double'} {s.name} = {c_node(s.node)};")
             else:
                 out.append(f"        {s.name} = {c_node(s.node)};")
-        for j, o in enumerate(br.outputs):
-            out.append(f"        out[{j}] = {o + '.hi' if o else '0.0'};")
+        for j, (o, sc) in enumerate(zip(br.outputs, br.scales)):
+            val = (f"ldexp({o}.hi, {scale_exponent(sc)})" if any(sc) else f"{o}.hi") if o else "0.0"
+            out.append(f"        out[{j}] = {val};")
     out.append("    }")
     out.append("}")
     out.append("")
@@ -76,7 +80,7 @@ def function(method: str, which: str, prog: Program, doc: str) -> str:
 
 def module(k: Kernels, origin: str) -> str:
     """The C source of method ``k`` (it includes ``_runtime.c``)."""
-    name = k.name
+    name = k.module
     row_major = "a00, a01, a10, a11" if k.n == 2 else "a00, a01, a02, a10, ..."
     parts = [
         banner(origin, c=True),
@@ -94,7 +98,7 @@ def module(k: Kernels, origin: str) -> str:
 
 def _integrate(k: Kernels) -> str:
     """``postint_<name>_times``, ``_integrate1`` and ``_integrate_modes``: A, B and eq. (10) in one call."""
-    name = k.name
+    name = k.module
     S = len(k.samples)
     N = k.n
     params = k.param_names

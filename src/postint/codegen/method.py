@@ -88,6 +88,13 @@ class Kernels:
     #: other ways to give the parameters: (name, ParamSpec tuple, per method parameter its
     #: Python expression in them, doc)
     reparams: tuple = ()
+    #: the module (file and C symbol) name when it is not ``name``: a reparametrisation's
+    #: kernels (``_generalized_alpha_rho_inf``), derived exactly in its own parameters
+    lib: str = ""
+
+    @property
+    def module(self) -> str:
+        return self.lib or self.name
     #: a multistep method's start-up steps: ((A program, B program, steps, doc), ...)
     startup: tuple = ()
 
@@ -352,38 +359,56 @@ def _resonance_program(d, inputs: tuple, gens: tuple, symbols: dict):
     return prog, ""
 
 
+def reparam_module(d, rp) -> str:
+    """The module name of the kernels of ``d`` in the parameters of ``rp``."""
+    return f"_{d.name}_{rp.name}"
+
+
+def reparametrised(d, rp):
+    """``d`` in the parameters of the reparametrisation ``rp``: A, B and the samples with the map
+    substituted exactly (and cancelled), so that the kernels evaluate the entries as rational
+    functions of the new parameters. A map rounded to floats before a formula that cancels
+    (generalized-alpha's ``2 beta - gamma`` at ``rho_inf = 0.8``) would cost its digits."""
+    import dataclasses
+
+    sub = {s: sp.sympify(v) for s, v in rp.values.items()}
+
+    def exact(M):
+        return M.applyfunc(lambda e: sp.cancel(sp.together(sp.sympify(e).xreplace(sub))))
+
+    return dataclasses.replace(
+        d,
+        parameters=tuple(rp.parameters),
+        A=exact(d.A),
+        B=exact(d.B),
+        samples=tuple(sp.cancel(sp.sympify(c).xreplace(sub)) for c in d.samples),
+        reparametrisations=(),
+        undefined_at=(),
+    )
+
+
 def reparam_code(d) -> tuple:
     """Each reparametrisation of ``d`` (e.g. generalized-alpha's ``rho_inf``) as
-    ``(name, ParamSpecs, codes, doc)``: per method parameter, its expression in the new
-    parameters in float arithmetic (:func:`_py_expr`); checked at the new parameters'
-    defaults and range ends to land within 8 ulps of the exact value and inside the method's
-    parameter ranges."""
+    ``(name, ParamSpecs, module, doc)``: its parameters and the module of its own kernels
+    (:func:`reparametrised`); the map is checked at the new parameters' defaults and range
+    ends to land inside the method's parameter ranges."""
     out = []
     for rp in getattr(d, "reparametrisations", ()) or ():
-        names = {q.symbol: q.name for q in rp.parameters}
-        codes = []
-        for prm in d.parameters:
-            e = sp.sympify(rp.values[prm.symbol])
-            codes.append(_py_expr(e, names))
-        fn = eval(f"lambda {', '.join(names.values())}: ({', '.join(codes)},)", {})  # noqa: S307 (our own printer's text)
         points = [{q.symbol: q.default for q in rp.parameters}]
         for q in rp.parameters:
             for b in (q.low, q.high):
                 if b is not None and q.admits(b):
                     points.append({**points[0], q.symbol: sp.sympify(b)})
         for at in points:
-            got = fn(*(correctly_rounded(at[q.symbol]) for q in rp.parameters))
-            for prm, g in zip(d.parameters, got):
+            for prm in d.parameters:
                 exact = sp.sympify(rp.values[prm.symbol]).subs(at)
                 if not prm.admits(exact):
                     raise CodegenError(f"{d.name}: {rp.name} at {at} gives {prm.name} = {exact}, outside {prm.range_text()}")
-                if abs(sp.Rational(Fraction(g)) - exact) > 8 * 2.0**-53 * max(abs(sp.N(exact, 30)), 1):
-                    raise CodegenError(f"{d.name}: {rp.name}: {prm.name} in floats is {g!r}, not {exact}")
-        out.append((rp.name, tuple(param_spec(q) for q in rp.parameters), tuple(codes), rp.doc))
+        out.append((rp.name, tuple(param_spec(q) for q in rp.parameters), reparam_module(d, rp), rp.doc))
     return tuple(out)
 
 
-def kernels(d) -> Kernels:
+def kernels(d, lib: str = "") -> Kernels:
     """Everything the printers need for method ``d``, checked exactly.
 
     Raises :class:`CodegenError` if an entry has no overflow-free form, if an
@@ -423,5 +448,6 @@ def kernels(d) -> Kernels:
         sample_code=sample_code(d),
         sample_text=tuple(str(c) for c in d.samples),
         reparams=reparam_code(d),
+        lib=lib,
         startup=startup,
     )

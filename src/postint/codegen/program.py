@@ -140,6 +140,12 @@ class Branch:
     condition: str  # "small" (Omega <= 1) or "large"
     stmts: list = field(default_factory=list)
     outputs: list = field(default_factory=list)  # variable names, or None for an exact zero
+    #: per output, (p, k): its value is the output variable times 2**(p e_Omega + k e_dt)
+    scales: list = field(default_factory=list)
+
+    def exponents(self) -> tuple:
+        """The inputs whose frexp exponent an output's final scaling needs."""
+        return tuple(x for j, x in enumerate(("Omega", "dt")) if any(sc[j] for sc in self.scales))
 
 
 @dataclass
@@ -344,55 +350,40 @@ def build(forms: list, labels: list, inputs: tuple, large_forms: list | None = N
         for idx, (f, label) in enumerate(zip(bforms, labels)):
             if f.zero:
                 br.outputs.append(None)
+                br.scales.append((0, 0))
                 continue
             N = pvars[polys.index(f.num)]
             Dn = pvars[polys.index(f.den)]
             q = N if (Dn.op == "const" and Dn.args[0] == 1) else div(N, Dn)
             q = as_dd(q)
             k, p = f.k, (f.m if br is small else f.m_large)
-            # a dt and an Omega (or w) factor go together: dt*w = 1/omega, Omega/dt = omega, ...,
-            # so that a huge dt or Omega alone never makes an intermediate overflow
-            n_pairs = min(abs(k), abs(p)) if k and p else 0
-            if n_pairs:
-                pair = _pair(br, k > 0, p > 0, w)
-                for _ in range(n_pairs):
-                    q = mul(q, pair)
-            for _ in range(abs(k) - n_pairs):
-                q = mul(q, inp("dt")) if k > 0 else div(q, inp("dt"))
-            for _ in range(abs(p) - n_pairs):
-                if br is small:
-                    q = mul(q, inp("Omega")) if p > 0 else div(q, inp("Omega"))
-                else:
-                    q = mul(q, w) if p < 0 else mul(q, inp("Omega"))
+            # the factor dt**k * Omega**p is applied once, at the end: the quotient times the
+            # mantissas' powers (frexp: dt = m_dt 2**e_dt, Omega = m_O 2**e_O, m in [1/2, 1)),
+            # which neither overflow nor underflow, rounded to a double, then scaled by
+            # 2**(p e_O + k e_dt) (exact wherever the result is a normal double)
+            for x, e in (("Omega", p), ("dt", k)):
+                if e:
+                    m = _mantissa(br, x)
+                    for _ in range(abs(e)):
+                        q = mul(q, m) if e > 0 else div(q, m)
             name = f"_e{idx}"
+            br.scales.append((p, k))
             br.stmts.append(Stmt(name, q, comment=_describe(label, f, br is small, _name(N), _name(Dn))))
             br.outputs.append(name)
     consts = tuple((sp.sstr(c), *constants.nodes[sym.name].args[:2]) for c, sym in constants.names.items())
     return Program(tuple(inputs), coeffs, small, large, tuple(labels), tuple(forms), consts)
 
 
-_PAIRS = {  # (dt up, Omega up) -> (name, what it is)
-    (True, True): ("_dtz", "Omega*dt"),
-    (False, True): ("_om", "Omega/dt = omega"),
-    (True, False): ("_dtw", "dt/Omega = 1/omega"),
-    (False, False): ("_wdt", "1/(Omega*dt)"),
-}
+#: the symbols standing for 2**-e of an input's frexp exponent e in the exact check
+_SCALE = {x: sp.Symbol(f"_T_{x}", positive=True) for x in ("Omega", "dt")}
 
 
-def _pair(br: Branch, dt_up: bool, z_up: bool, w: Node) -> Node:
-    """The variable for one dt factor times one Omega factor (emitted at first use in the branch)."""
-    name, what = _PAIRS[(dt_up, z_up)]
+def _mantissa(br: Branch, x: str) -> Node:
+    """The frexp mantissa of input ``x`` (``Omega`` or ``dt``), emitted at first use in the branch."""
+    name = f"_m{x}"
     if not any(s.name == name for s in br.stmts):
-        Om, dt = inp("Omega"), inp("dt")
-        inv = w if br.condition == "large" else Node("recip_d", (Om,), DD)
-        node = {
-            (True, True): mul(Om, dt),
-            (False, True): div(Om, dt),
-            (True, False): mul(inv, dt),
-            (False, False): div(inv, dt),
-        }[(dt_up, z_up)]
-        br.stmts.append(Stmt(name, node, comment=what))
-    return var(name, DD)
+        br.stmts.append(Stmt(name, Node("mant", (inp(x),), D), comment=f"{x} = {name} * 2**_x{x}, {name} in [1/2, 1)"))
+    return var(name, D)
 
 
 def render(n: Node, call: str, dd_literal) -> str:
@@ -456,6 +447,8 @@ def _interpret(node: Node, env: dict):
         return x[0]
     if op == "recip_d":
         return 1 / x[0]
+    if op == "mant":
+        return x[0] * _SCALE[a[0].args[0]]
     raise CodegenError(f"unknown operation {op}")
 
 
@@ -473,7 +466,8 @@ def verify(prog: Program, exprs: list, symbols: dict, large_exprs: list | None =
         for s in br.stmts:
             benv[s.name] = sp.expand(_interpret(s.node, benv)) if s.name.startswith("_p") else _interpret(s.node, benv)
         want = exprs if (br is prog.small or large_exprs is None) else large_exprs
-        for label, out, e in zip(prog.labels, br.outputs, want):
-            got = sp.Integer(0) if out is None else benv[out]
+        T_O, T_dt = _SCALE["Omega"], _SCALE["dt"]
+        for label, out, (p, k), e in zip(prog.labels, br.outputs, br.scales, want):
+            got = sp.Integer(0) if out is None else benv[out] * T_O**-p * T_dt**-k
             if not is_zero(got - e):
                 raise CodegenError(f"{label} ({br.condition} Omega branch): the emitted program gives {got}, not {e}")

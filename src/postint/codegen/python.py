@@ -40,13 +40,27 @@ def function(name: str, prog: Program, doc: str) -> str:
             out.append(f"{ind}# Omega <= 1: Horner in Omega")
         else:
             out.append(f"{ind}# Omega > 1: Horner in w = 1/Omega")
+        for x in br.exponents():
+            out.append(f"{ind}_x{x} = _dd.expo({x})  # {x} = _m{x} * 2**_x{x}")
         for s in br.stmts:
             if s.comment:
                 out.append(f"{ind}# {s.comment}")
             out.append(f"{ind}{s.name} = {py_node(s.node)}")
-        vals = [f"{o}[0]" if o else "0.0 * Omega" for o in br.outputs]
+        vals = [_py_out(o, sc) for o, sc in zip(br.outputs, br.scales)]
         out.append(f"{ind}return ({', '.join(vals)}{',' if len(vals) == 1 else ''})")
     return "\n".join(out) + "\n"
+
+
+def scale_exponent(sc: tuple) -> str:
+    """The power of two ``p * _xOmega + k * _xdt`` of an output's scale ``(p, k)``."""
+    terms = [f"{e} * _x{x}" if e != 1 else f"_x{x}" for x, e in zip(("Omega", "dt"), sc) if e]
+    return " + ".join(terms)
+
+
+def _py_out(o, sc) -> str:
+    if not o:
+        return "0.0 * Omega"
+    return f"_dd.ldexp({o}[0], {scale_exponent(sc)})" if any(sc) else f"{o}[0]"
 
 
 # ---------------------------------------------------------------- templates
@@ -399,7 +413,8 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
             rounded=_rounded_text(k),
         )
     )
-    out.append("from __future__ import annotations\n\nfrom . import _checks, _dd, _frequency, _step\n")
+    subs = "".join(f", {lib}" for _, _, lib, _ in k.reparams)
+    out.append(f"from __future__ import annotations\n\nfrom . import _checks, _dd, _frequency, _step{subs}\n")
     out.append(
         '__all__ = ["STATES", "SAMPLES", "PARAMS", ' + ('"MATRIX_FORM", ' if matrix_form is not None else "")
         + '"amplification", "load_matrix", "startup_matrices", "integrate", "transfer_ratio", "resonance_eps"'
@@ -448,36 +463,52 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
 
 
 def _reparams(k: Kernels) -> str:
-    """The reparametrisations (e.g. generalized-alpha's ``rho_inf``): one mapping function each,
-    registered on ``_SPEC`` with the new parameters' ranges."""
+    """The reparametrisations (e.g. generalized-alpha's ``rho_inf``): each the module of its own
+    kernels, derived exactly in its parameters, registered on ``_SPEC`` with their ranges."""
     lines = []
-    for name, specs, codes, doc in k.reparams:
-        args = ", ".join(q.name for q in specs)
-        lines += [
-            "",
-            f"def _from_{name}({args}):",
-            f'    """{k.param_names} from {args} ({doc or "a reparametrisation"}), in floats."""',
-            f"    return ({', '.join(codes)},)",
-            "",
-        ]
+    for name, specs, lib, _doc in k.reparams:
         qs = ", ".join(
             f'_checks.Param("{q.name}", {q.default}, {q.lo}, {q.lo_strict}, {q.hi}, {q.hi_strict}, "{q.text}")' for q in specs
         )
-        lines.append(f'_SPEC.reparams["{name}"] = (({qs},), _from_{name})')
+        lines.append(f"#: {', '.join(q.name for q in specs)}: the kernels of module {lib}, derived in these parameters")
+        lines.append(f'_SPEC.reparams["{name}"] = (({qs},), {lib})')
     return "\n".join(lines) + "\n"
 
 
+def _call_args(signature: str, own: tuple) -> str:
+    """The arguments that pass a function's own arguments on (``signature``: between its
+    parentheses), without the method's parameters ``own`` and ``**unknown``."""
+    out, keyword = [], False
+    for part in (x.strip() for x in signature.split(",")):
+        if part == "*":
+            keyword = True
+            continue
+        if part.startswith("**"):
+            continue
+        if part.startswith("*"):
+            keyword = True
+        name = part.split("=")[0].strip()
+        if name in own:
+            continue
+        out.append(f"{name}={name}" if keyword else name)
+    return ", ".join(out + ["**unknown"])
+
+
 def _with_reparams(k: Kernels, text: str) -> str:
-    """A public function whose unknown keywords may be a reparametrisation's parameters."""
+    """A public function whose unknown keywords may be a reparametrisation's parameters: then
+    the same function of that reparametrisation's module answers."""
     import re
 
     pcall = ", ".join(k.param_names)
+    sig = re.match(r"def \w+\((.*)\):\n", text).group(1)
+    passed = _call_args(sig, k.param_names)
 
     def repl(m):
         fn = m.group(1)
         return (
             "    if unknown:\n"
-            f"        {pcall}, = _checks.reparametrise(_SPEC, \"{fn}\", unknown, ({pcall},))\n"
+            f"        via = _checks.reparametrisation(_SPEC, \"{fn}\", unknown, ({pcall},))\n"
+            f"        return via.{fn}({passed})\n"
         )
 
     text = re.sub(r'    if unknown:\n        _checks\.unknown_keywords\(_SPEC, "(\w+)", unknown\)\n', repl, text)
@@ -514,6 +545,7 @@ def _spec(k: Kernels) -> str:
         "    _B,",
         f"    {'_resonance' if k.resonance is not None else 'None'},",
         *(["    _samples,"] if k.parametric else []),
+        *([f'    lib="{k.lib}",'] if k.lib else []),
         *([f"    startup={_tuple(f'(_startup{i}_A, _startup{i}_B, {st[2]})' for i, st in enumerate(k.startup))},"]
           if k.startup else []),
         ")",

@@ -33,7 +33,7 @@ _BADGE = {"reproduced": "reproduced", "interpreted": "interpreted", "erratum": "
 #: the parts: (page stem, title, what it holds)
 PARTS = (
     ("paper", "The paper", "its equations, Tables 1 and 2, Figures 1-6 and section 5, each against the derivation; "
-     "the errata of the printed paper"),
+     "the errata of the paper's text as supplied"),
     ("methods", "The methods", "every registered method beside the paper's: the methods table, stability, dissipation, "
      "stiff and extreme cases, error against run time"),
     ("design", "The design space", "interpolants x quadrature rules: the grid of members and the families' exact answers"),
@@ -114,9 +114,13 @@ def all_text(out_dir: Path) -> str:
 def _headline(claims: list[dict]) -> str:
     counts = {s: sum(c["status"] == s for c in claims) for s in _BADGE}
     groups = checks(claims)
-    return (f"**{len(claims)} claims resting on {len(groups)} distinct checks: {counts['reproduced']} reproduced, "
+    # a claim whose check is another claim's counts once: the verdicts rest on the distinct checks behind them
+    held = {c["check"] for c in claims if c["status"] in ("reproduced", "interpreted")}
+    return (f"**{len(claims)} claims resting on {len(groups)} distinct checks; the {counts['reproduced']} reproduced and "
+            f"{counts['interpreted']} interpreted claims rest on {len(held)} of them: {counts['reproduced']} reproduced, "
             f"{counts['interpreted']} interpreted (reproduced under a stated reading of an ambiguous sentence), "
-            f"{counts['erratum']} errata in the printed paper, {counts['not-reproduced']} not reproduced.**")
+            f"{counts['erratum']} errata (the paper's text as supplied is wrong there), "
+            f"{counts['not-reproduced']} not reproduced.**")
 
 
 def index_md(scenes, stored, claims, errata, problems, home) -> str:
@@ -152,7 +156,7 @@ def index_md(scenes, stored, claims, errata, problems, home) -> str:
                "fail) and negative control (the same criterion on a case where the claim should not hold, which "
                "must fail there).")
     if errata:
-        out.append(f"- **[Errata](paper.md#errata)**: {len(errata)} corrections of the printed paper "
+        out.append(f"- **[Errata](paper.md#errata)**: {len(errata)} corrections of the paper's text as supplied "
                    f"({', '.join(e.id for e in errata)}).")
     out.append("")
 
@@ -228,8 +232,9 @@ def part_md(stem, title, what, scenes, stored, claims, errata, home) -> str:
     if stem == "paper":
         out += ["## Errata", ""]
         if errata:
-            out.append("Where the printed paper is wrong. Each correction is established by a check independent of "
-                       "the derivation it is compared with.")
+            out.append("Where the paper's text as supplied is wrong (a slip of the print and one of the text rendering "
+                       "read alike: the evidence says what is right, not where the slip arose). Each correction is "
+                       "established by a check independent of the derivation it is compared with.")
             out.append("")
             out.append(table(["erratum", "item", "printed", "correct", "evidence"],
                              [[e.id, e.item, e.printed, e.correct, e.evidence] for e in errata]))

@@ -195,14 +195,15 @@ def param_values(spec, values) -> list:
     return out
 
 
-def reparametrise(spec, function: str, unknown: dict, given: tuple) -> tuple:
-    """The method's parameters from a reparametrisation's (e.g. ``rho_inf``) among ``unknown``.
+def reparametrisation(spec, function: str, unknown: dict, given: tuple):
+    """The module of the reparametrisation (e.g. ``rho_inf``) whose parameters are among
+    ``unknown``: its kernels are derived exactly in them, and it checks their values.
 
     ``given`` are the method's own parameters as passed; they must be at their defaults
     (one way or the other, not both). Any other unknown keyword is refused as by
     :func:`unknown_keywords`.
     """
-    for name, (params, mapping) in spec.reparams.items():
+    for params, module in spec.reparams.values():
         names = [q.name for q in params]
         if not any(n in unknown for n in names):
             continue
@@ -215,15 +216,7 @@ def reparametrise(spec, function: str, unknown: dict, given: tuple) -> tuple:
                 f"{spec.name}.{function}: give {', '.join(names)} or {', '.join(spec.params)}, not both "
                 f"({', '.join(moved)} given as well)"
             )
-        values = []
-        for q in params:
-            x = unknown.get(q.name, q.default)
-            v = as_float(x)
-            if v is not None and -_INF < v < _INF and q.admits(v):
-                values.append(v)
-            else:
-                values.append(q.check(check_finite(real_array(x, q.name), q.name), spec.name))
-        return tuple(mapping(*values))
+        return module
     unknown_keywords(spec, function, unknown)
 
 

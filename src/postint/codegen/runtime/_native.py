@@ -117,7 +117,7 @@ def _build(name: str):
     if not os.path.exists(lib):
         fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{name}-", suffix=".so")
         os.close(fd)
-        cmd = [cc, *FLAGS, "-o", tmp, sources[0]]
+        cmd = [cc, *FLAGS, "-o", tmp, sources[0], "-lm"]
         try:
             proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
             if proc.returncode != 0:

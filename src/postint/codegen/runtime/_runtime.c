@@ -9,6 +9,7 @@
  * fallback in _dd.py and _step.py, so both give the same bits.
  */
 
+#include <math.h>
 #include <stddef.h>
 
 typedef struct { double hi, lo; } dd;
@@ -84,6 +85,10 @@ static inline dd dd_div(dd x, dd y) {                /* Algorithm 17 */
 }
 
 static inline dd dd_recip_d(double b) { dd one = {1.0, 0.0}; return dd_div_d(one, b); }
+
+/* frexp's mantissa (in [1/2, 1), 0 at 0) and exponent: a = dd_mant(a) * 2**dd_expo(a) */
+static inline double dd_mant(double a) { int e; return frexp(a, &e); }
+static inline int dd_expo(double a) { int e; (void)frexp(a, &e); return e; }
 
 /* ---- the time advance scheme, eq. (10) ----
  *

@@ -15,9 +15,11 @@ trapezoidal rule and generalized-alpha (rho_inf = 0.8), with the run time at
 from __future__ import annotations
 
 from postint.bench import direct as bench
+from postint.report.claims import claim
 from postint.report.scene import Result, Scene
 
-METHODS = ("trapezoidal", "pi3", "generalized_alpha")
+METHODS = ("trapezoidal", "pi3", "generalized_alpha", "linear_acceleration")
+CONTROL = "linear_acceleration"
 
 
 def run(ctx) -> Result:
@@ -28,7 +30,8 @@ def run(ctx) -> Result:
 def _run(ctx) -> Result:
     p = ctx.params
     have = set(ctx.scene.methods)
-    step_methods = {k: v for k, v in bench.STEP_METHODS.items() if v[0] in have}
+    # the control of the cost claim: a second-order Newmark member, the trapezoidal rule's structure
+    step_methods = {k: v for k, v in {**bench.STEP_METHODS, CONTROL: (CONTROL, {}, False)}.items() if v[0] in have}
     results = []
     jobs = [(m, n) for m in p["models"] for n in p["sizes"]]
     for i, (model, n) in enumerate(jobs):
@@ -44,7 +47,34 @@ def _run(ctx) -> Result:
         "Time per step of direct integration (ms; factorisation in seconds)": bench.step_table(results),
         f"Error against run time, chain of {wp['n_dof']} DOF with dashpots on 1 % of the storeys": bench.wp_table(wp),
     }
-    return Result(data={"steps": results, "work_precision": wp, "goals": goals}, tables=tables)
+    return Result(data={"steps": results, "work_precision": wp, "goals": goals}, tables=tables,
+                  claims=[_cost_claim(results, p["costlier"])])
+
+
+def _cost_claim(results: list, costlier: float) -> dict:
+    """Section 6: higher order methods are more computationally expensive than traditional ones, read as the
+    measured time per step of direct integration (solve_direct, the same models and steps): PI3 against the
+    trapezoidal rule, with a second-order Newmark member as the control."""
+    def ratios(m):
+        return {f"{r['model']} {r['n_dof']}": r["step_s"][m] / r["step_s"]["trapezoidal"] for r in results}
+
+    pi3, ctl = ratios("pi3"), ratios(CONTROL)
+    return claim(
+        "higher_order_costlier_per_step", min(pi3.values()) >= costlier,
+        "Section 6: higher order methods are more computationally expensive than traditional ones. Measured time "
+        "per step of direct integration (solve_direct on M, C, K; minimum over repeats, BLAS on one thread; a shared "
+        "machine), PI3 over the trapezoidal rule: " + ", ".join(f"{k} {v:.2f}x" for k, v in pi3.items())
+        + " (PI3's step is one complex solve of its first-order factors, against one real solve); per step in ms: "
+        + "; ".join(f"{r['model']} {r['n_dof']}: PI3 {r['step_s']['pi3'] * 1e3:.3g}, trapezoidal "
+                    f"{r['step_s']['trapezoidal'] * 1e3:.3g}" for r in results) + ".",
+        {"pi3_over_trapezoidal": pi3, "control_over_trapezoidal": ctl},
+        reading=f"'more computationally expensive' as at least {costlier:g} times the time per step of direct "
+                "integration, the same model and step (the cost a user pays; the accuracy per cost is the "
+                "work-precision scene's)",
+        criterion=f"PI3's time per step over the trapezoidal rule's >= {costlier:g} on every model and size",
+        control=f"the linear acceleration method (second order, the trapezoidal rule's structure) in place of PI3: "
+                + ", ".join(f"{k} {v:.2f}x" for k, v in ctl.items()) + ".",
+        control_fails=min(ctl.values()) < costlier, check="higher_order_costlier_per_step")
 
 
 SCENES = [
@@ -56,6 +86,7 @@ SCENES = [
             "models": ["chain", "mesh"],
             "sizes": [1000, 10000],
             "budget": 0.1,
+            "costlier": 1.2,
             "repeat": 3,
             "wp_dof": 200,
             "wp_T": 5.0,

@@ -162,6 +162,48 @@ def run_radius(ctx):
 # ------------------------------------------------------------------ spurious peak height
 
 
+def strictly_inside(record: dict, rho) -> dict:
+    """Exactly: is every eigenvalue of the record's undamped A strictly inside the unit circle for every
+    Omega > 0? ``rho``: generalized-alpha's rho_inf (the record's map substituted exactly), or None for a
+    record without parameters. The test: the characteristic polynomial P(x) (monic) has all roots inside at
+    Omega = 1 (40-digit roots), and the boundary resultant Res_x(P, x^n P(1/x)), zero wherever a root x and
+    1/x are both roots (every root on the circle among them), has no positive root Omega; by continuity of
+    the roots no root reaches the circle for Omega > 0. ``{"strict": bool, "why": text}``."""
+    from fractions import Fraction
+
+    import mpmath
+    import sympy as sp
+
+    from postint.symbolic import symbols as S
+
+    A = sp.Matrix([[S.parse(e) for e in row] for row in record["A"]])
+    sub = {S.xi: 0, S.dt: 1}
+    if rho is not None:
+        rp = next(r for r in record["reparametrisations"] if r["name"] == "rho_inf")
+        r = sp.Rational(Fraction(str(rho)))
+        sub.update({S.parse(k): S.parse(v).subs(S.rho_inf, r) for k, v in rp["values"].items()})
+    A = A.subs(sub)
+    x = sp.Symbol("x")
+    P = sp.Poly(sp.together(A.charpoly(x).as_expr()), x)
+    n = P.degree()
+    coeffs = [sp.cancel(c) for c in P.all_coeffs()]
+    den = sp.lcm([sp.fraction(c)[1] for c in coeffs])
+    P = sp.Poly(sum(sp.cancel(c * den) * x ** (n - i) for i, c in enumerate(coeffs)), x)
+    R = sp.Poly(sp.expand(x**n * P.as_expr().subs(x, 1 / x)), x)
+    Q = sp.factor(sp.resultant(P.as_expr(), R.as_expr(), x))
+    if Q == 0:
+        return {"strict": False, "why": "P is self-reciprocal (resultant identically 0): roots on the circle at every Ω"}
+    num = sp.Poly(sp.fraction(sp.cancel(Q))[0], S.Omega)
+    pos = [rt for rt in num.real_roots() if rt > 0]
+    with mpmath.workdps(40):
+        at1 = [complex(c) for c in sp.Poly(P.as_expr().subs(S.Omega, 1), x).all_coeffs()]
+        inside = max(abs(z) for z in mpmath.polyroots(at1, maxsteps=200, extraprec=80)) < 1
+    strict = inside and not pos
+    why = (f"max |x| at Ω = 1 {'< 1' if inside else '>= 1'}, resultant of degree {num.degree()} in Ω with "
+           + (f"{len(pos)} positive root(s)" if pos else "no positive root"))
+    return {"strict": bool(strict), "why": why}
+
+
 def run_peak(ctx):
     from .. import plots
 
@@ -226,27 +268,61 @@ def run_peak(ctx):
     bx.set_title(f"Ω/2π = {p['Omega_over_2pi']}: dotted, the asymptotes of the undamped poles")
     ctx.progress(1, 1, "done")
     finite = {k: v for k, v in heights.items() if not infinite[k]}
-    LIM = p["finite_below"]
     small = Om <= p["fit_below"]
     growth = {k: -fitted_slope(Om[small], np.array(v)[small]) for k, v in finite.items()}
-    bounded = all(max(v) <= LIM for v in finite.values())
-    # a pole on the real eps axis: the height is infinite (the kernel's refusal at eps_res says the same)
-    nondiss = {k: float("inf") for k in heights if infinite[k]}
+    # finite at every Omega > 0: every eigenvalue strictly inside the unit circle, proved from the record;
+    # and height x Omega tending to a constant as Omega -> 0 (the smallest Omegas of the grid)
+    rhos = {lab: r for lab, m, _, r in members(p) if m == "generalized_alpha" and lab in heights}
+    proofs = {lab: strictly_inside(ctx.record("generalized_alpha"), r) for lab, r in rhos.items()}
+    proofs.update({lab: strictly_inside(ctx.record(m), None) for lab, m, _ in mem if m in BESIDE})
+    lo, hi = p["scaling_range"]
+    win = (Om >= lo * (1 - 1e-12)) & (Om <= hi * (1 + 1e-12))
+    hO = {k: [h * o for h, o, w in zip(v, Om, win) if w] for k, v in finite.items()}
+    # below the window the peak is too narrow for double precision (the ratio's conditioning, ~ the height
+    # over the lobe's width): the smallest Omegas of the grid show it, not the law
+    noise = {k: [round(h * o, 4) for h, o in zip(v, Om) if o < lo * (1 - 1e-12)] for k, v in finite.items()}
+    spread = {k: max(v) / min(v) - 1 for k, v in hO.items()}
+    diss = [k for k in finite if proofs.get(k, {}).get("strict") is not None]
+    ok = bool(finite) and all(proofs[k]["strict"] for k in diss) and len(diss) == len(finite) and all(
+        spread[k] <= p["scaling_tol"] for k in finite)
+    # the control, measured: at the non-dissipative members' eps_res the ratio grows as 1/|eps - eps_res|
+    O2 = 2 * np.pi * p["Omega_over_2pi"]
+    pole = {}
+    for lab, m, par in mem:
+        if not infinite[lab]:
+            continue
+        k = ctx.kernel(m)
+        er = float(np.asarray(k.resonance_eps(O2, **par)))
+        d = np.array([1e-4, 1e-8])
+        r = np.asarray(k.transfer_ratio(er - d, O2, **par), dtype=float)
+        pole[lab] = {"slope": float(np.diff(np.log(r))[0] / np.diff(np.log(d))[0]), "at_1e-8": float(r[-1])}
+    ctl_strict = {k: proofs[k]["strict"] for k in proofs if k not in diss}
     claims = [claim(
-        "dissipation_bounds_spurious_peak", bounded and bool(finite),
+        "dissipation_bounds_spurious_peak", ok,
         f"Height of the spurious peak of |H_u|/|H_u*| on Ω in [{Om[0]:g}, {Om[-1]:g}] ({Om.size} points): "
         + "; ".join(f"{k}: {v[0]:.4g} at Ω = {Om[0]:g} ... {v[-1]:.4g} at Ω = {Om[-1]:g}, "
-                    f"growing as Ω^-{growth[k]:.2f} below Ω = {p['fit_below']:g}" for k, v in finite.items())
-        + ". Non-dissipative (principal roots on the unit circle, max ||x| - 1| "
-        + ", ".join(f"{k} {circle[k]:.1e}" for k in nondiss) + "): infinite at every Ω (the kernel refuses ε = ε_res "
-        "as a pole at " + ", ".join(f"{k} {'every' if refused.get(k) else 'some'}" for k in nondiss) + " Ω of the grid)"
-        + ". Numerical dissipation bounds the peak but does not remove it: finite at every Ω, yet it grows without "
-          "bound as Ω -> 0, where dissipation vanishes.",
-        {"Omega": Om.tolist(), "heights": finite, "growth_exponent": growth, "pole_on_axis": sorted(nondiss)},
-        criterion=f"every dissipative member's peak height <= {LIM:g} at every Ω of the grid",
-        control="the same bound on the non-dissipative members (trapezoidal rule, PI3, ρ∞ = 1): height "
-                + ", ".join(f"{k} {v:.2g}" for k, v in nondiss.items()) + " (infinite: a pole on the real ε axis).",
-        control_fails=bool(nondiss) and all(v > LIM for v in nondiss.values()), check="spurious_peak_height")]
+                    f"growing as Ω^-{growth[k]:.2f} below Ω = {p['fit_below']:g}, height x Ω on Ω in [{lo:g}, {hi:g}] "
+                    f"{min(hO[k]):.6g} ... {max(hO[k]):.6g}" for k, v in finite.items())
+        + f" (below Ω = {lo:g} the measured height x Ω scatters, " + "; ".join(
+            f"{k} {', '.join(f'{x:.5g}' for x in v)}" for k, v in noise.items() if v)
+        + ": the peak there is narrower than the double-precision ratio resolves)"
+        + ". Finite at every Ω > 0, proved from the record (generalized-alpha's A with Chung & Hulbert's map at the "
+          "exact ρ∞): " + "; ".join(f"{k}: {proofs[k]['why']}" for k in diss)
+        + ". So numerical dissipation bounds the peak at each Ω but does not remove it: it grows as 1/Ω as Ω -> 0, "
+          "where dissipation vanishes; no bound holds uniformly in Ω.",
+        {"Omega": Om.tolist(), "heights": finite, "growth_exponent": growth, "height_times_Omega": hO,
+         "scaling_range": [lo, hi],
+         "proofs": {k: v["strict"] for k, v in proofs.items()}, "pole_on_axis": pole},
+        criterion="for every dissipative member: every eigenvalue of the undamped A strictly inside the unit circle "
+                  "for every Ω > 0 (exact: inside at Ω = 1, and the boundary resultant Res_x(P, x^n P(1/x)) has no root "
+                  f"Ω > 0), and height x Ω constant to within {p['scaling_tol']:g} (relative spread) over Ω in "
+                  f"[{lo:g}, {hi:g}]: a height growing as 1/Ω, bounded at each Ω but by no bound uniform in Ω",
+        control="the non-dissipative members (trapezoidal rule, PI3, ρ∞ = 1): the exact test "
+                + ", ".join(f"{k} {proofs[k]['why']}" for k in ctl_strict) + "; measured at Ω/2π = "
+                f"{p['Omega_over_2pi']:g}, the ratio at ε_res - δ grows with log-log slope "
+                + ", ".join(f"{k} {v['slope']:.3f} (ratio {v['at_1e-8']:.3g} at δ = 1e-8)" for k, v in pole.items())
+                + ": a pole, an infinite peak.",
+        control_fails=bool(ctl_strict) and not any(ctl_strict.values()), check="spurious_peak_height")]
     # not removed: every dissipative member still amplifies above 1 + tol near the resonance, for Omega <= keep_below
     TOL, KB = p["removed_tol"], p["keep_below"]
     keep = Om <= KB
@@ -436,9 +512,10 @@ SCENES = [
           {**COMMON, "Omega_range": [1e-2, 1e4], "n": 241, "fit_range": [1e3, 1e7], "limit_tol": 1e-3},
           ("radius", "rate"), run_radius, order=80),
     Scene("dissipative_peak", "Dissipative methods: the height of the spurious peak", METHODS,
-          {**COMMON, "hht": [], "wbz": [], "Omega_range": [1e-2, 3.0], "n": 25, "ylim": [1.0, 1e8],
-           "finite_below": 1e6, "fit_below": 0.1, "removed_tol": 0.1, "keep_below": 1.0, "Omega_over_2pi": 0.2},
-          ("peak_height",), run_peak, order=81),
+          {**COMMON, "hht": [], "wbz": [], "Omega_range": [1e-3, 3.0], "n": 29, "ylim": [1.0, 1e8],
+           "fit_below": 0.1, "removed_tol": 0.1, "keep_below": 1.0, "Omega_over_2pi": 0.2,
+           "scaling_range": [1e-2, 1e-1], "scaling_tol": 0.02},
+          ("peak_height",), run_peak, order=81, needs_sympy=True),
     Scene("dissipative_cost", "Dissipative methods: the cost in accuracy at eps = 0.9", METHODS,
           {**COMMON, "nu": 1.0, "eps": 0.9, "steps_per_period": 20, "periods": 20, "cost_tol": 0.01},
           ("max_error",), run_cost, order=82),

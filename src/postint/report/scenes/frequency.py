@@ -513,8 +513,11 @@ def run_resonance_shift(ctx):
     claims.append(claim(
         "resonance_shift_order_of_lte", okp,
         "Section 4.2, after eq. (33): the shift of the spurious resonance has the order of the local truncation "
-        "error. " + "; ".join(parts) + ". What the shift follows is the relative period error (rpe), whose "
-        "leading term it shares.",
+        "error. " + "; ".join(parts) + ". What holds: for these two methods the shift's power is the order k, one "
+        "less than the LTE's power k + 1 (so the sentence holds under the reading k, and is off by one read "
+        "literally, as Table 1's Δt^5 usage would have it), and its leading term is the relative period error's "
+        f"(rpe). It is no law: the Fox-Goodwin method, of order {fg['order']}, has a shift ~ Ω^{fg_slope:.3f}, its rpe's "
+        "power, not its order's: the shift follows the rpe, which the order only bounds from below.",
         {"slope": slopes, "coefficient": coef, "lte_power": lte, "control_fox_goodwin_slope": fg_slope},
         reading="'the order of the local truncation error' as the order of accuracy k (the LTE is O(Δt^(k+1)) "
                 "per step); read literally as the power k + 1 of the LTE, the shift's power (4 for PI3, 2 for the "
@@ -527,6 +530,7 @@ def run_resonance_shift(ctx):
                 f"method (Newmark β = 1/12, γ = 1/2, order k = {fg_k}): |1 - ε| ~ Ω^{fg_slope:.3f}, not Ω^{fg_k}: the "
                 "coincidence is not a law of the family.",
         control_fails=not any(literal.values()) and abs(fg_slope - fg_k) >= 0.02))
+    claims.append(_asymptote_claim(ctx, nm, p))
     data = {}
     if ctx.wants("slope"):
         data["slope"] = slopes
@@ -537,6 +541,47 @@ def run_resonance_shift(ctx):
               "leading terms of eqs. 32-33). PI3's shift is fourth order, the trapezoidal rule's second."})
 
 
+def _pole_slopes(tr, eps_res, Om, deltas, **params):
+    """The log-log slopes of |H_u|/|H_u*| against |eps - eps_res| between successive ``deltas``, below
+    and above the peak: -1 for a simple pole (a vertical asymptote), 0 where the peak is finite."""
+    out = []
+    for side in (-1.0, 1.0):
+        r = np.asarray(tr(eps_res + side * np.asarray(deltas), Om, **params), dtype=float)
+        out += list(np.diff(np.log(r)) / np.diff(np.log(deltas)))
+    return [float(x) for x in out]
+
+
+def _asymptote_claim(ctx, nm, p) -> dict:
+    """Section 4.2: the spurious peak is a vertical asymptote of |H_u|/|H_u*| near eps = 1 (Figure 1's
+    Omega): the ratio grows as 1/|eps - eps_res| on both sides, eps_res from the kernels' resonance_eps."""
+    a = p["asymptote"]
+    Om, deltas = a["Omega"], np.asarray(a["deltas"])
+    slopes, where = {}, {}
+    for m in METHODS:
+        k = ctx.kernel(m)
+        where[m] = float(np.asarray(k.resonance_eps(Om)))
+        slopes[m] = _pole_slopes(k.transfer_ratio, where[m], Om, deltas)
+    c = a["control"]
+    c_eps = float(np.asarray(nm.resonance_eps(Om, beta=c["beta"], gamma=c["gamma"])))
+    c_slopes = _pole_slopes(nm.transfer_ratio, c_eps, Om, deltas, beta=c["beta"], gamma=c["gamma"])
+
+    def pole(sl):
+        return all(abs(x + 1) <= a["tol"] for x in sl)
+
+    return claim(
+        "spurious_peak_vertical_asymptote", all(pole(v) for v in slopes.values()),
+        "Section 4.2: a spurious peak, a vertical asymptote of |H_u|/|H_u*|, occurs near the resonance ε = 1. At "
+        f"Ω = {Om:.6g} (Figure 1), |H_u|/|H_u*| at ε_res ± δ, δ = " + ", ".join(f"{d:g}" for d in deltas)
+        + " (ε_res from the kernels' resonance_eps): log-log slope against δ " + "; ".join(
+            f"{m} (ε_res = {where[m]:.10f}): " + ", ".join(f"{x:.4f}" for x in v) for m, v in slopes.items())
+        + ": the ratio grows as 1/|ε - ε_res| on both sides, a simple pole on the real ε axis.",
+        {"eps_res": where, "slopes": slopes, "control_slopes": c_slopes},
+        criterion=f"every slope within {a['tol']:g} of -1, below and above ε_res, both methods",
+        control=f"the dissipative Newmark member β = {c['beta']}, γ = {c['gamma']} at its peak ε = {c_eps:.8f}: "
+                "slopes " + ", ".join(f"{x:.3g}" for x in c_slopes) + " (a finite peak).",
+        control_fails=not pole(c_slopes), check="spurious_peak_vertical_asymptote")
+
+
 SCENES.append(Scene(
     name="resonance_shift",
     title="The shift of the spurious resonance, eqs. (30)-(33)",
@@ -544,7 +589,9 @@ SCENES.append(Scene(
     params={"Omega_range": [1e-2, 10.0], "n": 600, "small_Omega": 1.0,
             "fit_below": {"pi3": 0.1, "trapezoidal": 0.1},
             "control_below": {"beta": 0.0, "gamma": 0.5, "Omega_max": 2.0},
-            "control_order": {"beta": 1 / 12, "gamma": 0.5, "order": 2, "fit_below": 0.1}},
+            "control_order": {"beta": 1 / 12, "gamma": 0.5, "order": 2, "fit_below": 0.1},
+            "asymptote": {"Omega": 0.4 * np.pi, "deltas": [1e-4, 1e-6, 1e-8], "tol": 0.05,
+                          "control": {"beta": 0.3025, "gamma": 0.6}}},
     outputs=("slope", "below_one_up_to"),
     run=run_resonance_shift,
     order=25,

@@ -152,33 +152,87 @@ def _single_method_figure(ctx, method, fignum):
         for k, e in enumerate(eps_list)
     )
     stem = f"fig{fignum}_{method}_displacement_error"
-    other_rel = ", ".join(f"{r:.2%} (ε = {e})" for r, e in zip(rel_other, eps_list))
+    # The size the error must have, fixed before the run: eq. (34)'s free vibration, a fraction
+    # eps/(1 + eps) of max |u| (the forced part is 1/(1 + eps)), drifts in phase by 2 pi c Omega**p per
+    # period, c Omega**p the method's relative period error, which eqs. (32)-(33) print as the resonance
+    # shift (PI3 1/720 Omega**4, trapezoidal 1/12 Omega**2); after N periods the error is
+    # 2 sin(pi N c Omega**p) eps/(1 + eps) of max |u|.
+    shift = {"trapezoidal": (1 / 12, 2, "eq. (33)"), "pi3": (1 / 720, 4, "eq. (32)")}
+    c0, pw, eq = shift[method]
+    Om = 2 * np.pi / ctx.params["steps_per_period"]
+    N = ctx.params["periods"]
+
+    def predicted(e):
+        return 2 * np.sin(np.pi * N * c0 * Om**pw) * e / (1 + e)
+
+    BAND = 1.5
+    pred = [predicted(e) for e in eps_list]
+
+    def sized(rs):
+        return [r / q for r, q in zip(rs, pred)]
+
+    def in_band(q):
+        return all(1 / BAND <= x <= BAND for x in q)
+
+    # controls: a method of the same order with another period error, and the other method
+    if method == "trapezoidal":
+        ctl_name, ctl_params, ctl_label = CONTROL, None, "the linear acceleration method (second order, rpe Ω²/24)"
+    else:
+        ctl_name, ctl_params = "newmark", {"beta": 1 / 12, "gamma": 0.5}
+        ctl_label = "the Fox-Goodwin method (Newmark β = 1/12, γ = 1/2: second order, yet its period error is O(Ω⁴))"
+    ctl_rel = []
+    for e in eps_list:
+        r = simulate(ctx, ctl_name, e, params=ctl_params)
+        ctl_rel.append(float(np.max(np.abs(r["eu"]))) / float(np.max(np.abs(r["ue"]))))
+    q_self, q_ctl, q_other = sized(rel), sized(ctl_rel), sized(rel_other)
+    size_txt = ", ".join(f"{x:.3f} (ε = {e})" for x, e in zip(q_self, eps_list))
+    pred_txt = ", ".join(f"{x:.3%}" for x in pred)
+    ctl_txt = (f"{ctl_label}: max |e_u| " + ", ".join(f"{x:.2%}" for x in ctl_rel) + " of max |u|, measured over "
+               "predicted " + ", ".join(f"{x:.3f}" for x in q_ctl) + f"; {other} on the same runs: "
+               + ", ".join(f"{x:.3g}" for x in q_other) + ".")
+    measured = {"relative_max_error": dict(zip(map(str, eps_list), rel)), "rate": dict(zip(map(str, eps_list), rates)),
+                "predicted_relative_error": dict(zip(map(str, eps_list), pred)),
+                "measured_over_predicted": dict(zip(map(str, eps_list), q_self)),
+                "control_measured_over_predicted": dict(zip(map(str, eps_list), q_ctl)),
+                "other_measured_over_predicted": dict(zip(map(str, eps_list), q_other))}
+    law = (f"the size fixed before the run: 2 sin(π N c Ω^{pw}) ε/(1 + ε) of max |u|, c Ω^{pw} = Ω^{pw}/{round(1 / c0)} "
+           f"the relative period error that {eq} prints as the resonance shift, N = {N} periods, Ω = 2π/"
+           f"{ctx.params['steps_per_period']} (the free vibration of eq. (34), a fraction ε/(1 + ε) of max |u|, "
+           "drifting in phase)")
     if method == "trapezoidal":
         LARGE = 0.1
+        measured["growth"] = dict(zip(map(str, eps_list), growth))
+        ok = all(r >= LARGE for r in rel) and in_band(q_self)
         c = claim(
-            "fig3", all(r >= LARGE for r in rel),
-            f"Trapezoidal rule, displacement error histories (Figure 3). {per_eps}. The error is as large at ε = 0.5 "
-            "as near the resonance: at Δt = T/20 the rule's period error accumulates over the 20 periods everywhere.",
-            {"relative_max_error": dict(zip(map(str, eps_list), rel)), "rate": dict(zip(map(str, eps_list), rates)),
-             "growth": dict(zip(map(str, eps_list), growth))},
+            "fig3", ok,
+            f"Trapezoidal rule, displacement error histories (Figure 3). {per_eps}. Predicted ({pred_txt} of max |u|); "
+            f"measured over predicted {size_txt}. The error is as large relative to the response at ε = 0.5 as near "
+            "the resonance, and as large as the rule's period error makes it: at Δt = T/20 the phase drift of the free "
+            "vibration over the 20 periods is the error Figure 3 shows.",
+            measured,
             reading=f"'the unsatisfactory behaviour of the Newmark methods' as a displacement error of at least "
-                    f"{LARGE:.0%} of the response's max |u| at every ε of the figure",
-            criterion=f"max |e_u| >= {LARGE:.0%} of max |u| over [0, 20T] at ε = " + ", ".join(map(str, eps_list)),
-            control=f"PI3 on the same runs (Figure 4): {other_rel}.",
-            control_fails=not all(r >= LARGE for r in rel_other), check="trapezoidal_relative_error")
+                    f"{LARGE:.0%} of the response's max |u| at every ε of the figure, of the size the trapezoidal "
+                    "rule's period error predicts",
+            criterion=f"max |e_u| >= {LARGE:.0%} of max |u| over [0, 20T] at ε = " + ", ".join(map(str, eps_list))
+                      + f", and measured over {law} within a factor {BAND:g}",
+            control=ctl_txt, control_fails=not (in_band(q_ctl) and all(r >= LARGE for r in ctl_rel)) and not (
+                in_band(q_other) and all(r >= LARGE for r in rel_other)),
+            check="trapezoidal_relative_error")
         caption = ("Trapezoidal rule: displacement error at ε = " + ", ".join(map(str, eps_list))
                    + " (Δt = T/20, t_f = 20T). The paper's Figure 3.")
     else:
-        SMALL = 0.01
+        ok = in_band(q_self)
         c = claim(
-            "fig4", all(r <= SMALL for r in rel),
-            f"PI3, displacement error histories (Figure 4). {per_eps}.",
-            {"relative_max_error": dict(zip(map(str, eps_list), rel)), "rate": dict(zip(map(str, eps_list), rates))},
-            reading=f"'the errors are small' (ε = 0.5) and stay so at 0.9 and 0.99 as a max |e_u| below {SMALL:.0%} "
-                    "of the response's max |u| at every ε of the figure",
-            criterion=f"max |e_u| <= {SMALL:.0%} of max |u| over [0, 20T] at ε = " + ", ".join(map(str, eps_list)),
-            control=f"the trapezoidal rule on the same runs (Figure 3): {other_rel}.",
-            control_fails=not all(r <= SMALL for r in rel_other), check="pi3_relative_error")
+            "fig4", ok,
+            f"PI3, displacement error histories (Figure 4). {per_eps}. Predicted ({pred_txt} of max |u|); measured "
+            f"over predicted {size_txt}: the errors are small because PI3's period error is Ω⁴/720, and no smaller "
+            "than that makes them.",
+            measured,
+            reading="'the errors are small' (ε = 0.5) and stay so at 0.9 and 0.99 as the size PI3's own period error "
+                    "predicts, two orders below the trapezoidal rule's",
+            criterion=f"max |e_u| / max |u| over [0, 20T] at ε = " + ", ".join(map(str, eps_list))
+                      + f", over {law}, within a factor {BAND:g}",
+            control=ctl_txt, control_fails=not in_band(q_ctl) and not in_band(q_other), check="pi3_relative_error")
         caption = ("PI3: displacement error at ε = " + ", ".join(map(str, eps_list))
                    + " (Δt = T/20, t_f = 20T); note the scale, about 600 times below Figure 3. The paper's Figure 4.")
     return Result(data=data, figures={stem: fig}, claims=[c], captions={stem: caption})
@@ -375,12 +429,15 @@ def run_section5(ctx):
         "to max |u| the rates are flat for both (trapezoidal " + ", ".join(
             f"{r / u:.2g}" for r, u in zip(tr_rates, peak["trapezoidal"])) + " 1/s; PI3 " + ", ".join(
             f"{r / u:.2g}" for r, u in zip(rates["pi3"], peak["pi3"])) + " 1/s): the speed-up is the forced "
-        "response's growth (as 1/(1 - ε²), and linearly in t near ε = 1), not a property of the trapezoidal rule.",
+        "response's growth (as 1/(1 - ε²), and linearly in t near ε = 1), not a property of the trapezoidal rule. "
+        "Not diagnostic of the method, then: the statement holds for any method whose error follows the response; "
+        "what tells the methods apart is the rate relative to max |u|, trapezoidal over PI3 "
+        + ", ".join(f"{(r / u) / (q / w):.0f}" for r, u, q, w in zip(tr_rates, peak["trapezoidal"], rates["pi3"], peak["pi3"]))
+        + " (claim pi3_error_accumulation_slow).",
         {"rate_u": dict(zip(map(str, e_in), tr_rates)), "rate_u_pi3": dict(zip(map(str, e_in), rates["pi3"])),
          "rate_over_max_u": dict(zip(map(str, e_in), [r / u for r, u in zip(tr_rates, peak["trapezoidal"])]))},
-        reading="'error accumulation' as the absolute accumulation rate that Figure 3 plots (the slope of the "
-                "per-period max |e_u|), not the rate relative to the response",
-        criterion="the slope increases strictly with ε = " + ", ".join(map(str, e_in)),
+        criterion="the slope of the per-period max |e_u| (the absolute accumulation Figure 3 plots) increases "
+                  "strictly with ε = " + ", ".join(map(str, e_in)),
         control="the same slopes with the load scaled by (1 - ε²), which holds the size of the response fixed: "
                 + ", ".join(f"{_fmt(r)} m/s" for r in scaled) + ".",
         control_fails=not increasing(scaled), check="trapezoidal_accumulation_rate",
@@ -408,7 +465,8 @@ def run_section5(ctx):
         ref = r["omega"] * r["env_u"]  # v ~ omega u for an error oscillating at ~omega
         scaled_v = r["env_v"] / ref
         sim[str(e)] = {"min": float(scaled_v.min()), "max": float(scaled_v.max())}
-        q = runs[("pi3", e)]["env_v"] / ref
+        q = runs[("pi3", e)]
+        q = q["env_v"] / (q["omega"] * q["env_u"])  # PI3 on its own envelopes: not a control (see below)
         ctl_pi3[str(e)] = {"min": float(q.min()), "max": float(q.max())}
         q = np.full_like(ref, ref.mean()) / ref  # an envelope of the right size that does not grow
         ctl_flat[str(e)] = {"min": float(q.min()), "max": float(q.max())}
@@ -420,17 +478,18 @@ def run_section5(ctx):
         "velocity_errors_similar", similar(sim),
         "Section 5: for the trapezoidal rule the velocity error evolves like the displacement error. Per-period max "
         "|e_v| over ω times the per-period max |e_u|, over the 20 periods: "
-        + ", ".join(f"{s['min']:.2f}-{s['max']:.2f} (ε = {e})" for e, s in sim.items()) + ".",
-        {"similarity": sim, "control_pi3": ctl_pi3, "control_flat": ctl_flat},
+        + ", ".join(f"{s['min']:.2f}-{s['max']:.2f} (ε = {e})" for e, s in sim.items()) + ". PI3 on its own "
+        "envelopes gives " + ", ".join(f"{s['min']:.2f}-{s['max']:.2f}" for s in ctl_pi3.values()) + ", inside the "
+        "same band: the similarity belongs to any error oscillating near ω, not to the trapezoidal rule, so a second "
+        "method cannot be the control; the control is an envelope that does not evolve like e_u.",
+        {"similarity": sim, "pi3_own": ctl_pi3, "control_flat": ctl_flat},
         reading=f"'very similar time evolutions' as the per-period envelope of e_v equal to ω times that of e_u "
                 f"within a factor {FACTOR:g}, period by period (ω: the units of v against u for an error oscillating "
                 "near ω)",
         criterion=f"1/{FACTOR:g} <= max|e_v| / (ω max|e_u|) <= {FACTOR:g} in each of the 20 periods, at every ε",
-        control="PI3's velocity error envelope against the trapezoidal ω e_u envelope: "
-                + ", ".join(f"{s['min']:.2g}-{s['max']:.2g}" for s in ctl_pi3.values())
-                + "; a constant envelope of the same mean (right size, no growth): "
+        control="a velocity envelope of the right size that does not evolve (constant, the mean of ω max|e_u|): "
                 + ", ".join(f"{s['min']:.2f}-{s['max']:.2f}" for s in ctl_flat.values()) + ".",
-        control_fails=not similar(ctl_pi3) and not similar(ctl_flat),
+        control_fails=not similar(ctl_flat),
     ))
     data = {}
     if ctx.wants("max_error"):
@@ -753,10 +812,57 @@ def run_convergence(ctx):
               "dotted: slopes 4 and 2."})
 
 
+# ------------------------------------------------------------------ long runs (the introduction)
+
+
+def run_long_run(ctx):
+    """The introduction: the main advantage of higher order methods is the low rate of error growth in
+    long-term simulations. Free vibration u0 = 1 m, v0 = 0, omega = 1 rad/s, dt = T/spp, over many periods;
+    the rate is the least-squares slope of the per-period max |e_u| against t while the error is still small
+    (envelope < ``linear_below`` m, where the phase drift is linear in t)."""
+    p = ctx.params
+    spp, P = p["steps_per_period"], p["periods"]
+    T = 2 * np.pi
+    dt = T / spp
+    n = spp * P
+    out = {}
+    for i, m in enumerate(p["methods"]):
+        ctx.progress(i, len(p["methods"]), m)
+        k = ctx.kernel(m)
+        t, u, _ = k.integrate(1.0, dt, n, np.zeros((n, len(k.SAMPLES))), u0=1.0)
+        env = np.abs(np.cos(np.asarray(t)) - np.asarray(u))[1:].reshape(P, spp).max(axis=1)
+        tt = T * np.arange(1, P + 1)
+        lin = env < p["linear_below"]
+        out[m] = {"rate": float(np.polyfit(tt[lin], env[lin], 1)[0]), "periods_fitted": int(lin.sum()),
+                  "end_error": float(env[-1])}
+    ctx.progress(len(p["methods"]), len(p["methods"]), "done")
+    ref = out["trapezoidal"]["rate"]
+    over = {m: ref / v["rate"] for m, v in out.items() if m != "trapezoidal"}
+    high = [m for m in p["methods"] if m not in ("trapezoidal", CONTROL)]
+    ok = all(over[m] >= TWO_ORDERS for m in high)
+    txt = "; ".join(f"{m}: {v['rate']:.3g} m/s over {v['periods_fitted']} periods, max |e_u| in the last period "
+                    f"{v['end_error']:.3g} m" for m, v in out.items())
+    c = claim(
+        "low_error_growth_long_runs", ok,
+        "Introduction: the main advantage of higher order methods is the low rate of error growth, particularly "
+        f"in long-term simulations. Free vibration (u0 = 1 m, ω = 1 rad/s, Δt = T/{spp}, {P} periods, {n} steps): "
+        f"growth rate of the per-period max |e_u| (fitted while it is below {p['linear_below']:g} m) {txt}. The "
+        "trapezoidal rule's rate over the method's: " + ", ".join(f"{m} {r:.3g}" for m, r in over.items()) + ".",
+        {"methods": out, "trapezoidal_over": over},
+        criterion=f"the trapezoidal rule's error-growth rate over each higher order method's ({', '.join(high)}) "
+                  f">= {TWO_ORDERS:g} (section 5's two orders)",
+        control=f"the linear acceleration method, of the trapezoidal rule's order: ratio {over[CONTROL]:.3g}.",
+        control_fails=over[CONTROL] < TWO_ORDERS, check="low_error_growth_long_runs")
+    rows = [[m, f"{v['rate']:.3g}", str(v["periods_fitted"]), f"{v['end_error']:.3g}"] for m, v in out.items()]
+    md = table(["method", "growth rate of max |e_u| (m/s)", "periods fitted", f"max |e_u| in period {P} (m)"], rows)
+    data = {"rate": {m: v["rate"] for m, v in out.items()}} if ctx.wants("rate") else {}
+    return Result(data=data, claims=[c], tables={"Error growth over a long free vibration": md})
+
+
 SCENES = [
-    Scene("fig3", "Figure 3: displacement error, trapezoidal rule", BOTH,
+    Scene("fig3", "Figure 3: displacement error, trapezoidal rule", BOTH + (CONTROL,),
           {**SECTION5, "eps": [0.5, 0.9, 0.99]}, ("max_error", "envelope", "rate"), run_fig3, order=30),
-    Scene("fig4", "Figure 4: displacement error, PI3", BOTH,
+    Scene("fig4", "Figure 4: displacement error, PI3", BOTH + ("newmark",),
           {**SECTION5, "eps": [0.5, 0.9, 0.99]}, ("max_error", "envelope", "rate"), run_fig4, order=40),
     Scene("fig5", "Figure 5: displacement errors of both methods, ε = 0.9", BOTH + (CONTROL,),
           {**SECTION5, "eps_compare": 0.9}, ("max_error", "envelope"), run_fig5, order=50),
@@ -774,4 +880,8 @@ SCENES = [
           {**SECTION5, "eps_compare": 0.9, "steps_per_period_levels": [20, 40, 80, 160]},
           ("observed_order", "max_error"), run_convergence, order=75,
           sources=("postint.numeric.convergence",)),
+    Scene("long_run", "Long runs: the rate of error growth (the introduction)",
+          ("trapezoidal", "pi3", "cubic_gl2", CONTROL),
+          {"steps_per_period": 100, "periods": 1000, "linear_below": 0.1,
+           "methods": ["trapezoidal", "pi3", "cubic_gl2", CONTROL]}, ("rate",), run_long_run, order=76),
 ]

@@ -108,6 +108,9 @@ def run_stability(ctx):
                 + ", ".join(f"({k}) max ρ = {v:.4g}" for k, v in outside.items()) + ".",
         control_fails=all(v > 1 + p["round_off"] for v in outside.values()),
     ))
+    # section 4: "unconditionally stable if, and only if, rho(A) <= 1 for all dt". Necessary, not sufficient:
+    # an eigenvalue of modulus 1 that is defective (a Jordan block) gives rho = 1 and ||A**n|| ~ n
+    claims.append(_spectral_radius_claim(ctx, nm, p))
     # second order for gamma = 1/2 (first order otherwise): free vibration u0 = 1, omega = 1, t in [0, 10]
     orders = {}
     for beta, gamma in p["newmark_order"]:
@@ -195,6 +198,51 @@ def _pretty(expr: str) -> str:
     return re.sub(r"sqrt\((\d+)\)", r"√\1", expr).replace("*", "")
 
 
+def _growth(A, powers=(10, 100, 1000)) -> list:
+    """``||A**n||_2`` for each ``n`` of ``powers`` (numpy, the kernel's float A)."""
+    return [float(np.linalg.norm(np.linalg.matrix_power(A, n), 2)) for n in powers]
+
+
+def _spectral_radius_claim(ctx, nm, p) -> dict:
+    """The printed stability condition rho(A) <= 1 against boundedness of A**n, at Omega = 2: the central
+    difference member of Newmark (beta = 0, gamma = 1/2) has its double eigenvalue -1 there, defective;
+    the trapezoidal rule and PI3 have distinct eigenvalues on the circle at the same Omega."""
+    from postint.reference.errata import by_item
+
+    Om = p["defective_Omega"]
+    A = np.asarray(nm.amplification(Om, 1.0, beta=0.0, gamma=0.5), dtype=float)
+    tr, det = float(np.trace(A)), float(np.linalg.det(A))
+    # the eigenvalues from trace and determinant: x**2 - tr x + det; a double root where tr**2 = 4 det
+    disc = tr * tr - 4 * det
+    rho_cd = float(np.max(np.abs(np.roots([1.0, -tr, det]))))
+    g_cd = _growth(A)
+    defective = disc == 0 and not np.array_equal(A, np.diag(np.diag(A)))
+    others = {m: _growth(np.asarray(ctx.kernel(m).amplification(Om, 1.0), dtype=float)) for m in ("trapezoidal", "pi3")}
+    rho_o = {m: float(np.max(rho(ctx.kernel(m).amplification(np.array([Om]), 1.0)))) for m in others}
+    bounded = lambda g: g[-1] <= 2 * max(g[0], 1.0)  # noqa: E731 (||A**1000|| within 2x of ||A**10||)
+    holds = not (rho_cd <= 1 + p["round_off"] and not bounded(g_cd))
+    errs = by_item("spectral_radius_stability")
+    ev = " ".join(f"[{e.id}] correct: {e.correct}. {e.evidence}" for e in errs)
+    return claim(
+        "spectral_radius_stability", holds,
+        "Section 4: the scheme is unconditionally stable if, and only if, ρ(A) <= 1 for all Δt. The Newmark member "
+        f"β = 0, γ = 1/2 (central differences) at Ω = {Om:g}: the kernel's A = {A.tolist()}, trace {tr:g}, det {det:g}, "
+        f"so x² {'-' if tr > 0 else '+'} {abs(tr):g}x + {det:g} has the double root {tr / 2:g} and ρ(A) = {rho_cd:g}"
+        + (", defective (A is not diagonal)" if defective else "") + "; yet ||A^n|| = "
+        + ", ".join(f"{g:.4g}" for g in g_cd) + " at n = 10, 100, 1000: it grows as n, the step is not stable there. "
+        "So ρ(A) <= 1 is necessary, not sufficient: eigenvalues of modulus 1 must also be semisimple. The paper's "
+        "use of it is unaffected: " + ", ".join(f"{m} at the same Ω: ρ = {rho_o[m]:.15f}, ||A^n|| "
+                                              + ", ".join(f"{g:.3g}" for g in others[m]) for m in others)
+        + " (distinct eigenvalues on the circle, bounded powers). " + (ev if errs else "No erratum recorded."),
+        {"A": A.tolist(), "rho": rho_cd, "power_norms": g_cd, "others_power_norms": others},
+        criterion=f"wherever ρ(A) <= 1 + {p['round_off']:g}, ||A^1000|| <= 2 max(1, ||A^10||) (bounded powers): "
+                  "the printed 'if' direction",
+        control="the trapezoidal rule and PI3 at the same Ω, whose eigenvalues on the circle are distinct: "
+                + ", ".join(f"{m} ||A^1000|| = {others[m][-1]:.3g}" for m in others)
+                + ": the criterion holds there, so it fails only through the defective eigenvalue.",
+        control_fails=None, erratum=bool(errs) and not holds, check="spectral_radius_stability")
+
+
 SCENES = [
     Scene(
         name="stability",
@@ -206,6 +254,7 @@ SCENES = [
             "newmark_outside": [[0.25, 0.45], [0.2, 0.5], [1 / 6, 0.5]],
             "newmark_order": [[0.25, 0.5], [0.3, 0.5], [0.3025, 0.6]],
             "order_steps": [200, 400, 800],
+            "defective_Omega": 2.0,
         },
         outputs=("max_abs_rho_minus_1", "printed_eq12_rho_at_1", "linear_acceleration_critical_Omega"),
         run=run_stability,

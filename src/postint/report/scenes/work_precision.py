@@ -209,33 +209,8 @@ def _claims(out: st.Outcome, kernels: dict) -> list[dict]:
                 + ", ".join(f"{titles[n]}: {r:.3g}x" for n, r in ctl.items()) + ".",
         control_fails=not faster(ctl, ctl_only),
     ))
-    work = {m: work_per_step(kernels[m]) for m in ("pi3", "trapezoidal", "linear_acceleration") if m in kernels}
-
-    def costlier(a, b):
-        return work[a]["force"] >= work[b]["force"] and work[a]["madds"] >= work[b]["madds"] and work[a] != work[b]
-
-    timing = ""
-    if out.cost is not None:
-        sps = out.cost["seconds_per_step"]
-        timing = (f" Wall time per step at {out.cost['n_steps']} steps on eps = 0.9, load evaluations included, one "
-                  f"timing on a shared machine (not part of the criterion): PI3 {sps['pi3'] * 1e9:.3g} ns, trapezoidal "
-                  f"rule {sps['trapezoidal'] * 1e9:.3g} ns, ratio {sps['pi3'] / sps['trapezoidal']:.2f}.")
-    claims.append(claim(
-        "higher_order_costlier_per_step", costlier("pi3", "trapezoidal"),
-        "Section 6: higher order methods are more computationally expensive than traditional ones. Work per step "
-        "of the recursion: " + "; ".join(f"{m} {w['force']} new load evaluation(s), {w['madds']} multiply-adds"
-                                         for m, w in work.items()) + "." + timing,
-        {"work_per_step": work, **({"ns_per_step": {m: x * 1e9 for m, x in out.cost["seconds_per_step"].items()}}
-                                   if out.cost is not None else {})},
-        reading="'more computationally expensive' as more work per step, counted without a clock: new load "
-                "evaluations and multiply-adds of y_{n+1} = A y_n + B r_n",
-        criterion="PI3 needs at least as many load evaluations and multiply-adds per step as the trapezoidal rule, "
-                  "and more of one",
-        control="the linear acceleration method against the trapezoidal rule under the same criterion: "
-                + ("the same work per step." if work.get("linear_acceleration") == work["trapezoidal"]
-                   else f"{work.get('linear_acceleration')}."),
-        control_fails=not costlier("linear_acceleration", "trapezoidal"),
-    ))
+    # "higher order methods are more computationally expensive": measured per step of direct
+    # integration in the direct_cost scene (claim higher_order_costlier_per_step)
     return claims
 
 
