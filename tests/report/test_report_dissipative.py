@@ -52,6 +52,7 @@ def test_stable_set_claim_and_its_control(run_scene):
 
 def _max_rho(family, value, Om):
     import numpy as np
+
     import postint_kernels as K
 
     if family == "rho_inf" and 0 <= value <= 1:

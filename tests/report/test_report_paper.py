@@ -300,6 +300,7 @@ def test_equation_claims_rest_on_numbers_within_round_off(report):
     """The verdicts of eqs. (10)-(11), (25) and the LTE definition recomputed here, from the kernels and the
     printed formulas (postint.reference.paper), not from the numbers the scene stores."""
     import mpmath
+
     import postint_kernels as K
 
     out, _, _ = report
@@ -339,7 +340,6 @@ def test_equation_claims_rest_on_numbers_within_round_off(report):
     def tau_u(h, sign):
         with mpmath.workdps(30):
             w, nu = mpmath.mpf(1), mpmath.mpf("0.7")
-            A = paper.eq22_A(w * h, h)
             B = paper.eq23_B(w * h, h)
             r = [mpmath.exp(1j * nu * h * mpmath.mpf(c.numerator) / c.denominator) for c in paper.SAMPLES24]
             up = paper.eq9_up(w, nu, h, cos=mpmath.cos, sin=mpmath.sin, I=1j)
@@ -355,7 +355,6 @@ def test_equation_claims_rest_on_numbers_within_round_off(report):
 def test_frequency_claims_rest_on_numbers(report):
     """The frequency verdicts recomputed here from the kernels, the printed formulas and the records."""
     import postint_kernels as K
-
     from postint.reference import paper
 
     out, _, _ = report

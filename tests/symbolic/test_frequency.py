@@ -1,8 +1,8 @@
 """Transfer functions and the spurious resonance (eqs. 25-33), checked by second routes."""
 
 
-import numpy as np
 import mpmath
+import numpy as np
 import pytest
 import registry_cases
 import sympy as sp

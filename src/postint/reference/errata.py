@@ -37,7 +37,8 @@ ERRATA: tuple[Erratum, ...] = (
         printed="A[2,2] = (gamma*Omega**2 + 1 + Omega**2*beta)/d",
         correct="A[2,2] = (1 + beta*Omega**2 - gamma*Omega**2)/d, d = 1 + beta*Omega**2",
         evidence=(
-            "Sign of gamma*Omega**2 (lost in the print or in the supplied text: the evidence cannot tell which). The textbook Newmark step (Hughes 1987, eqs. 9.1.5-9.1.6), "
+            "Sign of gamma*Omega**2 (lost in the print or in the supplied text: the evidence cannot tell "
+            "which). The textbook Newmark step (Hughes 1987, eqs. 9.1.5-9.1.6), "
             "solved independently of the postintegration engine, gives the corrected entry, and so "
             "does the engine. For the trapezoidal rule (beta = 1/4, gamma = 1/2) the printed matrix "
             "has det A = (16 + 24*Omega**2 - 3*Omega**4)/(4 + Omega**2)**2 and spectral radius sqrt(1.48) = 1.2166 at "
@@ -52,7 +53,8 @@ ERRATA: tuple[Erratum, ...] = (
         printed="tau(t_n) = y(t_{n+1}) - A y(t_n) + L_n",
         correct="tau(t_n) = y(t_{n+1}) - A y(t_n) - L_n",
         evidence=(
-            "Sign of the load term (lost in the print or in the supplied text: the evidence cannot tell which). With eq. (10), y_{n+1} = A y_n + L_n, the exact solution put into "
+            "Sign of the load term (lost in the print or in the supplied text: the evidence cannot tell "
+            "which). With eq. (10), y_{n+1} = A y_n + L_n, the exact solution put into "
             "the step leaves the residual y(t_{n+1}) - A y(t_n) - L_n. With the printed + L_n the error "
             "of the particular solution (eq. 9, y_p(0) = 0, f = exp(I nu t)) is y_p(dt) + B r_0, whose "
             "leading terms are 1*dt**2 (u) and 2*dt (v) for PI3 and the trapezoidal rule alike (the load "

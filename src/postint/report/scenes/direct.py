@@ -72,7 +72,7 @@ def _cost_claim(results: list, costlier: float) -> dict:
                 "integration, the same model and step (the cost a user pays; the accuracy per cost is the "
                 "work-precision scene's)",
         criterion=f"PI3's time per step over the trapezoidal rule's >= {costlier:g} on every model and size",
-        control=f"the linear acceleration method (second order, the trapezoidal rule's structure) in place of PI3: "
+        control="the linear acceleration method (second order, the trapezoidal rule's structure) in place of PI3: "
                 + ", ".join(f"{k} {v:.2f}x" for k, v in ctl.items()) + ".",
         control_fails=min(ctl.values()) < costlier, check="higher_order_costlier_per_step")
 

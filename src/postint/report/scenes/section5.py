@@ -230,7 +230,7 @@ def _single_method_figure(ctx, method, fignum):
             measured,
             reading="'the errors are small' (ε = 0.5) and stay so at 0.9 and 0.99 as the size PI3's own period error "
                     "predicts, two orders below the trapezoidal rule's",
-            criterion=f"max |e_u| / max |u| over [0, 20T] at ε = " + ", ".join(map(str, eps_list))
+            criterion="max |e_u| / max |u| over [0, 20T] at ε = " + ", ".join(map(str, eps_list))
                       + f", over {law}, within a factor {BAND:g}",
             control=ctl_txt, control_fails=not in_band(q_ctl) and not in_band(q_other), check="pi3_relative_error")
         caption = ("PI3: displacement error at ε = " + ", ".join(map(str, eps_list))
