@@ -287,17 +287,17 @@ static void _generalized_alpha_rho_inf_AB_point(const double *x, double *a, doub
 }
 
 int postint__generalized_alpha_rho_inf_integrate1(long n, double omega, double dt, double xi, double rho_inf, const double *f, long sn,
-        int on_grid, double u0, double v0, double a0, double *t, double *U, double *V)
+        int on_grid, double u0, double v0, const double *y2, double *t, double *U, double *V)
 {
     const double x[4] = {omega * dt, dt, xi, rho_inf};
-    const double y0[3] = {u0, v0, a0};
+    const double y0[3] = {u0, v0, y2[0]};
     return postint_integrate1(_generalized_alpha_rho_inf_AB_point, 3, 2, _generalized_alpha_rho_inf_grid, x, n, f, sn, on_grid, y0, t, U, V);
 }
 
 int postint__generalized_alpha_rho_inf_integrate_modes(long n, long M, const double *omega, double dt, const double *xi, double rho_inf,
-        const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V, double *a0)
+        const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V, double *y2)
 {
     double x[4] = {0.0, dt, 0.0, rho_inf};
     return postint_integrate_modes(_generalized_alpha_rho_inf_AB_point, 3, 2, _generalized_alpha_rho_inf_grid, x, n, M, omega, xi, f, sn, on_grid, modal,
-                                   t, U, V, a0);
+                                   t, U, V, y2);
 }

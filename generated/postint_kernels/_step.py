@@ -52,8 +52,9 @@ class Spec:
     """
 
     def __init__(self, name, states, samples, times, offsets, ranges, A, B, resonance=None, samples_at=None,
-                 startup=()):
+                 startup=(), lib=None):
         self.name = name
+        self.lib = lib or name  # the module and C library (a reparametrisation's own: _<name>_<reparam>)
         self.states = states
         self.n = len(states)
         self.samples = samples  # sample fractions of dt (eqs. 14, 24), correctly rounded
@@ -87,13 +88,13 @@ class Spec:
 
 def c_functions(spec: Spec):
     """The method's C entry points (``_native.Functions``), or None for the numpy fallback."""
-    lib = _native.library(spec.name)
+    lib = _native.library(spec.lib)
     if lib is None:
         return None
     cached = spec._c
     if cached[0] is lib:
         return cached[1]
-    fns = _native.bind(lib, spec.name, len(spec.params), spec.n, spec.varying)
+    fns = _native.bind(lib, spec.lib, len(spec.params), spec.n, spec.varying)
     spec._c = (lib, fns)
     return fns
 

@@ -405,7 +405,8 @@ def startup_matrices(Omega, dt, *, xi=0.0, alpha_m=0.5, alpha_f=0.5, beta=0.25, 
         As for :func:`amplification`.
     """
     if unknown:
-        alpha_m, alpha_f, beta, gamma, = _checks.reparametrise(_SPEC, "startup_matrices", unknown, (alpha_m, alpha_f, beta, gamma,))
+        via = _checks.reparametrisation(_SPEC, "startup_matrices", unknown, (alpha_m, alpha_f, beta, gamma,))
+        return via.startup_matrices(Omega, dt, xi=xi, **unknown)
     return _step.startup_matrices(_SPEC, Omega, dt, xi, (alpha_m, alpha_f, beta, gamma, ))
 
 

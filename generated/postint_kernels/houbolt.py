@@ -140,6 +140,8 @@ def _A(Omega, dt, xi, small):
     _c7 = _dd.two_prod(-7.0, xi)
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(3.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
         _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 6.0)
@@ -173,26 +175,30 @@ def _A(Omega, dt, xi, small):
         _e3 = _dd.div(_p2, _p0)
         # A[0,4] = _p3/_p0
         _e4 = _dd.div(_p3, _p0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # A[1,0] = _p5/_p4 * dt**-1
-        _e5 = _dd.div_d(_dd.div(_p5, _p4), dt)
+        _e5 = _dd.div_d(_dd.div(_p5, _p4), _mdt)
         # A[1,3] = _p6/_p4 * dt**-1
-        _e8 = _dd.div_d(_dd.div(_p6, _p4), dt)
+        _e8 = _dd.div_d(_dd.div(_p6, _p4), _mdt)
         # A[1,4] = _p7/_p4 * dt**-1
-        _e9 = _dd.div_d(_dd.div(_p7, _p4), dt)
-        # Omega/dt = omega
-        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        _e9 = _dd.div_d(_dd.div(_p7, _p4), _mdt)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # A[2,0] = _p8/_p0 * dt**-2 * Omega
-        _e10 = _dd.div_d(_dd.mul(_dd.div(_p8, _p0), _om), dt)
+        _e10 = _dd.div_d(_dd.div_d(_dd.mul_d(_dd.div(_p8, _p0), _mOmega), _mdt), _mdt)
         # A[2,3] = _p9/_p0 * dt**-2 * Omega
-        _e13 = _dd.div_d(_dd.mul(_dd.div(_p9, _p0), _om), dt)
+        _e13 = _dd.div_d(_dd.div_d(_dd.mul_d(_dd.div(_p9, _p0), _mOmega), _mdt), _mdt)
         # A[2,4] = _p10/_p0 * dt**-2 * Omega
-        _e14 = _dd.div_d(_dd.mul(_dd.div(_p10, _p0), _om), dt)
+        _e14 = _dd.div_d(_dd.div_d(_dd.mul_d(_dd.div(_p10, _p0), _mOmega), _mdt), _mdt)
         # A[3,0] = 1
         _e15 = _dd.from_d(1.0)
         # A[4,3] = 1
         _e23 = _dd.from_d(1.0)
-        return (_e0[0], 0.0 * Omega, 0.0 * Omega, _e3[0], _e4[0], _e5[0], 0.0 * Omega, 0.0 * Omega, _e8[0], _e9[0], _e10[0], 0.0 * Omega, 0.0 * Omega, _e13[0], _e14[0], _e15[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, _e23[0], 0.0 * Omega)
+        return (_e0[0], 0.0 * Omega, 0.0 * Omega, _e3[0], _e4[0], _dd.ldexp(_e5[0], -1 * _xdt), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e8[0], -1 * _xdt), _dd.ldexp(_e9[0], -1 * _xdt), _dd.ldexp(_e10[0], _xOmega + -2 * _xdt), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e13[0], _xOmega + -2 * _xdt), _dd.ldexp(_e14[0], _xOmega + -2 * _xdt), _e15[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, _e23[0], 0.0 * Omega)
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(6.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
@@ -221,29 +227,33 @@ def _A(Omega, dt, xi, small):
     _p9 = _dd.add_d(_dd.mul(_p9, _w), 12.0)
     _p10 = _c7
     _p10 = _dd.add_d(_dd.mul(_p10, _w), -3.0)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
     # A[0,0] = _p1/_p0 * w
-    _e0 = _dd.mul(_dd.div(_p1, _p0), _w)
+    _e0 = _dd.div_d(_dd.div(_p1, _p0), _mOmega)
     # A[0,3] = _p2/_p0 * w
-    _e3 = _dd.mul(_dd.div(_p2, _p0), _w)
+    _e3 = _dd.div_d(_dd.div(_p2, _p0), _mOmega)
     # A[0,4] = _p3/_p0 * w
-    _e4 = _dd.mul(_dd.div(_p3, _p0), _w)
+    _e4 = _dd.div_d(_dd.div(_p3, _p0), _mOmega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # A[1,0] = _p5/_p4 * dt**-1
-    _e5 = _dd.div_d(_dd.div(_p5, _p4), dt)
+    _e5 = _dd.div_d(_dd.div(_p5, _p4), _mdt)
     # A[1,3] = _p6/_p4 * dt**-1
-    _e8 = _dd.div_d(_dd.div(_p6, _p4), dt)
+    _e8 = _dd.div_d(_dd.div(_p6, _p4), _mdt)
     # A[1,4] = _p7/_p4 * dt**-1
-    _e9 = _dd.div_d(_dd.div(_p7, _p4), dt)
+    _e9 = _dd.div_d(_dd.div(_p7, _p4), _mdt)
     # A[2,0] = _p8/_p0 * dt**-2
-    _e10 = _dd.div_d(_dd.div_d(_dd.div(_p8, _p0), dt), dt)
+    _e10 = _dd.div_d(_dd.div_d(_dd.div(_p8, _p0), _mdt), _mdt)
     # A[2,3] = _p9/_p0 * dt**-2
-    _e13 = _dd.div_d(_dd.div_d(_dd.div(_p9, _p0), dt), dt)
+    _e13 = _dd.div_d(_dd.div_d(_dd.div(_p9, _p0), _mdt), _mdt)
     # A[2,4] = _p10/_p0 * dt**-2
-    _e14 = _dd.div_d(_dd.div_d(_dd.div(_p10, _p0), dt), dt)
+    _e14 = _dd.div_d(_dd.div_d(_dd.div(_p10, _p0), _mdt), _mdt)
     # A[3,0] = 1
     _e15 = _dd.from_d(1.0)
     # A[4,3] = 1
     _e23 = _dd.from_d(1.0)
-    return (_e0[0], 0.0 * Omega, 0.0 * Omega, _e3[0], _e4[0], _e5[0], 0.0 * Omega, 0.0 * Omega, _e8[0], _e9[0], _e10[0], 0.0 * Omega, 0.0 * Omega, _e13[0], _e14[0], _e15[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, _e23[0], 0.0 * Omega)
+    return (_dd.ldexp(_e0[0], -1 * _xOmega), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e3[0], -1 * _xOmega), _dd.ldexp(_e4[0], -1 * _xOmega), _dd.ldexp(_e5[0], -1 * _xdt), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e8[0], -1 * _xdt), _dd.ldexp(_e9[0], -1 * _xdt), _dd.ldexp(_e10[0], -2 * _xdt), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e13[0], -2 * _xdt), _dd.ldexp(_e14[0], -2 * _xdt), _e15[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, _e23[0], 0.0 * Omega)
 
 
 def _B(Omega, dt, xi, small):
@@ -253,20 +263,25 @@ def _B(Omega, dt, xi, small):
     _c1 = _dd.two_prod(22.0, xi)
     if small:
         # Omega <= 1: Horner in Omega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(3.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
         _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 6.0)
         _p2 = _dd.from_d(6.0)
         _p2 = _dd.add(_dd.mul_d(_p2, Omega), _c1)
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 12.0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # B[0,1] = 3/_p0 * dt**2
-        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(3.0), _p0), dt), dt)
+        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(3.0), _p0), _mdt), _mdt)
         # B[1,1] = 11/_p2 * dt
-        _e3 = _dd.mul_d(_dd.div(_dd.from_d(11.0), _p2), dt)
+        _e3 = _dd.mul_d(_dd.div(_dd.from_d(11.0), _p2), _mdt)
         # B[2,1] = 6/_p0
         _e5 = _dd.div(_dd.from_d(6.0), _p0)
-        return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega)
+        return (0.0 * Omega, _dd.ldexp(_e1[0], 2 * _xdt), 0.0 * Omega, _dd.ldexp(_e3[0], _xdt), 0.0 * Omega, _e5[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega)
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(6.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
@@ -274,15 +289,17 @@ def _B(Omega, dt, xi, small):
     _p2 = _dd.from_d(12.0)
     _p2 = _dd.add(_dd.mul(_p2, _w), _c1)
     _p2 = _dd.add_d(_dd.mul(_p2, _w), 6.0)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # B[0,1] = 3/_p0 * dt**2 * w**2
-    _e1 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(3.0), _p0), _dtw), _dtw)
+    _e1 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_dd.from_d(3.0), _p0), _mOmega), _mOmega), _mdt), _mdt)
     # B[1,1] = 11/_p2 * dt * w**2
-    _e3 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(11.0), _p2), _dtw), _w)
+    _e3 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_dd.from_d(11.0), _p2), _mOmega), _mOmega), _mdt)
     # B[2,1] = 6/_p0 * w**2
-    _e5 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(6.0), _p0), _w), _w)
-    return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega)
+    _e5 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(6.0), _p0), _mOmega), _mOmega)
+    return (0.0 * Omega, _dd.ldexp(_e1[0], -2 * _xOmega + 2 * _xdt), 0.0 * Omega, _dd.ldexp(_e3[0], -2 * _xOmega + _xdt), 0.0 * Omega, _dd.ldexp(_e5[0], -2 * _xOmega), 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega)
 
 
 def _startup0_A(Omega, dt, xi, small):
@@ -294,6 +311,8 @@ def _startup0_A(Omega, dt, xi, small):
     _c3 = _dd.neg(_tmp0)
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(1.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _tmp0)
         _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 4.0)
@@ -310,30 +329,34 @@ def _startup0_A(Omega, dt, xi, small):
         _p9 = _dd.add(_dd.mul_d(_p9, Omega), _c3)
         # startup0_A[0,0] = _p1/_p0
         _e0 = _dd.div(_p1, _p0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # startup0_A[0,1] = _p2/_p0 * dt
-        _e1 = _dd.mul_d(_dd.div(_p2, _p0), dt)
+        _e1 = _dd.mul_d(_dd.div(_p2, _p0), _mdt)
         # startup0_A[0,2] = 1/_p0 * dt**2
-        _e2 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(1.0), _p0), dt), dt)
-        # Omega/dt = omega
-        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        _e2 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(1.0), _p0), _mdt), _mdt)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # startup0_A[1,0] = -2/_p0 * dt**-1 * Omega**2
-        _e5 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(-2.0), _p0), _om), Omega)
+        _e5 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(-2.0), _p0), _mOmega), _mOmega), _mdt)
         # startup0_A[1,1] = _p5/_p0
         _e6 = _dd.div(_p5, _p0)
         # startup0_A[1,2] = 2/_p0 * dt
-        _e7 = _dd.mul_d(_dd.div(_dd.from_d(2.0), _p0), dt)
+        _e7 = _dd.mul_d(_dd.div(_dd.from_d(2.0), _p0), _mdt)
         # startup0_A[2,0] = -4/_p0 * dt**-2 * Omega**2
-        _e10 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-4.0), _p0), _om), _om)
+        _e10 = _dd.div_d(_dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(-4.0), _p0), _mOmega), _mOmega), _mdt), _mdt)
         # startup0_A[2,1] = _p8/_p0 * dt**-1 * Omega
-        _e11 = _dd.mul(_dd.div(_p8, _p0), _om)
+        _e11 = _dd.div_d(_dd.mul_d(_dd.div(_p8, _p0), _mOmega), _mdt)
         # startup0_A[2,2] = _p9/_p0 * Omega
-        _e12 = _dd.mul_d(_dd.div(_p9, _p0), Omega)
+        _e12 = _dd.mul_d(_dd.div(_p9, _p0), _mOmega)
         # startup0_A[3,0] = 1
         _e15 = _dd.from_d(1.0)
         # startup0_A[4,3] = 1
         _e23 = _dd.from_d(1.0)
-        return (_e0[0], _e1[0], _e2[0], 0.0 * Omega, 0.0 * Omega, _e5[0], _e6[0], _e7[0], 0.0 * Omega, 0.0 * Omega, _e10[0], _e11[0], _e12[0], 0.0 * Omega, 0.0 * Omega, _e15[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, _e23[0], 0.0 * Omega)
+        return (_e0[0], _dd.ldexp(_e1[0], _xdt), _dd.ldexp(_e2[0], 2 * _xdt), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e5[0], 2 * _xOmega + -1 * _xdt), _e6[0], _dd.ldexp(_e7[0], _xdt), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e10[0], 2 * _xOmega + -2 * _xdt), _dd.ldexp(_e11[0], _xOmega + -1 * _xdt), _dd.ldexp(_e12[0], _xOmega), 0.0 * Omega, 0.0 * Omega, _e15[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, _e23[0], 0.0 * Omega)
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(4.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _tmp0)
@@ -349,31 +372,33 @@ def _startup0_A(Omega, dt, xi, small):
     _p8 = _dd.add_d(_dd.mul(_p8, _w), -4.0)
     _p9 = _c3
     _p9 = _dd.add_d(_dd.mul(_p9, _w), -1.0)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
     # startup0_A[0,0] = _p1/_p0 * w
-    _e0 = _dd.mul(_dd.div(_p1, _p0), _w)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    _e0 = _dd.div_d(_dd.div(_p1, _p0), _mOmega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # startup0_A[0,1] = _p2/_p0 * dt * w
-    _e1 = _dd.mul(_dd.div(_p2, _p0), _dtw)
+    _e1 = _dd.mul_d(_dd.div_d(_dd.div(_p2, _p0), _mOmega), _mdt)
     # startup0_A[0,2] = 1/_p0 * dt**2 * w**2
-    _e2 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(1.0), _p0), _dtw), _dtw)
+    _e2 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_dd.from_d(1.0), _p0), _mOmega), _mOmega), _mdt), _mdt)
     # startup0_A[1,0] = -2/_p0 * dt**-1
-    _e5 = _dd.div_d(_dd.div(_dd.from_d(-2.0), _p0), dt)
+    _e5 = _dd.div_d(_dd.div(_dd.from_d(-2.0), _p0), _mdt)
     # startup0_A[1,1] = _p5/_p0
     _e6 = _dd.div(_p5, _p0)
     # startup0_A[1,2] = 2/_p0 * dt * w**2
-    _e7 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(2.0), _p0), _dtw), _w)
+    _e7 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_dd.from_d(2.0), _p0), _mOmega), _mOmega), _mdt)
     # startup0_A[2,0] = -4/_p0 * dt**-2
-    _e10 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-4.0), _p0), dt), dt)
+    _e10 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-4.0), _p0), _mdt), _mdt)
     # startup0_A[2,1] = _p8/_p0 * dt**-1
-    _e11 = _dd.div_d(_dd.div(_p8, _p0), dt)
+    _e11 = _dd.div_d(_dd.div(_p8, _p0), _mdt)
     # startup0_A[2,2] = _p9/_p0
     _e12 = _dd.div(_p9, _p0)
     # startup0_A[3,0] = 1
     _e15 = _dd.from_d(1.0)
     # startup0_A[4,3] = 1
     _e23 = _dd.from_d(1.0)
-    return (_e0[0], _e1[0], _e2[0], 0.0 * Omega, 0.0 * Omega, _e5[0], _e6[0], _e7[0], 0.0 * Omega, 0.0 * Omega, _e10[0], _e11[0], _e12[0], 0.0 * Omega, 0.0 * Omega, _e15[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, _e23[0], 0.0 * Omega)
+    return (_dd.ldexp(_e0[0], -1 * _xOmega), _dd.ldexp(_e1[0], -1 * _xOmega + _xdt), _dd.ldexp(_e2[0], -2 * _xOmega + 2 * _xdt), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e5[0], -1 * _xdt), _e6[0], _dd.ldexp(_e7[0], -2 * _xOmega + _xdt), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e10[0], -2 * _xdt), _dd.ldexp(_e11[0], -1 * _xdt), _e12[0], 0.0 * Omega, 0.0 * Omega, _e15[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, _e23[0], 0.0 * Omega)
 
 
 def _startup0_B(Omega, dt, xi, small):
@@ -382,30 +407,37 @@ def _startup0_B(Omega, dt, xi, small):
     _c0 = _dd.two_prod(4.0, xi)
     if small:
         # Omega <= 1: Horner in Omega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(1.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
         _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 4.0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # startup0_B[0,1] = 1/_p0 * dt**2
-        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(1.0), _p0), dt), dt)
+        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(1.0), _p0), _mdt), _mdt)
         # startup0_B[1,1] = 2/_p0 * dt
-        _e3 = _dd.mul_d(_dd.div(_dd.from_d(2.0), _p0), dt)
+        _e3 = _dd.mul_d(_dd.div(_dd.from_d(2.0), _p0), _mdt)
         # startup0_B[2,1] = 4/_p0
         _e5 = _dd.div(_dd.from_d(4.0), _p0)
-        return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega)
+        return (0.0 * Omega, _dd.ldexp(_e1[0], 2 * _xdt), 0.0 * Omega, _dd.ldexp(_e3[0], _xdt), 0.0 * Omega, _e5[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega)
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(4.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
     _p0 = _dd.add_d(_dd.mul(_p0, _w), 1.0)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # startup0_B[0,1] = 1/_p0 * dt**2 * w**2
-    _e1 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(1.0), _p0), _dtw), _dtw)
+    _e1 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_dd.from_d(1.0), _p0), _mOmega), _mOmega), _mdt), _mdt)
     # startup0_B[1,1] = 2/_p0 * dt * w**2
-    _e3 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(2.0), _p0), _dtw), _w)
+    _e3 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_dd.from_d(2.0), _p0), _mOmega), _mOmega), _mdt)
     # startup0_B[2,1] = 4/_p0 * w**2
-    _e5 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(4.0), _p0), _w), _w)
-    return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega)
+    _e5 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(4.0), _p0), _mOmega), _mOmega)
+    return (0.0 * Omega, _dd.ldexp(_e1[0], -2 * _xOmega + 2 * _xdt), 0.0 * Omega, _dd.ldexp(_e3[0], -2 * _xOmega + _xdt), 0.0 * Omega, _dd.ldexp(_e5[0], -2 * _xOmega), 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega)
 
 
 #: the block of distinct sample times per step, the samples' offsets in it, the
