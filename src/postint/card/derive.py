@@ -199,10 +199,18 @@ def derive_files(definition, timings: dict, progress=print) -> dict[str, str]:
 
 def registered_files(name: str) -> dict[str, str]:
     """The committed record and kernel module of a registered method (``make derive``'s output)."""
+    from types import SimpleNamespace
+
     from postint import codegen
 
     files = {}
-    for rel in (f"derived/{name}.json", f"derived/{name}.tex", f"postint_kernels/{name}.py", f"postint_kernels/{name}.c"):
+    rels = [f"derived/{name}.json", f"derived/{name}.tex", f"postint_kernels/{name}.py", f"postint_kernels/{name}.c"]
+    # a reparametrisation's kernels are a module of their own, which the method's module imports
+    record = json.loads((GENERATED / rels[0]).read_text(encoding="utf-8")) if (GENERATED / rels[0]).is_file() else {}
+    for rp in record.get("reparametrisations", []):
+        lib = codegen.reparam_module(SimpleNamespace(name=name), SimpleNamespace(name=rp["name"]))
+        rels += [f"postint_kernels/{lib}.py", f"postint_kernels/{lib}.c"]
+    for rel in rels:
         p = GENERATED / rel
         if not p.is_file():
             raise CardError(f"card: {name} is registered but {p} is missing (run `postint derive --method {name}`)")
