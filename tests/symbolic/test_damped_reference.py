@@ -17,7 +17,10 @@ states and the order k, and with xi, omega and the forcing rate kappa symbolic:
 
 and the ``dt**(k+1)`` term is not zero for every state (the order is not
 understated). States are labelled ``u`` (u), ``v`` (u'), ``a`` (u'', for a method
-that carries the acceleration; it starts from equilibrium). The negative
+that carries the acceleration; it starts from equilibrium), and a history state ``x_k``
+is the same ``k`` steps back (``u_2`` is ``u(t - 2 dt)``): its exact value at ``t_n = 0`` is
+a series in dt too, and its row (the shift, new ``x_k`` = old ``x_{k-1}``) must have no
+error at all; the record gives powers for ``u``, ``v`` and ``a`` only. The negative
 controls show that the test discriminates: a damping term changed in A, and
 PI3 derived with its damping velocity interpolated linearly (consistent, and
 exact when undamped), both fail it.
@@ -51,9 +54,15 @@ def record(name: str) -> dict:
     return json.loads(path.read_text())
 
 
+def state_parts(label: str) -> tuple:
+    """``(derivative, lag)`` of a state label: ``"v"`` is ``(1, 0)``, ``"u_2"`` is ``(0, 2)``."""
+    base, _, lag = label.partition("_")
+    return DERIVATIVE[base], int(lag) if lag else 0
+
+
 def states_of(rec: dict) -> tuple:
     states = tuple(rec.get("states", ("u", "v")))
-    unknown = [s for s in states if s not in DERIVATIVE]
+    unknown = [s for s in states if s.partition("_")[0] not in DERIVATIVE or not (s.partition("_")[2] or "0").isdigit()]
     assert not unknown, f"{rec['method']}: unknown state labels {unknown}"
     return states
 
@@ -118,21 +127,43 @@ def taylor_free(n: int, z=xi) -> list:
 
 def lte(A, B, samples, states, n: int, z=xi) -> dict:
     """Series (n terms) of the homogeneous and the (P-scaled) forced local truncation error, per state,
-    against the exact solution at damping ratio ``z`` (symbolic by default; 0 for an undamped scheme)."""
-    sA = [[series(A[i, j], n) for j in range(A.shape[1])] for i in range(A.shape[0])]
-    sB = [[series(B[i, j], n) for j in range(B.shape[1])] for i in range(B.shape[0])]
-    d = [DERIVATIVE[s] for s in states]
-    c = taylor_free(n + max(d), z)
+    against the exact solution at damping ratio ``z`` (symbolic by default; 0 for an undamped scheme).
+
+    Worked out on the states scaled by ``dt**d`` (d the derivative of the state: ``D A D**-1``,
+    ``D B``), where no entry has a pole at ``dt = 0`` (a multistep method's v and a are differences
+    of displacements over dt, dt**2), then scaled back: the error of the state at dt**(j - d) is
+    that of the scaled state at dt**j, and a term below dt**0 (an inconsistent scheme) fails here."""
+    parts = [state_parts(s) for s in states]
+    top = max(d for d, _ in parts)
+    m = n + top
+    sA = [[series(A[i, j] * dt ** (parts[i][0] - parts[j][0]), m) for j in range(A.shape[1])] for i in range(A.shape[0])]
+    sB = [[series(B[i, j] * dt ** parts[i][0], m) for j in range(B.shape[1])] for i in range(B.shape[0])]
+    c = taylor_free(m + top, z)
+
+    def scaled(d, coeffs):  # dt**d times a series in dt
+        return ([sp.Integer(0)] * d + list(coeffs))[:m]
+
+    def free_at(d, shift):  # dt**d u^(d)(shift * dt) of the free solution
+        return scaled(d, [c[d + j] * sp.Integer(shift) ** j / sp.factorial(j) for j in range(m)])
+
+    def forced_at(d, shift):  # dt**d P y_p^(d)(shift * dt) = dt**d kappa**d exp(kappa shift dt)
+        return scaled(d, scale(kappa**d, exp_series(kappa * shift, m)))
+
     hom, forced = {}, {}
     P = kappa**2 + 2 * z * omega * kappa + omega**2
-    r = [exp_series(kappa * cj, n) for cj in samples]
+    r = [exp_series(kappa * cj, m) for cj in samples]
+    old_free = [free_at(d, -lag) for d, lag in parts]  # y_j(0): x_k is k steps back, at -k dt
+    old_forced = [forced_at(d, -lag) for d, lag in parts]
     for i, s in enumerate(states):
-        exact = [c[d[i] + j] / sp.factorial(j) for j in range(n)]  # y_i(dt)
-        hom[s] = add(exact, *[scale(-c[d[j]], sA[i][j]) for j in range(len(states))])
+        d, lag = parts[i]
+        h = add(free_at(d, 1 - lag), *[scale(-1, mul(sA[i][j], old_free[j])) for j in range(len(states))])
         # P * (y_p(dt) - A y_p(0) - B r), y_p^(m) = kappa**m exp(kappa t) / P
-        ep = scale(kappa ** d[i], exp_series(kappa, n))
-        forced[s] = add(ep, *[scale(-kappa ** d[j], sA[i][j]) for j in range(len(states))],
-                        *[scale(-P, mul(sB[i][j], r[j])) for j in range(len(samples))])
+        f = add(forced_at(d, 1 - lag), *[scale(-1, mul(sA[i][j], old_forced[j])) for j in range(len(states))],
+                *[scale(-P, mul(sB[i][j], r[j])) for j in range(len(samples))])
+        for part, cs in (("homogeneous", h), ("forced", f)):
+            low = [j - d for j in range(d) if sp.simplify(cs[j]) != 0]
+            assert not low, f"{part} {s}: a dt**{low[0]} error term (inconsistent)"
+        hom[s], forced[s] = h[d:d + n], f[d:d + n]
     return {"homogeneous": hom, "forced": forced}
 
 
@@ -170,25 +201,48 @@ def test_damped_lte_has_the_records_order(name):
     ``lte_particular``): every lower term vanishes and that one does not. Where the record defines the
     order by the one-step LTE of (u, v) the lowest of their powers is ``order + 1``; a three-state method
     defines it from the recurrence of u and v (``order_definition``: a one-step LTE of v or a may be lower,
-    as HHT's v at dt**2 with order 2), which the observed convergence of the kernels checks instead."""
+    as HHT's v at dt**2 with order 2), which the observed convergence of the kernels checks instead.
+
+    The record's powers are those of the undamped scheme (CONTRACT: Tables 1 and 2). u and v must keep
+    them damped; ``a`` is checked against them undamped, and damped only not to fall below the lowest
+    of the record's powers of u, v and a: a method that takes ``a_{n+1}`` from equilibrium at ``t_{n+1}`` (Houbolt, OpenSees'
+    BackwardEuler) has the error ``-2 xi omega e_v - omega**2 e_u`` in it, undamped e_u's power (the
+    record's), damped e_v's (Houbolt: dt**4 undamped, 85 xi omega**5 u0/72 dt**3 damped)."""
     rec, A, B, c, states = _loaded(name)
     k = int(rec["order"])
     assert A.shape == (len(states), len(states)) and B.shape == (len(states), len(c))
     assert xi in A.free_symbols, f"{name}: A does not depend on the damping ratio"
-    powers = {part: {s: int(rec[key][s]["power"]) for s in states}
+    current = [s for s in states if not state_parts(s)[1]]  # u, v (a): the record's powers
+    powers = {part: {s: int(rec[key][s]["power"]) for s in current}
               for part, key in (("homogeneous", "lte_homogeneous"), ("forced", "lte_particular"))}
     if rec["order_definition"].startswith("one-step local truncation error of (u, v)"):
         assert min(powers[part][s] for part in powers for s in ("u", "v")) == k + 1, (name, powers)
-    res = lte(A, B, c, states, max(p for ps in powers.values() for p in ps.values()) + 1)
+    n = max(p for ps in powers.values() for p in ps.values()) + 1
     problems = []
-    for part, rows in res.items():
+
+    def exact_power(where, part, s, coeffs, p):
+        low = next((j for j in range(p) if sp.simplify(coeffs[j]) != 0), None)
+        if low is not None:
+            problems.append(f"{where}{part} {s}: dt**{low} term {sp.factor(coeffs[low])} below the record's dt**{p}")
+        elif sp.simplify(coeffs[p]) == 0:
+            problems.append(f"{where}{part} {s}: no dt**{p} term: the record's power is too low")
+
+    for part, rows in lte(A, B, c, states, n).items():
         for s, coeffs in rows.items():
-            p = powers[part][s]
-            low = next((j for j in range(p) if sp.simplify(coeffs[j]) != 0), None)
-            if low is not None:
-                problems.append(f"{part} {s}: dt**{low} term {sp.factor(coeffs[low])} below the record's dt**{p}")
-            elif sp.simplify(coeffs[p]) == 0:
-                problems.append(f"{part} {s}: no dt**{p} term: the record's power is too low")
+            if s not in powers[part]:  # a history row: the shift of an exact earlier value, exact itself
+                nonzero = [j for j, cf in enumerate(coeffs) if sp.simplify(cf) != 0]
+                if nonzero:
+                    problems.append(f"{part} {s}: the shift has a dt**{nonzero[0]} error term")
+            elif s in ("u", "v"):
+                exact_power("", part, s, coeffs, powers[part][s])
+            else:
+                floor = min(powers[part].values())
+                low = next((j for j in range(floor) if sp.simplify(coeffs[j]) != 0), None)
+                if low is not None:
+                    problems.append(f"{part} {s}: dt**{low} term {sp.factor(coeffs[low])} below the record's lowest dt**{floor}")
+    if "a" in states:
+        for part, rows in lte(A.subs(xi, 0), B.subs(xi, 0), c, states, n, z=0).items():
+            exact_power("undamped ", part, "a", rows["a"], powers[part]["a"])
     assert not problems, f"{name} (order {k}, damped, xi symbolic): " + "; ".join(problems)
 
 
