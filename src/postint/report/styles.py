@@ -61,6 +61,9 @@ KNOWN: dict[str, Style] = {
     "central_difference": Style("central difference", "c. diff.", "k", ":", "d"),
     "quintic_lobatto4": Style("quintic Hermite x 4-point Gauss-Lobatto", "quintic GL4", "C5", "-", "p"),
     "cubic_gl2": Style("cubic Hermite x 2-point Gauss-Legendre", "cubic GL2", "C6", "-.", "<"),
+    "houbolt": Style("Houbolt", "Houbolt", "C7", "-.", ">"),
+    "park_lms3": Style("Park (3-step LMS)", "Park", "C6", ":", "d"),
+    "backward_euler": Style("backward Euler (OpenSees)", "b. Euler", "C2", ":", "<"),
     # the general-purpose solvers users would pick instead
     "DOP853": Style("solve_ivp DOP853", "DOP853", "k", "--", "o"),
     "RK45": Style("solve_ivp RK45", "RK45", "C7", "--", "s"),
