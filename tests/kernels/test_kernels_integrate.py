@@ -284,8 +284,10 @@ def test_the_bench_reference_loop_gives_the_same_bits(tmp_path):
     lib = throughput.compile_reference(tmp_path, _native.FLAGS)
     for name, params in METHODS:
         k = kern(name)
-        if len(k.SAMPLES) > 3:
-            continue  # the reference loops are written for 2 and 3 samples
+        if len(k.SAMPLES) > 3 or len(k.STATES) > 3 or k.startup_matrices(0.1, 1.0, **params):
+            # the reference loops are written for 2 and 3 samples, and for [u, v] and [u, v, a]
+            # without start-up steps (throughput's run_case refuses the others)
+            continue
         for label, n_modes, _, per_mode in throughput.CASES:
             r = throughput.run_case(k, lib, n_modes, 500, per_mode, 1, params)
             assert r["same_bits"], (name, label)

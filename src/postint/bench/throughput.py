@@ -1,7 +1,8 @@
 """Throughput of ``integrate`` (eq. 10) against a plain C -O3 loop of the same recursion.
 
 Two-state methods (``y = [u, v]``) and three-state ones (``y = [u, v, a]``, the
-acceleration carried from ``a_0 = f(0)`` at rest) each have their reference loop.
+acceleration carried from ``a_0 = f(0)`` at rest) each have their reference loop; a method
+with history states (more than three, and start-up steps before its own) has none yet.
 
 The reference is compiled in the same run with the accelerator's flags
 (``postint_kernels._native.FLAGS``) and computes the same operations in the
