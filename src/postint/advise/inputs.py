@@ -67,6 +67,15 @@ class Method:
     def load_matrix(self, Omega, dt, xi):
         return self.module.load_matrix(Omega, dt, xi=xi, **self.params)
 
+    def difference_form(self, Omega, dt, xi):
+        """``(A, B)`` in the kernel's difference form (history states as backward differences):
+        similar to A, B, and the one whose eigenvalues near 1 are well conditioned; A and B
+        themselves for a module without one (written by hand)."""
+        form = getattr(self.module, "difference_form", None)
+        if form is None:
+            return self.amplification(Omega, dt, xi), self.load_matrix(Omega, dt, xi)
+        return form(Omega, dt, xi=xi, **self.params)
+
     def integrate(self, omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0):
         return self.module.integrate(omega, dt, n_steps, force, u0=u0, v0=v0, xi=xi, **self.params)
 

@@ -1,7 +1,8 @@
 """The response error of one method at one step: steady state, free-vibration drift, resonances.
 
 For a mode ``omega`` with damping ratio ``xi`` and a step ``dt`` the kernels give
-A and B (eqs. 10-11; any number of states n). Everything here is evaluated
+A and B (eqs. 10-11; any number of states n; in their difference form, see
+``difference_form`` of a kernel module, for a method with history states). Everything here is evaluated
 from them, vectorised over modes, with no SymPy:
 
 - the numerical transfer function of eqs. (25)-(26), damped: with ``f =
@@ -271,8 +272,10 @@ def step_errors(method, omega, xi, dt: float, load, duration: float) -> StepErro
     lo, hi = load
     M = omega.size
     Om = omega * dt
-    A = np.asarray(method.amplification(Om, dt, xi), dtype=float)
-    B = np.asarray(method.load_matrix(Om, dt, xi), dtype=float)
+    # the difference form (history states as backward differences over dt**k): similar to A, with
+    # the same transfer function of u, and its principal roots well conditioned also for a step
+    # that reads only earlier displacements (in those states, a companion block's near-double root)
+    A, B = (np.asarray(x, dtype=float) for x in method.difference_form(Om, dt, xi))
     lam = np.linalg.eigvals(A)
     rho = np.max(np.abs(lam), axis=-1)
     # free vibration: principal roots (one per exact root; a conjugate pair gives the same drift twice)

@@ -97,7 +97,7 @@ class Evaluator:
             w = edges.copy()
             for _ in range(_EDGE_ITERATIONS):
                 xi = p.damping(w)
-                lam = np.linalg.eigvals(np.asarray(self.method.amplification(w * dt, dt, xi), dtype=float))
+                lam = np.linalg.eigvals(np.asarray(self.method.difference_form(w * dt, dt, xi)[0], dtype=float))
                 Sd = w * dt * np.sqrt(np.maximum(1.0 - xi**2, 0.0))
                 mu = np.exp(-xi * w * dt + 1j * Sd)
                 lp = lam[np.arange(w.size), np.argmin(np.abs(lam - mu[:, None]), axis=-1)]

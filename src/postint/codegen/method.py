@@ -21,6 +21,7 @@ from postint.codegen.forms import CodegenError, rational_form
 from postint.codegen.program import Program, build, correctly_rounded, verify
 from postint.symbolic import symbols as S
 from postint.symbolic.analysis import frequency
+from postint.symbolic.methods.derived import history_label, state_label
 
 PACKAGE = "postint_kernels"
 
@@ -90,6 +91,9 @@ class Kernels:
     reparams: tuple = ()
     #: a multistep method's start-up steps: ((A program, B program, steps, doc), ...)
     startup: tuple = ()
+    #: a method with history states: (A program, B program) of its difference form
+    #: (:func:`difference_transform`); () for one without
+    difference: tuple = ()
 
     @property
     def parametric(self) -> bool:
@@ -383,6 +387,40 @@ def reparam_code(d) -> tuple:
     return tuple(out)
 
 
+def difference_transform(states) -> sp.Matrix:
+    """``T`` of the difference form ``T A T**-1``, ``T B`` of a method with history states.
+
+    Each history state ``x_k`` is replaced by the k-th backward difference of ``x`` over
+    ``dt**k``, ``(x - x_1)/dt``, ``(x - 2 x_1 + x_2)/dt**2``, ...; ``u``, ``v`` and ``a``
+    stay. The two forms are similar (the same eigenvalues; ``u`` is the same state, so the
+    same transfer function of ``u``), but in the states themselves a multistep method whose
+    step reads only displacements (Houbolt) has its principal pair as the near-double root
+    of a companion block: its left eigenvectors are nearly parallel and the pair moves by
+    about ``1e-16 / Omega`` when the entries are rounded (and more in LAPACK), while in
+    the differences, of the units of ``v`` and ``a``, the entries near 1 carry the
+    ``Omega**2`` that sets the frequency themselves, as a one-step method's do.
+    """
+    states = tuple(states)
+    T = sp.zeros(len(states), len(states))
+    for i, q in enumerate(states):
+        base, lag = state_label(q)
+        for j in range(lag + 1):
+            T[i, states.index(history_label(base, j))] += (-1) ** j * sp.binomial(lag, j) / S.dt**lag
+    return T
+
+
+def _difference_programs(d, inputs: tuple, gens: tuple, symbols: dict) -> tuple:
+    """``(A program, B program)`` of the difference form of ``d`` (:func:`difference_transform`),
+    each entry cancelled exactly; ``()`` for a method without history states."""
+    if not any(state_label(q)[1] for q in d.states):
+        return ()
+    T = difference_transform(d.states)
+    Ad = (T * d.A * T.inv()).applyfunc(lambda e: sp.factor(sp.cancel(e)))
+    Bd = (T * d.B).applyfunc(lambda e: sp.factor(sp.cancel(e)))
+    return (_matrix_program(d, Ad, "difference_A", inputs, gens, symbols),
+            _matrix_program(d, Bd, "difference_B", inputs, gens, symbols))
+
+
 def kernels(d) -> Kernels:
     """Everything the printers need for method ``d``, checked exactly.
 
@@ -424,4 +462,5 @@ def kernels(d) -> Kernels:
         sample_text=tuple(str(c) for c in d.samples),
         reparams=reparam_code(d),
         startup=startup,
+        difference=_difference_programs(d, inputs, gens, symbols),
     )

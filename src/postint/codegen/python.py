@@ -9,6 +9,7 @@ the public functions of docs/interface.md with their docstrings.
 
 from __future__ import annotations
 
+import math
 import pprint
 
 from postint.codegen.method import UNITS, Kernels, banner
@@ -135,6 +136,39 @@ _STARTUP = '''def startup_matrices(Omega, dt, *, xi=0.0{kw}, **unknown):
         _checks.unknown_keywords(_SPEC, "startup_matrices", unknown)
     return _step.startup_matrices(_SPEC, Omega, dt, xi, ({pcall}))
 '''
+
+_DIFFERENCE = '''def difference_form(Omega, dt, *, xi=0.0{kw}, **unknown):
+    """``(A_d, B_d) = (T A T**-1, T B)``: A and B (eqs. 10-11) on the states {dstates}.
+
+    {dwhy}
+
+    Parameters
+    ----------
+    Omega, dt, xi{pnames} : array_like
+        As for :func:`amplification`.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``A_d`` and ``B_d``, shapes as :func:`amplification` and :func:`load_matrix`.
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "difference_form", unknown)
+    return _step.difference_form(_SPEC, Omega, dt, xi, ({pcall}))
+'''
+
+_DIFFERENCE_WHY = (
+    "Each history state ``x_k`` is replaced by the k-th backward difference of ``x`` over\n"
+    "    ``dt**k`` (``u_1`` by ``(u - u_1)/dt``, ``u_2`` by ``(u - 2 u_1 + u_2)/dt**2``); ``u``, ``v``,\n"
+    "    ``a`` stay. Similar to A (the same eigenvalues, the same transfer function of ``u``), each\n"
+    "    entry derived exactly and rounded once; the eigenvalues near 1 are well conditioned here,\n"
+    "    while in ``STATES`` a step that reads only earlier displacements has its principal pair\n"
+    "    as the near-double root of a companion block (Houbolt at ``Omega = 2e-5``: 8e-13 from\n"
+    "    rounding A, 5e-11 from ``numpy.linalg.eigvals``; here 7e-16): eigenvalues and transfer\n"
+    "    functions at small ``Omega`` are computed from this form."
+)
+_DIFFERENCE_NONE = "The method has no history states: ``T`` is the identity and this is ``(A, B)``."
+
 
 _INTEGRATE = '''def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0{kw}, out=None, **unknown):
     """Advance ``y_{{n+1}} = A y_n + B r_n`` (eq. 10) from ``t = 0``, ``y_0 = {y0}``.
@@ -304,6 +338,25 @@ def _states_text(states) -> tuple:
     return y, yunits
 
 
+def _difference_states(states) -> tuple:
+    """The difference form's states as text: ``u_2`` -> ``(u - 2 u_1 + u_2)/dt**2``."""
+    out = []
+    for q in states:
+        base, _, lag = q.partition("_")
+        if not lag:
+            out.append(q)
+            continue
+        k = int(lag)
+        terms = ""
+        for j in range(k + 1):
+            c = math.comb(k, j)
+            name = base if j == 0 else f"{base}_{j}"
+            coef = f"{c} " if c != 1 else ""
+            terms += (name if j == 0 else (" - " if j % 2 else " + ") + coef + name)
+        out.append(f"({terms})/dt" + (f"**{k}" if k > 1 else ""))
+    return tuple(out)
+
+
 def _rows_text(k: Kernels) -> tuple:
     if k.n == 2:
         arows = "``[[A_uu, A_uv], [A_vu, A_vv]]``"
@@ -386,6 +439,8 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
         eqS=eqs["samples"], eqE=eqs["eps"], arows=arows, brows=brows, yunits=yunits, y0=y0, y0doc=y0doc,
         acting=" acting on" if k.n == 2 else "",
         eps_how=eps_how, eps_range=eps_range,
+        dstates="[" + ", ".join(_difference_states(k.states)) + "]" if k.difference else ystate,
+        dwhy=_DIFFERENCE_WHY if k.difference else _DIFFERENCE_NONE,
     )
     out = [banner(origin)]
     out.append(
@@ -402,7 +457,8 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
     out.append("from __future__ import annotations\n\nfrom . import _checks, _dd, _frequency, _step\n")
     out.append(
         '__all__ = ["STATES", "SAMPLES", "PARAMS", ' + ('"MATRIX_FORM", ' if matrix_form is not None else "")
-        + '"amplification", "load_matrix", "startup_matrices", "integrate", "transfer_ratio", "resonance_eps"'
+        + '"amplification", "load_matrix", "startup_matrices", "difference_form", "integrate", "transfer_ratio", '
+        + '"resonance_eps"'
         + (', "samples"' if k.parametric else "") + "]\n"
     )
     out.append("#: the state labels: displacement, velocity (and acceleration)" if not k.startup and all("_" not in q for q in k.states)
@@ -427,6 +483,11 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
         out.append(function(f"_startup{i}_A", pa, f"Entries of A of start-up step {i} ({doc}, taken {steps} times); as :func:`_A`."))
         out.append("")
         out.append(function(f"_startup{i}_B", pb, f"Entries of B of start-up step {i}; as :func:`_A`."))
+    if k.difference:
+        out.append("")
+        out.append(function("_difference_A", k.difference[0], "Entries of A of the difference form (``difference_form``); as :func:`_A`."))
+        out.append("")
+        out.append(function("_difference_B", k.difference[1], "Entries of B of the difference form; as :func:`_A`."))
     if k.parametric:
         out.append("")
         out.append(_samples_function(k))
@@ -437,7 +498,7 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
     out.append(_spec(k))
     if k.reparams:
         out.append(_reparams(k))
-    templates = (_AMPLIFICATION, _LOAD, _STARTUP, _INTEGRATE, _TRANSFER, _RESONANCE) + ((_SAMPLES,) if k.parametric else ())
+    templates = (_AMPLIFICATION, _LOAD, _STARTUP, _DIFFERENCE, _INTEGRATE, _TRANSFER, _RESONANCE) + ((_SAMPLES,) if k.parametric else ())
     for tpl in templates:
         out.append("")
         text = tpl.format(**fmt)
@@ -516,6 +577,7 @@ def _spec(k: Kernels) -> str:
         *(["    _samples,"] if k.parametric else []),
         *([f"    startup={_tuple(f'(_startup{i}_A, _startup{i}_B, {st[2]})' for i, st in enumerate(k.startup))},"]
           if k.startup else []),
+        *(["    difference=(_difference_A, _difference_B),"] if k.difference else []),
         ")",
     ]
     return "\n".join(lines) + "\n"
