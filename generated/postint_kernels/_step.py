@@ -52,7 +52,7 @@ class Spec:
     """
 
     def __init__(self, name, states, samples, times, offsets, ranges, A, B, resonance=None, samples_at=None,
-                 startup=(), lib=None):
+                 startup=(), difference=(), lib=None):
         self.name = name
         self.lib = lib or name  # the module and C library (a reparametrisation's own: _<name>_<reparam>)
         self.states = states
@@ -72,6 +72,7 @@ class Spec:
         self._c = (None, None)  # (the loaded library, its bound entry points), see _c_functions
         self.samples_at = samples_at
         self.startup = tuple(startup)  # ((A, B, steps), ...): the first steps' own kernels
+        self.difference = tuple(difference)  # (A, B) kernels of the difference form, or () (see difference_form)
         self.carries_a = "a" in states  # its initial value from equilibrium
         self.varying = samples_at is not None  # the sample fractions depend on the parameters
         # per block position, the sample at it (None: t_n added for a sample at 1)
@@ -163,6 +164,28 @@ def matrix(spec: Spec, which: str, Omega, dt, xi, params) -> np.ndarray:
     return out.reshape(shape + (spec.n, out.shape[1] // spec.n))
 
 
+def _numpy_entries(fn, k: int, flat: list) -> np.ndarray:
+    """The ``k`` entries (row-major) of numpy kernel ``fn`` at 1-D inputs ``flat``, per input."""
+    res = np.empty((flat[0].size, k))
+    small = flat[0] <= 1.0
+    for sel, is_small in ((np.flatnonzero(small), True), (np.flatnonzero(~small), False)):
+        if sel.size:
+            vals = fn(*(a[sel] for a in flat), is_small)
+            for j in range(k):
+                res[sel, j] = vals[j]
+    return res
+
+
+def _numpy_pair(spec: Spec, A_fn, B_fn, flat: list, shape: tuple, names: list, what: str) -> tuple:
+    """``(A, B)`` of the numpy kernels ``A_fn``, ``B_fn``, shapes as :func:`matrix`."""
+    mats = []
+    for which, fn, k in (("A", A_fn, spec.n * spec.n), ("B", B_fn, spec.n * len(spec.samples))):
+        res = _numpy_entries(fn, k, flat)
+        check_entries(spec, f"{what}{which}", res, flat, names)
+        mats.append(res.reshape(shape + (spec.n, k // spec.n)))
+    return mats[0], mats[1]
+
+
 def startup_matrices(spec: Spec, Omega, dt, xi, params) -> tuple:
     """``((A, B, steps), ...)`` of the start-up steps, shapes as :func:`matrix` (numpy kernels)."""
     names = ["Omega", "dt", "xi", *spec.params]
@@ -170,21 +193,20 @@ def startup_matrices(spec: Spec, Omega, dt, xi, params) -> tuple:
     shape, flat = C.broadcast(arrays, names)
     if not spec.startup:
         return ()
-    out = []
-    for A_fn, B_fn, steps in spec.startup:
-        mats = []
-        for which, fn, k in (("A", A_fn, spec.n * spec.n), ("B", B_fn, spec.n * len(spec.samples))):
-            res = np.empty((flat[0].size, k))
-            small = flat[0] <= 1.0
-            for sel, is_small in ((np.flatnonzero(small), True), (np.flatnonzero(~small), False)):
-                if sel.size:
-                    vals = fn(*(a[sel] for a in flat), is_small)
-                    for j in range(k):
-                        res[sel, j] = vals[j]
-            check_entries(spec, f"the start-up step's {which}", res, flat, names)
-            mats.append(res.reshape(shape + (spec.n, k // spec.n)))
-        out.append((mats[0], mats[1], steps))
-    return tuple(out)
+    return tuple(_numpy_pair(spec, A_fn, B_fn, flat, shape, names, "the start-up step's ") + (steps,)
+                 for A_fn, B_fn, steps in spec.startup)
+
+
+def difference_form(spec: Spec, Omega, dt, xi, params) -> tuple:
+    """``(T A T**-1, T B)``: A and B with each history state ``x_k`` replaced by the k-th
+    backward difference of ``x`` over ``dt**k`` (numpy kernels, each entry rounded once);
+    ``(A, B)`` themselves for a method without history states. Shapes as :func:`matrix`."""
+    if not spec.difference:
+        return matrix(spec, "A", Omega, dt, xi, params), matrix(spec, "B", Omega, dt, xi, params)
+    names = ["Omega", "dt", "xi", *spec.params]
+    arrays = [C.nonnegative(Omega, "Omega"), C.positive(dt, "dt"), C.nonnegative(xi, "xi"), *C.params(spec, params)]
+    shape, flat = C.broadcast(arrays, names)
+    return _numpy_pair(spec, *spec.difference, flat, shape, names, "the difference form's ")
 
 
 # ---------------------------------------------------------------- the samples

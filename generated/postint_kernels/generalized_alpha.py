@@ -426,7 +426,8 @@ def difference_form(Omega, dt, *, xi=0.0, alpha_m=0.5, alpha_f=0.5, beta=0.25, g
         ``A_d`` and ``B_d``, shapes as :func:`amplification` and :func:`load_matrix`.
     """
     if unknown:
-        alpha_m, alpha_f, beta, gamma, = _checks.reparametrise(_SPEC, "difference_form", unknown, (alpha_m, alpha_f, beta, gamma,))
+        via = _checks.reparametrisation(_SPEC, "difference_form", unknown, (alpha_m, alpha_f, beta, gamma,))
+        return via.difference_form(Omega, dt, xi=xi, **unknown)
     return _step.difference_form(_SPEC, Omega, dt, xi, (alpha_m, alpha_f, beta, gamma, ))
 
 

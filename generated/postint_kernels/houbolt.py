@@ -452,6 +452,8 @@ def _difference_A(Omega, dt, xi, small):
     _c6 = _dd.two_prod(-6.0, xi)
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(3.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
         _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 6.0)
@@ -478,38 +480,42 @@ def _difference_A(Omega, dt, xi, small):
         _p12 = _dd.add(_dd.mul_d(_p12, Omega), _c6)
         # difference_A[0,0] = _p1/_p0
         _e0 = _dd.div(_p1, _p0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # difference_A[0,3] = _p2/_p0 * dt
-        _e3 = _dd.mul_d(_dd.div(_p2, _p0), dt)
+        _e3 = _dd.mul_d(_dd.div(_p2, _p0), _mdt)
         # difference_A[0,4] = _p3/_p0 * dt**2
-        _e4 = _dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), dt), dt)
-        # Omega/dt = omega
-        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        _e4 = _dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), _mdt), _mdt)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # difference_A[1,0] = -11/_p4 * dt**-1 * Omega**2
-        _e5 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(-11.0), _p4), _om), Omega)
+        _e5 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(-11.0), _p4), _mOmega), _mOmega), _mdt)
         # difference_A[1,3] = _p6/_p4
         _e8 = _dd.div(_p6, _p4)
         # difference_A[1,4] = _p7/_p4 * dt
-        _e9 = _dd.mul_d(_dd.div(_p7, _p4), dt)
+        _e9 = _dd.mul_d(_dd.div(_p7, _p4), _mdt)
         # difference_A[2,0] = -6/_p0 * dt**-2 * Omega**2
-        _e10 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-6.0), _p0), _om), _om)
+        _e10 = _dd.div_d(_dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(-6.0), _p0), _mOmega), _mOmega), _mdt), _mdt)
         # difference_A[2,3] = _p9/_p0 * dt**-1 * Omega
-        _e13 = _dd.mul(_dd.div(_p9, _p0), _om)
+        _e13 = _dd.div_d(_dd.mul_d(_dd.div(_p9, _p0), _mOmega), _mdt)
         # difference_A[2,4] = _p10/_p0 * Omega
-        _e14 = _dd.mul_d(_dd.div(_p10, _p0), Omega)
+        _e14 = _dd.mul_d(_dd.div(_p10, _p0), _mOmega)
         # difference_A[3,0] = -3/_p0 * dt**-1 * Omega**2
-        _e15 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(-3.0), _p0), _om), Omega)
+        _e15 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(-3.0), _p0), _mOmega), _mOmega), _mdt)
         # difference_A[3,3] = _p2/_p0
         _e18 = _dd.div(_p2, _p0)
         # difference_A[3,4] = _p3/_p0 * dt
-        _e19 = _dd.mul_d(_dd.div(_p3, _p0), dt)
+        _e19 = _dd.mul_d(_dd.div(_p3, _p0), _mdt)
         # difference_A[4,0] = -3/_p0 * dt**-2 * Omega**2
-        _e20 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-3.0), _p0), _om), _om)
+        _e20 = _dd.div_d(_dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(-3.0), _p0), _mOmega), _mOmega), _mdt), _mdt)
         # difference_A[4,3] = _p12/_p0 * dt**-1 * Omega
-        _e23 = _dd.mul(_dd.div(_p12, _p0), _om)
+        _e23 = _dd.div_d(_dd.mul_d(_dd.div(_p12, _p0), _mOmega), _mdt)
         # difference_A[4,4] = _p3/_p0
         _e24 = _dd.div(_p3, _p0)
-        return (_e0[0], 0.0 * Omega, 0.0 * Omega, _e3[0], _e4[0], _e5[0], 0.0 * Omega, 0.0 * Omega, _e8[0], _e9[0], _e10[0], 0.0 * Omega, 0.0 * Omega, _e13[0], _e14[0], _e15[0], 0.0 * Omega, 0.0 * Omega, _e18[0], _e19[0], _e20[0], 0.0 * Omega, 0.0 * Omega, _e23[0], _e24[0])
+        return (_e0[0], 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e3[0], _xdt), _dd.ldexp(_e4[0], 2 * _xdt), _dd.ldexp(_e5[0], 2 * _xOmega + -1 * _xdt), 0.0 * Omega, 0.0 * Omega, _e8[0], _dd.ldexp(_e9[0], _xdt), _dd.ldexp(_e10[0], 2 * _xOmega + -2 * _xdt), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e13[0], _xOmega + -1 * _xdt), _dd.ldexp(_e14[0], _xOmega), _dd.ldexp(_e15[0], 2 * _xOmega + -1 * _xdt), 0.0 * Omega, 0.0 * Omega, _e18[0], _dd.ldexp(_e19[0], _xdt), _dd.ldexp(_e20[0], 2 * _xOmega + -2 * _xdt), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e23[0], _xOmega + -1 * _xdt), _e24[0])
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(6.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
@@ -535,39 +541,41 @@ def _difference_A(Omega, dt, xi, small):
     _p10 = _dd.add_d(_dd.mul(_p10, _w), -3.0)
     _p12 = _c6
     _p12 = _dd.add_d(_dd.mul(_p12, _w), -3.0)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
     # difference_A[0,0] = _p1/_p0 * w
-    _e0 = _dd.mul(_dd.div(_p1, _p0), _w)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    _e0 = _dd.div_d(_dd.div(_p1, _p0), _mOmega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # difference_A[0,3] = _p2/_p0 * dt * w
-    _e3 = _dd.mul(_dd.div(_p2, _p0), _dtw)
+    _e3 = _dd.mul_d(_dd.div_d(_dd.div(_p2, _p0), _mOmega), _mdt)
     # difference_A[0,4] = _p3/_p0 * dt**2 * w
-    _e4 = _dd.mul_d(_dd.mul(_dd.div(_p3, _p0), _dtw), dt)
+    _e4 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div(_p3, _p0), _mOmega), _mdt), _mdt)
     # difference_A[1,0] = -11/_p4 * dt**-1
-    _e5 = _dd.div_d(_dd.div(_dd.from_d(-11.0), _p4), dt)
+    _e5 = _dd.div_d(_dd.div(_dd.from_d(-11.0), _p4), _mdt)
     # difference_A[1,3] = _p6/_p4
     _e8 = _dd.div(_p6, _p4)
     # difference_A[1,4] = _p7/_p4 * dt
-    _e9 = _dd.mul_d(_dd.div(_p7, _p4), dt)
+    _e9 = _dd.mul_d(_dd.div(_p7, _p4), _mdt)
     # difference_A[2,0] = -6/_p0 * dt**-2
-    _e10 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-6.0), _p0), dt), dt)
+    _e10 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-6.0), _p0), _mdt), _mdt)
     # difference_A[2,3] = _p9/_p0 * dt**-1
-    _e13 = _dd.div_d(_dd.div(_p9, _p0), dt)
+    _e13 = _dd.div_d(_dd.div(_p9, _p0), _mdt)
     # difference_A[2,4] = _p10/_p0
     _e14 = _dd.div(_p10, _p0)
     # difference_A[3,0] = -3/_p0 * dt**-1
-    _e15 = _dd.div_d(_dd.div(_dd.from_d(-3.0), _p0), dt)
+    _e15 = _dd.div_d(_dd.div(_dd.from_d(-3.0), _p0), _mdt)
     # difference_A[3,3] = _p2/_p0 * w
-    _e18 = _dd.mul(_dd.div(_p2, _p0), _w)
+    _e18 = _dd.div_d(_dd.div(_p2, _p0), _mOmega)
     # difference_A[3,4] = _p3/_p0 * dt * w
-    _e19 = _dd.mul(_dd.div(_p3, _p0), _dtw)
+    _e19 = _dd.mul_d(_dd.div_d(_dd.div(_p3, _p0), _mOmega), _mdt)
     # difference_A[4,0] = -3/_p0 * dt**-2
-    _e20 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-3.0), _p0), dt), dt)
+    _e20 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-3.0), _p0), _mdt), _mdt)
     # difference_A[4,3] = _p12/_p0 * dt**-1
-    _e23 = _dd.div_d(_dd.div(_p12, _p0), dt)
+    _e23 = _dd.div_d(_dd.div(_p12, _p0), _mdt)
     # difference_A[4,4] = _p3/_p0 * w
-    _e24 = _dd.mul(_dd.div(_p3, _p0), _w)
-    return (_e0[0], 0.0 * Omega, 0.0 * Omega, _e3[0], _e4[0], _e5[0], 0.0 * Omega, 0.0 * Omega, _e8[0], _e9[0], _e10[0], 0.0 * Omega, 0.0 * Omega, _e13[0], _e14[0], _e15[0], 0.0 * Omega, 0.0 * Omega, _e18[0], _e19[0], _e20[0], 0.0 * Omega, 0.0 * Omega, _e23[0], _e24[0])
+    _e24 = _dd.div_d(_dd.div(_p3, _p0), _mOmega)
+    return (_dd.ldexp(_e0[0], -1 * _xOmega), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e3[0], -1 * _xOmega + _xdt), _dd.ldexp(_e4[0], -1 * _xOmega + 2 * _xdt), _dd.ldexp(_e5[0], -1 * _xdt), 0.0 * Omega, 0.0 * Omega, _e8[0], _dd.ldexp(_e9[0], _xdt), _dd.ldexp(_e10[0], -2 * _xdt), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e13[0], -1 * _xdt), _e14[0], _dd.ldexp(_e15[0], -1 * _xdt), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e18[0], -1 * _xOmega), _dd.ldexp(_e19[0], -1 * _xOmega + _xdt), _dd.ldexp(_e20[0], -2 * _xdt), 0.0 * Omega, 0.0 * Omega, _dd.ldexp(_e23[0], -1 * _xdt), _dd.ldexp(_e24[0], -1 * _xOmega))
 
 
 def _difference_B(Omega, dt, xi, small):
@@ -577,24 +585,29 @@ def _difference_B(Omega, dt, xi, small):
     _c1 = _dd.two_prod(22.0, xi)
     if small:
         # Omega <= 1: Horner in Omega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(3.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
         _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 6.0)
         _p2 = _dd.from_d(6.0)
         _p2 = _dd.add(_dd.mul_d(_p2, Omega), _c1)
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 12.0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # difference_B[0,1] = 3/_p0 * dt**2
-        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(3.0), _p0), dt), dt)
+        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(3.0), _p0), _mdt), _mdt)
         # difference_B[1,1] = 11/_p2 * dt
-        _e3 = _dd.mul_d(_dd.div(_dd.from_d(11.0), _p2), dt)
+        _e3 = _dd.mul_d(_dd.div(_dd.from_d(11.0), _p2), _mdt)
         # difference_B[2,1] = 6/_p0
         _e5 = _dd.div(_dd.from_d(6.0), _p0)
         # difference_B[3,1] = 3/_p0 * dt
-        _e7 = _dd.mul_d(_dd.div(_dd.from_d(3.0), _p0), dt)
+        _e7 = _dd.mul_d(_dd.div(_dd.from_d(3.0), _p0), _mdt)
         # difference_B[4,1] = 3/_p0
         _e9 = _dd.div(_dd.from_d(3.0), _p0)
-        return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, _e7[0], 0.0 * Omega, _e9[0])
+        return (0.0 * Omega, _dd.ldexp(_e1[0], 2 * _xdt), 0.0 * Omega, _dd.ldexp(_e3[0], _xdt), 0.0 * Omega, _e5[0], 0.0 * Omega, _dd.ldexp(_e7[0], _xdt), 0.0 * Omega, _e9[0])
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(6.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
@@ -602,19 +615,21 @@ def _difference_B(Omega, dt, xi, small):
     _p2 = _dd.from_d(12.0)
     _p2 = _dd.add(_dd.mul(_p2, _w), _c1)
     _p2 = _dd.add_d(_dd.mul(_p2, _w), 6.0)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # difference_B[0,1] = 3/_p0 * dt**2 * w**2
-    _e1 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(3.0), _p0), _dtw), _dtw)
+    _e1 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_dd.from_d(3.0), _p0), _mOmega), _mOmega), _mdt), _mdt)
     # difference_B[1,1] = 11/_p2 * dt * w**2
-    _e3 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(11.0), _p2), _dtw), _w)
+    _e3 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_dd.from_d(11.0), _p2), _mOmega), _mOmega), _mdt)
     # difference_B[2,1] = 6/_p0 * w**2
-    _e5 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(6.0), _p0), _w), _w)
+    _e5 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(6.0), _p0), _mOmega), _mOmega)
     # difference_B[3,1] = 3/_p0 * dt * w**2
-    _e7 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(3.0), _p0), _dtw), _w)
+    _e7 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_dd.from_d(3.0), _p0), _mOmega), _mOmega), _mdt)
     # difference_B[4,1] = 3/_p0 * w**2
-    _e9 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(3.0), _p0), _w), _w)
-    return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, _e7[0], 0.0 * Omega, _e9[0])
+    _e9 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(3.0), _p0), _mOmega), _mOmega)
+    return (0.0 * Omega, _dd.ldexp(_e1[0], -2 * _xOmega + 2 * _xdt), 0.0 * Omega, _dd.ldexp(_e3[0], -2 * _xOmega + _xdt), 0.0 * Omega, _dd.ldexp(_e5[0], -2 * _xOmega), 0.0 * Omega, _dd.ldexp(_e7[0], -2 * _xOmega + _xdt), 0.0 * Omega, _dd.ldexp(_e9[0], -2 * _xOmega))
 
 
 #: the block of distinct sample times per step, the samples' offsets in it, the
