@@ -38,6 +38,8 @@ static void generalized_alpha_A_point(double Omega, double dt, double xi, double
     const dd _c17 = dd_mul(_tmp11, dd_two_sum(-1.0, gamma));
     const dd _c18 = dd_mul(_tmp2, dd_add_d(_tmp12, -1.0));
     if (Omega <= 1.0) { /* Horner in Omega */
+        const int _xOmega = dd_expo(Omega); /* Omega = _mOmega * 2**_xOmega */
+        const int _xdt = dd_expo(dt); /* dt = _mdt * 2**_xdt */
         dd _p0 = _tmp4;
         _p0 = dd_add(dd_mul_d(_p0, Omega), _c1);
         _p0 = dd_add(dd_mul_d(_p0, Omega), _tmp0);
@@ -64,34 +66,38 @@ static void generalized_alpha_A_point(double Omega, double dt, double xi, double
         _p10 = dd_add(dd_mul_d(_p10, Omega), _tmp9);
         /* A[0,0] = _p1/_p0 */
         dd _e0 = dd_div(_p1, _p0);
+        /* dt = _mdt * 2**_xdt, _mdt in [1/2, 1) */
+        double _mdt = dd_mant(dt);
         /* A[0,1] = _p2/_p0 * dt */
-        dd _e1 = dd_mul_d(dd_div(_p2, _p0), dt);
+        dd _e1 = dd_mul_d(dd_div(_p2, _p0), _mdt);
         /* A[0,2] = _p4/_p3 * dt**2 */
-        dd _e2 = dd_mul_d(dd_mul_d(dd_div(_p4, _p3), dt), dt);
-        /* Omega/dt = omega */
-        dd _om = dd_div_d(dd_from_d(Omega), dt);
+        dd _e2 = dd_mul_d(dd_mul_d(dd_div(_p4, _p3), _mdt), _mdt);
+        /* Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1) */
+        double _mOmega = dd_mant(Omega);
         /* A[1,0] = gamma/_p0 * dt**-1 * Omega**2 */
-        dd _e3 = dd_mul_d(dd_mul(dd_div(dd_from_d(gamma), _p0), _om), Omega);
+        dd _e3 = dd_div_d(dd_mul_d(dd_mul_d(dd_div(dd_from_d(gamma), _p0), _mOmega), _mOmega), _mdt);
         /* A[1,1] = _p6/_p0 */
         dd _e4 = dd_div(_p6, _p0);
         /* A[1,2] = _p7/_p3 * dt */
-        dd _e5 = dd_mul_d(dd_div(_p7, _p3), dt);
+        dd _e5 = dd_mul_d(dd_div(_p7, _p3), _mdt);
         /* A[2,0] = 1/_p0 * dt**-2 * Omega**2 */
-        dd _e6 = dd_mul(dd_mul(dd_div(dd_from_d(1.0), _p0), _om), _om);
+        dd _e6 = dd_div_d(dd_div_d(dd_mul_d(dd_mul_d(dd_div(dd_from_d(1.0), _p0), _mOmega), _mOmega), _mdt), _mdt);
         /* A[2,1] = _p9/_p0 * dt**-1 * Omega */
-        dd _e7 = dd_mul(dd_div(_p9, _p0), _om);
+        dd _e7 = dd_div_d(dd_mul_d(dd_div(_p9, _p0), _mOmega), _mdt);
         /* A[2,2] = _p10/_p3 */
         dd _e8 = dd_div(_p10, _p3);
         out[0] = _e0.hi;
-        out[1] = _e1.hi;
-        out[2] = _e2.hi;
-        out[3] = _e3.hi;
+        out[1] = ldexp(_e1.hi, _xdt);
+        out[2] = ldexp(_e2.hi, 2 * _xdt);
+        out[3] = ldexp(_e3.hi, 2 * _xOmega + -1 * _xdt);
         out[4] = _e4.hi;
-        out[5] = _e5.hi;
-        out[6] = _e6.hi;
-        out[7] = _e7.hi;
+        out[5] = ldexp(_e5.hi, _xdt);
+        out[6] = ldexp(_e6.hi, 2 * _xOmega + -2 * _xdt);
+        out[7] = ldexp(_e7.hi, _xOmega + -1 * _xdt);
         out[8] = _e8.hi;
     } else { /* Horner in w = 1/Omega */
+        const int _xOmega = dd_expo(Omega); /* Omega = _mOmega * 2**_xOmega */
+        const int _xdt = dd_expo(dt); /* dt = _mdt * 2**_xdt */
         dd _w = dd_recip_d(Omega);
         dd _p0 = _tmp0;
         _p0 = dd_add(dd_mul(_p0, _w), _c1);
@@ -119,32 +125,34 @@ static void generalized_alpha_A_point(double Omega, double dt, double xi, double
         _p10 = dd_add(dd_mul(_p10, _w), _c18);
         /* A[0,0] = _p1/_p0 */
         dd _e0 = dd_div(_p1, _p0);
-        /* dt/Omega = 1/omega */
-        dd _dtw = dd_mul_d(_w, dt);
+        /* Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1) */
+        double _mOmega = dd_mant(Omega);
+        /* dt = _mdt * 2**_xdt, _mdt in [1/2, 1) */
+        double _mdt = dd_mant(dt);
         /* A[0,1] = _p2/_p0 * dt * w */
-        dd _e1 = dd_mul(dd_div(_p2, _p0), _dtw);
+        dd _e1 = dd_mul_d(dd_div_d(dd_div(_p2, _p0), _mOmega), _mdt);
         /* A[0,2] = _p4/_p3 * dt**2 * w */
-        dd _e2 = dd_mul_d(dd_mul(dd_div(_p4, _p3), _dtw), dt);
+        dd _e2 = dd_mul_d(dd_mul_d(dd_div_d(dd_div(_p4, _p3), _mOmega), _mdt), _mdt);
         /* A[1,0] = gamma/_p0 * dt**-1 */
-        dd _e3 = dd_div_d(dd_div(dd_from_d(gamma), _p0), dt);
+        dd _e3 = dd_div_d(dd_div(dd_from_d(gamma), _p0), _mdt);
         /* A[1,1] = _p6/_p0 */
         dd _e4 = dd_div(_p6, _p0);
         /* A[1,2] = _p7/_p3 * dt */
-        dd _e5 = dd_mul_d(dd_div(_p7, _p3), dt);
+        dd _e5 = dd_mul_d(dd_div(_p7, _p3), _mdt);
         /* A[2,0] = 1/_p0 * dt**-2 */
-        dd _e6 = dd_div_d(dd_div_d(dd_div(dd_from_d(1.0), _p0), dt), dt);
+        dd _e6 = dd_div_d(dd_div_d(dd_div(dd_from_d(1.0), _p0), _mdt), _mdt);
         /* A[2,1] = _p9/_p0 * dt**-1 */
-        dd _e7 = dd_div_d(dd_div(_p9, _p0), dt);
+        dd _e7 = dd_div_d(dd_div(_p9, _p0), _mdt);
         /* A[2,2] = _p10/_p3 */
         dd _e8 = dd_div(_p10, _p3);
         out[0] = _e0.hi;
-        out[1] = _e1.hi;
-        out[2] = _e2.hi;
-        out[3] = _e3.hi;
+        out[1] = ldexp(_e1.hi, -1 * _xOmega + _xdt);
+        out[2] = ldexp(_e2.hi, -1 * _xOmega + 2 * _xdt);
+        out[3] = ldexp(_e3.hi, -1 * _xdt);
         out[4] = _e4.hi;
-        out[5] = _e5.hi;
-        out[6] = _e6.hi;
-        out[7] = _e7.hi;
+        out[5] = ldexp(_e5.hi, _xdt);
+        out[6] = ldexp(_e6.hi, -2 * _xdt);
+        out[7] = ldexp(_e7.hi, -1 * _xdt);
         out[8] = _e8.hi;
     }
 }
@@ -174,52 +182,59 @@ static void generalized_alpha_B_point(double Omega, double dt, double xi, double
     const dd _c4 = dd_neg(dd_two_prod(alpha_f, gamma));
     const double _c6 = (-alpha_f);
     if (Omega <= 1.0) { /* Horner in Omega */
+        const int _xdt = dd_expo(dt); /* dt = _mdt * 2**_xdt */
         dd _p0 = _c2;
         _p0 = dd_add(dd_mul_d(_p0, Omega), _c1);
         _p0 = dd_add(dd_mul_d(_p0, Omega), _c0);
+        /* dt = _mdt * 2**_xdt, _mdt in [1/2, 1) */
+        double _mdt = dd_mant(dt);
         /* B[0,0] = _c3/_p0 * dt**2 */
-        dd _e0 = dd_mul_d(dd_mul_d(dd_div(_c3, _p0), dt), dt);
+        dd _e0 = dd_mul_d(dd_mul_d(dd_div(_c3, _p0), _mdt), _mdt);
         /* B[0,1] = _c2/_p0 * dt**2 */
-        dd _e1 = dd_mul_d(dd_mul_d(dd_div(_c2, _p0), dt), dt);
+        dd _e1 = dd_mul_d(dd_mul_d(dd_div(_c2, _p0), _mdt), _mdt);
         /* B[1,0] = _c4/_p0 * dt */
-        dd _e2 = dd_mul_d(dd_div(_c4, _p0), dt);
+        dd _e2 = dd_mul_d(dd_div(_c4, _p0), _mdt);
         /* B[1,1] = _tmp1/_p0 * dt */
-        dd _e3 = dd_mul_d(dd_div(_tmp1, _p0), dt);
+        dd _e3 = dd_mul_d(dd_div(_tmp1, _p0), _mdt);
         /* B[2,0] = _c6/_p0 */
         dd _e4 = dd_div(dd_from_d(_c6), _p0);
         /* B[2,1] = _tmp0/_p0 */
         dd _e5 = dd_div(_tmp0, _p0);
-        out[0] = _e0.hi;
-        out[1] = _e1.hi;
-        out[2] = _e2.hi;
-        out[3] = _e3.hi;
+        out[0] = ldexp(_e0.hi, 2 * _xdt);
+        out[1] = ldexp(_e1.hi, 2 * _xdt);
+        out[2] = ldexp(_e2.hi, _xdt);
+        out[3] = ldexp(_e3.hi, _xdt);
         out[4] = _e4.hi;
         out[5] = _e5.hi;
     } else { /* Horner in w = 1/Omega */
+        const int _xOmega = dd_expo(Omega); /* Omega = _mOmega * 2**_xOmega */
+        const int _xdt = dd_expo(dt); /* dt = _mdt * 2**_xdt */
         dd _w = dd_recip_d(Omega);
         dd _p0 = _c0;
         _p0 = dd_add(dd_mul(_p0, _w), _c1);
         _p0 = dd_add(dd_mul(_p0, _w), _c2);
-        /* dt/Omega = 1/omega */
-        dd _dtw = dd_mul_d(_w, dt);
+        /* Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1) */
+        double _mOmega = dd_mant(Omega);
+        /* dt = _mdt * 2**_xdt, _mdt in [1/2, 1) */
+        double _mdt = dd_mant(dt);
         /* B[0,0] = _c3/_p0 * dt**2 * w**2 */
-        dd _e0 = dd_mul(dd_mul(dd_div(_c3, _p0), _dtw), _dtw);
+        dd _e0 = dd_mul_d(dd_mul_d(dd_div_d(dd_div_d(dd_div(_c3, _p0), _mOmega), _mOmega), _mdt), _mdt);
         /* B[0,1] = _c2/_p0 * dt**2 * w**2 */
-        dd _e1 = dd_mul(dd_mul(dd_div(_c2, _p0), _dtw), _dtw);
+        dd _e1 = dd_mul_d(dd_mul_d(dd_div_d(dd_div_d(dd_div(_c2, _p0), _mOmega), _mOmega), _mdt), _mdt);
         /* B[1,0] = _c4/_p0 * dt * w**2 */
-        dd _e2 = dd_mul(dd_mul(dd_div(_c4, _p0), _dtw), _w);
+        dd _e2 = dd_mul_d(dd_div_d(dd_div_d(dd_div(_c4, _p0), _mOmega), _mOmega), _mdt);
         /* B[1,1] = _tmp1/_p0 * dt * w**2 */
-        dd _e3 = dd_mul(dd_mul(dd_div(_tmp1, _p0), _dtw), _w);
+        dd _e3 = dd_mul_d(dd_div_d(dd_div_d(dd_div(_tmp1, _p0), _mOmega), _mOmega), _mdt);
         /* B[2,0] = _c6/_p0 * w**2 */
-        dd _e4 = dd_mul(dd_mul(dd_div(dd_from_d(_c6), _p0), _w), _w);
+        dd _e4 = dd_div_d(dd_div_d(dd_div(dd_from_d(_c6), _p0), _mOmega), _mOmega);
         /* B[2,1] = _tmp0/_p0 * w**2 */
-        dd _e5 = dd_mul(dd_mul(dd_div(_tmp0, _p0), _w), _w);
-        out[0] = _e0.hi;
-        out[1] = _e1.hi;
-        out[2] = _e2.hi;
-        out[3] = _e3.hi;
-        out[4] = _e4.hi;
-        out[5] = _e5.hi;
+        dd _e5 = dd_div_d(dd_div_d(dd_div(_tmp0, _p0), _mOmega), _mOmega);
+        out[0] = ldexp(_e0.hi, -2 * _xOmega + 2 * _xdt);
+        out[1] = ldexp(_e1.hi, -2 * _xOmega + 2 * _xdt);
+        out[2] = ldexp(_e2.hi, -2 * _xOmega + _xdt);
+        out[3] = ldexp(_e3.hi, -2 * _xOmega + _xdt);
+        out[4] = ldexp(_e4.hi, -2 * _xOmega);
+        out[5] = ldexp(_e5.hi, -2 * _xOmega);
     }
 }
 
@@ -255,17 +270,17 @@ static void generalized_alpha_AB_point(const double *x, double *a, double *b)
 }
 
 int postint_generalized_alpha_integrate1(long n, double omega, double dt, double xi, double alpha_m, double alpha_f, double beta, double gamma, const double *f, long sn,
-        int on_grid, double u0, double v0, double a0, double *t, double *U, double *V)
+        int on_grid, double u0, double v0, const double *y2, double *t, double *U, double *V)
 {
     const double x[7] = {omega * dt, dt, xi, alpha_m, alpha_f, beta, gamma};
-    const double y0[3] = {u0, v0, a0};
+    const double y0[3] = {u0, v0, y2[0]};
     return postint_integrate1(generalized_alpha_AB_point, 3, 2, generalized_alpha_grid, x, n, f, sn, on_grid, y0, t, U, V);
 }
 
 int postint_generalized_alpha_integrate_modes(long n, long M, const double *omega, double dt, const double *xi, double alpha_m, double alpha_f, double beta, double gamma,
-        const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V, double *a0)
+        const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V, double *y2)
 {
     double x[7] = {0.0, dt, 0.0, alpha_m, alpha_f, beta, gamma};
     return postint_integrate_modes(generalized_alpha_AB_point, 3, 2, generalized_alpha_grid, x, n, M, omega, xi, f, sn, on_grid, modal,
-                                   t, U, V, a0);
+                                   t, U, V, y2);
 }

@@ -77,8 +77,8 @@ MUTATIONS: tuple[Mutation, ...] = (
     ),
     Mutation(
         "end_acceleration", "postint.symbolic.methods.postintegration:derive",
-        "a_end = (force_at(sp.Integer(0)) - 2 * xi * w * vn - w**2 * un, force_at(sp.Integer(1)) - 2 * xi * w * v1 - w**2 * u1)",
-        "a_end = (force_at(sp.Integer(0)) - xi * w * vn - w**2 * un, force_at(sp.Integer(1)) - xi * w * v1 - w**2 * u1)",
+        "motion = (force_at(sp.Integer(0)) - 2 * xi * w * vn - w**2 * un, force_at(sp.Integer(1)) - 2 * xi * w * v1 - w**2 * u1)",
+        "motion = (force_at(sp.Integer(0)) - xi * w * vn - w**2 * un, force_at(sp.Integer(1)) - xi * w * v1 - w**2 * u1)",
         "the end accelerations a_n, a_{n+1} from eq. (4) with xi in place of 2 xi, as the quintic Hermite "
         "interpolant uses them (quintic_lobatto4)",
     ),
@@ -114,6 +114,26 @@ MUTATIONS: tuple[Mutation, ...] = (
         "the runtime's eq. (27) numerator of H_u with A[0,0] for A[1,1]: equal for PI3 and the trapezoidal "
         "rule undamped (A[0,0] = A[1,1]), wrong for the linear acceleration method and Newmark with "
         "gamma != 1/2",
+    ),
+    Mutation(
+        "kernel_scale_once", "generated/postint_kernels/pi3.c",
+        "        out[2] = ldexp(_e2.hi, 2 * _xOmega + -1 * _xdt);\n",
+        "        out[2] = ldexp(_e2.hi, 2 * _xOmega + -1 * _xdt) * (1.0 + 0x1p-50);\n",
+        "the C accelerator's final scaling of PI3's A[1,0] (Omega <= 1) off by 8 ulp: the numpy fallback and "
+        "the accuracy bound of one ulp disagree with it",
+    ),
+    Mutation(
+        "reparam_kernel_coefficient", "generated/postint_kernels/_generalized_alpha_rho_inf.c",
+        "    const dd _tmp10 = dd_mul_d(_tmp1, 2.0);\n",
+        "    const dd _tmp10 = dd_mul_d(_tmp1, 2.0000000001);\n",
+        "a coefficient of generalized-alpha's kernels in rho_inf (the reparametrisation's own module) off by "
+        "5e-11 relative: only the rho_inf route sees it",
+    ),
+    Mutation(
+        "direct_negative_stiffness", "postint.numeric.direct",
+        "        if lam is not None and lam < 0:\n",
+        "        if lam is not None and lam < -1e300:\n",
+        "solve_direct runs a K with a negative eigenvalue into exponential growth without a word again",
     ),
     Mutation(
         "family_leading_coefficient", "postint.symbolic.analysis.family_stability:critical_values",

@@ -2,6 +2,7 @@
 
 
 import mpmath
+import numpy as np
 import pytest
 import registry_cases
 import sympy as sp
@@ -22,7 +23,10 @@ def test_resonance_polynomial_two_routes(name):
     # det(x I - A) cleared (frequency.resonance_polynomial) and the denominator of H_u of eq. (27)
     d = derived(name)
     P = frequency.resonance_polynomial(d)
-    assert zero(frequency.transfer_denominator(d) - P)
+    # the transfer function's denominator lacks only the roots 0 of states that a step overwrites
+    # (a multistep method's v and a: zero columns of A), which no response of u carries
+    k = sum(1 for j in range(d.n_states) if all(e == 0 for e in d.A[:, j]))
+    assert zero(x**k * frequency.transfer_denominator(d) - P)
     # one root per state: a three-state method's cubic has the principal pair and one spurious root
     assert sp.degree(P, x) == d.n_states and not P.has(dt)
     poly = sp.Poly(P, x, Om, *d.params)
@@ -89,9 +93,14 @@ def _numeric_eps_is_a_root(name, rec, P):
     Oms = np.array([top * k / 60 for k in range(1, 60)])
     eps_k = getattr(kernels, name).resonance_eps(Oms)
     with mpmath.workdps(30):
-        for O, ek in zip(Oms, eps_k):
+        A = getattr(kernels, name).amplification(Oms, 1.0)
+        for O, ek, Ak in zip(Oms, eps_k, A):
+            # the principal root has argument O eps; its modulus (below 1 for a dissipative method:
+            # the multistep ones) is that of the kernel's eigenvalue of that argument
+            lam = np.linalg.eigvals(Ak)
+            r = abs(lam[np.argmin(np.abs(np.angle(lam) - O * ek))])
             O = mpmath.mpf(O)
-            root = mpmath.exp(1j * O * mpmath.mpf(ek))
+            root = mpmath.mpf(r) * mpmath.exp(1j * O * mpmath.mpf(ek))
             scale = abs(P(mpmath.mpf(0), O)) + 1
             # 1e-12: the kernel's eps is a double from numpy's eigenvalues (about 1e-16/Omega in eps),
             # far above 30-digit rounding of P, far below the distance to a non-root
@@ -189,6 +198,24 @@ def test_erratum_numerator_zeros_newmark_family():
         assert zero(c - (2 * b - 1) / (2 * b))  # cos(Omega eps) = (2 beta - 1)/(2 beta)
     roots = sp.Poly(N.subs({beta: sp.Rational(1, 6), gamma: half}), z).all_roots()
     assert all(abs(complex(rt)) != 1 for rt in roots)  # linear acceleration: real roots, no zero
+
+
+def test_erratum_numerator_zeros_below_the_aliasing_limit_for_beta_above_a_quarter():
+    """The erratum's own sentence: for gamma = 1/2, beta > 1/4 the zero cos(Omega eps) = (2 beta - 1)/(2 beta)
+    lies below the aliasing limit Omega eps = pi (beta = 1/2: Omega eps = pi/2, eps = 1.25 at Figure 1's
+    Omega), so the statement fails there even near the resonance; at beta = 1/4 the zero is at the limit."""
+    kernels = pytest.importorskip("postint_kernels")
+    e = next(e for e in ERRATA if e.id == "sec42-numerator-zeros")
+    assert "eps = 1.25" in e.correct and "scope overstatement" in e.correct
+    O = 0.4 * np.pi
+    for b in (0.3, 0.5, 1.0):
+        th = np.arccos((2 * b - 1) / (2 * b))
+        assert 0 < th < np.pi
+        at = th / O
+        r = kernels.newmark.transfer_ratio(np.array([at, at * (1 + 1e-3)]), O, beta=b, gamma=0.5)
+        assert r[0] < 1e-12 < r[1]
+    assert np.arccos((2 * 0.5 - 1) / (2 * 0.5)) / O == pytest.approx(1.25, rel=1e-15)
+    assert np.arccos((2 * 0.25 - 1) / (2 * 0.25)) == pytest.approx(np.pi)  # beta = 1/4: at the limit
 
 
 def test_erratum_numerator_zeros_pi3():

@@ -21,13 +21,14 @@ from postint.codegen.forms import CodegenError, rational_form
 from postint.codegen.program import Program, build, correctly_rounded, verify
 from postint.symbolic import symbols as S
 from postint.symbolic.analysis import frequency
+from postint.symbolic.methods.derived import history_label, state_label
 
 PACKAGE = "postint_kernels"
 
 #: the equation references of a method the paper does not print (see DerivedMethod.equations)
 GENERIC_EQUATIONS = {"A": "eq. (10)", "B": "eq. (11)", "samples": "eq. 11", "eps": "eqs. (30)-(31) for this method"}
 
-#: physical units of the states, for docstrings
+#: physical units of the states (and of their history, u_1, v_2, ...), for docstrings
 UNITS = {"u": "m", "v": "m/s", "a": "m/s**2"}
 
 
@@ -88,6 +89,18 @@ class Kernels:
     #: other ways to give the parameters: (name, ParamSpec tuple, per method parameter its
     #: Python expression in them, doc)
     reparams: tuple = ()
+    #: the module (file and C symbol) name when it is not ``name``: a reparametrisation's
+    #: kernels (``_generalized_alpha_rho_inf``), derived exactly in its own parameters
+    lib: str = ""
+
+    @property
+    def module(self) -> str:
+        return self.lib or self.name
+    #: a multistep method's start-up steps: ((A program, B program, steps, doc), ...)
+    startup: tuple = ()
+    #: a method with history states: (A program, B program) of its difference form
+    #: (:func:`difference_transform`); () for one without
+    difference: tuple = ()
 
     @property
     def parametric(self) -> bool:
@@ -350,46 +363,98 @@ def _resonance_program(d, inputs: tuple, gens: tuple, symbols: dict):
     return prog, ""
 
 
+def reparam_module(d, rp) -> str:
+    """The module name of the kernels of ``d`` in the parameters of ``rp``."""
+    return f"_{d.name}_{rp.name}"
+
+
+def reparametrised(d, rp):
+    """``d`` in the parameters of the reparametrisation ``rp``: A, B and the samples with the map
+    substituted exactly (and cancelled), so that the kernels evaluate the entries as rational
+    functions of the new parameters. A map rounded to floats before a formula that cancels
+    (generalized-alpha's ``2 beta - gamma`` at ``rho_inf = 0.8``) would cost its digits."""
+    import dataclasses
+
+    sub = {s: sp.sympify(v) for s, v in rp.values.items()}
+
+    def exact(M):
+        return M.applyfunc(lambda e: sp.cancel(sp.together(sp.sympify(e).xreplace(sub))))
+
+    return dataclasses.replace(
+        d,
+        parameters=tuple(rp.parameters),
+        A=exact(d.A),
+        B=exact(d.B),
+        samples=tuple(sp.cancel(sp.sympify(c).xreplace(sub)) for c in d.samples),
+        reparametrisations=(),
+        undefined_at=(),
+    )
+
+
 def reparam_code(d) -> tuple:
     """Each reparametrisation of ``d`` (e.g. generalized-alpha's ``rho_inf``) as
-    ``(name, ParamSpecs, codes, doc)``: per method parameter, its expression in the new
-    parameters in float arithmetic (:func:`_py_expr`); checked at the new parameters'
-    defaults and range ends to land within 8 ulps of the exact value and inside the method's
-    parameter ranges."""
+    ``(name, ParamSpecs, module, doc)``: its parameters and the module of its own kernels
+    (:func:`reparametrised`); the map is checked at the new parameters' defaults and range
+    ends to land inside the method's parameter ranges."""
     out = []
     for rp in getattr(d, "reparametrisations", ()) or ():
-        names = {q.symbol: q.name for q in rp.parameters}
-        codes = []
-        for prm in d.parameters:
-            e = sp.sympify(rp.values[prm.symbol])
-            codes.append(_py_expr(e, names))
-        fn = eval(f"lambda {', '.join(names.values())}: ({', '.join(codes)},)", {})  # noqa: S307 (our own printer's text)
         points = [{q.symbol: q.default for q in rp.parameters}]
         for q in rp.parameters:
             for b in (q.low, q.high):
                 if b is not None and q.admits(b):
                     points.append({**points[0], q.symbol: sp.sympify(b)})
         for at in points:
-            got = fn(*(correctly_rounded(at[q.symbol]) for q in rp.parameters))
-            for prm, g in zip(d.parameters, got):
+            for prm in d.parameters:
                 exact = sp.sympify(rp.values[prm.symbol]).subs(at)
                 if not prm.admits(exact):
                     raise CodegenError(f"{d.name}: {rp.name} at {at} gives {prm.name} = {exact}, outside {prm.range_text()}")
-                if abs(sp.Rational(Fraction(g)) - exact) > 8 * 2.0**-53 * max(abs(sp.N(exact, 30)), 1):
-                    raise CodegenError(f"{d.name}: {rp.name}: {prm.name} in floats is {g!r}, not {exact}")
-        out.append((rp.name, tuple(param_spec(q) for q in rp.parameters), tuple(codes), rp.doc))
+        out.append((rp.name, tuple(param_spec(q) for q in rp.parameters), reparam_module(d, rp), rp.doc))
     return tuple(out)
 
 
-def kernels(d) -> Kernels:
+def difference_transform(states) -> sp.Matrix:
+    """``T`` of the difference form ``T A T**-1``, ``T B`` of a method with history states.
+
+    Each history state ``x_k`` is replaced by the k-th backward difference of ``x`` over
+    ``dt**k``, ``(x - x_1)/dt``, ``(x - 2 x_1 + x_2)/dt**2``, ...; ``u``, ``v`` and ``a``
+    stay. The two forms are similar (the same eigenvalues; ``u`` is the same state, so the
+    same transfer function of ``u``), but in the states themselves a multistep method whose
+    step reads only displacements (Houbolt) has its principal pair as the near-double root
+    of a companion block: its left eigenvectors are nearly parallel and the pair moves by
+    about ``1e-16 / Omega`` when the entries are rounded (and more in LAPACK), while in
+    the differences, of the units of ``v`` and ``a``, the entries near 1 carry the
+    ``Omega**2`` that sets the frequency themselves, as a one-step method's do.
+    """
+    states = tuple(states)
+    T = sp.zeros(len(states), len(states))
+    for i, q in enumerate(states):
+        base, lag = state_label(q)
+        for j in range(lag + 1):
+            T[i, states.index(history_label(base, j))] += (-1) ** j * sp.binomial(lag, j) / S.dt**lag
+    return T
+
+
+def _difference_programs(d, inputs: tuple, gens: tuple, symbols: dict) -> tuple:
+    """``(A program, B program)`` of the difference form of ``d`` (:func:`difference_transform`),
+    each entry cancelled exactly; ``()`` for a method without history states."""
+    if not any(state_label(q)[1] for q in d.states):
+        return ()
+    T = difference_transform(d.states)
+    Ad = (T * d.A * T.inv()).applyfunc(lambda e: sp.factor(sp.cancel(e)))
+    Bd = (T * d.B).applyfunc(lambda e: sp.factor(sp.cancel(e)))
+    return (_matrix_program(d, Ad, "difference_A", inputs, gens, symbols),
+            _matrix_program(d, Bd, "difference_B", inputs, gens, symbols))
+
+
+def kernels(d, lib: str = "") -> Kernels:
     """Everything the printers need for method ``d``, checked exactly.
 
     Raises :class:`CodegenError` if an entry has no overflow-free form, if an
     emitted program does not reproduce its entry exactly, or if a three-state
     method has no sample at 0 (its ``a_0`` comes from equilibrium at ``t = 0``).
     """
-    if d.n_states > 2 and not any(sp.sympify(c) == 0 for c in d.samples):
-        raise CodegenError(f"{d.name}: a three-state method needs a forcing sample at 0 for a_0")
+    if "a" in d.states and not any(sp.sympify(c) == 0 for c in d.samples):
+        raise CodegenError(f"{d.name}: a method that carries a needs a forcing sample at 0 for a_0")
     params = tuple(p.name for p in d.params)
     gens = (S.xi, *d.params)
     inputs = ("Omega", "dt", "xi", *params)
@@ -397,6 +462,11 @@ def kernels(d) -> Kernels:
     progA = _matrix_program(d, d.A, "A", inputs, gens, symbols)
     progB = _matrix_program(d, d.B, "B", inputs, gens, symbols)
     progR, why = _resonance_program(d, ("Omega", *params), tuple(d.params), symbols)
+    startup = tuple(
+        (_matrix_program(d, st.A, f"startup{i}_A", inputs, gens, symbols),
+         _matrix_program(d, st.B, f"startup{i}_B", inputs, gens, symbols), int(st.steps), st.doc)
+        for i, st in enumerate(d.startup)
+    )
     samples, times, offsets = sample_layout(d.samples, d.defaults())
     return Kernels(
         name=d.name,
@@ -416,4 +486,7 @@ def kernels(d) -> Kernels:
         sample_code=sample_code(d),
         sample_text=tuple(str(c) for c in d.samples),
         reparams=reparam_code(d),
+        lib=lib,
+        startup=startup,
+        difference=_difference_programs(d, inputs, gens, symbols),
     )

@@ -9,6 +9,7 @@ the public functions of docs/interface.md with their docstrings.
 
 from __future__ import annotations
 
+import math
 import pprint
 
 from postint.codegen.method import UNITS, Kernels, banner
@@ -40,13 +41,27 @@ def function(name: str, prog: Program, doc: str) -> str:
             out.append(f"{ind}# Omega <= 1: Horner in Omega")
         else:
             out.append(f"{ind}# Omega > 1: Horner in w = 1/Omega")
+        for x in br.exponents():
+            out.append(f"{ind}_x{x} = _dd.expo({x})  # {x} = _m{x} * 2**_x{x}")
         for s in br.stmts:
             if s.comment:
                 out.append(f"{ind}# {s.comment}")
             out.append(f"{ind}{s.name} = {py_node(s.node)}")
-        vals = [f"{o}[0]" if o else "0.0 * Omega" for o in br.outputs]
+        vals = [_py_out(o, sc) for o, sc in zip(br.outputs, br.scales)]
         out.append(f"{ind}return ({', '.join(vals)}{',' if len(vals) == 1 else ''})")
     return "\n".join(out) + "\n"
+
+
+def scale_exponent(sc: tuple) -> str:
+    """The power of two ``p * _xOmega + k * _xdt`` of an output's scale ``(p, k)``."""
+    terms = [f"{e} * _x{x}" if e != 1 else f"_x{x}" for x, e in zip(("Omega", "dt"), sc) if e]
+    return " + ".join(terms)
+
+
+def _py_out(o, sc) -> str:
+    if not o:
+        return "0.0 * Omega"
+    return f"_dd.ldexp({o}[0], {scale_exponent(sc)})" if any(sc) else f"{o}[0]"
 
 
 # ---------------------------------------------------------------- templates
@@ -120,6 +135,54 @@ _LOAD = '''def load_matrix(Omega, dt, *, xi=0.0{kw}, **unknown):
         _checks.unknown_keywords(_SPEC, "load_matrix", unknown)
     return _step.matrix(_SPEC, "B", Omega, dt, xi, ({pcall}))
 '''
+
+_STARTUP = '''def startup_matrices(Omega, dt, *, xi=0.0{kw}, **unknown):
+    """The start-up steps ``integrate`` takes before its own step (A, B), in order: a tuple of
+    ``(A, B, steps)``, each step's A and B (shapes as :func:`amplification`,
+    :func:`load_matrix`) taken ``steps`` times; ``()`` for a one-step method.
+
+    Parameters
+    ----------
+    Omega, dt, xi{pnames} : array_like
+        As for :func:`amplification`.
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "startup_matrices", unknown)
+    return _step.startup_matrices(_SPEC, Omega, dt, xi, ({pcall}))
+'''
+
+_DIFFERENCE = '''def difference_form(Omega, dt, *, xi=0.0{kw}, **unknown):
+    """``(A_d, B_d) = (T A T**-1, T B)``: A and B (eqs. 10-11) on the states {dstates}.
+
+    {dwhy}
+
+    Parameters
+    ----------
+    Omega, dt, xi{pnames} : array_like
+        As for :func:`amplification`.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``A_d`` and ``B_d``, shapes as :func:`amplification` and :func:`load_matrix`.
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "difference_form", unknown)
+    return _step.difference_form(_SPEC, Omega, dt, xi, ({pcall}))
+'''
+
+_DIFFERENCE_WHY = (
+    "Each history state ``x_k`` is replaced by the k-th backward difference of ``x`` over\n"
+    "    ``dt**k`` (``u_1`` by ``(u - u_1)/dt``, ``u_2`` by ``(u - 2 u_1 + u_2)/dt**2``); ``u``, ``v``,\n"
+    "    ``a`` stay. Similar to A (the same eigenvalues, the same transfer function of ``u``), each\n"
+    "    entry derived exactly and rounded once; the eigenvalues near 1 are well conditioned here,\n"
+    "    while in ``STATES`` a step that reads only earlier displacements has its principal pair\n"
+    "    as the near-double root of a companion block (Houbolt at ``Omega = 2e-5``: 8e-13 from\n"
+    "    rounding A, 5e-11 from ``numpy.linalg.eigvals``; here 7e-16): eigenvalues and transfer\n"
+    "    functions at small ``Omega`` are computed from this form."
+)
+_DIFFERENCE_NONE = "The method has no history states: ``T`` is the identity and this is ``(A, B)``."
+
 
 _INTEGRATE = '''def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0{kw}, out=None, **unknown):
     """Advance ``y_{{n+1}} = A y_n + B r_n`` (eq. 10) from ``t = 0``, ``y_0 = {y0}``.
@@ -285,8 +348,27 @@ def _samples_function(k: Kernels) -> str:
 def _states_text(states) -> tuple:
     """``(y, y with units)`` as docstring text."""
     y = "[" + ", ".join(states) + "]"
-    yunits = "[" + ", ".join(f"{s} ({UNITS[s]})" for s in states) + "]"
+    yunits = "[" + ", ".join(f"{s} ({UNITS[s.partition('_')[0]]})" for s in states) + "]"
     return y, yunits
+
+
+def _difference_states(states) -> tuple:
+    """The difference form's states as text: ``u_2`` -> ``(u - 2 u_1 + u_2)/dt**2``."""
+    out = []
+    for q in states:
+        base, _, lag = q.partition("_")
+        if not lag:
+            out.append(q)
+            continue
+        k = int(lag)
+        terms = ""
+        for j in range(k + 1):
+            c = math.comb(k, j)
+            name = base if j == 0 else f"{base}_{j}"
+            coef = f"{c} " if c != 1 else ""
+            terms += (name if j == 0 else (" - " if j % 2 else " + ") + coef + name)
+        out.append(f"({terms})/dt" + (f"**{k}" if k > 1 else ""))
+    return tuple(out)
 
 
 def _rows_text(k: Kernels) -> tuple:
@@ -296,8 +378,11 @@ def _rows_text(k: Kernels) -> tuple:
         arows = "``A[i, j]``, the new state i per unit of state j, over the states"
     units = {"u": "s**2", "v": "s", "a": "dimensionless"}
     what = {"u": "displacement", "v": "velocity", "a": "acceleration"}
-    parts = [f"row {i} ({what[s]}) in {units[s]}" if units[s] != "dimensionless" else f"row {i} ({what[s]}) dimensionless"
-             for i, s in enumerate(k.states)]
+    parts = []
+    for i, s in enumerate(k.states):
+        base, _, lag = s.partition("_")
+        w = what[base] + (f", {lag} step{'s' if lag != '1' else ''} back" if lag else "")
+        parts.append(f"row {i} ({w}) in {units[base]}" if units[base] != "dimensionless" else f"row {i} ({w}) dimensionless")
     brows = "Per unit force per unit mass: " + ", ".join(parts) + "."
     return arows, brows
 
@@ -332,11 +417,21 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
     arows, brows = _rows_text(k)
     if k.n == 2:
         y0, y0doc = "[u0, v0]", ""
-    else:
+    elif tuple(k.states) == ("u", "v", "a"):
         y0 = "[u0, v0, a0]"
         y0doc = (
             "\n    ``a0 = f(0) - 2 xi omega v0 - omega**2 u0``: equilibrium at ``t = 0`` (``f(0)`` is the\n"
             "    force sample at 0 of the first step). The acceleration is carried, not returned.\n"
+        )
+    else:
+        y0 = "[" + ", ".join(["u0", "v0"] + ["a0" if q == "a" else "0" for q in k.states[2:]]) + "]"
+        y0doc = (
+            ("\n    ``a0 = f(0) - 2 xi omega v0 - omega**2 u0``: equilibrium at ``t = 0`` (``f(0)`` is the\n"
+             "    force sample at 0 of the first step)." if "a" in k.states else "")
+            + "\n    The history states start at 0 and are carried, not returned"
+            + (": the first " + " then ".join(f"{st[2]} step{'s' if st[2] > 1 else ''} ({st[3]})" for st in k.startup)
+               + " are the start-up's (``_startup*``), after which the method's own step reads its history.\n"
+               if k.startup else ".\n")
         )
     if k.resonance is not None:
         eps_how, eps_range = _EPS_CLOSED
@@ -358,6 +453,8 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
         eqS=eqs["samples"], eqE=eqs["eps"], arows=arows, brows=brows, yunits=yunits, y0=y0, y0doc=y0doc,
         acting=" acting on" if k.n == 2 else "",
         eps_how=eps_how, eps_range=eps_range,
+        dstates="[" + ", ".join(_difference_states(k.states)) + "]" if k.difference else ystate,
+        dwhy=_DIFFERENCE_WHY if k.difference else _DIFFERENCE_NONE,
     )
     out = [banner(origin)]
     out.append(
@@ -371,13 +468,16 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
             rounded=_rounded_text(k),
         )
     )
-    out.append("from __future__ import annotations\n\nfrom . import _checks, _dd, _frequency, _step\n")
+    subs = "".join(f", {lib}" for _, _, lib, _ in k.reparams)
+    out.append(f"from __future__ import annotations\n\nfrom . import _checks, _dd, _frequency, _step{subs}\n")
     out.append(
         '__all__ = ["STATES", "SAMPLES", "PARAMS", ' + ('"MATRIX_FORM", ' if matrix_form is not None else "")
-        + '"amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"'
+        + '"amplification", "load_matrix", "startup_matrices", "difference_form", "integrate", "transfer_ratio", '
+        + '"resonance_eps"'
         + (', "samples"' if k.parametric else "") + "]\n"
     )
-    out.append("#: the state labels: displacement, velocity (and acceleration)")
+    out.append("#: the state labels: displacement, velocity (and acceleration)" if not k.startup and all("_" not in q for q in k.states)
+               else "#: the state labels: displacement, velocity, then acceleration and history (u_1: u one step back)")
     out.append(f"STATES = ({', '.join(repr(s) for s in k.states)})")
     at_defaults = ", at the parameter defaults (see samples)" if k.parametric else ""
     out.append(f"#: forcing sample times within a step, fractions of dt ({eqs['samples']}){at_defaults}")
@@ -393,6 +493,16 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
     out.append(function("_A", k.A, f"Entries of A (eq. 10), row-major ({k.n} x {k.n}), at 1-D float inputs; ``small``: all Omega <= 1."))
     out.append("")
     out.append(function("_B", k.B, f"Entries of B (eq. 11), row-major ({k.n} x {nS}); as :func:`_A`."))
+    for i, (pa, pb, steps, doc) in enumerate(k.startup):
+        out.append("")
+        out.append(function(f"_startup{i}_A", pa, f"Entries of A of start-up step {i} ({doc}, taken {steps} times); as :func:`_A`."))
+        out.append("")
+        out.append(function(f"_startup{i}_B", pb, f"Entries of B of start-up step {i}; as :func:`_A`."))
+    if k.difference:
+        out.append("")
+        out.append(function("_difference_A", k.difference[0], "Entries of A of the difference form (``difference_form``); as :func:`_A`."))
+        out.append("")
+        out.append(function("_difference_B", k.difference[1], "Entries of B of the difference form; as :func:`_A`."))
     if k.parametric:
         out.append("")
         out.append(_samples_function(k))
@@ -403,7 +513,7 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
     out.append(_spec(k))
     if k.reparams:
         out.append(_reparams(k))
-    templates = (_AMPLIFICATION, _LOAD, _INTEGRATE, _TRANSFER, _RESONANCE) + ((_SAMPLES,) if k.parametric else ())
+    templates = (_AMPLIFICATION, _LOAD, _STARTUP, _DIFFERENCE, _INTEGRATE, _TRANSFER, _RESONANCE) + ((_SAMPLES,) if k.parametric else ())
     for tpl in templates:
         out.append("")
         text = tpl.format(**fmt)
@@ -414,36 +524,52 @@ def module(k: Kernels, origin: str, matrix_form: dict | None = None) -> str:
 
 
 def _reparams(k: Kernels) -> str:
-    """The reparametrisations (e.g. generalized-alpha's ``rho_inf``): one mapping function each,
-    registered on ``_SPEC`` with the new parameters' ranges."""
+    """The reparametrisations (e.g. generalized-alpha's ``rho_inf``): each the module of its own
+    kernels, derived exactly in its parameters, registered on ``_SPEC`` with their ranges."""
     lines = []
-    for name, specs, codes, doc in k.reparams:
-        args = ", ".join(q.name for q in specs)
-        lines += [
-            "",
-            f"def _from_{name}({args}):",
-            f'    """{k.param_names} from {args} ({doc or "a reparametrisation"}), in floats."""',
-            f"    return ({', '.join(codes)},)",
-            "",
-        ]
+    for name, specs, lib, _doc in k.reparams:
         qs = ", ".join(
             f'_checks.Param("{q.name}", {q.default}, {q.lo}, {q.lo_strict}, {q.hi}, {q.hi_strict}, "{q.text}")' for q in specs
         )
-        lines.append(f'_SPEC.reparams["{name}"] = (({qs},), _from_{name})')
+        lines.append(f"#: {', '.join(q.name for q in specs)}: the kernels of module {lib}, derived in these parameters")
+        lines.append(f'_SPEC.reparams["{name}"] = (({qs},), {lib})')
     return "\n".join(lines) + "\n"
 
 
+def _call_args(signature: str, own: tuple) -> str:
+    """The arguments that pass a function's own arguments on (``signature``: between its
+    parentheses), without the method's parameters ``own`` and ``**unknown``."""
+    out, keyword = [], False
+    for part in (x.strip() for x in signature.split(",")):
+        if part == "*":
+            keyword = True
+            continue
+        if part.startswith("**"):
+            continue
+        if part.startswith("*"):
+            keyword = True
+        name = part.split("=")[0].strip()
+        if name in own:
+            continue
+        out.append(f"{name}={name}" if keyword else name)
+    return ", ".join(out + ["**unknown"])
+
+
 def _with_reparams(k: Kernels, text: str) -> str:
-    """A public function whose unknown keywords may be a reparametrisation's parameters."""
+    """A public function whose unknown keywords may be a reparametrisation's parameters: then
+    the same function of that reparametrisation's module answers."""
     import re
 
     pcall = ", ".join(k.param_names)
+    sig = re.match(r"def \w+\((.*)\):\n", text).group(1)
+    passed = _call_args(sig, k.param_names)
 
     def repl(m):
         fn = m.group(1)
         return (
             "    if unknown:\n"
-            f"        {pcall}, = _checks.reparametrise(_SPEC, \"{fn}\", unknown, ({pcall},))\n"
+            f"        via = _checks.reparametrisation(_SPEC, \"{fn}\", unknown, ({pcall},))\n"
+            f"        return via.{fn}({passed})\n"
         )
 
     text = re.sub(r'    if unknown:\n        _checks\.unknown_keywords\(_SPEC, "(\w+)", unknown\)\n', repl, text)
@@ -480,6 +606,10 @@ def _spec(k: Kernels) -> str:
         "    _B,",
         f"    {'_resonance' if k.resonance is not None else 'None'},",
         *(["    _samples,"] if k.parametric else []),
+        *([f'    lib="{k.lib}",'] if k.lib else []),
+        *([f"    startup={_tuple(f'(_startup{i}_A, _startup{i}_B, {st[2]})' for i, st in enumerate(k.startup))},"]
+          if k.startup else []),
+        *(["    difference=(_difference_A, _difference_B),"] if k.difference else []),
         ")",
     ]
     return "\n".join(lines) + "\n"
