@@ -2,7 +2,7 @@
 # Do not modify by hand: change the derivation or postint.codegen and run `make derive`.
 """postint_kernels: numeric kernels generated from the postint derivations.
 
-One module per method (``backward_euler``, ``bathe``, ``central_difference``, ``cubic_gl2``, ``generalized_alpha``, ``hht``, ``houbolt``, ``linear_acceleration``, ``newmark``, ``park_lms3``, ``pi3``, ``quintic_lobatto4``, ``trapezoidal``, ``wbz``), each with ``STATES``, ``SAMPLES``, ``amplification``,
+One module per method (``backward_euler``, ``bathe``, ``central_difference``, ``cubic_gl2``, ``generalized_alpha``, ``hht``, ``houbolt``, ``linear_acceleration``, ``newmark``, ``pade_22``, ``pade_33``, ``pade_44``, ``pade_mixed_22``, ``park_lms3``, ``pi3``, ``quintic_lobatto4``, ``trapezoidal``, ``wbz``), each with ``STATES``, ``SAMPLES``, ``amplification``,
 ``load_matrix``, ``integrate``, ``transfer_ratio`` and ``resonance_eps`` (see
 docs/interface.md in the postint repository). Needs numpy only; ``integrate``
 and the matrices use a small C accelerator compiled on first use (``_native``),
@@ -20,6 +20,10 @@ from . import hht
 from . import houbolt
 from . import linear_acceleration
 from . import newmark
+from . import pade_22
+from . import pade_33
+from . import pade_44
+from . import pade_mixed_22
 from . import park_lms3
 from . import pi3
 from . import quintic_lobatto4
@@ -27,6 +31,6 @@ from . import trapezoidal
 from . import wbz
 
 #: the kernel modules, sorted by name
-METHODS = ("backward_euler", "bathe", "central_difference", "cubic_gl2", "generalized_alpha", "hht", "houbolt", "linear_acceleration", "newmark", "park_lms3", "pi3", "quintic_lobatto4", "trapezoidal", "wbz")
+METHODS = ("backward_euler", "bathe", "central_difference", "cubic_gl2", "generalized_alpha", "hht", "houbolt", "linear_acceleration", "newmark", "pade_22", "pade_33", "pade_44", "pade_mixed_22", "park_lms3", "pi3", "quintic_lobatto4", "trapezoidal", "wbz")
 
-__all__ = ["METHODS", "backward_euler", "bathe", "central_difference", "cubic_gl2", "generalized_alpha", "hht", "houbolt", "linear_acceleration", "newmark", "park_lms3", "pi3", "quintic_lobatto4", "trapezoidal", "wbz"]
+__all__ = ["METHODS", "backward_euler", "bathe", "central_difference", "cubic_gl2", "generalized_alpha", "hht", "houbolt", "linear_acceleration", "newmark", "pade_22", "pade_33", "pade_44", "pade_mixed_22", "park_lms3", "pi3", "quintic_lobatto4", "trapezoidal", "wbz"]

@@ -63,6 +63,7 @@ def scheme_record(d: DerivedMethod) -> dict:
            if getattr(d, "reparametrisations", ()) else {}),
         "A": matrix_text(d.A),
         "B": matrix_text(d.B),
+        **({"rational_step": d.source.rational_step()} if d.producer == "pade" else {}),
         **({"startup": [{"A": matrix_text(st.A), "B": matrix_text(st.B), "steps": int(st.steps), "doc": st.doc}
                         for st in d.startup]} if d.startup else {}),
     }

@@ -309,7 +309,7 @@ class DerivedMethod:
         keys ``"A"``, ``"B"``, ``"samples"``, ``"eps"`` (e.g. ``"eq. (22)"``).
     note : a remark carried into the kernel's docstring (e.g. an erratum).
     expected : exact values the derivation must reproduce (checked before writing).
-    producer : ``"postintegration"`` or ``"step_equations"``.
+    producer : ``"postintegration"``, ``"step_equations"`` or ``"pade"``.
     source : the definition it was derived from (a registry entry).
     reparametrisations : other ways to give the parameters
         (:class:`Reparametrisation`, e.g. generalized-alpha's ``rho_inf``).
