@@ -59,10 +59,17 @@ def test_observed_order(name, params):
     steps = STEPS_PER_PERIOD
     e = errors(name, params, steps)
     # A high order (sixth: quintic_lobatto4) reaches round-off before T/320: while the finest error is below
-    # the round-off floor, move the window of steps one halving coarser, as long as the coarsest is stable
-    while e[-1] < roundoff_floor(steps[-1]) and steps[0] % 2 == 0:
-        steps = (steps[0] // 2,) + steps[:-1]
-        e = np.append(errors(name, params, steps[:1]), e[:-1])
+    # the round-off floor, move the window of steps one halving coarser, as long as the coarsest is stable;
+    # an eighth order (pade_44) is there before T/40, and halving stops at T/5: then the finest run is
+    # dropped, down to three runs (its error falls 256 times a halving: two local orders already show it)
+    while e[-1] < roundoff_floor(steps[-1]):
+        if steps[0] % 2 == 0:
+            steps = (steps[0] // 2,) + steps[:-1]
+            e = np.append(errors(name, params, steps[:1]), e[:-1])
+        elif len(steps) > 3:
+            steps, e = steps[:-1], e[:-1]
+        else:
+            break
     # the coarsest step must be stable: Omega = omega T/steps[0]
     assert registry_cases.stable_at(name, W * PERIOD / steps[0], params)
     assert e[-1] >= roundoff_floor(steps[-1]), f"{name} {params}: errors {e} reach round-off"

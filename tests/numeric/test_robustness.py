@@ -22,6 +22,7 @@ import pytest
 
 from postint.numeric import exact
 from postint.numeric import robustness as R
+from postint.numeric.convergence import coarser_window
 
 pytest.importorskip("postint_kernels")
 
@@ -235,14 +236,16 @@ def test_damping(method, xi):
     per_period = (40, 80, 160)
     r = R.damping_case(method, xi, per_period=per_period)
     limit = method_facts.stability_limit(method)
-    # a high order (sixth: quintic_lobatto4) reaches rounding before 160 steps per period: halve the steps
-    # while the finest error of u or v is below the rounding floor, the coarsest step kept below the
-    # stability limit (the order is read where the method is stable)
-    while min(r["errors"][-1], r["errors_v"][-1]) < _rounding_floor(r["per_period"][-1]) and per_period[0] % 2 == 0:
-        halved = tuple(N // 2 for N in per_period)
-        if limit is not None and 2 * math.pi * per_period[0] / (halved[0] * r["per_period"][0]) >= limit:
+    # a high order (sixth: quintic_lobatto4) reaches rounding before 160 steps per period, an eighth
+    # (pade_44) before 40: move the window coarser (halved, or from an odd coarsest count one less, the
+    # ratio 2 kept) while the finest error of u or v is below the rounding floor, the coarsest step kept
+    # below the stability limit (the order is read where the method is stable)
+    while min(r["errors"][-1], r["errors_v"][-1]) < _rounding_floor(r["per_period"][-1]):
+        coarser = coarser_window(per_period)
+        if coarser is None or (limit is not None
+                               and 2 * math.pi * per_period[0] / (coarser[0] * r["per_period"][0]) >= limit):
             break
-        per_period = halved
+        per_period = coarser
         r = R.damping_case(method, xi, per_period=per_period)
     k = record_order(method)
     # observed order at the finest pair, u and v, within 0.3 of the record's: the errors at the finest step

@@ -236,7 +236,8 @@ def test_record_keys(tables):
     scope = {"every record": lambda rec: True, "methods with parameters": lambda rec: bool(rec["parameters"]),
              "records without a closed-form eps": lambda rec: rec["resonance_eps"] is None,
              "methods that have one": lambda rec: bool(rec.get("reparametrisations")),
-             "methods with history": lambda rec: any("_" in q for q in rec["states"])}
+             "methods with history": lambda rec: any("_" in q for q in rec["states"]),
+             "producer `pade`": lambda rec: rec["producer"] == "pade"}
     assert {r["in"] for r in tables["record-keys"]} <= set(scope)
     for method in registry_cases.names():
         rec = registry_cases.record(method)

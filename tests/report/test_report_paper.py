@@ -220,9 +220,10 @@ def test_section5_methods_numbers_and_the_ratio_against_the_order(report):
     for r, k in order.items():
         groups.setdefault(k, []).append(ratio[r])
     ks = sorted(groups)
-    # the claim's criterion: orders 2, 4, 6 present, and every member of order b above every member of the
-    # next lower order a by Omega**-2 ~ 10 per two orders (what two more powers of Omega give, equal constants)
-    assert ks == [2, 4, 6]
+    # the claim's criterion: orders 2, 4, 6 present (with the Pade members 3 and 8 too), and every member of
+    # order b above every member of the next lower order a by Omega**-2 ~ 10 per two orders (what two more
+    # powers of Omega give, equal constants)
+    assert {2, 4, 6} <= set(ks)
     for a, b in zip(ks, ks[1:]):
         assert min(groups[b]) >= 10.0 ** ((b - a) / 2) * max(groups[a]), (a, b, groups)
     # the control: a second member of order 2 gains far less than that over the trapezoidal rule

@@ -104,6 +104,19 @@ def local_orders(dt, err) -> np.ndarray:
         return np.log(e[:-1] / e[1:]) / np.log(h[:-1] / h[1:])
 
 
+def coarser_window(steps_per_period) -> tuple | None:
+    """The window of runs one step coarser, the ratio 2 between runs kept: every count halved when
+    all are even, else the coarsest one less (``(5, 10, 20)`` -> ``(4, 8, 16)`` -> ``(2, 4, 8)``);
+    ``None`` below a coarsest count of 2. An eighth-order method reaches rounding from 20 steps
+    a period, where halving from 40 stops at 5."""
+    n = [int(N) for N in steps_per_period]
+    if all(N % 2 == 0 for N in n):
+        out = [N // 2 for N in n]
+    else:
+        out = [(n[0] - 1) * 2**k for k in range(len(n))]
+    return tuple(out) if out[0] >= 2 else None
+
+
 def fitted_order(dt, err) -> tuple[float, float]:
     """Least-squares fit ``log10 err = log10 C + p log10 dt`` over every given run.
 

@@ -9,7 +9,7 @@ import numpy as np
 from postint.numeric import exact, method_facts
 from postint.numeric.amplification import jury_stable, spectral_radius
 from postint.numeric.robustness.common import kernel, name, nominal_order, rel
-from postint.numeric.convergence import local_orders
+from postint.numeric.convergence import coarser_window, local_orders
 
 
 def damping_case(kern, xi: float, *, per_period=(40, 80, 160, 320), n_periods: float = 2.0,
@@ -94,19 +94,22 @@ def rounding_floor(steps_per_period: int, n_periods: float = 2.0) -> float:
 
 def damping_case_above_rounding(kern, xi: float, *, per_period=(40, 80, 160, 320), n_periods: float = 2.0,
                                 **params) -> dict:
-    """:func:`damping_case`, with the steps per period halved while the finest error of u or v is below
-    :func:`rounding_floor` (a sixth-order method reaches rounding before 320 steps a period), the
-    coarsest step kept below the stability limit (the order is read where the method is stable)."""
+    """:func:`damping_case`, with the window of steps per period moved coarser
+    (:func:`~postint.numeric.convergence.coarser_window`: halved, or from an odd coarsest count one
+    less) while the finest error of u or v is below :func:`rounding_floor` (a sixth-order method
+    reaches rounding before 320 steps a period, an eighth-order one before 40), the coarsest step
+    kept below the stability limit (the order is read where the method is stable)."""
     kern = kernel(kern)
     limit = method_facts.stability_limit(name(kern), params)
     per_period = tuple(per_period)
     r = damping_case(kern, xi, per_period=per_period, n_periods=n_periods, **params)
-    while (min(r["errors"][-1], r["errors_v"][-1]) < rounding_floor(r["per_period"][-1], n_periods)
-           and all(N % 2 == 0 for N in per_period)):
-        halved = tuple(N // 2 for N in per_period)
-        scale = r["per_period"][0] / per_period[0]
-        if limit is not None and 2 * math.pi / (halved[0] * scale) >= limit:
+    while min(r["errors"][-1], r["errors_v"][-1]) < rounding_floor(r["per_period"][-1], n_periods):
+        coarser = coarser_window(per_period)
+        if coarser is None:
             break
-        per_period = halved
+        scale = r["per_period"][0] / per_period[0]
+        if limit is not None and 2 * math.pi / (coarser[0] * scale) >= limit:
+            break
+        per_period = coarser
         r = damping_case(kern, xi, per_period=per_period, n_periods=n_periods, **params)
     return r

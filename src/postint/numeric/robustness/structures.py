@@ -107,6 +107,21 @@ def _load(model):
     return lambda t: np.sin(nu * np.asarray(t))[..., None] * F
 
 
+def _mdof_errors(kern, m, C, damp, dt, n_steps, dps, params) -> tuple:
+    """``([(error_u, error_v) at dt, at dt/2], u, v at dt)`` of :func:`mdof_small`."""
+    errs = []
+    for k, (h, n) in enumerate(((dt, n_steps), (dt / 2, 2 * n_steps))):
+        t, u, v = mdof.solve_modal(m["M"], m["K"], load=_load(m), dt=h, n_steps=n, method=kern,
+                                   u0=m["u0"], v0=m["v0"], **damp, **params)
+        if k == 0:
+            ur, vr = first_order_reference(m["M"], m["K"], C, m["F"], m["nu"], m["u0"], m["v0"], dt, n_steps, dps)
+            u1, v1 = u, v
+            errs.append((rel(u - ur, ur), rel(v - vr, vr)))
+        else:
+            errs.append((rel(u[::2] - ur, ur), rel(v[::2] - vr, vr)))
+    return errs, u1, v1
+
+
 def mdof_small(kern, *, rigid: bool = False, damping: str = "rayleigh", dt: float = 0.01, n_steps: int = 200,
                dps: int = 30, **params) -> dict:
     """MDOF by modal decomposition against the matrix exponential and against single-mode runs.
@@ -119,7 +134,8 @@ def mdof_small(kern, *, rigid: bool = False, damping: str = "rayleigh", dt: floa
     Returns
     -------
     dict : ``error_u``, ``error_v`` (max over time and DOFs, relative to the
-        reference's max), ``order`` (observed from ``dt`` and ``dt/2``),
+        reference's max), ``order`` (observed from ``dt`` and ``dt/2``; ``dt`` doubled while the
+        error at ``dt/2`` is below rounding, the ``dt`` used returned),
         ``sum_of_modes`` (relative difference to the single-mode runs),
         ``omega`` (rad/s), ``Omega_max``, ``passed``, ``criterion``.
     """
@@ -128,16 +144,16 @@ def mdof_small(kern, *, rigid: bool = False, damping: str = "rayleigh", dt: floa
     m = small_model(rigid)
     C = _rayleigh_C(m)
     damp = {"rayleigh": m["rayleigh"]} if damping == "rayleigh" else {"C": C}
-    errs = []
-    for k, (h, n) in enumerate(((dt, n_steps), (dt / 2, 2 * n_steps))):
-        t, u, v = mdof.solve_modal(m["M"], m["K"], load=_load(m), dt=h, n_steps=n, method=kern,
-                                   u0=m["u0"], v0=m["v0"], **damp, **params)
-        if k == 0:
-            ur, vr = first_order_reference(m["M"], m["K"], C, m["F"], m["nu"], m["u0"], m["v0"], dt, n_steps, dps)
-            u1, v1 = u, v
-            errs.append((rel(u - ur, ur), rel(v - vr, vr)))
-        else:
-            errs.append((rel(u[::2] - ur, ur), rel(v[::2] - vr, vr)))
+    # an order is read from errors above rounding (10 n eps, n the steps of the finer run): where the
+    # error at dt/2 is below it (an eighth-order method at Omega_max 0.17), dt is doubled, the same number
+    # of steps, up to Omega_max = 1 (still the asymptotic range)
+    omega_max = float(np.sqrt(np.max(np.linalg.eigvals(np.linalg.solve(m["M"], m["K"])).real)))
+    floor = 10 * 2 * n_steps * float(np.finfo(float).eps)
+    while True:
+        errs, u1, v1 = _mdof_errors(kern, m, C, damp, dt, n_steps, dps, params)
+        if errs[1][0] >= floor or 2 * dt * omega_max > 1.0:
+            break
+        dt *= 2
     order = float(local_orders([dt, dt / 2], [errs[0][0], errs[1][0]])[0])
 
     # the sum of single-mode runs: the same modes, one kernel call each
@@ -157,7 +173,7 @@ def mdof_small(kern, *, rigid: bool = False, damping: str = "rayleigh", dt: floa
     sum_diff = max(rel(u1 - us, us), rel(v1 - vs, vs))
     p = nominal_order(method, params)
     # order: within 0.3 of the nominal one (dt, dt/2 are in the asymptotic range:
-    # Omega_max <= 0.17); sum of modes: the same per-mode arithmetic, only the
+    # Omega_max <= 1, 0.17 unless the error was at rounding); sum of modes: the same per-mode arithmetic, only the
     # phi q sums round differently (a few ulp of the amplitude)
     passed = bool(abs(order - p) <= 0.3 and sum_diff <= 1e-13 and finite(u1))
     return {
@@ -166,6 +182,7 @@ def mdof_small(kern, *, rigid: bool = False, damping: str = "rayleigh", dt: floa
         "damping": damping,
         "omega": modes.omega.tolist(),
         "Omega_max": float(modes.omega.max() * dt),
+        "dt": dt,
         "error_u": errs[0][0],
         "error_v": errs[0][1],
         "error_u_half": errs[1][0],
