@@ -409,3 +409,84 @@ def test_bad_arguments_are_named(kwargs, error, match):
     base = dict(C=C, dt=0.01, n_steps=5)
     with pytest.raises(error, match=match):
         mdof.solve_direct(M, K, **{**base, **kwargs})
+
+
+def _pade_methods():
+    from derivations.registry import METHODS
+    from postint.symbolic.methods.pade import PadeMethod
+
+    return sorted((n, d) for n, d in METHODS.items() if isinstance(d, PadeMethod) and has_kernel(n))
+
+
+PADE = [(n, d.m, {p.symbol.name: v for p in d.params for v in (p.default,)}) for n, d in _pade_methods()]
+
+
+@pytest.mark.parametrize("name, m, params", PADE, ids=[n for n, _, _ in PADE])
+def test_pade_stages_equal_the_records_matrix_form(name, m, params):
+    """A Pade step by its stages (one complex solve per pair of roots of Q, one real solve per
+    real root) and by the matrix form's plan (M solves and the coupled system; PI3's first-order
+    block for [2/2]) are one step: equal to round-off, damped, loaded, dense and sparse."""
+    n = 7
+    M, C, K = chain(n, dampers=(0, 3, 5))
+    _, _, f = harmonic(n)
+    for rho in ([0.0, 0.6, 1.0] if params else [None]):
+        kw = {} if rho is None else {"rho_inf": rho}
+        for sparse in (False, True):
+            mm, kk, cc = (scipy.sparse.csr_matrix(X) if sparse else X for X in (M, K, C))
+            a = DirectSolver(mm, kk, C=cc, dt=0.01, method=name, **kw)
+            (blk,) = a.blocks
+            assert blk["kind"] == "rational"
+            assert sum(s["quadratic"] for s in blk["stages"]) == m // 2 and len(blk["stages"]) == m // 2 + m % 2
+            other = (DirectSolver(mm, kk, C=cc, dt=0.01, method="pi3") if name == "pade_22"
+                     else DirectSolver(mm, kk, C=cc, dt=0.01, method=name, coupled=True, **kw))
+            assert all(b["kind"] != "rational" for b in other.blocks)
+            _, Ua, Va = a.run(300, load=f, u0=0.01)
+            _, Ub, Vb = other.run(300, load=f, u0=0.01)
+            assert _rel(Ua, Ub) <= SAME_STEP_RTOL and _rel(Va, Vb) <= SAME_STEP_RTOL, (name, kw, sparse)
+    # control: another member's stages are another step
+    if name == "pade_33":
+        c = DirectSolver(M, K, C=C, dt=0.01, method="pade_44")
+        _, Uc, _ = c.run(300, load=f, u0=0.01)
+        assert _rel(Uc, Ua) > 1e3 * SAME_STEP_RTOL
+
+
+def test_pade_stages_stay_accurate_on_stiff_steps():
+    """At Omega_max ~ 50 (a step far beyond the stiff modes' periods) the stages, each bounded
+    (all-pass for [M/M]), carry the exact step R(dt F)**n y_0 (40 digits) to 1e-12 relative; the
+    Horner scheme of the matrix form's plan applies P(dt F) (Omega**M) before dividing by Q."""
+    import mpmath as mp
+
+    from postint.numeric import method_facts
+    from postint.numeric.expressions import evaluate
+
+    n = 5
+    M, C, K = chain(n, dampers=(1, 3))
+    wmax = math.sqrt(scipy.linalg.eigh(K, M, eigvals_only=True)[-1])
+    dt, steps = 50.0 / wmax, 60
+    u0 = np.linspace(0.01, -0.004, n)
+    for name in ("pade_33", "pade_44"):
+        rs = method_facts.record(name)["rational_step"]
+        with mp.workdps(40):
+            Mi = mp.inverse(mp.matrix(M.tolist()))
+            Z = mp.zeros(2 * n, 2 * n)
+            for i in range(n):
+                Z[i, n + i] = dt
+            KK, CC = -(Mi * mp.matrix(K.tolist())) * dt, -(Mi * mp.matrix(C.tolist())) * dt
+            for i in range(n):
+                for j in range(n):
+                    Z[n + i, j], Z[n + i, n + j] = KK[i, j], CC[i, j]
+
+            def poly(c):
+                out = mp.zeros(2 * n, 2 * n)
+                for a in reversed(c):
+                    out = out * Z + mp.mpf(float(evaluate(a, {}))) * mp.eye(2 * n)
+                return out
+
+            R = mp.inverse(poly(rs["q"])) * poly(rs["p"])
+            y = mp.matrix([*u0, *([0] * n)])
+            ref = []
+            for _ in range(steps + 1):
+                ref.append([float(y[i]) for i in range(n)])
+                y = R * y
+        _, U, _ = DirectSolver(M, K, C=C, dt=dt, method=name).run(steps, u0=u0)
+        assert _rel(U, np.array(ref)) <= 1e-12, name

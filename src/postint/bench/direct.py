@@ -26,6 +26,11 @@ Two measurements, side by side in one run:
    relative error is interpolated (log-log) between the bracketing runs. Goal:
    PI3 faster than the trapezoidal rule there.
 
+3. The Pade members against PI3 at 1e5 DOF (chain and mesh): time per step of each, its ratio
+   to PI3's against the goal ``M/2`` for ``[M/M]`` (``solve_direct`` takes ``M/2`` complex solves
+   a step, one real more for odd ``M``); and error against run time on the same damped chain at
+   1e-8 relative error: PI3, the Pade members and the trapezoidal rule, the cheapest first.
+
 At scale: the 2-D mesh of 1e6 DOF (a 1000 x 1000 grid), each method in a process of its own:
 the time to factor, ms per step and the process's peak memory, for the trapezoidal rule, PI3
 and the Pade members of the registry; and the trapezoidal rule's effective matrix (real
@@ -271,6 +276,71 @@ WP_METHODS = {
     "trapezoidal": ("trapezoidal", {}, [4, 8, 16, 32, 64, 128, 256, 512]),
     "generalized_alpha": ("generalized_alpha", GA, [4, 8, 16, 32, 64, 128, 256, 512]),
 }
+#: the high-order comparison at TARGET_HIGH: PI3 (order 4), the Pade members (orders 3 to 8) and the
+#: quintic member (order 6), each over steps that bracket 1e-8 on the chain
+TARGET_HIGH = 1e-8
+WP_HIGH = {
+    "pi3": ("pi3", {}, [2, 4, 8, 16, 32, 64, 128]),
+    "pade_mixed_22": ("pade_mixed_22", {"rho_inf": 0.5}, [4, 8, 16, 32, 64, 128, 256]),
+    "pade_33": ("pade_33", {}, [1, 2, 4, 8, 16, 32]),
+    "pade_44": ("pade_44", {}, [1, 2, 4, 8, 16]),
+    "trapezoidal": ("trapezoidal", {}, [64, 128, 256, 512, 1024, 2048]),
+}
+
+
+def pade_methods() -> dict:
+    """``{label: (method, params, False)}``: PI3 and the registry's Pade members (their per-step cost
+    against PI3's, goal ``M/2`` for ``[M/M]``)."""
+    import postint_kernels
+
+    out = {"pi3": ("pi3", {}, False)}
+    for name in postint_kernels.METHODS:
+        if name.startswith("pade_"):
+            out[name] = (name, {}, False)
+    return out
+
+
+def pade_m(method: str) -> int | None:
+    """``M`` of a Pade member (its record's ``rational_step``), else None."""
+    from postint.numeric import method_facts
+
+    rs = method_facts.record(method).get("rational_step")
+    return None if rs is None else int(rs["m"])
+
+
+def pade_table(results: list) -> str:
+    """Markdown: per model at 1e5 DOF, ms per step of PI3 and each Pade member, and the ratio to PI3
+    against the goal ``M/2``."""
+    names = [k for k in results[0]["step_s"] if k not in ("pi3", "plain")] if results else []
+    lines = ["| model | DOF | PI3 (ms) | " + " | ".join(f"{k} (ms), / PI3 (goal M/2)" for k in names) + " |",
+             "|" + "---|" * (3 + len(names))]
+    for r in results:
+        s = r["step_s"]
+        cells = [f"{_ms(s[k])}, {s[k] / s['pi3']:.2f} ({pade_m(k) / 2:g})" for k in names]
+        lines.append(f"| {r['model']} | {r['n_dof']} | {_ms(s['pi3'])} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def pade_goals(results: list) -> dict:
+    """Each Pade member's step over PI3's per model, and whether it is within ``M/2``."""
+    ratio = {f"{r['model']} {r['n_dof']} {k}": r["step_s"][k] / r["step_s"]["pi3"]
+             for r in results for k in r["step_s"] if k.startswith("pade_")}
+    within = {k: v <= pade_m(k.rsplit(" ", 1)[1]) / 2 for k, v in ratio.items()}
+    return {"pade_over_pi3_at_1e5": ratio, "pade_within_M_over_2_pi3_at_1e5": within}
+
+
+def high_order_table(wp: dict, target: float = TARGET_HIGH) -> str:
+    """Run time at ``target`` per method of the high-order comparison, the cheapest first."""
+    times = {m: time_at_error(wp["rows"], m, target) for m in dict.fromkeys(r["method"] for r in wp["rows"])}
+    lines = [f"Run time at {target:g} relative error (log-log between the bracketing runs), cheapest first:", "",
+             "| method | run time (s) | against the cheapest |", "|---|---|---|"]
+    have = sorted((t, m) for m, t in times.items() if t is not None)
+    for t, m in have:
+        lines.append(f"| {m} | {t:.3g} | {t / have[0][0]:.2f}x |")
+    for m, t in times.items():
+        if t is None:
+            lines.append(f"| {m} | not bracketed | n/a |")
+    return "\n".join(lines) + "\n"
 
 
 # ---------------------------------------------------------------- tables
@@ -524,6 +594,17 @@ def _main(argv=None) -> int:
             results.append(time_per_step(model, n, steps, STEP_METHODS, args.repeat))
     print("time per step (ms), minimum over interleaved repetitions; factorisation in the last column")
     print(step_table(results))
+    pade = []
+    for model in MODELS:
+        n = sizes[-1]
+        print(f"  Pade members: {model} {n} DOF", file=sys.stderr, flush=True)
+        pade.append(time_per_step(model, n, step_counts(n, 0.3), pade_methods(), args.repeat, plain=False))
+    print("Pade members: time per step against PI3's")
+    print(pade_table(pade))
+    print("  error against run time at 1e-8: chain of 1000 DOF ...", file=sys.stderr, flush=True)
+    wph = work_precision(1000, 10.0, 20, WP_HIGH, repeat=2)
+    print(wp_table(wph, TARGET_HIGH))
+    print(high_order_table(wph))
     print("  error against run time: chain of 1000 DOF ...", file=sys.stderr, flush=True)
     wp = work_precision(1000, 10.0, 20, WP_METHODS, repeat=2)
     print(f"error against run time: chain of {wp['n_dof']} DOF, dashpots on 1 % of the storeys, "
@@ -537,14 +618,16 @@ def _main(argv=None) -> int:
         sc = at_scale(args.scale_dof)
         print(f"at scale: 2-D mesh, {args.scale_dof} DOF asked, {SCALE_STEPS} timed steps per method")
         print(scale_table(sc))
-    g = goals(results, wp)
+    g = {**goals(results, wp), **pade_goals(pade)}
     print("goals:", json.dumps(g, indent=1))
     args.out.mkdir(parents=True, exist_ok=True)
     data = {"machine": machine.describe(), "steps": results, "work_precision": wp, "long_run": longrun,
-            "at_scale": sc, "goals": g}
+            "at_scale": sc, "goals": g, "pade_steps": pade, "work_precision_high": wph}
     (args.out / "direct.json").write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
     md = ["# Direct integration: cost per step and error against run time", "", machine.line(), "",
-          "## Time per step (ms)", "", step_table(results), "## Error against run time", "", wp_table(wp)]
+          "## Time per step (ms)", "", step_table(results), "## Pade members against PI3 (ms per step)", "",
+          pade_table(pade), "## Error against run time", "", wp_table(wp),
+          f"## Error against run time at {TARGET_HIGH:g}", "", wp_table(wph, TARGET_HIGH), high_order_table(wph)]
     if longrun:
         md += ["## Long run", "", f"PI3, chain of {longrun['n_dof']} DOF x {longrun['n_steps']} steps, 3 DOFs recorded: "
                f"{longrun['seconds']:.1f} s, peak RSS {longrun['peak_rss_mb']:.0f} MB", ""]
