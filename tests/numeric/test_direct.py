@@ -476,7 +476,7 @@ def test_pade_stages_stay_accurate_on_stiff_steps():
                 for j in range(n):
                     Z[n + i, j], Z[n + i, n + j] = KK[i, j], CC[i, j]
 
-            def poly(c):
+            def poly(c, Z=Z):
                 out = mp.zeros(2 * n, 2 * n)
                 for a in reversed(c):
                     out = out * Z + mp.mpf(float(evaluate(a, {}))) * mp.eye(2 * n)
