@@ -64,6 +64,11 @@ KNOWN: dict[str, Style] = {
     "houbolt": Style("Houbolt", "Houbolt", "C7", "-.", ">"),
     "park_lms3": Style("Park (3-step LMS)", "Park", "C6", ":", "d"),
     "backward_euler": Style("backward Euler (OpenSees)", "b. Euler", "C2", ":", "<"),
+    # the Pade members (Song, Eisentraeger & Zhang): one colour, a line style per order; pade_22 is PI3's step
+    "pade_22": Style("Pade [2/2] (= PI3's step)", "Pade 22", "C0", ":", "o"),
+    "pade_33": Style("Pade [3/3]", "Pade 33", "C3", "-", "s"),
+    "pade_44": Style("Pade [4/4]", "Pade 44", "C3", "-.", "D"),
+    "pade_mixed_22": Style("Pade mixed [1/2]-[2/2]", "Pade mixed 22", "C3", ":", "v"),
     # the general-purpose solvers users would pick instead
     "DOP853": Style("solve_ivp DOP853", "DOP853", "k", "--", "o"),
     "RK45": Style("solve_ivp RK45", "RK45", "C7", "--", "s"),
