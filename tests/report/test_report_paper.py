@@ -229,8 +229,12 @@ def test_section5_methods_numbers_and_the_ratio_against_the_order(report):
     # the control: a second member of order 2 gains far less than that over the trapezoidal rule
     assert ratio["linear_acceleration"] < 10
     c = {x["id"]: x for x in json.loads((out / "claims.json").read_text())}["section5_ratio_grows_with_order"]
-    # 1e-6: the same 1e-14 m of eq. (34)'s cancellation against the smallest error, 1.4e-6 m
-    assert c["measured"]["ratio"] == pytest.approx(ratio, rel=1e-6)
+    # the same budget as the errors above (1e-8 relative, 1e-12 m of eq. (34)'s cancellation) carried into
+    # each ratio tu/eu: relative 1e-6 + 1e-12 m/eu (pade_44's error is 1e-9 m, the sixth order's 1.4e-6 m)
+    for rid, x in ratio.items():
+        eu = tu / x
+        assert c["measured"]["ratio"][rid] == pytest.approx(x, rel=1e-6 + 1e-12 / eu), rid
+    assert set(c["measured"]["ratio"]) == set(ratio)
 
 
 def test_equation_claims_rest_on_numbers_within_round_off(report):

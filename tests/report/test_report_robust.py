@@ -372,11 +372,12 @@ def test_stiff_limit_claim_numbers(stiff_limit):
     assert {"quintic_lobatto4", "cubic_gl2"} <= set(members)
     for r in members:
         assert steps[r]["limit_bound"] and steps[r]["n_steps"] >= 10 * best, (r, steps[r], best)
-    # the control, the soft mode alone: there the sixth-order member needs fewer steps than the best
-    # unconditionally stable row, so the criterion fails
+    # the control, the soft mode alone: there the sixth-order member needs fewer than ten times the steps of
+    # the best unconditionally stable row (the eighth-order pade_44, unconditionally stable, needs fewer than
+    # it), so the criterion fails
     ctl = stored["data"]["control"]
     cbest = min(x["n_steps"] for r, x in ctl.items() if steps[r]["limit"] == "inf" and x["n_steps"])
-    assert ctl["quintic_lobatto4"]["n_steps"] < cbest
+    assert ctl["quintic_lobatto4"]["n_steps"] < 10 * cbest
     assert c["measured"]["best"] in steps and c["measured"]["ratio"]["quintic_lobatto4"] == pytest.approx(
         steps["quintic_lobatto4"]["n_steps"] / best)
 
