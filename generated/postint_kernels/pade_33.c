@@ -29,6 +29,8 @@ static void pade_33_A_point(double Omega, double dt, double xi, double *out)
     const dd _c11 = dd_neg(_tmp7);
     const dd _c12 = dd_neg(_tmp6);
     if (Omega <= 1.0) { /* Horner in Omega */
+        const int _xOmega = dd_expo(Omega); /* Omega = _mOmega * 2**_xOmega */
+        const int _xdt = dd_expo(dt); /* dt = _mdt * 2**_xdt */
         dd _p0 = dd_from_d(1.0);
         _p0 = dd_add(dd_mul_d(_p0, Omega), _tmp6);
         _p0 = dd_add(dd_mul_d(_p0, Omega), _c3);
@@ -62,19 +64,23 @@ static void pade_33_A_point(double Omega, double dt, double xi, double *out)
         _p4 = dd_add_d(dd_mul_d(_p4, Omega), 14400.0);
         /* A[0,0] = _p1/_p0 */
         dd _e0 = dd_div(_p1, _p0);
+        /* dt = _mdt * 2**_xdt, _mdt in [1/2, 1) */
+        double _mdt = dd_mant(dt);
         /* A[0,1] = _p2/_p0 * dt */
-        dd _e1 = dd_mul_d(dd_div(_p2, _p0), dt);
-        /* Omega/dt = omega */
-        dd _om = dd_div_d(dd_from_d(Omega), dt);
+        dd _e1 = dd_mul_d(dd_div(_p2, _p0), _mdt);
+        /* Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1) */
+        double _mOmega = dd_mant(Omega);
         /* A[1,0] = _p3/_p0 * dt**-1 * Omega**2 */
-        dd _e2 = dd_mul_d(dd_mul(dd_div(_p3, _p0), _om), Omega);
+        dd _e2 = dd_div_d(dd_mul_d(dd_mul_d(dd_div(_p3, _p0), _mOmega), _mOmega), _mdt);
         /* A[1,1] = _p4/_p0 */
         dd _e3 = dd_div(_p4, _p0);
         out[0] = _e0.hi;
-        out[1] = _e1.hi;
-        out[2] = _e2.hi;
+        out[1] = ldexp(_e1.hi, _xdt);
+        out[2] = ldexp(_e2.hi, 2 * _xOmega + -1 * _xdt);
         out[3] = _e3.hi;
     } else { /* Horner in w = 1/Omega */
+        const int _xOmega = dd_expo(Omega); /* Omega = _mOmega * 2**_xOmega */
+        const int _xdt = dd_expo(dt); /* dt = _mdt * 2**_xdt */
         dd _w = dd_recip_d(Omega);
         dd _p0 = dd_from_d(14400.0);
         _p0 = dd_add(dd_mul(_p0, _w), _tmp0);
@@ -109,17 +115,19 @@ static void pade_33_A_point(double Omega, double dt, double xi, double *out)
         _p4 = dd_add_d(dd_mul(_p4, _w), -1.0);
         /* A[0,0] = _p1/_p0 */
         dd _e0 = dd_div(_p1, _p0);
-        /* dt/Omega = 1/omega */
-        dd _dtw = dd_mul_d(_w, dt);
+        /* Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1) */
+        double _mOmega = dd_mant(Omega);
+        /* dt = _mdt * 2**_xdt, _mdt in [1/2, 1) */
+        double _mdt = dd_mant(dt);
         /* A[0,1] = _p2/_p0 * dt * w**2 */
-        dd _e1 = dd_mul(dd_mul(dd_div(_p2, _p0), _dtw), _w);
+        dd _e1 = dd_mul_d(dd_div_d(dd_div_d(dd_div(_p2, _p0), _mOmega), _mOmega), _mdt);
         /* A[1,0] = _p3/_p0 * dt**-1 */
-        dd _e2 = dd_div_d(dd_div(_p3, _p0), dt);
+        dd _e2 = dd_div_d(dd_div(_p3, _p0), _mdt);
         /* A[1,1] = _p4/_p0 */
         dd _e3 = dd_div(_p4, _p0);
         out[0] = _e0.hi;
-        out[1] = _e1.hi;
-        out[2] = _e2.hi;
+        out[1] = ldexp(_e1.hi, -2 * _xOmega + _xdt);
+        out[2] = ldexp(_e2.hi, -1 * _xdt);
         out[3] = _e3.hi;
     }
 }
@@ -180,6 +188,8 @@ static void pade_33_B_point(double Omega, double dt, double xi, double *out)
     const dd _c19 = dd_mul_d(((dd){2683.281572999748, -1.8721418374918815e-13}), xi);
     const dd _c20 = dd_add_d(_tmp5, 60.0);
     if (Omega <= 1.0) { /* Horner in Omega */
+        const int _xOmega = dd_expo(Omega); /* Omega = _mOmega * 2**_xOmega */
+        const int _xdt = dd_expo(dt); /* dt = _mdt * 2**_xdt */
         dd _p0 = dd_from_d(1.0);
         _p0 = dd_add(dd_mul_d(_p0, Omega), _c4);
         _p0 = dd_add(dd_mul_d(_p0, Omega), _c3);
@@ -223,33 +233,37 @@ static void pade_33_B_point(double Omega, double dt, double xi, double *out)
         _p8 = dd_add(dd_mul_d(_p8, Omega), _c20);
         _p8 = dd_add(dd_mul_d(_p8, Omega), _tmp2);
         _p8 = dd_add_d(dd_mul_d(_p8, Omega), 1200.0);
+        /* dt = _mdt * 2**_xdt, _mdt in [1/2, 1) */
+        double _mdt = dd_mant(dt);
         /* B[0,0] = _p1/_p0 * dt**2 */
-        dd _e0 = dd_mul_d(dd_mul_d(dd_div(_p1, _p0), dt), dt);
+        dd _e0 = dd_mul_d(dd_mul_d(dd_div(_p1, _p0), _mdt), _mdt);
         /* B[0,1] = _p2/_p0 * dt**2 */
-        dd _e1 = dd_mul_d(dd_mul_d(dd_div(_p2, _p0), dt), dt);
+        dd _e1 = dd_mul_d(dd_mul_d(dd_div(_p2, _p0), _mdt), _mdt);
         /* B[0,2] = _p3/_p0 * dt**2 */
-        dd _e2 = dd_mul_d(dd_mul_d(dd_div(_p3, _p0), dt), dt);
-        /* Omega*dt */
-        dd _dtz = dd_two_prod(Omega, dt);
+        dd _e2 = dd_mul_d(dd_mul_d(dd_div(_p3, _p0), _mdt), _mdt);
+        /* Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1) */
+        double _mOmega = dd_mant(Omega);
         /* B[0,3] = _p4/_p0 * dt**2 * Omega**2 */
-        dd _e3 = dd_mul(dd_mul(dd_div(_p4, _p0), _dtz), _dtz);
+        dd _e3 = dd_mul_d(dd_mul_d(dd_mul_d(dd_mul_d(dd_div(_p4, _p0), _mOmega), _mOmega), _mdt), _mdt);
         /* B[1,0] = _p5/_p0 * dt */
-        dd _e4 = dd_mul_d(dd_div(_p5, _p0), dt);
+        dd _e4 = dd_mul_d(dd_div(_p5, _p0), _mdt);
         /* B[1,1] = _p6/_p0 * dt */
-        dd _e5 = dd_mul_d(dd_div(_p6, _p0), dt);
+        dd _e5 = dd_mul_d(dd_div(_p6, _p0), _mdt);
         /* B[1,2] = _p7/_p0 * dt */
-        dd _e6 = dd_mul_d(dd_div(_p7, _p0), dt);
+        dd _e6 = dd_mul_d(dd_div(_p7, _p0), _mdt);
         /* B[1,3] = _p8/_p0 * dt */
-        dd _e7 = dd_mul_d(dd_div(_p8, _p0), dt);
-        out[0] = _e0.hi;
-        out[1] = _e1.hi;
-        out[2] = _e2.hi;
-        out[3] = _e3.hi;
-        out[4] = _e4.hi;
-        out[5] = _e5.hi;
-        out[6] = _e6.hi;
-        out[7] = _e7.hi;
+        dd _e7 = dd_mul_d(dd_div(_p8, _p0), _mdt);
+        out[0] = ldexp(_e0.hi, 2 * _xdt);
+        out[1] = ldexp(_e1.hi, 2 * _xdt);
+        out[2] = ldexp(_e2.hi, 2 * _xdt);
+        out[3] = ldexp(_e3.hi, 2 * _xOmega + 2 * _xdt);
+        out[4] = ldexp(_e4.hi, _xdt);
+        out[5] = ldexp(_e5.hi, _xdt);
+        out[6] = ldexp(_e6.hi, _xdt);
+        out[7] = ldexp(_e7.hi, _xdt);
     } else { /* Horner in w = 1/Omega */
+        const int _xOmega = dd_expo(Omega); /* Omega = _mOmega * 2**_xOmega */
+        const int _xdt = dd_expo(dt); /* dt = _mdt * 2**_xdt */
         dd _w = dd_recip_d(Omega);
         dd _p0 = dd_from_d(14400.0);
         _p0 = dd_add(dd_mul(_p0, _w), _c0);
@@ -294,32 +308,34 @@ static void pade_33_B_point(double Omega, double dt, double xi, double *out)
         _p8 = dd_add(dd_mul(_p8, _w), _c20);
         _p8 = dd_add(dd_mul(_p8, _w), _tmp6);
         _p8 = dd_add_d(dd_mul(_p8, _w), 7.0);
-        /* dt/Omega = 1/omega */
-        dd _dtw = dd_mul_d(_w, dt);
+        /* Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1) */
+        double _mOmega = dd_mant(Omega);
+        /* dt = _mdt * 2**_xdt, _mdt in [1/2, 1) */
+        double _mdt = dd_mant(dt);
         /* B[0,0] = _p1/_p0 * dt**2 * w**2 */
-        dd _e0 = dd_mul(dd_mul(dd_div(_p1, _p0), _dtw), _dtw);
+        dd _e0 = dd_mul_d(dd_mul_d(dd_div_d(dd_div_d(dd_div(_p1, _p0), _mOmega), _mOmega), _mdt), _mdt);
         /* B[0,1] = _p2/_p0 * dt**2 * w**3 */
-        dd _e1 = dd_mul(dd_mul(dd_mul(dd_div(_p2, _p0), _dtw), _dtw), _w);
+        dd _e1 = dd_mul_d(dd_mul_d(dd_div_d(dd_div_d(dd_div_d(dd_div(_p2, _p0), _mOmega), _mOmega), _mOmega), _mdt), _mdt);
         /* B[0,2] = _p3/_p0 * dt**2 * w**3 */
-        dd _e2 = dd_mul(dd_mul(dd_mul(dd_div(_p3, _p0), _dtw), _dtw), _w);
+        dd _e2 = dd_mul_d(dd_mul_d(dd_div_d(dd_div_d(dd_div_d(dd_div(_p3, _p0), _mOmega), _mOmega), _mOmega), _mdt), _mdt);
         /* B[0,3] = _p4/_p0 * dt**2 * w**2 */
-        dd _e3 = dd_mul(dd_mul(dd_div(_p4, _p0), _dtw), _dtw);
+        dd _e3 = dd_mul_d(dd_mul_d(dd_div_d(dd_div_d(dd_div(_p4, _p0), _mOmega), _mOmega), _mdt), _mdt);
         /* B[1,0] = _p5/_p0 * dt * w**2 */
-        dd _e4 = dd_mul(dd_mul(dd_div(_p5, _p0), _dtw), _w);
+        dd _e4 = dd_mul_d(dd_div_d(dd_div_d(dd_div(_p5, _p0), _mOmega), _mOmega), _mdt);
         /* B[1,1] = _p6/_p0 * dt * w**2 */
-        dd _e5 = dd_mul(dd_mul(dd_div(_p6, _p0), _dtw), _w);
+        dd _e5 = dd_mul_d(dd_div_d(dd_div_d(dd_div(_p6, _p0), _mOmega), _mOmega), _mdt);
         /* B[1,2] = _p7/_p0 * dt * w**2 */
-        dd _e6 = dd_mul(dd_mul(dd_div(_p7, _p0), _dtw), _w);
+        dd _e6 = dd_mul_d(dd_div_d(dd_div_d(dd_div(_p7, _p0), _mOmega), _mOmega), _mdt);
         /* B[1,3] = _p8/_p0 * dt * w**2 */
-        dd _e7 = dd_mul(dd_mul(dd_div(_p8, _p0), _dtw), _w);
-        out[0] = _e0.hi;
-        out[1] = _e1.hi;
-        out[2] = _e2.hi;
-        out[3] = _e3.hi;
-        out[4] = _e4.hi;
-        out[5] = _e5.hi;
-        out[6] = _e6.hi;
-        out[7] = _e7.hi;
+        dd _e7 = dd_mul_d(dd_div_d(dd_div_d(dd_div(_p8, _p0), _mOmega), _mOmega), _mdt);
+        out[0] = ldexp(_e0.hi, -2 * _xOmega + 2 * _xdt);
+        out[1] = ldexp(_e1.hi, -3 * _xOmega + 2 * _xdt);
+        out[2] = ldexp(_e2.hi, -3 * _xOmega + 2 * _xdt);
+        out[3] = ldexp(_e3.hi, -2 * _xOmega + 2 * _xdt);
+        out[4] = ldexp(_e4.hi, -2 * _xOmega + _xdt);
+        out[5] = ldexp(_e5.hi, -2 * _xOmega + _xdt);
+        out[6] = ldexp(_e6.hi, -2 * _xOmega + _xdt);
+        out[7] = ldexp(_e7.hi, -2 * _xOmega + _xdt);
     }
 }
 

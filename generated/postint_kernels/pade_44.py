@@ -183,6 +183,8 @@ def _A(Omega, dt, xi, small):
     _c18 = _dd.neg(_tmp10)
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(1.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _tmp9)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c5)
@@ -226,16 +228,20 @@ def _A(Omega, dt, xi, small):
         _p4 = _dd.add_d(_dd.mul_d(_p4, Omega), 2822400.0)
         # A[0,0] = _p1/_p0
         _e0 = _dd.div(_p1, _p0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # A[0,1] = _p2/_p0 * dt
-        _e1 = _dd.mul_d(_dd.div(_p2, _p0), dt)
-        # Omega/dt = omega
-        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        _e1 = _dd.mul_d(_dd.div(_p2, _p0), _mdt)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # A[1,0] = _p3/_p0 * dt**-1 * Omega**2
-        _e2 = _dd.mul_d(_dd.mul(_dd.div(_p3, _p0), _om), Omega)
+        _e2 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), _mOmega), _mOmega), _mdt)
         # A[1,1] = _p4/_p0
         _e3 = _dd.div(_p4, _p0)
-        return (_e0[0], _e1[0], _e2[0], _e3[0])
+        return (_e0[0], _dd.ldexp(_e1[0], _xdt), _dd.ldexp(_e2[0], 2 * _xOmega + -1 * _xdt), _e3[0])
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(2822400.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _tmp0)
@@ -280,15 +286,17 @@ def _A(Omega, dt, xi, small):
     _p4 = _dd.add_d(_dd.mul(_p4, _w), 1.0)
     # A[0,0] = _p1/_p0
     _e0 = _dd.div(_p1, _p0)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # A[0,1] = _p2/_p0 * dt * w**2
-    _e1 = _dd.mul(_dd.mul(_dd.div(_p2, _p0), _dtw), _w)
+    _e1 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p2, _p0), _mOmega), _mOmega), _mdt)
     # A[1,0] = _p3/_p0 * dt**-1
-    _e2 = _dd.div_d(_dd.div(_p3, _p0), dt)
+    _e2 = _dd.div_d(_dd.div(_p3, _p0), _mdt)
     # A[1,1] = _p4/_p0
     _e3 = _dd.div(_p4, _p0)
-    return (_e0[0], _e1[0], _e2[0], _e3[0])
+    return (_e0[0], _dd.ldexp(_e1[0], -2 * _xOmega + _xdt), _dd.ldexp(_e2[0], -1 * _xdt), _e3[0])
 
 
 def _B(Omega, dt, xi, small):
@@ -382,6 +390,8 @@ def _B(Omega, dt, xi, small):
     _c51 = _dd.add_d(_dd.mul_d(_tmp0, 3024.0), 24.0)
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(1.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c6)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c5)
@@ -464,30 +474,34 @@ def _B(Omega, dt, xi, small):
         _p11 = _dd.add(_dd.mul_d(_p11, Omega), _c49)
         _p11 = _dd.add(_dd.mul_d(_p11, Omega), _tmp11)
         _p11 = _dd.add_d(_dd.mul_d(_p11, Omega), 141120.0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # B[0,0] = _p1/_p0 * dt**2
-        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), dt), dt)
+        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), _mdt), _mdt)
         # B[0,1] = _p3/_p2 * dt**2
-        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_p3, _p2), dt), dt)
+        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_p3, _p2), _mdt), _mdt)
         # B[0,2] = _p4/_p2 * dt**2
-        _e2 = _dd.mul_d(_dd.mul_d(_dd.div(_p4, _p2), dt), dt)
+        _e2 = _dd.mul_d(_dd.mul_d(_dd.div(_p4, _p2), _mdt), _mdt)
         # B[0,3] = _p5/_p2 * dt**2
-        _e3 = _dd.mul_d(_dd.mul_d(_dd.div(_p5, _p2), dt), dt)
-        # Omega*dt
-        _dtz = _dd.two_prod(Omega, dt)
+        _e3 = _dd.mul_d(_dd.mul_d(_dd.div(_p5, _p2), _mdt), _mdt)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # B[0,4] = _p6/_p0 * dt**2 * Omega**3
-        _e4 = _dd.mul_d(_dd.mul(_dd.mul(_dd.div(_p6, _p0), _dtz), _dtz), Omega)
+        _e4 = _dd.mul_d(_dd.mul_d(_dd.mul_d(_dd.mul_d(_dd.mul_d(_dd.div(_p6, _p0), _mOmega), _mOmega), _mOmega), _mdt), _mdt)
         # B[1,0] = _p7/_p0 * dt
-        _e5 = _dd.mul_d(_dd.div(_p7, _p0), dt)
+        _e5 = _dd.mul_d(_dd.div(_p7, _p0), _mdt)
         # B[1,1] = _p8/_p2 * dt
-        _e6 = _dd.mul_d(_dd.div(_p8, _p2), dt)
+        _e6 = _dd.mul_d(_dd.div(_p8, _p2), _mdt)
         # B[1,2] = _p9/_p2 * dt
-        _e7 = _dd.mul_d(_dd.div(_p9, _p2), dt)
+        _e7 = _dd.mul_d(_dd.div(_p9, _p2), _mdt)
         # B[1,3] = _p10/_p2 * dt
-        _e8 = _dd.mul_d(_dd.div(_p10, _p2), dt)
+        _e8 = _dd.mul_d(_dd.div(_p10, _p2), _mdt)
         # B[1,4] = _p11/_p0 * dt
-        _e9 = _dd.mul_d(_dd.div(_p11, _p0), dt)
-        return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0], _e6[0], _e7[0], _e8[0], _e9[0])
+        _e9 = _dd.mul_d(_dd.div(_p11, _p0), _mdt)
+        return (_dd.ldexp(_e0[0], 2 * _xdt), _dd.ldexp(_e1[0], 2 * _xdt), _dd.ldexp(_e2[0], 2 * _xdt), _dd.ldexp(_e3[0], 2 * _xdt), _dd.ldexp(_e4[0], 3 * _xOmega + 2 * _xdt), _dd.ldexp(_e5[0], _xdt), _dd.ldexp(_e6[0], _xdt), _dd.ldexp(_e7[0], _xdt), _dd.ldexp(_e8[0], _xdt), _dd.ldexp(_e9[0], _xdt))
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _dd.from_d(2822400.0)
     _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
@@ -571,35 +585,38 @@ def _B(Omega, dt, xi, small):
     _p11 = _dd.add(_dd.mul(_p11, _w), _c51)
     _p11 = _dd.add(_dd.mul(_p11, _w), _tmp13)
     _p11 = _dd.add_d(_dd.mul(_p11, _w), 11.0)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # B[0,0] = _p1/_p0 * dt**2 * w**2
-    _e0 = _dd.mul(_dd.mul(_dd.div(_p1, _p0), _dtw), _dtw)
+    _e0 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p1, _p0), _mOmega), _mOmega), _mdt), _mdt)
     # B[0,1] = _p3/_p2 * dt**2 * w**3
-    _e1 = _dd.mul(_dd.mul(_dd.mul(_dd.div(_p3, _p2), _dtw), _dtw), _w)
+    _e1 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div_d(_dd.div(_p3, _p2), _mOmega), _mOmega), _mOmega), _mdt), _mdt)
     # B[0,2] = _p4/_p2 * dt**2 * w**3
-    _e2 = _dd.mul(_dd.mul(_dd.mul(_dd.div(_p4, _p2), _dtw), _dtw), _w)
+    _e2 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div_d(_dd.div(_p4, _p2), _mOmega), _mOmega), _mOmega), _mdt), _mdt)
     # B[0,3] = _p5/_p2 * dt**2 * w**3
-    _e3 = _dd.mul(_dd.mul(_dd.mul(_dd.div(_p5, _p2), _dtw), _dtw), _w)
+    _e3 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div_d(_dd.div(_p5, _p2), _mOmega), _mOmega), _mOmega), _mdt), _mdt)
     # B[0,4] = _p6/_p0 * dt**2 * w**2
-    _e4 = _dd.mul(_dd.mul(_dd.div(_p6, _p0), _dtw), _dtw)
+    _e4 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p6, _p0), _mOmega), _mOmega), _mdt), _mdt)
     # B[1,0] = _p7/_p0 * dt * w**2
-    _e5 = _dd.mul(_dd.mul(_dd.div(_p7, _p0), _dtw), _w)
+    _e5 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p7, _p0), _mOmega), _mOmega), _mdt)
     # B[1,1] = _p8/_p2 * dt * w**2
-    _e6 = _dd.mul(_dd.mul(_dd.div(_p8, _p2), _dtw), _w)
+    _e6 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p8, _p2), _mOmega), _mOmega), _mdt)
     # B[1,2] = _p9/_p2 * dt * w**2
-    _e7 = _dd.mul(_dd.mul(_dd.div(_p9, _p2), _dtw), _w)
+    _e7 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p9, _p2), _mOmega), _mOmega), _mdt)
     # B[1,3] = _p10/_p2 * dt * w**2
-    _e8 = _dd.mul(_dd.mul(_dd.div(_p10, _p2), _dtw), _w)
+    _e8 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p10, _p2), _mOmega), _mOmega), _mdt)
     # B[1,4] = _p11/_p0 * dt * w**2
-    _e9 = _dd.mul(_dd.mul(_dd.div(_p11, _p0), _dtw), _w)
-    return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0], _e6[0], _e7[0], _e8[0], _e9[0])
+    _e9 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p11, _p0), _mOmega), _mOmega), _mdt)
+    return (_dd.ldexp(_e0[0], -2 * _xOmega + 2 * _xdt), _dd.ldexp(_e1[0], -3 * _xOmega + 2 * _xdt), _dd.ldexp(_e2[0], -3 * _xOmega + 2 * _xdt), _dd.ldexp(_e3[0], -3 * _xOmega + 2 * _xdt), _dd.ldexp(_e4[0], -2 * _xOmega + 2 * _xdt), _dd.ldexp(_e5[0], -2 * _xOmega + _xdt), _dd.ldexp(_e6[0], -2 * _xOmega + _xdt), _dd.ldexp(_e7[0], -2 * _xOmega + _xdt), _dd.ldexp(_e8[0], -2 * _xOmega + _xdt), _dd.ldexp(_e9[0], -2 * _xOmega + _xdt))
 
 
 def _resonance(Omega, small):
     """``(s, R, a)``, ``b = s*sqrt(R)``, of eqs. (30)-(31) for this method; times w**K for Omega > 1."""
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
         _p1 = _dd.from_d(-40.0)
         _p1 = _dd.mul_d(_p1, Omega)
         _p1 = _dd.add_d(_dd.mul_d(_p1, Omega), 8880.0)
@@ -616,14 +633,17 @@ def _resonance(Omega, small):
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), -1310400.0)
         _p2 = _dd.mul_d(_p2, Omega)
         _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 2822400.0)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # s = _p1 * Omega
-        _e0 = _dd.mul_d(_p1, Omega)
+        _e0 = _dd.mul_d(_p1, _mOmega)
         # R = 1
         _e1 = _dd.from_d(1.0)
         # a = _p2
         _e2 = _p2
-        return (_e0[0], _e1[0], _e2[0])
+        return (_dd.ldexp(_e0[0], _xOmega), _e1[0], _e2[0])
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
     _w = _dd.recip_d(Omega)
     _p1 = _dd.from_d(2822400.0)
     _p1 = _dd.mul(_p1, _w)
@@ -641,13 +661,15 @@ def _resonance(Omega, small):
     _p2 = _dd.add_d(_dd.mul(_p2, _w), -760.0)
     _p2 = _dd.mul(_p2, _w)
     _p2 = _dd.add_d(_dd.mul(_p2, _w), 1.0)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
     # s = _p1 * w
-    _e0 = _dd.mul(_p1, _w)
+    _e0 = _dd.div_d(_p1, _mOmega)
     # R = 1
     _e1 = _dd.from_d(1.0)
     # a = _p2
     _e2 = _p2
-    return (_e0[0], _e1[0], _e2[0])
+    return (_dd.ldexp(_e0[0], -1 * _xOmega), _e1[0], _e2[0])
 
 
 #: the block of distinct sample times per step, the samples' offsets in it, the

@@ -133,6 +133,8 @@ def _A(Omega, dt, xi, rho_inf, small):
     _c13 = _dd.mul_d(_dd.mul(_tmp2, _tmp5), xi)
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(1.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c3)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c2)
@@ -156,16 +158,20 @@ def _A(Omega, dt, xi, rho_inf, small):
         _p4 = _dd.add(_dd.mul_d(_p4, Omega), _tmp1)
         # A[0,0] = _p1/_p0
         _e0 = _dd.div(_p1, _p0)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # A[0,1] = _p2/_p0 * dt
-        _e1 = _dd.mul_d(_dd.div(_p2, _p0), dt)
-        # Omega/dt = omega
-        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        _e1 = _dd.mul_d(_dd.div(_p2, _p0), _mdt)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # A[1,0] = _p3/_p0 * dt**-1 * Omega**2
-        _e2 = _dd.mul_d(_dd.mul(_dd.div(_p3, _p0), _om), Omega)
+        _e2 = _dd.div_d(_dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), _mOmega), _mOmega), _mdt)
         # A[1,1] = _p4/_p0
         _e3 = _dd.div(_p4, _p0)
-        return (_e0[0], _e1[0], _e2[0], _e3[0])
+        return (_e0[0], _dd.ldexp(_e1[0], _xdt), _dd.ldexp(_e2[0], 2 * _xOmega + -1 * _xdt), _e3[0])
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _tmp1
     _p0 = _dd.add(_dd.mul(_p0, _w), _c1)
@@ -190,15 +196,17 @@ def _A(Omega, dt, xi, rho_inf, small):
     _p4 = _dd.add_d(_dd.mul(_p4, _w), rho_inf)
     # A[0,0] = _p1/_p0
     _e0 = _dd.div(_p1, _p0)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # A[0,1] = _p2/_p0 * dt * w**2
-    _e1 = _dd.mul(_dd.mul(_dd.div(_p2, _p0), _dtw), _w)
+    _e1 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p2, _p0), _mOmega), _mOmega), _mdt)
     # A[1,0] = _p3/_p0 * dt**-1
-    _e2 = _dd.div_d(_dd.div(_p3, _p0), dt)
+    _e2 = _dd.div_d(_dd.div(_p3, _p0), _mdt)
     # A[1,1] = _p4/_p0
     _e3 = _dd.div(_p4, _p0)
-    return (_e0[0], _e1[0], _e2[0], _e3[0])
+    return (_e0[0], _dd.ldexp(_e1[0], -2 * _xOmega + _xdt), _dd.ldexp(_e2[0], -1 * _xdt), _e3[0])
 
 
 def _B(Omega, dt, xi, rho_inf, small):
@@ -231,6 +239,7 @@ def _B(Omega, dt, xi, rho_inf, small):
     _c16 = _dd.two_sum(3.0, rho_inf)
     if small:
         # Omega <= 1: Horner in Omega
+        _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
         _p0 = _dd.from_d(1.0)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c3)
         _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c2)
@@ -253,20 +262,24 @@ def _B(Omega, dt, xi, rho_inf, small):
         _p6 = _c16
         _p6 = _dd.add(_dd.mul_d(_p6, Omega), _tmp8)
         _p6 = _dd.add(_dd.mul_d(_p6, Omega), _c10)
+        # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+        _mdt = _dd.mant(dt)
         # B[0,0] = _p1/_p0 * dt**2
-        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), dt), dt)
+        _e0 = _dd.mul_d(_dd.mul_d(_dd.div(_p1, _p0), _mdt), _mdt)
         # B[0,1] = _p2/_p0 * dt**2
-        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_p2, _p0), dt), dt)
+        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_p2, _p0), _mdt), _mdt)
         # B[0,2] = _p3/_p0 * dt**2
-        _e2 = _dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), dt), dt)
+        _e2 = _dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), _mdt), _mdt)
         # B[1,0] = _p4/_p0 * dt
-        _e3 = _dd.mul_d(_dd.div(_p4, _p0), dt)
+        _e3 = _dd.mul_d(_dd.div(_p4, _p0), _mdt)
         # B[1,1] = _p5/_p0 * dt
-        _e4 = _dd.mul_d(_dd.div(_p5, _p0), dt)
+        _e4 = _dd.mul_d(_dd.div(_p5, _p0), _mdt)
         # B[1,2] = _p6/_p0 * dt
-        _e5 = _dd.mul_d(_dd.div(_p6, _p0), dt)
-        return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0])
+        _e5 = _dd.mul_d(_dd.div(_p6, _p0), _mdt)
+        return (_dd.ldexp(_e0[0], 2 * _xdt), _dd.ldexp(_e1[0], 2 * _xdt), _dd.ldexp(_e2[0], 2 * _xdt), _dd.ldexp(_e3[0], _xdt), _dd.ldexp(_e4[0], _xdt), _dd.ldexp(_e5[0], _xdt))
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
+    _xdt = _dd.expo(dt)  # dt = _mdt * 2**_xdt
     _w = _dd.recip_d(Omega)
     _p0 = _c0
     _p0 = _dd.add(_dd.mul(_p0, _w), _c1)
@@ -290,21 +303,23 @@ def _B(Omega, dt, xi, rho_inf, small):
     _p6 = _c10
     _p6 = _dd.add(_dd.mul(_p6, _w), _tmp8)
     _p6 = _dd.add(_dd.mul(_p6, _w), _c16)
-    # dt/Omega = 1/omega
-    _dtw = _dd.mul_d(_w, dt)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
+    # dt = _mdt * 2**_xdt, _mdt in [1/2, 1)
+    _mdt = _dd.mant(dt)
     # B[0,0] = _p1/_p0 * dt**2 * w**2
-    _e0 = _dd.mul(_dd.mul(_dd.div(_p1, _p0), _dtw), _dtw)
+    _e0 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p1, _p0), _mOmega), _mOmega), _mdt), _mdt)
     # B[0,1] = _p2/_p0 * dt**2 * w**3
-    _e1 = _dd.mul(_dd.mul(_dd.mul(_dd.div(_p2, _p0), _dtw), _dtw), _w)
+    _e1 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div_d(_dd.div(_p2, _p0), _mOmega), _mOmega), _mOmega), _mdt), _mdt)
     # B[0,2] = _p3/_p0 * dt**2 * w**2
-    _e2 = _dd.mul(_dd.mul(_dd.div(_p3, _p0), _dtw), _dtw)
+    _e2 = _dd.mul_d(_dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p3, _p0), _mOmega), _mOmega), _mdt), _mdt)
     # B[1,0] = _p4/_p0 * dt * w**2
-    _e3 = _dd.mul(_dd.mul(_dd.div(_p4, _p0), _dtw), _w)
+    _e3 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p4, _p0), _mOmega), _mOmega), _mdt)
     # B[1,1] = _p5/_p0 * dt * w**2
-    _e4 = _dd.mul(_dd.mul(_dd.div(_p5, _p0), _dtw), _w)
+    _e4 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p5, _p0), _mOmega), _mOmega), _mdt)
     # B[1,2] = _p6/_p0 * dt * w**2
-    _e5 = _dd.mul(_dd.mul(_dd.div(_p6, _p0), _dtw), _w)
-    return (_e0[0], _e1[0], _e2[0], _e3[0], _e4[0], _e5[0])
+    _e5 = _dd.mul_d(_dd.div_d(_dd.div_d(_dd.div(_p6, _p0), _mOmega), _mOmega), _mdt)
+    return (_dd.ldexp(_e0[0], -2 * _xOmega + 2 * _xdt), _dd.ldexp(_e1[0], -3 * _xOmega + 2 * _xdt), _dd.ldexp(_e2[0], -2 * _xOmega + 2 * _xdt), _dd.ldexp(_e3[0], -2 * _xOmega + _xdt), _dd.ldexp(_e4[0], -2 * _xOmega + _xdt), _dd.ldexp(_e5[0], -2 * _xOmega + _xdt))
 
 
 def _resonance(Omega, rho_inf, small):
@@ -316,6 +331,7 @@ def _resonance(Omega, rho_inf, small):
     _c2 = _dd.add(_dd.add_d(_dd.mul_d(_tmp0, -14.0), -14.0), _dd.two_prod(-32.0, rho_inf))
     if small:
         # Omega <= 1: Horner in Omega
+        _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
         _p1 = _c1
         _p1 = _dd.mul_d(_p1, Omega)
         _p1 = _dd.add(_dd.mul_d(_p1, Omega), _c0)
@@ -324,14 +340,17 @@ def _resonance(Omega, rho_inf, small):
         _p2 = _dd.add(_dd.mul_d(_p2, Omega), _c2)
         _p2 = _dd.mul_d(_p2, Omega)
         _p2 = _dd.add(_dd.mul_d(_p2, Omega), _c0)
+        # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+        _mOmega = _dd.mant(Omega)
         # s = _p1 * Omega
-        _e0 = _dd.mul_d(_p1, Omega)
+        _e0 = _dd.mul_d(_p1, _mOmega)
         # R = 1
         _e1 = _dd.from_d(1.0)
         # a = _p2
         _e2 = _p2
-        return (_e0[0], _e1[0], _e2[0])
+        return (_dd.ldexp(_e0[0], _xOmega), _e1[0], _e2[0])
     # Omega > 1: Horner in w = 1/Omega
+    _xOmega = _dd.expo(Omega)  # Omega = _mOmega * 2**_xOmega
     _w = _dd.recip_d(Omega)
     _p1 = _c0
     _p1 = _dd.mul(_p1, _w)
@@ -341,13 +360,15 @@ def _resonance(Omega, rho_inf, small):
     _p2 = _dd.add(_dd.mul(_p2, _w), _c2)
     _p2 = _dd.mul(_p2, _w)
     _p2 = _dd.add_d(_dd.mul(_p2, _w), rho_inf)
+    # Omega = _mOmega * 2**_xOmega, _mOmega in [1/2, 1)
+    _mOmega = _dd.mant(Omega)
     # s = _p1 * w
-    _e0 = _dd.mul(_p1, _w)
+    _e0 = _dd.div_d(_p1, _mOmega)
     # R = 1
     _e1 = _dd.from_d(1.0)
     # a = _p2
     _e2 = _p2
-    return (_e0[0], _e1[0], _e2[0])
+    return (_dd.ldexp(_e0[0], -1 * _xOmega), _e1[0], _e2[0])
 
 
 #: the block of distinct sample times per step, the samples' offsets in it, the
