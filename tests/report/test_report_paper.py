@@ -256,16 +256,21 @@ def test_section5_methods_numbers_and_the_ratio_against_the_order(report):
     for r, k in order.items():
         groups.setdefault(k, []).append(ratio[r])
     ks = sorted(groups)
-    # the claim's criterion: orders 2, 4, 6 present, and every member of order b above every member of the
-    # next lower order a by Omega**-2 ~ 10 per two orders (what two more powers of Omega give, equal constants)
-    assert ks == [2, 4, 6]
+    # the claim's criterion: orders 2, 4, 6 present (with the Pade members 3 and 8 too), and every member of
+    # order b above every member of the next lower order a by Omega**-2 ~ 10 per two orders (what two more
+    # powers of Omega give, equal constants)
+    assert {2, 4, 6} <= set(ks)
     for a, b in zip(ks, ks[1:]):
         assert min(groups[b]) >= 10.0 ** ((b - a) / 2) * max(groups[a]), (a, b, groups)
     # the control: a second member of order 2 gains far less than that over the trapezoidal rule
     assert ratio["linear_acceleration"] < 10
     c = {x["id"]: x for x in json.loads((out / "claims.json").read_text())}["section5_ratio_grows_with_order"]
-    # 1e-6: the same 1e-14 m of eq. (34)'s cancellation against the smallest error, 1.4e-6 m
-    assert c["measured"]["ratio"] == pytest.approx(ratio, rel=1e-6)
+    # the same budget as the errors above (1e-8 relative, 1e-12 m of eq. (34)'s cancellation) carried into
+    # each ratio tu/eu: relative 1e-6 + 1e-12 m/eu (pade_44's error is 1e-9 m, the sixth order's 1.4e-6 m)
+    for rid, x in ratio.items():
+        eu = tu / x
+        assert c["measured"]["ratio"][rid] == pytest.approx(x, rel=1e-6 + 1e-12 / eu), rid
+    assert set(c["measured"]["ratio"]) == set(ratio)
 
 
 def _printed_pi3_run(omega, dt, n, f, u0, v0):
