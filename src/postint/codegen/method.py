@@ -90,6 +90,8 @@ class Kernels:
     reparams: tuple = ()
     #: a multistep method's start-up steps: ((A program, B program, steps, doc), ...)
     startup: tuple = ()
+    #: the OpenSees integrator (postint.symbolic.methods.opensees's canonical entry), or None
+    opensees: dict | None = None
 
     @property
     def parametric(self) -> bool:
@@ -424,4 +426,5 @@ def kernels(d) -> Kernels:
         sample_text=tuple(str(c) for c in d.samples),
         reparams=reparam_code(d),
         startup=startup,
+        opensees=getattr(d, "opensees", None),
     )
