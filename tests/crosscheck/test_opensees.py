@@ -27,12 +27,12 @@ comparison agrees on what the row leaves.
 from __future__ import annotations
 
 import numpy as np
-import pytest
-
 import published_steps
+import pytest
 import registry_cases
 from opensees_cases import DIFFERENCES, _difference, _rel, kernel, linked, members, opensees_command
 from opensees_models import import_opensees, sdof
+
 from postint.numeric.opensees import ZERO_COMMITTED_ACCELERATION
 
 ops, WHY = import_opensees()

@@ -17,11 +17,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.sparse
-
+from opensees_cases import _difference, _rel, kernel, linked, members, opensees_command
 from opensees_models import import_opensees, shear_building, storey_matrices
+
 from postint import mdof
 from postint.numeric.opensees import ROUND_OFF
-from opensees_cases import _difference, _rel, kernel, linked, members, opensees_command
 
 ops, WHY = import_opensees()
 pytestmark = pytest.mark.skipif(ops is None, reason=WHY)

@@ -17,10 +17,10 @@ import math
 
 import numpy as np
 import pytest
+import registry_cases
 import sympy as sp
 from registry_cases import record
 
-import registry_cases
 from derivations.registry import METHODS as REGISTRY
 from postint.symbolic import symbols as S
 

@@ -12,9 +12,9 @@ import importlib
 from fractions import Fraction
 
 import numpy as np
+import registry_cases
 import sympy as sp
 
-import registry_cases
 from postint.numeric.opensees import DIFFERENCES, command, difference  # noqa: F401  (DIFFERENCES: re-exported)
 
 

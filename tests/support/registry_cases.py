@@ -126,10 +126,11 @@ def stability_limit(name: str, params: dict | None = None) -> float:
     return float(_expr(limit))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _member_scan_limit(name: str, values: tuple) -> float:
     """The exact scan's stability limit of the member at ``values`` (0 where it has none)."""
     from derived_schemes import derived
+
     from postint.symbolic.analysis import circle, family_stability
 
     d = derived(name)

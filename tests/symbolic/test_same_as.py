@@ -14,9 +14,9 @@ import importlib
 
 import numpy as np
 import pytest
+import registry_cases
 import sympy as sp
 
-import registry_cases
 from derivations.registry import METHODS
 from postint.symbolic import symbols as S
 

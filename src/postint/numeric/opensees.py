@@ -136,8 +136,8 @@ def command(module, params: dict | None = None) -> tuple:
 def import_opensees():
     """``openseespy.opensees``, or the reason it cannot be imported (a string)."""
     try:
-        import openseespy.opensees as ops  # noqa: F401
-    except Exception as exc:  # the Linux build raises RuntimeError without libblas3/liblapack3
+        import openseespy.opensees as ops
+    except Exception as exc:  # noqa: BLE001 - the Linux build raises RuntimeError without libblas3/liblapack3
         return None, (
             f"openseespy cannot be imported ({type(exc).__name__}: {exc}); it needs the test extra "
             "(pip install -e '.[test]') and Debian's libblas3 and liblapack3"

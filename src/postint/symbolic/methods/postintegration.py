@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from postint.symbolic import symbols as S
+from postint.symbolic.methods import opensees as _opensees
 from postint.symbolic.methods.derived import (
     DerivedMethod,
     NotDerivableError,
@@ -38,7 +39,6 @@ from postint.symbolic.methods.derived import (
     same_sample,
     to_Omega,
 )
-from postint.symbolic.methods import opensees as _opensees
 from postint.symbolic.methods.interpolants import Interpolant, Nodal
 from postint.symbolic.methods.quadrature import Rule
 

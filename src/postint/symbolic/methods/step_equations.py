@@ -45,6 +45,7 @@ import sympy as sp
 from sympy.polys.matrices import DomainMatrix
 
 from postint.symbolic import symbols as S
+from postint.symbolic.methods import opensees as _opensees
 from postint.symbolic.methods.derived import (
     DerivedMethod,
     NotDerivableError,
@@ -58,7 +59,6 @@ from postint.symbolic.methods.derived import (
     state_label,
     to_Omega,
 )
-from postint.symbolic.methods import opensees as _opensees
 
 #: old state (at t_n) and new state (at t_{n+1}): displacement, velocity, acceleration
 u_n, v_n, a_n = sp.symbols("u_n v_n a_n", real=True)
