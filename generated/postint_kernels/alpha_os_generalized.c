@@ -252,17 +252,17 @@ static void alpha_os_generalized_AB_point(const double *x, double *a, double *b)
 }
 
 int postint_alpha_os_generalized_integrate1(long n, double omega, double dt, double xi, double alpha_i, double alpha_f, double beta, double gamma, const double *f, long sn,
-        int on_grid, double u0, double v0, double a0, double *t, double *U, double *V)
+        int on_grid, double u0, double v0, const double *y2, double *t, double *U, double *V)
 {
     const double x[7] = {omega * dt, dt, xi, alpha_i, alpha_f, beta, gamma};
-    const double y0[3] = {u0, v0, a0};
+    const double y0[3] = {u0, v0, y2[0]};
     return postint_integrate1(alpha_os_generalized_AB_point, 3, 2, alpha_os_generalized_grid, x, n, f, sn, on_grid, y0, t, U, V);
 }
 
 int postint_alpha_os_generalized_integrate_modes(long n, long M, const double *omega, double dt, const double *xi, double alpha_i, double alpha_f, double beta, double gamma,
-        const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V, double *a0)
+        const double *f, long sn, int on_grid, int modal, double *t, double *U, double *V, double *y2)
 {
     double x[7] = {0.0, dt, 0.0, alpha_i, alpha_f, beta, gamma};
     return postint_integrate_modes(alpha_os_generalized_AB_point, 3, 2, alpha_os_generalized_grid, x, n, M, omega, xi, f, sn, on_grid, modal,
-                                   t, U, V, a0);
+                                   t, U, V, y2);
 }

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from . import _checks, _dd, _frequency, _step
 
-__all__ = ["STATES", "SAMPLES", "PARAMS", "OPENSEES", "MATRIX_FORM", "amplification", "load_matrix", "integrate", "transfer_ratio", "resonance_eps"]
+__all__ = ["STATES", "SAMPLES", "PARAMS", "OPENSEES", "MATRIX_FORM", "amplification", "load_matrix", "startup_matrices", "integrate", "transfer_ratio", "resonance_eps"]
 
 #: the state labels: displacement, velocity (and acceleration)
 STATES = ('u', 'v', 'a')
@@ -288,6 +288,21 @@ def load_matrix(Omega, dt, *, xi=0.0, alpha=0.0, gamma=0.5, **unknown):
     if unknown:
         _checks.unknown_keywords(_SPEC, "load_matrix", unknown)
     return _step.matrix(_SPEC, "B", Omega, dt, xi, (alpha, gamma, ))
+
+
+def startup_matrices(Omega, dt, *, xi=0.0, alpha=0.0, gamma=0.5, **unknown):
+    """The start-up steps ``integrate`` takes before its own step (A, B), in order: a tuple of
+    ``(A, B, steps)``, each step's A and B (shapes as :func:`amplification`,
+    :func:`load_matrix`) taken ``steps`` times; ``()`` for a one-step method.
+
+    Parameters
+    ----------
+    Omega, dt, xi, alpha, gamma : array_like
+        As for :func:`amplification`.
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "startup_matrices", unknown)
+    return _step.startup_matrices(_SPEC, Omega, dt, xi, (alpha, gamma, ))
 
 
 def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0, alpha=0.0, gamma=0.5, out=None, **unknown):

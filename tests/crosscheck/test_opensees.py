@@ -33,7 +33,12 @@ import registry_cases
 from opensees_cases import DIFFERENCES, _difference, _rel, kernel, linked, members, opensees_command
 from opensees_models import import_opensees, sdof
 
-from postint.numeric.opensees import ZERO_COMMITTED_ACCELERATION
+from postint.numeric.opensees import (
+    DEFAULT_INTEGRATOR,
+    NOT_IN_OPENSEESPY,
+    ZERO_COMMITTED_ACCELERATION,
+    not_in_openseespy,
+)
 
 ops, WHY = import_opensees()
 pytestmark = pytest.mark.skipif(ops is None, reason=WHY)
@@ -74,6 +79,8 @@ def run_both(name: str, params: dict, scenario: str, xi: float, command: tuple |
 @pytest.mark.parametrize("xi", [0.0, 0.05])
 def test_kernel_matches_opensees(name, params, scenario, xi):
     integrator = kernel(name).OPENSEES["integrator"]
+    if not_in_openseespy(integrator):
+        pytest.skip(not_in_openseespy(integrator))
     (u, v), (U, V) = run_both(name, params, scenario, xi)
     for q, x, X in (("u", u, U), ("v", v, V)):
         why = _difference(integrator, scenario, q, opensees_command(name, params))
@@ -89,6 +96,8 @@ def test_a_wrong_parameter_fails_the_cross_check(name):
     for an integrator without arguments, against the trapezoidal rule's, fails."""
     params = members(name)[-1]
     command = opensees_command(name, params)
+    if not_in_openseespy(command[0]):
+        pytest.skip(not_in_openseespy(command[0]))
     if len(command) > 1:
         wrong = (command[0], command[1] * (1 + 1e-3) + 1e-3, *command[2:])
     else:
@@ -100,6 +109,22 @@ def test_a_wrong_parameter_fails_the_cross_check(name):
 def test_every_documented_difference_is_of_a_linked_integrator():
     names = {kernel(n).OPENSEES["integrator"] for n in linked()}
     assert {k[0] for k in DIFFERENCES} <= names
+    assert set(NOT_IN_OPENSEESPY) <= names
+
+
+@pytest.mark.parametrize("integrator", sorted(NOT_IN_OPENSEESPY))
+def test_an_integrator_openseespy_lacks_runs_its_default(integrator):
+    """The rows of NOT_IN_OPENSEESPY, checked: openseespy's run with the integrator is, bit for bit, the
+    run with OpenSees' default integrator (so it is not the integrator), and the module does not agree
+    with it. When openseespy gains the integrator this fails and the row must go."""
+    name = next(n for n in linked() if kernel(n).OPENSEES["integrator"] == integrator)
+    force = _force("harmonic")
+    a0 = float(force(0.0))
+    _, U, V = sdof(ops, opensees_command(name, {}), OMEGA, 0.05, DT, STEPS, force, a0=a0)
+    _, Ud, Vd = sdof(ops, DEFAULT_INTEGRATOR, OMEGA, 0.05, DT, STEPS, force, a0=a0)
+    assert np.array_equal(U, Ud) and np.array_equal(V, Vd)
+    _, u, _ = kernel(name).integrate(OMEGA, DT, STEPS, force, xi=0.05)
+    assert _rel(u, U) > 1e-6
 
 
 @pytest.mark.parametrize("xi", [0.0, 0.05])

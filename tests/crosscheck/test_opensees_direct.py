@@ -21,7 +21,7 @@ from opensees_cases import _difference, _rel, kernel, linked, members, opensees_
 from opensees_models import import_opensees, shear_building, storey_matrices
 
 from postint import mdof
-from postint.numeric.opensees import ROUND_OFF
+from postint.numeric.opensees import ROUND_OFF, not_in_openseespy
 
 ops, WHY = import_opensees()
 pytestmark = pytest.mark.skipif(ops is None, reason=WHY)
@@ -72,6 +72,8 @@ def run_both(name: str, params: dict, sparse: bool = False, command: tuple | Non
 @pytest.mark.parametrize("sparse", [False, True], ids=["dense", "sparse"])
 def test_shear_building_matches_opensees(name, params, sparse):
     integrator = kernel(name).OPENSEES["integrator"]
+    if not_in_openseespy(integrator):
+        pytest.skip(not_in_openseespy(integrator))
     (U, V), (Uo, Vo) = run_both(name, params, sparse)
     for q, x, X in (("u", U, Uo), ("v", V, Vo)):
         why = _difference(integrator, "harmonic", q, opensees_command(name, params))

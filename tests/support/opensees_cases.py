@@ -39,7 +39,8 @@ def other_member(name: str) -> dict | None:
     """One member besides the defaults: the member ``OPENSEES`` is restricted to (then the defaults
     are not run unless they are that member), else the first of these that is stable at the
     cross-checks' Omega and keeps OpenSees' load time inside the step: every parameter moved by 1/16
-    from its default into its range, then by -1/16, then one parameter at a time (OpenSees takes
+    from its default into its range, then by -1/16, then one parameter at a time, then one parameter
+    at a closed end of its range (OpenSees takes
     a load time beyond t_{n+1} from its time series:
     test_opensees.test_opensees_takes_a_load_time_beyond_the_step_from_its_series)."""
     from postint.numeric.opensees import LOAD_TIME_ARGUMENT
@@ -61,17 +62,26 @@ def other_member(name: str) -> dict | None:
         return float(v) if ok else None
 
     ps = rec["parameters"]
+    defaults = {p["name"]: float(sp.Rational(sp.sympify(p["default"]))) for p in ps}
     candidates = []
     for step in (Fraction(1, 16), -Fraction(1, 16)):
         candidates.append({p["name"]: moved(p, step) for p in ps})
     for p in ps:
         for step in (Fraction(1, 16), -Fraction(1, 16)):
             candidates.append({p["name"]: moved(p, step)})
+    for p in ps:  # a closed end of the range (BackwardEuler's option 1: OpenSees takes integers only)
+        for end, is_open in ((p["low"], p["low_open"]), (p["high"], p["high_open"])):
+            if end is not None and not is_open:
+                candidates.append({p["name"]: float(sp.Rational(sp.sympify(end)))})
     at = LOAD_TIME_ARGUMENT.get(link["integrator"])
     for c in candidates:
-        if any(v is None for v in c.values()):
+        if any(v is None for v in c.values()) or all(v == defaults[k] for k, v in c.items()):
             continue
-        if at is not None and opensees_command(name, c)[at] > 1:
+        try:
+            cmd = opensees_command(name, c)
+        except ValueError:  # not an OpenSees member (a non-integer where OpenSees reads an integer)
+            continue
+        if at is not None and cmd[at] > 1:
             continue
         if registry_cases.stable_at(name, OMEGA_DT, c):
             return c

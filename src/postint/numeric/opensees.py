@@ -90,6 +90,29 @@ def difference(integrator: str, scenario: str, quantity: str, command: tuple | N
     return why
 
 
+#: integrator -> why openseespy (3.7.1) cannot run it: the harness skips its cases with this reason;
+#: :data:`DEFAULT_INTEGRATOR` is what openseespy runs instead (tests/crosscheck/test_opensees.py
+#: checks that, so the row goes when openseespy gains the integrator)
+NOT_IN_OPENSEESPY = {
+    "ParkLMS3": (
+        "openseespy 3.7.1 does not register ParkLMS3: integrator('ParkLMS3') warns 'unknown integrator "
+        "type ParkLMS3' and the analysis runs OpenSees' default TransientIntegrator, Newmark(1/2, 1/4) "
+        "(SRC/interpreter/OpenSeesCommands.cpp has no ParkLMS3 branch; SRC/tcl/commands.cpp has it commented out)"
+    ),
+}
+#: the integrator OpenSees' analysis("Transient") uses when none is set (Newmark gamma = 1/2, beta = 1/4)
+DEFAULT_INTEGRATOR = ("Newmark", 0.5, 0.25)
+
+#: integrator -> the indices of the arguments OpenSees reads as integers (OPS_GetIntInput: a float
+#: there is refused): :func:`command` passes an int, and refuses a parameter value that is not one
+INTEGER_ARGUMENTS = {"BackwardEuler": (0,)}
+
+
+def not_in_openseespy(integrator: str) -> str | None:
+    """Why openseespy cannot run ``integrator``, or None."""
+    return NOT_IN_OPENSEESPY.get(integrator)
+
+
 _OPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv,
         ast.Pow: operator.pow, ast.USub: operator.neg, ast.UAdd: operator.pos}
 
@@ -130,7 +153,13 @@ def command(module, params: dict | None = None) -> tuple:
         raise ValueError(f"{module.__name__}: {', '.join(unknown)} are not its own parameters ({', '.join(module.PARAMS)}); "
                          "OPENSEES is written in those")
     values = {k: Fraction(v) for k, v in {**module.PARAMS, **(params or {})}.items()}
-    return (link["integrator"], *(float(_exact(a, values)) for a in link["args"]))
+    exact = [_exact(a, values) for a in link["args"]]
+    integers = INTEGER_ARGUMENTS.get(link["integrator"], ())
+    for i in integers:
+        if exact[i].denominator != 1:
+            raise ValueError(f"{module.__name__}: OpenSees' {link['integrator']} takes an integer as argument {i + 1} "
+                             f"({link['args'][i]}), got {exact[i]}: this member has no OpenSees counterpart")
+    return (link["integrator"], *(int(x) if i in integers else float(x) for i, x in enumerate(exact)))
 
 
 def import_opensees():

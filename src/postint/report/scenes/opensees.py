@@ -118,8 +118,12 @@ def run_opensees(ctx):
             rho = rec.get("spectral_radius_infinity")
             derived = (f"order {_order(rec)}; rho_inf {MISSING if rho is None else _number(rho)}; "
                        f"{_stability(rec)}")
+            from postint.numeric.opensees import not_in_openseespy
+
             if ops is None:
                 status, errors = f"not run ({why})", None
+            elif not_in_openseespy(name):
+                status, errors = f"not run: {not_in_openseespy(name)}", None
             else:
                 from postint.numeric.opensees import command
 
