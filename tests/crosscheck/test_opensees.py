@@ -92,13 +92,17 @@ def test_kernel_matches_opensees(name, params, scenario, xi):
 
 @pytest.mark.parametrize("name", linked())
 def test_a_wrong_parameter_fails_the_cross_check(name):
-    """Negative control: the same comparison with one OpenSees argument off by 1e-3 (relative), or,
-    for an integrator without arguments, against the trapezoidal rule's, fails."""
+    """Negative control: the same comparison with one OpenSees argument off by 1e-3 (relative; an
+    integer option: the other option), or, for an integrator without arguments, against the
+    trapezoidal rule's, fails."""
     params = members(name)[-1]
     command = opensees_command(name, params)
     if not_in_openseespy(command[0]):
         pytest.skip(not_in_openseespy(command[0]))
-    if len(command) > 1:
+    if len(command) > 1 and isinstance(command[1], int):  # an option (BackwardEuler's 0 or 1): the other one
+        assert command[1] in (0, 1)
+        wrong = (command[0], 1 - command[1], *command[2:])
+    elif len(command) > 1:
         wrong = (command[0], command[1] * (1 + 1e-3) + 1e-3, *command[2:])
     else:
         wrong = ("Newmark", 0.5, 0.25)
