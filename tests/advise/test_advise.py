@@ -311,7 +311,10 @@ def _stability_check_agrees_with_the_records_A(name, m, dt):
 
     rec = method_facts.record(name)
     undecided = rec["stability_method"].startswith("not decided") or not rec.get("stability_conditions_exact", True)
-    assert undecided, f"{name}: the record decides stability but gives no limit at its defaults"
+    # or a conditionally stable family whose limit depends on its parameters (newmark_explicit's
+    # sqrt(2/gamma)): the record's conditions decide each member, its limit has no number
+    parametric = rec.get("stability_limit") is None and bool(rec["parameters"])
+    assert undecided or parametric, f"{name}: the record decides stability but gives no limit at its defaults"
     defaults = {S.BY_NAME[k]: sp.nsimplify(v) for k, v in method_facts.parameters(rec).items()}
     A = sp.Matrix([[S.parse(e) for e in row] for row in rec["A"]]).subs(defaults)
     Omegas = np.geomspace(1e-2, 1e6, 17)

@@ -174,12 +174,20 @@ def test_damped_lte_has_the_records_order(name):
     rec, A, B, c, states = _loaded(name)
     k = int(rec["order"])
     assert A.shape == (len(states), len(states)) and B.shape == (len(states), len(c))
-    assert xi in A.free_symbols, f"{name}: A does not depend on the damping ratio"
+    z = xi
+    if METHODS[name].expected.get("damping") == "ignored":
+        # declared to integrate the undamped equation whatever xi (OpenSees' CentralDifferenceNoDamping):
+        # no xi in its step, and its record's powers are those against the undamped solution (against the
+        # damped one its v is off by dt 2 xi omega v: not consistent)
+        assert xi not in A.free_symbols, f"{name}: declared to ignore damping, but A depends on xi"
+        z = 0
+    else:
+        assert xi in A.free_symbols, f"{name}: A does not depend on the damping ratio"
     powers = {part: {s: int(rec[key][s]["power"]) for s in states}
               for part, key in (("homogeneous", "lte_homogeneous"), ("forced", "lte_particular"))}
     if rec["order_definition"].startswith("one-step local truncation error of (u, v)"):
         assert min(powers[part][s] for part in powers for s in ("u", "v")) == k + 1, (name, powers)
-    res = lte(A, B, c, states, max(p for ps in powers.values() for p in ps.values()) + 1)
+    res = lte(A, B, c, states, max(p for ps in powers.values() for p in ps.values()) + 1, z)
     problems = []
     for part, rows in res.items():
         for s, coeffs in rows.items():
