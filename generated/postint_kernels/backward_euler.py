@@ -24,7 +24,7 @@ from __future__ import annotations
 
 from . import _checks, _dd, _frequency, _step
 
-__all__ = ["STATES", "SAMPLES", "PARAMS", "OPENSEES", "MATRIX_FORM", "amplification", "load_matrix", "startup_matrices", "integrate", "transfer_ratio", "resonance_eps"]
+__all__ = ["STATES", "SAMPLES", "PARAMS", "OPENSEES", "MATRIX_FORM", "amplification", "load_matrix", "startup_matrices", "difference_form", "integrate", "transfer_ratio", "resonance_eps"]
 
 #: the state labels: displacement, velocity, then acceleration and history (u_1: u one step back)
 STATES = ('u', 'v', 'a', 'u_1', 'v_1')
@@ -442,6 +442,200 @@ def _startup0_B(Omega, dt, xi, option, small):
     return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega)
 
 
+def _difference_A(Omega, dt, xi, option, small):
+    """Entries of A of the difference form (``difference_form``); as :func:`_A`."""
+    # intermediate terms: the coefficient polynomials (canonical CSE)
+    _tmp0 = _dd.two_sum(-9.0, option)
+    _tmp1 = _dd.two_prod(12.0, xi)
+    _tmp2 = _dd.two_prod(2.0, option)
+    _tmp3 = _dd.add_d(_tmp2, 6.0)
+    _tmp4 = _dd.two_prod(3.0, option)
+    _tmp5 = _dd.add_d(_tmp4, -3.0)
+    _tmp6 = _dd.add_d(_tmp2, -2.0)
+    _tmp7 = _dd.two_prod(4.0, option)
+    _tmp8 = _dd.two_prod(6.0, xi)
+    _c1 = _dd.neg(_tmp1)
+    _c2 = _dd.neg(_tmp3)
+    _c4 = _dd.two_prod(-4.0, xi)
+    _c6 = _dd.add_d(_dd.neg(_tmp4), -9.0)
+    _c8 = _dd.neg(_tmp0)
+    _c9 = _dd.mul(_tmp8, _dd.two_sum(3.0, option))
+    _c11 = _dd.mul_d(_dd.two_prod(-8.0, option), xi)
+    _c12 = _dd.neg(_tmp5)
+    _c13 = _dd.neg(_dd.mul(_tmp8, _dd.two_sum(-1.0, option)))
+    _c14 = _dd.neg(_tmp6)
+    _c15 = _dd.neg(_tmp7)
+    if small:
+        # Omega <= 1: Horner in Omega
+        _p0 = _dd.from_d(-4.0)
+        _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c1)
+        _p0 = _dd.add(_dd.mul_d(_p0, Omega), _tmp0)
+        _p1 = _c1
+        _p1 = _dd.add(_dd.mul_d(_p1, Omega), _tmp0)
+        _p3 = _c4
+        _p3 = _dd.add(_dd.mul_d(_p3, Omega), _tmp5)
+        _p7 = _dd.from_d(2.0)
+        _p7 = _dd.mul_d(_p7, Omega)
+        _p7 = _dd.add(_dd.mul_d(_p7, Omega), _tmp7)
+        _p10 = _tmp3
+        _p10 = _dd.add(_dd.mul_d(_p10, Omega), _c9)
+        _p11 = _c12
+        _p11 = _dd.add(_dd.mul_d(_p11, Omega), _c11)
+        _p12 = _c14
+        _p12 = _dd.add(_dd.mul_d(_p12, Omega), _c13)
+        _p14 = _dd.from_d(4.0)
+        _p14 = _dd.add(_dd.mul_d(_p14, Omega), _tmp1)
+        _p14 = _dd.add(_dd.mul_d(_p14, Omega), _c15)
+        # difference_A[0,0] = _p1/_p0
+        _e0 = _dd.div(_p1, _p0)
+        # difference_A[0,1] = _c2/_p0 * dt
+        _e1 = _dd.mul_d(_dd.div(_c2, _p0), dt)
+        # difference_A[0,3] = _p3/_p0 * dt
+        _e3 = _dd.mul_d(_dd.div(_p3, _p0), dt)
+        # difference_A[0,4] = _tmp6/_p0 * dt**2
+        _e4 = _dd.mul_d(_dd.mul_d(_dd.div(_tmp6, _p0), dt), dt)
+        # Omega/dt = omega
+        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        # difference_A[1,0] = 6/_p0 * dt**-1 * Omega**2
+        _e5 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(6.0), _p0), _om), Omega)
+        # difference_A[1,1] = _c6/_p0
+        _e6 = _dd.div(_c6, _p0)
+        # difference_A[1,3] = _p7/_p0
+        _e8 = _dd.div(_p7, _p0)
+        # difference_A[1,4] = _tmp5/_p0 * dt
+        _e9 = _dd.mul_d(_dd.div(_tmp5, _p0), dt)
+        # difference_A[2,0] = _c8/_p0 * dt**-2 * Omega**2
+        _e10 = _dd.mul(_dd.mul(_dd.div(_c8, _p0), _om), _om)
+        # difference_A[2,1] = _p10/_p0 * dt**-1 * Omega
+        _e11 = _dd.mul(_dd.div(_p10, _p0), _om)
+        # difference_A[2,3] = _p11/_p0 * dt**-1 * Omega
+        _e13 = _dd.mul(_dd.div(_p11, _p0), _om)
+        # difference_A[2,4] = _p12/_p0 * Omega
+        _e14 = _dd.mul_d(_dd.div(_p12, _p0), Omega)
+        # difference_A[3,0] = 4/_p0 * dt**-1 * Omega**2
+        _e15 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(4.0), _p0), _om), Omega)
+        # difference_A[3,1] = _c2/_p0
+        _e16 = _dd.div(_c2, _p0)
+        # difference_A[3,3] = _p3/_p0
+        _e18 = _dd.div(_p3, _p0)
+        # difference_A[3,4] = _tmp6/_p0 * dt
+        _e19 = _dd.mul_d(_dd.div(_tmp6, _p0), dt)
+        # difference_A[4,0] = 6/_p0 * dt**-2 * Omega**2
+        _e20 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(6.0), _p0), _om), _om)
+        # difference_A[4,1] = _p14/_p0 * dt**-1
+        _e21 = _dd.div_d(_dd.div(_p14, _p0), dt)
+        # difference_A[4,3] = _p7/_p0 * dt**-1
+        _e23 = _dd.div_d(_dd.div(_p7, _p0), dt)
+        # difference_A[4,4] = _tmp5/_p0
+        _e24 = _dd.div(_tmp5, _p0)
+        return (_e0[0], _e1[0], 0.0 * Omega, _e3[0], _e4[0], _e5[0], _e6[0], 0.0 * Omega, _e8[0], _e9[0], _e10[0], _e11[0], 0.0 * Omega, _e13[0], _e14[0], _e15[0], _e16[0], 0.0 * Omega, _e18[0], _e19[0], _e20[0], _e21[0], 0.0 * Omega, _e23[0], _e24[0])
+    # Omega > 1: Horner in w = 1/Omega
+    _w = _dd.recip_d(Omega)
+    _p0 = _tmp0
+    _p0 = _dd.add(_dd.mul(_p0, _w), _c1)
+    _p0 = _dd.add_d(_dd.mul(_p0, _w), -4.0)
+    _p1 = _tmp0
+    _p1 = _dd.add(_dd.mul(_p1, _w), _c1)
+    _p3 = _tmp5
+    _p3 = _dd.add(_dd.mul(_p3, _w), _c4)
+    _p7 = _tmp7
+    _p7 = _dd.mul(_p7, _w)
+    _p7 = _dd.add_d(_dd.mul(_p7, _w), 2.0)
+    _p10 = _c9
+    _p10 = _dd.add(_dd.mul(_p10, _w), _tmp3)
+    _p11 = _c11
+    _p11 = _dd.add(_dd.mul(_p11, _w), _c12)
+    _p12 = _c13
+    _p12 = _dd.add(_dd.mul(_p12, _w), _c14)
+    _p14 = _c15
+    _p14 = _dd.add(_dd.mul(_p14, _w), _tmp1)
+    _p14 = _dd.add_d(_dd.mul(_p14, _w), 4.0)
+    # difference_A[0,0] = _p1/_p0 * w
+    _e0 = _dd.mul(_dd.div(_p1, _p0), _w)
+    # dt/Omega = 1/omega
+    _dtw = _dd.mul_d(_w, dt)
+    # difference_A[0,1] = _c2/_p0 * dt * w**2
+    _e1 = _dd.mul(_dd.mul(_dd.div(_c2, _p0), _dtw), _w)
+    # difference_A[0,3] = _p3/_p0 * dt * w
+    _e3 = _dd.mul(_dd.div(_p3, _p0), _dtw)
+    # difference_A[0,4] = _tmp6/_p0 * dt**2 * w**2
+    _e4 = _dd.mul(_dd.mul(_dd.div(_tmp6, _p0), _dtw), _dtw)
+    # difference_A[1,0] = 6/_p0 * dt**-1
+    _e5 = _dd.div_d(_dd.div(_dd.from_d(6.0), _p0), dt)
+    # difference_A[1,1] = _c6/_p0 * w**2
+    _e6 = _dd.mul(_dd.mul(_dd.div(_c6, _p0), _w), _w)
+    # difference_A[1,3] = _p7/_p0
+    _e8 = _dd.div(_p7, _p0)
+    # difference_A[1,4] = _tmp5/_p0 * dt * w**2
+    _e9 = _dd.mul(_dd.mul(_dd.div(_tmp5, _p0), _dtw), _w)
+    # difference_A[2,0] = _c8/_p0 * dt**-2
+    _e10 = _dd.div_d(_dd.div_d(_dd.div(_c8, _p0), dt), dt)
+    # difference_A[2,1] = _p10/_p0 * dt**-1
+    _e11 = _dd.div_d(_dd.div(_p10, _p0), dt)
+    # difference_A[2,3] = _p11/_p0 * dt**-1
+    _e13 = _dd.div_d(_dd.div(_p11, _p0), dt)
+    # difference_A[2,4] = _p12/_p0
+    _e14 = _dd.div(_p12, _p0)
+    # difference_A[3,0] = 4/_p0 * dt**-1
+    _e15 = _dd.div_d(_dd.div(_dd.from_d(4.0), _p0), dt)
+    # difference_A[3,1] = _c2/_p0 * w**2
+    _e16 = _dd.mul(_dd.mul(_dd.div(_c2, _p0), _w), _w)
+    # difference_A[3,3] = _p3/_p0 * w
+    _e18 = _dd.mul(_dd.div(_p3, _p0), _w)
+    # difference_A[3,4] = _tmp6/_p0 * dt * w**2
+    _e19 = _dd.mul(_dd.mul(_dd.div(_tmp6, _p0), _dtw), _w)
+    # difference_A[4,0] = 6/_p0 * dt**-2
+    _e20 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(6.0), _p0), dt), dt)
+    # difference_A[4,1] = _p14/_p0 * dt**-1
+    _e21 = _dd.div_d(_dd.div(_p14, _p0), dt)
+    # difference_A[4,3] = _p7/_p0 * dt**-1
+    _e23 = _dd.div_d(_dd.div(_p7, _p0), dt)
+    # difference_A[4,4] = _tmp5/_p0 * w**2
+    _e24 = _dd.mul(_dd.mul(_dd.div(_tmp5, _p0), _w), _w)
+    return (_e0[0], _e1[0], 0.0 * Omega, _e3[0], _e4[0], _e5[0], _e6[0], 0.0 * Omega, _e8[0], _e9[0], _e10[0], _e11[0], 0.0 * Omega, _e13[0], _e14[0], _e15[0], _e16[0], 0.0 * Omega, _e18[0], _e19[0], _e20[0], _e21[0], 0.0 * Omega, _e23[0], _e24[0])
+
+
+def _difference_B(Omega, dt, xi, option, small):
+    """Entries of B of the difference form; as :func:`_A`."""
+    # intermediate terms: the coefficient polynomials (canonical CSE)
+    _c0 = _dd.two_sum(-9.0, option)
+    _c1 = _dd.two_prod(-12.0, xi)
+    if small:
+        # Omega <= 1: Horner in Omega
+        _p0 = _dd.from_d(-4.0)
+        _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c1)
+        _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
+        # difference_B[0,1] = -4/_p0 * dt**2
+        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(-4.0), _p0), dt), dt)
+        # difference_B[1,1] = -6/_p0 * dt
+        _e3 = _dd.mul_d(_dd.div(_dd.from_d(-6.0), _p0), dt)
+        # difference_B[2,1] = _c0/_p0
+        _e5 = _dd.div(_c0, _p0)
+        # difference_B[3,1] = -4/_p0 * dt
+        _e7 = _dd.mul_d(_dd.div(_dd.from_d(-4.0), _p0), dt)
+        # difference_B[4,1] = -6/_p0
+        _e9 = _dd.div(_dd.from_d(-6.0), _p0)
+        return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, _e7[0], 0.0 * Omega, _e9[0])
+    # Omega > 1: Horner in w = 1/Omega
+    _w = _dd.recip_d(Omega)
+    _p0 = _c0
+    _p0 = _dd.add(_dd.mul(_p0, _w), _c1)
+    _p0 = _dd.add_d(_dd.mul(_p0, _w), -4.0)
+    # dt/Omega = 1/omega
+    _dtw = _dd.mul_d(_w, dt)
+    # difference_B[0,1] = -4/_p0 * dt**2 * w**2
+    _e1 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-4.0), _p0), _dtw), _dtw)
+    # difference_B[1,1] = -6/_p0 * dt * w**2
+    _e3 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-6.0), _p0), _dtw), _w)
+    # difference_B[2,1] = _c0/_p0 * w**2
+    _e5 = _dd.mul(_dd.mul(_dd.div(_c0, _p0), _w), _w)
+    # difference_B[3,1] = -4/_p0 * dt * w**2
+    _e7 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-4.0), _p0), _dtw), _w)
+    # difference_B[4,1] = -6/_p0 * w**2
+    _e9 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-6.0), _p0), _w), _w)
+    return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, _e7[0], 0.0 * Omega, _e9[0])
+
+
 #: the block of distinct sample times per step, the samples' offsets in it, the
 #: parameters' admissible ranges (see _step.Spec)
 _SPEC = _step.Spec(
@@ -457,6 +651,7 @@ _SPEC = _step.Spec(
     _B,
     None,
     startup=((_startup0_A, _startup0_B, 2),),
+    difference=(_difference_A, _difference_B),
 )
 
 
@@ -529,6 +724,33 @@ def startup_matrices(Omega, dt, *, xi=0.0, option=0.0, **unknown):
     if unknown:
         _checks.unknown_keywords(_SPEC, "startup_matrices", unknown)
     return _step.startup_matrices(_SPEC, Omega, dt, xi, (option, ))
+
+
+def difference_form(Omega, dt, *, xi=0.0, option=0.0, **unknown):
+    """``(A_d, B_d) = (T A T**-1, T B)``: A and B (eqs. 10-11) on the states [u, v, a, (u - u_1)/dt, (v - v_1)/dt].
+
+    Each history state ``x_k`` is replaced by the k-th backward difference of ``x`` over
+    ``dt**k`` (``u_1`` by ``(u - u_1)/dt``, ``u_2`` by ``(u - 2 u_1 + u_2)/dt**2``); ``u``, ``v``,
+    ``a`` stay. Similar to A (the same eigenvalues, the same transfer function of ``u``), each
+    entry derived exactly and rounded once; the eigenvalues near 1 are well conditioned here,
+    while in ``STATES`` a step that reads only earlier displacements has its principal pair
+    as the near-double root of a companion block (Houbolt at ``Omega = 2e-5``: 8e-13 from
+    rounding A, 5e-11 from ``numpy.linalg.eigvals``; here 7e-16): eigenvalues and transfer
+    functions at small ``Omega`` are computed from this form.
+
+    Parameters
+    ----------
+    Omega, dt, xi, option : array_like
+        As for :func:`amplification`.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``A_d`` and ``B_d``, shapes as :func:`amplification` and :func:`load_matrix`.
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "difference_form", unknown)
+    return _step.difference_form(_SPEC, Omega, dt, xi, (option, ))
 
 
 def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0, option=0.0, out=None, **unknown):

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from . import _checks, _dd, _frequency, _step
 
-__all__ = ["STATES", "SAMPLES", "PARAMS", "OPENSEES", "MATRIX_FORM", "amplification", "load_matrix", "startup_matrices", "integrate", "transfer_ratio", "resonance_eps"]
+__all__ = ["STATES", "SAMPLES", "PARAMS", "OPENSEES", "MATRIX_FORM", "amplification", "load_matrix", "startup_matrices", "difference_form", "integrate", "transfer_ratio", "resonance_eps"]
 
 #: the state labels: displacement, velocity (and acceleration)
 STATES = ('u', 'v')
@@ -302,6 +302,26 @@ def startup_matrices(Omega, dt, *, xi=0.0, **unknown):
     if unknown:
         _checks.unknown_keywords(_SPEC, "startup_matrices", unknown)
     return _step.startup_matrices(_SPEC, Omega, dt, xi, ())
+
+
+def difference_form(Omega, dt, *, xi=0.0, **unknown):
+    """``(A_d, B_d) = (T A T**-1, T B)``: A and B (eqs. 10-11) on the states [u, v].
+
+    The method has no history states: ``T`` is the identity and this is ``(A, B)``.
+
+    Parameters
+    ----------
+    Omega, dt, xi : array_like
+        As for :func:`amplification`.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``A_d`` and ``B_d``, shapes as :func:`amplification` and :func:`load_matrix`.
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "difference_form", unknown)
+    return _step.difference_form(_SPEC, Omega, dt, xi, ())
 
 
 def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0, out=None, **unknown):

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 from . import _checks, _dd, _frequency, _step
 
-__all__ = ["STATES", "SAMPLES", "PARAMS", "OPENSEES", "MATRIX_FORM", "amplification", "load_matrix", "startup_matrices", "integrate", "transfer_ratio", "resonance_eps"]
+__all__ = ["STATES", "SAMPLES", "PARAMS", "OPENSEES", "MATRIX_FORM", "amplification", "load_matrix", "startup_matrices", "difference_form", "integrate", "transfer_ratio", "resonance_eps"]
 
 #: the state labels: displacement, velocity, then acceleration and history (u_1: u one step back)
 STATES = ('u', 'v', 'a', 'u_1', 'u_2')
@@ -412,6 +412,183 @@ def _startup0_B(Omega, dt, xi, small):
     return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega)
 
 
+def _difference_A(Omega, dt, xi, small):
+    """Entries of A of the difference form (``difference_form``); as :func:`_A`."""
+    # intermediate terms: the coefficient polynomials (canonical CSE)
+    _c0 = _dd.two_prod(11.0, xi)
+    _c1 = _dd.two_prod(5.0, xi)
+    _c2 = _dd.two_prod(2.0, xi)
+    _c3 = _dd.two_prod(22.0, xi)
+    _c4 = _dd.two_prod(-12.0, xi)
+    _c5 = _dd.two_prod(-7.0, xi)
+    _c6 = _dd.two_prod(-6.0, xi)
+    if small:
+        # Omega <= 1: Horner in Omega
+        _p0 = _dd.from_d(3.0)
+        _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
+        _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 6.0)
+        _p1 = _c0
+        _p1 = _dd.add_d(_dd.mul_d(_p1, Omega), 6.0)
+        _p2 = _c1
+        _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 6.0)
+        _p3 = _c2
+        _p3 = _dd.add_d(_dd.mul_d(_p3, Omega), 3.0)
+        _p4 = _dd.from_d(6.0)
+        _p4 = _dd.add(_dd.mul_d(_p4, Omega), _c3)
+        _p4 = _dd.add_d(_dd.mul_d(_p4, Omega), 12.0)
+        _p6 = _dd.from_d(-5.0)
+        _p6 = _dd.mul_d(_p6, Omega)
+        _p6 = _dd.add_d(_dd.mul_d(_p6, Omega), 12.0)
+        _p7 = _dd.from_d(-2.0)
+        _p7 = _dd.mul_d(_p7, Omega)
+        _p7 = _dd.add_d(_dd.mul_d(_p7, Omega), 7.0)
+        _p9 = _dd.from_d(-6.0)
+        _p9 = _dd.add(_dd.mul_d(_p9, Omega), _c4)
+        _p10 = _dd.from_d(-3.0)
+        _p10 = _dd.add(_dd.mul_d(_p10, Omega), _c5)
+        _p12 = _dd.from_d(-3.0)
+        _p12 = _dd.add(_dd.mul_d(_p12, Omega), _c6)
+        # difference_A[0,0] = _p1/_p0
+        _e0 = _dd.div(_p1, _p0)
+        # difference_A[0,3] = _p2/_p0 * dt
+        _e3 = _dd.mul_d(_dd.div(_p2, _p0), dt)
+        # difference_A[0,4] = _p3/_p0 * dt**2
+        _e4 = _dd.mul_d(_dd.mul_d(_dd.div(_p3, _p0), dt), dt)
+        # Omega/dt = omega
+        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        # difference_A[1,0] = -11/_p4 * dt**-1 * Omega**2
+        _e5 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(-11.0), _p4), _om), Omega)
+        # difference_A[1,3] = _p6/_p4
+        _e8 = _dd.div(_p6, _p4)
+        # difference_A[1,4] = _p7/_p4 * dt
+        _e9 = _dd.mul_d(_dd.div(_p7, _p4), dt)
+        # difference_A[2,0] = -6/_p0 * dt**-2 * Omega**2
+        _e10 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-6.0), _p0), _om), _om)
+        # difference_A[2,3] = _p9/_p0 * dt**-1 * Omega
+        _e13 = _dd.mul(_dd.div(_p9, _p0), _om)
+        # difference_A[2,4] = _p10/_p0 * Omega
+        _e14 = _dd.mul_d(_dd.div(_p10, _p0), Omega)
+        # difference_A[3,0] = -3/_p0 * dt**-1 * Omega**2
+        _e15 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(-3.0), _p0), _om), Omega)
+        # difference_A[3,3] = _p2/_p0
+        _e18 = _dd.div(_p2, _p0)
+        # difference_A[3,4] = _p3/_p0 * dt
+        _e19 = _dd.mul_d(_dd.div(_p3, _p0), dt)
+        # difference_A[4,0] = -3/_p0 * dt**-2 * Omega**2
+        _e20 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-3.0), _p0), _om), _om)
+        # difference_A[4,3] = _p12/_p0 * dt**-1 * Omega
+        _e23 = _dd.mul(_dd.div(_p12, _p0), _om)
+        # difference_A[4,4] = _p3/_p0
+        _e24 = _dd.div(_p3, _p0)
+        return (_e0[0], 0.0 * Omega, 0.0 * Omega, _e3[0], _e4[0], _e5[0], 0.0 * Omega, 0.0 * Omega, _e8[0], _e9[0], _e10[0], 0.0 * Omega, 0.0 * Omega, _e13[0], _e14[0], _e15[0], 0.0 * Omega, 0.0 * Omega, _e18[0], _e19[0], _e20[0], 0.0 * Omega, 0.0 * Omega, _e23[0], _e24[0])
+    # Omega > 1: Horner in w = 1/Omega
+    _w = _dd.recip_d(Omega)
+    _p0 = _dd.from_d(6.0)
+    _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
+    _p0 = _dd.add_d(_dd.mul(_p0, _w), 3.0)
+    _p1 = _dd.from_d(6.0)
+    _p1 = _dd.add(_dd.mul(_p1, _w), _c0)
+    _p2 = _dd.from_d(6.0)
+    _p2 = _dd.add(_dd.mul(_p2, _w), _c1)
+    _p3 = _dd.from_d(3.0)
+    _p3 = _dd.add(_dd.mul(_p3, _w), _c2)
+    _p4 = _dd.from_d(12.0)
+    _p4 = _dd.add(_dd.mul(_p4, _w), _c3)
+    _p4 = _dd.add_d(_dd.mul(_p4, _w), 6.0)
+    _p6 = _dd.from_d(12.0)
+    _p6 = _dd.mul(_p6, _w)
+    _p6 = _dd.add_d(_dd.mul(_p6, _w), -5.0)
+    _p7 = _dd.from_d(7.0)
+    _p7 = _dd.mul(_p7, _w)
+    _p7 = _dd.add_d(_dd.mul(_p7, _w), -2.0)
+    _p9 = _c4
+    _p9 = _dd.add_d(_dd.mul(_p9, _w), -6.0)
+    _p10 = _c5
+    _p10 = _dd.add_d(_dd.mul(_p10, _w), -3.0)
+    _p12 = _c6
+    _p12 = _dd.add_d(_dd.mul(_p12, _w), -3.0)
+    # difference_A[0,0] = _p1/_p0 * w
+    _e0 = _dd.mul(_dd.div(_p1, _p0), _w)
+    # dt/Omega = 1/omega
+    _dtw = _dd.mul_d(_w, dt)
+    # difference_A[0,3] = _p2/_p0 * dt * w
+    _e3 = _dd.mul(_dd.div(_p2, _p0), _dtw)
+    # difference_A[0,4] = _p3/_p0 * dt**2 * w
+    _e4 = _dd.mul_d(_dd.mul(_dd.div(_p3, _p0), _dtw), dt)
+    # difference_A[1,0] = -11/_p4 * dt**-1
+    _e5 = _dd.div_d(_dd.div(_dd.from_d(-11.0), _p4), dt)
+    # difference_A[1,3] = _p6/_p4
+    _e8 = _dd.div(_p6, _p4)
+    # difference_A[1,4] = _p7/_p4 * dt
+    _e9 = _dd.mul_d(_dd.div(_p7, _p4), dt)
+    # difference_A[2,0] = -6/_p0 * dt**-2
+    _e10 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-6.0), _p0), dt), dt)
+    # difference_A[2,3] = _p9/_p0 * dt**-1
+    _e13 = _dd.div_d(_dd.div(_p9, _p0), dt)
+    # difference_A[2,4] = _p10/_p0
+    _e14 = _dd.div(_p10, _p0)
+    # difference_A[3,0] = -3/_p0 * dt**-1
+    _e15 = _dd.div_d(_dd.div(_dd.from_d(-3.0), _p0), dt)
+    # difference_A[3,3] = _p2/_p0 * w
+    _e18 = _dd.mul(_dd.div(_p2, _p0), _w)
+    # difference_A[3,4] = _p3/_p0 * dt * w
+    _e19 = _dd.mul(_dd.div(_p3, _p0), _dtw)
+    # difference_A[4,0] = -3/_p0 * dt**-2
+    _e20 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-3.0), _p0), dt), dt)
+    # difference_A[4,3] = _p12/_p0 * dt**-1
+    _e23 = _dd.div_d(_dd.div(_p12, _p0), dt)
+    # difference_A[4,4] = _p3/_p0 * w
+    _e24 = _dd.mul(_dd.div(_p3, _p0), _w)
+    return (_e0[0], 0.0 * Omega, 0.0 * Omega, _e3[0], _e4[0], _e5[0], 0.0 * Omega, 0.0 * Omega, _e8[0], _e9[0], _e10[0], 0.0 * Omega, 0.0 * Omega, _e13[0], _e14[0], _e15[0], 0.0 * Omega, 0.0 * Omega, _e18[0], _e19[0], _e20[0], 0.0 * Omega, 0.0 * Omega, _e23[0], _e24[0])
+
+
+def _difference_B(Omega, dt, xi, small):
+    """Entries of B of the difference form; as :func:`_A`."""
+    # intermediate terms: the coefficient polynomials (canonical CSE)
+    _c0 = _dd.two_prod(11.0, xi)
+    _c1 = _dd.two_prod(22.0, xi)
+    if small:
+        # Omega <= 1: Horner in Omega
+        _p0 = _dd.from_d(3.0)
+        _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
+        _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 6.0)
+        _p2 = _dd.from_d(6.0)
+        _p2 = _dd.add(_dd.mul_d(_p2, Omega), _c1)
+        _p2 = _dd.add_d(_dd.mul_d(_p2, Omega), 12.0)
+        # difference_B[0,1] = 3/_p0 * dt**2
+        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(3.0), _p0), dt), dt)
+        # difference_B[1,1] = 11/_p2 * dt
+        _e3 = _dd.mul_d(_dd.div(_dd.from_d(11.0), _p2), dt)
+        # difference_B[2,1] = 6/_p0
+        _e5 = _dd.div(_dd.from_d(6.0), _p0)
+        # difference_B[3,1] = 3/_p0 * dt
+        _e7 = _dd.mul_d(_dd.div(_dd.from_d(3.0), _p0), dt)
+        # difference_B[4,1] = 3/_p0
+        _e9 = _dd.div(_dd.from_d(3.0), _p0)
+        return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, _e7[0], 0.0 * Omega, _e9[0])
+    # Omega > 1: Horner in w = 1/Omega
+    _w = _dd.recip_d(Omega)
+    _p0 = _dd.from_d(6.0)
+    _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
+    _p0 = _dd.add_d(_dd.mul(_p0, _w), 3.0)
+    _p2 = _dd.from_d(12.0)
+    _p2 = _dd.add(_dd.mul(_p2, _w), _c1)
+    _p2 = _dd.add_d(_dd.mul(_p2, _w), 6.0)
+    # dt/Omega = 1/omega
+    _dtw = _dd.mul_d(_w, dt)
+    # difference_B[0,1] = 3/_p0 * dt**2 * w**2
+    _e1 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(3.0), _p0), _dtw), _dtw)
+    # difference_B[1,1] = 11/_p2 * dt * w**2
+    _e3 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(11.0), _p2), _dtw), _w)
+    # difference_B[2,1] = 6/_p0 * w**2
+    _e5 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(6.0), _p0), _w), _w)
+    # difference_B[3,1] = 3/_p0 * dt * w**2
+    _e7 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(3.0), _p0), _dtw), _w)
+    # difference_B[4,1] = 3/_p0 * w**2
+    _e9 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(3.0), _p0), _w), _w)
+    return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, _e7[0], 0.0 * Omega, _e9[0])
+
+
 #: the block of distinct sample times per step, the samples' offsets in it, the
 #: parameters' admissible ranges (see _step.Spec)
 _SPEC = _step.Spec(
@@ -425,6 +602,7 @@ _SPEC = _step.Spec(
     _B,
     None,
     startup=((_startup0_A, _startup0_B, 2),),
+    difference=(_difference_A, _difference_B),
 )
 
 
@@ -495,6 +673,33 @@ def startup_matrices(Omega, dt, *, xi=0.0, **unknown):
     if unknown:
         _checks.unknown_keywords(_SPEC, "startup_matrices", unknown)
     return _step.startup_matrices(_SPEC, Omega, dt, xi, ())
+
+
+def difference_form(Omega, dt, *, xi=0.0, **unknown):
+    """``(A_d, B_d) = (T A T**-1, T B)``: A and B (eqs. 10-11) on the states [u, v, a, (u - u_1)/dt, (u - 2 u_1 + u_2)/dt**2].
+
+    Each history state ``x_k`` is replaced by the k-th backward difference of ``x`` over
+    ``dt**k`` (``u_1`` by ``(u - u_1)/dt``, ``u_2`` by ``(u - 2 u_1 + u_2)/dt**2``); ``u``, ``v``,
+    ``a`` stay. Similar to A (the same eigenvalues, the same transfer function of ``u``), each
+    entry derived exactly and rounded once; the eigenvalues near 1 are well conditioned here,
+    while in ``STATES`` a step that reads only earlier displacements has its principal pair
+    as the near-double root of a companion block (Houbolt at ``Omega = 2e-5``: 8e-13 from
+    rounding A, 5e-11 from ``numpy.linalg.eigvals``; here 7e-16): eigenvalues and transfer
+    functions at small ``Omega`` are computed from this form.
+
+    Parameters
+    ----------
+    Omega, dt, xi : array_like
+        As for :func:`amplification`.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``A_d`` and ``B_d``, shapes as :func:`amplification` and :func:`load_matrix`.
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "difference_form", unknown)
+    return _step.difference_form(_SPEC, Omega, dt, xi, ())
 
 
 def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0, out=None, **unknown):

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 from . import _checks, _dd, _frequency, _step
 
-__all__ = ["STATES", "SAMPLES", "PARAMS", "OPENSEES", "MATRIX_FORM", "amplification", "load_matrix", "startup_matrices", "integrate", "transfer_ratio", "resonance_eps"]
+__all__ = ["STATES", "SAMPLES", "PARAMS", "OPENSEES", "MATRIX_FORM", "amplification", "load_matrix", "startup_matrices", "difference_form", "integrate", "transfer_ratio", "resonance_eps"]
 
 #: the state labels: displacement, velocity, then acceleration and history (u_1: u one step back)
 STATES = ('u', 'v', 'a', 'u_1', 'v_1', 'u_2', 'v_2')
@@ -469,6 +469,304 @@ def _startup0_B(Omega, dt, xi, small):
     return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega, 0.0 * Omega)
 
 
+def _difference_A(Omega, dt, xi, small):
+    """Entries of A of the difference form (``difference_form``); as :func:`_A`."""
+    # intermediate terms: the coefficient polynomials (canonical CSE)
+    _tmp0 = _dd.two_prod(30.0, xi)
+    _c1 = _dd.two_prod(12.0, xi)
+    _c2 = _dd.two_prod(60.0, xi)
+    _c3 = _dd.two_prod(6.0, xi)
+    _c4 = _dd.two_prod(-50.0, xi)
+    _c5 = _dd.two_prod(-20.0, xi)
+    _c6 = _dd.two_prod(-10.0, xi)
+    _c7 = _dd.neg(_tmp0)
+    _c8 = _dd.two_prod(-18.0, xi)
+    if small:
+        # Omega <= 1: Horner in Omega
+        _p0 = _dd.from_d(9.0)
+        _p0 = _dd.add(_dd.mul_d(_p0, Omega), _tmp0)
+        _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 25.0)
+        _p1 = _tmp0
+        _p1 = _dd.add_d(_dd.mul_d(_p1, Omega), 25.0)
+        _p3 = _c1
+        _p3 = _dd.add_d(_dd.mul_d(_p3, Omega), 10.0)
+        _p5 = _dd.from_d(18.0)
+        _p5 = _dd.add(_dd.mul_d(_p5, Omega), _c2)
+        _p5 = _dd.add_d(_dd.mul_d(_p5, Omega), 50.0)
+        _p6 = _c3
+        _p6 = _dd.add_d(_dd.mul_d(_p6, Omega), 5.0)
+        _p15 = _dd.from_d(-15.0)
+        _p15 = _dd.add(_dd.mul_d(_p15, Omega), _c4)
+        _p17 = _dd.from_d(-6.0)
+        _p17 = _dd.add(_dd.mul_d(_p17, Omega), _c5)
+        _p19 = _dd.from_d(-3.0)
+        _p19 = _dd.add(_dd.mul_d(_p19, Omega), _c6)
+        _p21 = _dd.from_d(-9.0)
+        _p21 = _dd.add(_dd.mul_d(_p21, Omega), _c7)
+        _p22 = _dd.from_d(-9.0)
+        _p22 = _dd.add(_dd.mul_d(_p22, Omega), _c8)
+        _p22 = _dd.add_d(_dd.mul_d(_p22, Omega), -15.0)
+        _p23 = _dd.from_d(-9.0)
+        _p23 = _dd.add(_dd.mul_d(_p23, Omega), _c7)
+        _p23 = _dd.add_d(_dd.mul_d(_p23, Omega), -15.0)
+        # difference_A[0,0] = _p1/_p0
+        _e0 = _dd.div(_p1, _p0)
+        # difference_A[0,1] = 15/_p0 * dt
+        _e1 = _dd.mul_d(_dd.div(_dd.from_d(15.0), _p0), dt)
+        # difference_A[0,3] = _p3/_p0 * dt
+        _e3 = _dd.mul_d(_dd.div(_p3, _p0), dt)
+        # difference_A[0,4] = 6/_p0 * dt**2
+        _e4 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(6.0), _p0), dt), dt)
+        # difference_A[0,5] = _p6/_p5 * dt**2
+        _e5 = _dd.mul_d(_dd.mul_d(_dd.div(_p6, _p5), dt), dt)
+        # difference_A[0,6] = 3/_p5 * dt**3
+        _e6 = _dd.mul_d(_dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(3.0), _p5), dt), dt), dt)
+        # Omega/dt = omega
+        _om = _dd.div_d(_dd.from_d(Omega), dt)
+        # difference_A[1,0] = -15/_p0 * dt**-1 * Omega**2
+        _e7 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(-15.0), _p0), _om), Omega)
+        # difference_A[1,1] = 25/_p0
+        _e8 = _dd.div(_dd.from_d(25.0), _p0)
+        # difference_A[1,3] = -6/_p0 * Omega**2
+        _e10 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(-6.0), _p0), Omega), Omega)
+        # difference_A[1,4] = 10/_p0 * dt
+        _e11 = _dd.mul_d(_dd.div(_dd.from_d(10.0), _p0), dt)
+        # Omega*dt
+        _dtz = _dd.two_prod(Omega, dt)
+        # difference_A[1,5] = -3/_p5 * dt * Omega**2
+        _e12 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(-3.0), _p5), _dtz), Omega)
+        # difference_A[1,6] = 5/_p5 * dt**2
+        _e13 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(5.0), _p5), dt), dt)
+        # difference_A[2,0] = -25/_p0 * dt**-2 * Omega**2
+        _e14 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-25.0), _p0), _om), _om)
+        # difference_A[2,1] = _p15/_p0 * dt**-1 * Omega
+        _e15 = _dd.mul(_dd.div(_p15, _p0), _om)
+        # difference_A[2,3] = -10/_p0 * dt**-1 * Omega**2
+        _e17 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(-10.0), _p0), _om), Omega)
+        # difference_A[2,4] = _p17/_p0 * Omega
+        _e18 = _dd.mul_d(_dd.div(_p17, _p0), Omega)
+        # difference_A[2,5] = -5/_p5 * Omega**2
+        _e19 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(-5.0), _p5), Omega), Omega)
+        # difference_A[2,6] = _p19/_p5 * dt * Omega
+        _e20 = _dd.mul(_dd.div(_p19, _p5), _dtz)
+        # difference_A[3,0] = -9/_p0 * dt**-1 * Omega**2
+        _e21 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(-9.0), _p0), _om), Omega)
+        # difference_A[3,1] = 15/_p0
+        _e22 = _dd.div(_dd.from_d(15.0), _p0)
+        # difference_A[3,3] = _p3/_p0
+        _e24 = _dd.div(_p3, _p0)
+        # difference_A[3,4] = 6/_p0 * dt
+        _e25 = _dd.mul_d(_dd.div(_dd.from_d(6.0), _p0), dt)
+        # difference_A[3,5] = _p6/_p5 * dt
+        _e26 = _dd.mul_d(_dd.div(_p6, _p5), dt)
+        # difference_A[3,6] = 3/_p5 * dt**2
+        _e27 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(3.0), _p5), dt), dt)
+        # difference_A[4,0] = -15/_p0 * dt**-2 * Omega**2
+        _e28 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-15.0), _p0), _om), _om)
+        # difference_A[4,1] = _p21/_p0 * dt**-1 * Omega
+        _e29 = _dd.mul(_dd.div(_p21, _p0), _om)
+        # difference_A[4,3] = -6/_p0 * dt**-1 * Omega**2
+        _e31 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(-6.0), _p0), _om), Omega)
+        # difference_A[4,4] = 10/_p0
+        _e32 = _dd.div(_dd.from_d(10.0), _p0)
+        # difference_A[4,5] = -3/_p5 * Omega**2
+        _e33 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(-3.0), _p5), Omega), Omega)
+        # difference_A[4,6] = 5/_p5 * dt
+        _e34 = _dd.mul_d(_dd.div(_dd.from_d(5.0), _p5), dt)
+        # difference_A[5,0] = -9/_p0 * dt**-2 * Omega**2
+        _e35 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-9.0), _p0), _om), _om)
+        # difference_A[5,1] = 15/_p0 * dt**-1
+        _e36 = _dd.div_d(_dd.div(_dd.from_d(15.0), _p0), dt)
+        # difference_A[5,3] = _p22/_p0 * dt**-1
+        _e38 = _dd.div_d(_dd.div(_p22, _p0), dt)
+        # difference_A[5,4] = 6/_p0
+        _e39 = _dd.div(_dd.from_d(6.0), _p0)
+        # difference_A[5,5] = _p6/_p5
+        _e40 = _dd.div(_p6, _p5)
+        # difference_A[5,6] = 3/_p5 * dt
+        _e41 = _dd.mul_d(_dd.div(_dd.from_d(3.0), _p5), dt)
+        # difference_A[6,0] = -15/_p0 * dt**-3 * Omega**2
+        _e42 = _dd.div_d(_dd.mul(_dd.mul(_dd.div(_dd.from_d(-15.0), _p0), _om), _om), dt)
+        # difference_A[6,1] = _p21/_p0 * dt**-2 * Omega
+        _e43 = _dd.div_d(_dd.mul(_dd.div(_p21, _p0), _om), dt)
+        # difference_A[6,3] = -6/_p0 * dt**-2 * Omega**2
+        _e45 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(-6.0), _p0), _om), _om)
+        # difference_A[6,4] = _p23/_p0 * dt**-1
+        _e46 = _dd.div_d(_dd.div(_p23, _p0), dt)
+        # difference_A[6,5] = -3/_p5 * dt**-1 * Omega**2
+        _e47 = _dd.mul_d(_dd.mul(_dd.div(_dd.from_d(-3.0), _p5), _om), Omega)
+        # difference_A[6,6] = 5/_p5
+        _e48 = _dd.div(_dd.from_d(5.0), _p5)
+        return (_e0[0], _e1[0], 0.0 * Omega, _e3[0], _e4[0], _e5[0], _e6[0], _e7[0], _e8[0], 0.0 * Omega, _e10[0], _e11[0], _e12[0], _e13[0], _e14[0], _e15[0], 0.0 * Omega, _e17[0], _e18[0], _e19[0], _e20[0], _e21[0], _e22[0], 0.0 * Omega, _e24[0], _e25[0], _e26[0], _e27[0], _e28[0], _e29[0], 0.0 * Omega, _e31[0], _e32[0], _e33[0], _e34[0], _e35[0], _e36[0], 0.0 * Omega, _e38[0], _e39[0], _e40[0], _e41[0], _e42[0], _e43[0], 0.0 * Omega, _e45[0], _e46[0], _e47[0], _e48[0])
+    # Omega > 1: Horner in w = 1/Omega
+    _w = _dd.recip_d(Omega)
+    _p0 = _dd.from_d(25.0)
+    _p0 = _dd.add(_dd.mul(_p0, _w), _tmp0)
+    _p0 = _dd.add_d(_dd.mul(_p0, _w), 9.0)
+    _p1 = _dd.from_d(25.0)
+    _p1 = _dd.add(_dd.mul(_p1, _w), _tmp0)
+    _p3 = _dd.from_d(10.0)
+    _p3 = _dd.add(_dd.mul(_p3, _w), _c1)
+    _p5 = _dd.from_d(50.0)
+    _p5 = _dd.add(_dd.mul(_p5, _w), _c2)
+    _p5 = _dd.add_d(_dd.mul(_p5, _w), 18.0)
+    _p6 = _dd.from_d(5.0)
+    _p6 = _dd.add(_dd.mul(_p6, _w), _c3)
+    _p15 = _c4
+    _p15 = _dd.add_d(_dd.mul(_p15, _w), -15.0)
+    _p17 = _c5
+    _p17 = _dd.add_d(_dd.mul(_p17, _w), -6.0)
+    _p19 = _c6
+    _p19 = _dd.add_d(_dd.mul(_p19, _w), -3.0)
+    _p21 = _c7
+    _p21 = _dd.add_d(_dd.mul(_p21, _w), -9.0)
+    _p22 = _dd.from_d(-15.0)
+    _p22 = _dd.add(_dd.mul(_p22, _w), _c8)
+    _p22 = _dd.add_d(_dd.mul(_p22, _w), -9.0)
+    _p23 = _dd.from_d(-15.0)
+    _p23 = _dd.add(_dd.mul(_p23, _w), _c7)
+    _p23 = _dd.add_d(_dd.mul(_p23, _w), -9.0)
+    # difference_A[0,0] = _p1/_p0 * w
+    _e0 = _dd.mul(_dd.div(_p1, _p0), _w)
+    # dt/Omega = 1/omega
+    _dtw = _dd.mul_d(_w, dt)
+    # difference_A[0,1] = 15/_p0 * dt * w**2
+    _e1 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(15.0), _p0), _dtw), _w)
+    # difference_A[0,3] = _p3/_p0 * dt * w
+    _e3 = _dd.mul(_dd.div(_p3, _p0), _dtw)
+    # difference_A[0,4] = 6/_p0 * dt**2 * w**2
+    _e4 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(6.0), _p0), _dtw), _dtw)
+    # difference_A[0,5] = _p6/_p5 * dt**2 * w
+    _e5 = _dd.mul_d(_dd.mul(_dd.div(_p6, _p5), _dtw), dt)
+    # difference_A[0,6] = 3/_p5 * dt**3 * w**2
+    _e6 = _dd.mul_d(_dd.mul(_dd.mul(_dd.div(_dd.from_d(3.0), _p5), _dtw), _dtw), dt)
+    # difference_A[1,0] = -15/_p0 * dt**-1
+    _e7 = _dd.div_d(_dd.div(_dd.from_d(-15.0), _p0), dt)
+    # difference_A[1,1] = 25/_p0 * w**2
+    _e8 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(25.0), _p0), _w), _w)
+    # difference_A[1,3] = -6/_p0
+    _e10 = _dd.div(_dd.from_d(-6.0), _p0)
+    # difference_A[1,4] = 10/_p0 * dt * w**2
+    _e11 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(10.0), _p0), _dtw), _w)
+    # difference_A[1,5] = -3/_p5 * dt
+    _e12 = _dd.mul_d(_dd.div(_dd.from_d(-3.0), _p5), dt)
+    # difference_A[1,6] = 5/_p5 * dt**2 * w**2
+    _e13 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(5.0), _p5), _dtw), _dtw)
+    # difference_A[2,0] = -25/_p0 * dt**-2
+    _e14 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-25.0), _p0), dt), dt)
+    # difference_A[2,1] = _p15/_p0 * dt**-1
+    _e15 = _dd.div_d(_dd.div(_p15, _p0), dt)
+    # difference_A[2,3] = -10/_p0 * dt**-1
+    _e17 = _dd.div_d(_dd.div(_dd.from_d(-10.0), _p0), dt)
+    # difference_A[2,4] = _p17/_p0
+    _e18 = _dd.div(_p17, _p0)
+    # difference_A[2,5] = -5/_p5
+    _e19 = _dd.div(_dd.from_d(-5.0), _p5)
+    # difference_A[2,6] = _p19/_p5 * dt
+    _e20 = _dd.mul_d(_dd.div(_p19, _p5), dt)
+    # difference_A[3,0] = -9/_p0 * dt**-1
+    _e21 = _dd.div_d(_dd.div(_dd.from_d(-9.0), _p0), dt)
+    # difference_A[3,1] = 15/_p0 * w**2
+    _e22 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(15.0), _p0), _w), _w)
+    # difference_A[3,3] = _p3/_p0 * w
+    _e24 = _dd.mul(_dd.div(_p3, _p0), _w)
+    # difference_A[3,4] = 6/_p0 * dt * w**2
+    _e25 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(6.0), _p0), _dtw), _w)
+    # difference_A[3,5] = _p6/_p5 * dt * w
+    _e26 = _dd.mul(_dd.div(_p6, _p5), _dtw)
+    # difference_A[3,6] = 3/_p5 * dt**2 * w**2
+    _e27 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(3.0), _p5), _dtw), _dtw)
+    # difference_A[4,0] = -15/_p0 * dt**-2
+    _e28 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-15.0), _p0), dt), dt)
+    # difference_A[4,1] = _p21/_p0 * dt**-1
+    _e29 = _dd.div_d(_dd.div(_p21, _p0), dt)
+    # difference_A[4,3] = -6/_p0 * dt**-1
+    _e31 = _dd.div_d(_dd.div(_dd.from_d(-6.0), _p0), dt)
+    # difference_A[4,4] = 10/_p0 * w**2
+    _e32 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(10.0), _p0), _w), _w)
+    # difference_A[4,5] = -3/_p5
+    _e33 = _dd.div(_dd.from_d(-3.0), _p5)
+    # difference_A[4,6] = 5/_p5 * dt * w**2
+    _e34 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(5.0), _p5), _dtw), _w)
+    # difference_A[5,0] = -9/_p0 * dt**-2
+    _e35 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-9.0), _p0), dt), dt)
+    # 1/(Omega*dt)
+    _wdt = _dd.div_d(_w, dt)
+    # difference_A[5,1] = 15/_p0 * dt**-1 * w**2
+    _e36 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(15.0), _p0), _wdt), _w)
+    # difference_A[5,3] = _p22/_p0 * dt**-1
+    _e38 = _dd.div_d(_dd.div(_p22, _p0), dt)
+    # difference_A[5,4] = 6/_p0 * w**2
+    _e39 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(6.0), _p0), _w), _w)
+    # difference_A[5,5] = _p6/_p5 * w
+    _e40 = _dd.mul(_dd.div(_p6, _p5), _w)
+    # difference_A[5,6] = 3/_p5 * dt * w**2
+    _e41 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(3.0), _p5), _dtw), _w)
+    # difference_A[6,0] = -15/_p0 * dt**-3
+    _e42 = _dd.div_d(_dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-15.0), _p0), dt), dt), dt)
+    # difference_A[6,1] = _p21/_p0 * dt**-2
+    _e43 = _dd.div_d(_dd.div_d(_dd.div(_p21, _p0), dt), dt)
+    # difference_A[6,3] = -6/_p0 * dt**-2
+    _e45 = _dd.div_d(_dd.div_d(_dd.div(_dd.from_d(-6.0), _p0), dt), dt)
+    # difference_A[6,4] = _p23/_p0 * dt**-1
+    _e46 = _dd.div_d(_dd.div(_p23, _p0), dt)
+    # difference_A[6,5] = -3/_p5 * dt**-1
+    _e47 = _dd.div_d(_dd.div(_dd.from_d(-3.0), _p5), dt)
+    # difference_A[6,6] = 5/_p5 * w**2
+    _e48 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(5.0), _p5), _w), _w)
+    return (_e0[0], _e1[0], 0.0 * Omega, _e3[0], _e4[0], _e5[0], _e6[0], _e7[0], _e8[0], 0.0 * Omega, _e10[0], _e11[0], _e12[0], _e13[0], _e14[0], _e15[0], 0.0 * Omega, _e17[0], _e18[0], _e19[0], _e20[0], _e21[0], _e22[0], 0.0 * Omega, _e24[0], _e25[0], _e26[0], _e27[0], _e28[0], _e29[0], 0.0 * Omega, _e31[0], _e32[0], _e33[0], _e34[0], _e35[0], _e36[0], 0.0 * Omega, _e38[0], _e39[0], _e40[0], _e41[0], _e42[0], _e43[0], 0.0 * Omega, _e45[0], _e46[0], _e47[0], _e48[0])
+
+
+def _difference_B(Omega, dt, xi, small):
+    """Entries of B of the difference form; as :func:`_A`."""
+    # intermediate terms: the coefficient polynomials (canonical CSE)
+    _c0 = _dd.two_prod(30.0, xi)
+    if small:
+        # Omega <= 1: Horner in Omega
+        _p0 = _dd.from_d(9.0)
+        _p0 = _dd.add(_dd.mul_d(_p0, Omega), _c0)
+        _p0 = _dd.add_d(_dd.mul_d(_p0, Omega), 25.0)
+        # difference_B[0,1] = 9/_p0 * dt**2
+        _e1 = _dd.mul_d(_dd.mul_d(_dd.div(_dd.from_d(9.0), _p0), dt), dt)
+        # difference_B[1,1] = 15/_p0 * dt
+        _e3 = _dd.mul_d(_dd.div(_dd.from_d(15.0), _p0), dt)
+        # difference_B[2,1] = 25/_p0
+        _e5 = _dd.div(_dd.from_d(25.0), _p0)
+        # difference_B[3,1] = 9/_p0 * dt
+        _e7 = _dd.mul_d(_dd.div(_dd.from_d(9.0), _p0), dt)
+        # difference_B[4,1] = 15/_p0
+        _e9 = _dd.div(_dd.from_d(15.0), _p0)
+        # difference_B[5,1] = 9/_p0
+        _e11 = _dd.div(_dd.from_d(9.0), _p0)
+        # difference_B[6,1] = 15/_p0 * dt**-1
+        _e13 = _dd.div_d(_dd.div(_dd.from_d(15.0), _p0), dt)
+        return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, _e7[0], 0.0 * Omega, _e9[0], 0.0 * Omega, _e11[0], 0.0 * Omega, _e13[0])
+    # Omega > 1: Horner in w = 1/Omega
+    _w = _dd.recip_d(Omega)
+    _p0 = _dd.from_d(25.0)
+    _p0 = _dd.add(_dd.mul(_p0, _w), _c0)
+    _p0 = _dd.add_d(_dd.mul(_p0, _w), 9.0)
+    # dt/Omega = 1/omega
+    _dtw = _dd.mul_d(_w, dt)
+    # difference_B[0,1] = 9/_p0 * dt**2 * w**2
+    _e1 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(9.0), _p0), _dtw), _dtw)
+    # difference_B[1,1] = 15/_p0 * dt * w**2
+    _e3 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(15.0), _p0), _dtw), _w)
+    # difference_B[2,1] = 25/_p0 * w**2
+    _e5 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(25.0), _p0), _w), _w)
+    # difference_B[3,1] = 9/_p0 * dt * w**2
+    _e7 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(9.0), _p0), _dtw), _w)
+    # difference_B[4,1] = 15/_p0 * w**2
+    _e9 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(15.0), _p0), _w), _w)
+    # difference_B[5,1] = 9/_p0 * w**2
+    _e11 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(9.0), _p0), _w), _w)
+    # 1/(Omega*dt)
+    _wdt = _dd.div_d(_w, dt)
+    # difference_B[6,1] = 15/_p0 * dt**-1 * w**2
+    _e13 = _dd.mul(_dd.mul(_dd.div(_dd.from_d(15.0), _p0), _wdt), _w)
+    return (0.0 * Omega, _e1[0], 0.0 * Omega, _e3[0], 0.0 * Omega, _e5[0], 0.0 * Omega, _e7[0], 0.0 * Omega, _e9[0], 0.0 * Omega, _e11[0], 0.0 * Omega, _e13[0])
+
+
 #: the block of distinct sample times per step, the samples' offsets in it, the
 #: parameters' admissible ranges (see _step.Spec)
 _SPEC = _step.Spec(
@@ -482,6 +780,7 @@ _SPEC = _step.Spec(
     _B,
     None,
     startup=((_startup0_A, _startup0_B, 2),),
+    difference=(_difference_A, _difference_B),
 )
 
 
@@ -552,6 +851,33 @@ def startup_matrices(Omega, dt, *, xi=0.0, **unknown):
     if unknown:
         _checks.unknown_keywords(_SPEC, "startup_matrices", unknown)
     return _step.startup_matrices(_SPEC, Omega, dt, xi, ())
+
+
+def difference_form(Omega, dt, *, xi=0.0, **unknown):
+    """``(A_d, B_d) = (T A T**-1, T B)``: A and B (eqs. 10-11) on the states [u, v, a, (u - u_1)/dt, (v - v_1)/dt, (u - 2 u_1 + u_2)/dt**2, (v - 2 v_1 + v_2)/dt**2].
+
+    Each history state ``x_k`` is replaced by the k-th backward difference of ``x`` over
+    ``dt**k`` (``u_1`` by ``(u - u_1)/dt``, ``u_2`` by ``(u - 2 u_1 + u_2)/dt**2``); ``u``, ``v``,
+    ``a`` stay. Similar to A (the same eigenvalues, the same transfer function of ``u``), each
+    entry derived exactly and rounded once; the eigenvalues near 1 are well conditioned here,
+    while in ``STATES`` a step that reads only earlier displacements has its principal pair
+    as the near-double root of a companion block (Houbolt at ``Omega = 2e-5``: 8e-13 from
+    rounding A, 5e-11 from ``numpy.linalg.eigvals``; here 7e-16): eigenvalues and transfer
+    functions at small ``Omega`` are computed from this form.
+
+    Parameters
+    ----------
+    Omega, dt, xi : array_like
+        As for :func:`amplification`.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``A_d`` and ``B_d``, shapes as :func:`amplification` and :func:`load_matrix`.
+    """
+    if unknown:
+        _checks.unknown_keywords(_SPEC, "difference_form", unknown)
+    return _step.difference_form(_SPEC, Omega, dt, xi, ())
 
 
 def integrate(omega, dt, n_steps, force, *, u0=0.0, v0=0.0, xi=0.0, out=None, **unknown):
