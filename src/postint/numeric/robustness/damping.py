@@ -6,8 +6,9 @@ import math
 
 import numpy as np
 
-from postint.numeric import exact, method_facts
+from postint.numeric import exact
 from postint.numeric.amplification import jury_stable, spectral_radius
+from postint.numeric.robustness import conditional
 from postint.numeric.robustness.common import kernel, name, nominal_order, rel
 from postint.numeric.convergence import local_orders
 
@@ -54,9 +55,9 @@ def damping_case(kern, xi: float, *, per_period=(40, 80, 160, 320), n_periods: f
     Om = np.asarray(Omegas, dtype=float)
     A = kern.amplification(Om, 1.0, xi=xi, **params)
     ok = jury_stable(A)
-    # stability is required below the derived limit (the undamped one); where the record
-    # gives no number, everywhere
-    limit = method_facts.stability_limit(method, params)
+    # stability is required below the undamped limit: the record's, or where the record gives no
+    # number at these parameters (a conditionally stable family) the kernel's (conditional.stability_limit)
+    limit = conditional.stability_limit(kern, method, params)
     sel = Om < limit if limit is not None else np.ones(Om.shape, dtype=bool)
     stable = bool(np.all(ok[sel]))
     rho_max = float(np.max(spectral_radius(A[sel])))
@@ -98,7 +99,7 @@ def damping_case_above_rounding(kern, xi: float, *, per_period=(40, 80, 160, 320
     :func:`rounding_floor` (a sixth-order method reaches rounding before 320 steps a period), the
     coarsest step kept below the stability limit (the order is read where the method is stable)."""
     kern = kernel(kern)
-    limit = method_facts.stability_limit(name(kern), params)
+    limit = conditional.stability_limit(kern, name(kern), params)
     per_period = tuple(per_period)
     r = damping_case(kern, xi, per_period=per_period, n_periods=n_periods, **params)
     while (min(r["errors"][-1], r["errors_v"][-1]) < rounding_floor(r["per_period"][-1], n_periods)
