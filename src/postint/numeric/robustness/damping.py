@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from postint.numeric import exact
+from postint.numeric import exact, method_facts
 from postint.numeric.amplification import jury_stable, spectral_radius
 from postint.numeric.robustness import conditional
 from postint.numeric.robustness.common import kernel, name, nominal_order, rel
@@ -69,6 +69,14 @@ def damping_case(kern, xi: float, *, per_period=(40, 80, 160, 320), n_periods: f
     passed = bool(stable and abs(order - p) <= 0.3 and abs(orders_v[-1] - p) <= 0.3
                   and all(np.isfinite(errs)) and all(np.isfinite(errs_v)))
     below = f" (below its stability limit {limit:.4g})" if limit is not None and math.isfinite(limit) else ""
+    criterion = f"Jury-stable over Omega in [1e-4, 1e4]{below}; order of u and v within 0.3 of {p}"
+    if xi > 0 and method_facts.ignores_damping(method):
+        # a step without xi integrates the undamped equation: against the damped solution it does not
+        # converge (its orders are about 0), which is what is checked
+        passed = bool(stable and abs(order) < 0.3 and abs(orders_v[-1]) < 0.3
+                      and all(np.isfinite(errs)) and all(np.isfinite(errs_v)))
+        criterion = (f"Jury-stable over Omega in [1e-4, 1e4]{below}; the step has no xi: no convergence to the "
+                     "damped solution (orders of u and v below 0.3)")
     return {
         "method": method,
         "xi": xi,
@@ -83,7 +91,7 @@ def damping_case(kern, xi: float, *, per_period=(40, 80, 160, 320), n_periods: f
         "rho_max": rho_max,
         "first_unstable_Omega": first_unstable,
         "passed": passed,
-        "criterion": f"Jury-stable over Omega in [1e-4, 1e4]{below}; order of u and v within 0.3 of {p}",
+        "criterion": criterion,
     }
 
 
