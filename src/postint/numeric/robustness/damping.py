@@ -70,13 +70,6 @@ def damping_case(kern, xi: float, *, per_period=(40, 80, 160, 320), n_periods: f
                   and all(np.isfinite(errs)) and all(np.isfinite(errs_v)))
     below = f" (below its stability limit {limit:.4g})" if limit is not None and math.isfinite(limit) else ""
     criterion = f"Jury-stable over Omega in [1e-4, 1e4]{below}; order of u and v within 0.3 of {p}"
-    if xi > 0 and method_facts.ignores_damping(method):
-        # a step without xi integrates the undamped equation: against the damped solution it does not
-        # converge (its orders are about 0), which is what is checked
-        passed = bool(stable and abs(order) < 0.3 and abs(orders_v[-1]) < 0.3
-                      and all(np.isfinite(errs)) and all(np.isfinite(errs_v)))
-        criterion = (f"Jury-stable over Omega in [1e-4, 1e4]{below}; the step has no xi: no convergence to the "
-                     "damped solution (orders of u and v below 0.3)")
     return {
         "method": method,
         "xi": xi,
@@ -107,6 +100,11 @@ def damping_case_above_rounding(kern, xi: float, *, per_period=(40, 80, 160, 320
     :func:`rounding_floor` (a sixth-order method reaches rounding before 320 steps a period), the
     coarsest step kept below the stability limit (the order is read where the method is stable)."""
     kern = kernel(kern)
+    undamped = method_facts.ignores_damping(name(kern))
+    if undamped:
+        # a step without xi integrates the undamped equation whatever xi: its orders are read against
+        # the undamped solution (what it computes; against the damped one it does not converge)
+        xi = 0.0
     limit = conditional.stability_limit(kern, name(kern), params)
     per_period = tuple(per_period)
     r = damping_case(kern, xi, per_period=per_period, n_periods=n_periods, **params)
@@ -118,4 +116,6 @@ def damping_case_above_rounding(kern, xi: float, *, per_period=(40, 80, 160, 320
             break
         per_period = halved
         r = damping_case(kern, xi, per_period=per_period, n_periods=n_periods, **params)
+    if undamped:
+        r = {**r, "criterion": r["criterion"] + "; the step has no xi: against the undamped solution"}
     return r
