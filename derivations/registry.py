@@ -313,7 +313,7 @@ METHODS: dict[str, Scheme | StepMethod] = {
             m,
             description=f"[{m}/{m}] Pade step (Song, Eisentraeger & Zhang 2022), order {2 * m}",
         )
-        for m in (2, 3, 4)
+        for m in (2, 3, 4, 5)
     },
     # Song, Zhang, Eisentraeger & Kumar (2023): rho_inf [M/M] + (1 - rho_inf) [M-1/M] (their
     # TimeIntgCoeff.m), order 2M - 1 for rho_inf < 1, spectral radius rho_inf at infinity;

@@ -2,7 +2,7 @@
 # Do not modify by hand: change the derivation or postint.codegen and run `make derive`.
 """postint_kernels: numeric kernels generated from the postint derivations.
 
-One module per method (``alpha_os``, ``alpha_os_generalized``, ``backward_euler``, ``bathe``, ``central_difference``, ``central_difference_no_damping``, ``collocation``, ``cubic_gl2``, ``generalized_alpha``, ``hht``, ``hht_explicit``, ``hht_generalized``, ``hht_generalized_explicit``, ``houbolt``, ``linear_acceleration``, ``newmark``, ``newmark_explicit``, ``pade_22``, ``pade_33``, ``pade_44``, ``pade_mixed_22``, ``pade_mixed_33``, ``pade_mixed_44``, ``park_lms3``, ``pi3``, ``quintic_lobatto4``, ``trapezoidal``, ``trbdf2``, ``trbdf3``, ``wbz``, ``wilson_theta``), each with ``STATES``, ``SAMPLES``, ``amplification``,
+One module per method (``alpha_os``, ``alpha_os_generalized``, ``backward_euler``, ``bathe``, ``central_difference``, ``central_difference_no_damping``, ``collocation``, ``cubic_gl2``, ``generalized_alpha``, ``hht``, ``hht_explicit``, ``hht_generalized``, ``hht_generalized_explicit``, ``houbolt``, ``linear_acceleration``, ``newmark``, ``newmark_explicit``, ``pade_22``, ``pade_33``, ``pade_44``, ``pade_55``, ``pade_mixed_22``, ``pade_mixed_33``, ``pade_mixed_44``, ``park_lms3``, ``pi3``, ``quintic_lobatto4``, ``trapezoidal``, ``trbdf2``, ``trbdf3``, ``wbz``, ``wilson_theta``), each with ``STATES``, ``SAMPLES``, ``amplification``,
 ``load_matrix``, ``integrate``, ``transfer_ratio`` and ``resonance_eps`` (see
 docs/interface.md in the postint repository). Needs numpy only; ``integrate``
 and the matrices use a small C accelerator compiled on first use (``_native``),
@@ -31,6 +31,7 @@ from . import newmark_explicit
 from . import pade_22
 from . import pade_33
 from . import pade_44
+from . import pade_55
 from . import pade_mixed_22
 from . import pade_mixed_33
 from . import pade_mixed_44
@@ -44,6 +45,6 @@ from . import wbz
 from . import wilson_theta
 
 #: the kernel modules, sorted by name
-METHODS = ("alpha_os", "alpha_os_generalized", "backward_euler", "bathe", "central_difference", "central_difference_no_damping", "collocation", "cubic_gl2", "generalized_alpha", "hht", "hht_explicit", "hht_generalized", "hht_generalized_explicit", "houbolt", "linear_acceleration", "newmark", "newmark_explicit", "pade_22", "pade_33", "pade_44", "pade_mixed_22", "pade_mixed_33", "pade_mixed_44", "park_lms3", "pi3", "quintic_lobatto4", "trapezoidal", "trbdf2", "trbdf3", "wbz", "wilson_theta")
+METHODS = ("alpha_os", "alpha_os_generalized", "backward_euler", "bathe", "central_difference", "central_difference_no_damping", "collocation", "cubic_gl2", "generalized_alpha", "hht", "hht_explicit", "hht_generalized", "hht_generalized_explicit", "houbolt", "linear_acceleration", "newmark", "newmark_explicit", "pade_22", "pade_33", "pade_44", "pade_55", "pade_mixed_22", "pade_mixed_33", "pade_mixed_44", "park_lms3", "pi3", "quintic_lobatto4", "trapezoidal", "trbdf2", "trbdf3", "wbz", "wilson_theta")
 
-__all__ = ["METHODS", "alpha_os", "alpha_os_generalized", "backward_euler", "bathe", "central_difference", "central_difference_no_damping", "collocation", "cubic_gl2", "generalized_alpha", "hht", "hht_explicit", "hht_generalized", "hht_generalized_explicit", "houbolt", "linear_acceleration", "newmark", "newmark_explicit", "pade_22", "pade_33", "pade_44", "pade_mixed_22", "pade_mixed_33", "pade_mixed_44", "park_lms3", "pi3", "quintic_lobatto4", "trapezoidal", "trbdf2", "trbdf3", "wbz", "wilson_theta"]
+__all__ = ["METHODS", "alpha_os", "alpha_os_generalized", "backward_euler", "bathe", "central_difference", "central_difference_no_damping", "collocation", "cubic_gl2", "generalized_alpha", "hht", "hht_explicit", "hht_generalized", "hht_generalized_explicit", "houbolt", "linear_acceleration", "newmark", "newmark_explicit", "pade_22", "pade_33", "pade_44", "pade_55", "pade_mixed_22", "pade_mixed_33", "pade_mixed_44", "park_lms3", "pi3", "quintic_lobatto4", "trapezoidal", "trbdf2", "trbdf3", "wbz", "wilson_theta"]

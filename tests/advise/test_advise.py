@@ -177,11 +177,26 @@ def _simulated(m, a, problem, dt):
 
 def _binding_source(m, a, problem, dt):
     """The simulated error of the source that binds: the forced response at the worst mode and load
-    (steady), or the worst mode's free vibration (transient: the free vibration a load switched on excites)."""
+    (steady), or the worst mode's free vibration (transient: the free vibration a load switched on excites).
+
+    Two witnesses, the larger is returned: the source that binds at the advised step (``a``'s worst mode and
+    load), and the one the bound finds worst at ``dt`` itself (its band refined). They differ where the worst
+    mode moves with the step (a tenth-order method at Omega > 2, whose error at one mode is not monotone in dt)."""
     xi, T = problem["xi"], problem["duration"]
-    if a["binding"] == "steady":
-        return float(simulate.forced_error(m, [a["worst_mode"]], xi, dt, T, [(1.0, a["worst_load"])])[0])
-    return float(simulate.free_error(m, [a["worst_mode"]], xi, dt, T)[0])
+
+    def simulated(binding, mode, load):
+        if binding == "steady":
+            return float(simulate.forced_error(m, [mode], xi, dt, T, [(1.0, load)])[0])
+        return float(simulate.free_error(m, [mode], xi, dt, T)[0])
+
+    ev = Evaluator(m, inputs.problem(**problem))
+    at = ev(dt)
+    if ev.refine_band(at):
+        at = ev(dt)
+    w = at.worst
+    past = "steady" if at.steady[w] >= at.transient[w] else "transient"
+    return max(simulated(a["binding"], a["worst_mode"], a["worst_load"]),
+               simulated(past, float(at.omega[w]), float(at.steady_nu[w])))
 
 
 #: how much the binding source's error must grow past the advised dt to exceed tol: the advice is not

@@ -80,6 +80,21 @@ def test_observed_order(name, params):
             break
     # the coarsest step must be stable: Omega = omega T/steps[0]
     assert registry_cases.stable_at(name, W * PERIOD / steps[0], params)
+    if e[-1] < roundoff_floor(steps[-1]) and steps[0] % 2:
+        # a tenth order (pade_55: 6.5e-9, 6.7e-12, 7.4e-15 at T/5, T/10, T/20) falls from T/5 to round-off in
+        # two halvings: the order is read from the pairs (n, 2 n), n = 5, 6, 7, ..., whose finer run is above
+        # the floor (each pair a halving; the grids of a pair nest). Above round-off these start at Omega >= 0.9,
+        # where the next term of the expansion is not yet below a few percent: each pair within the 0.1 band,
+        # at least three of them; the finest pair's 0.05 band is out of reach in double precision here
+        pairs = []
+        for n in range(steps[0], 2 * steps[0]):
+            ep = errors(name, params, (n, 2 * n))
+            if ep[1] < roundoff_floor(2 * n):
+                break
+            pairs.append(float(local_orders(PERIOD / np.array([n, 2 * n], dtype=float), ep)[0]))
+        assert len(pairs) >= 3, f"{name} {params}: pairs (n, 2n) above round-off give orders {pairs}"
+        assert np.all(np.abs(np.array(pairs) - order) < 0.1), f"{name} {params}: pairs (n, 2n) give orders {pairs}"
+        return
     assert e[-1] >= roundoff_floor(steps[-1]), f"{name} {params}: errors {e} reach round-off"
     p = local_orders(PERIOD / np.asarray(steps, dtype=float), e)
     # The error is C_k dt**k + C_{k+1} dt**(k+1) + ...; where C_{k+1}/C_k is large (a strongly dissipative

@@ -211,6 +211,13 @@ def test_det_growth(method, Omega):
 @pytest.mark.parametrize("method", ALL)
 def test_resonance(method):
     r = R.resonance(method)
+    # the continuity is read where the method's error is far above the reference's own (1e-13): a tenth
+    # order (pade_55) at T/20 is there (1e-13); the steps per period halve until the error at eps = 1 is
+    # 100 times that (pade_55 at T/10)
+    per_period = 20
+    while min(row["error_u"] for row in r["rows"]) < 1e-11 and per_period > 5:
+        per_period //= 2
+        r = R.resonance(method, per_period=per_period)
     for row in r["rows"]:
         assert row["finite"]
         # the reference against 50-digit eq. (34) and its limit: terms of size omega t <= 40 pi, each
@@ -258,6 +265,17 @@ def test_damping(method, xi, monkeypatch):
             break
         per_period = coarser
         r = R.damping_case(method, xi, per_period=per_period)
+    if min(r["errors"][-1], r["errors_v"][-1]) < _rounding_floor(r["per_period"][-1]):
+        # a tenth order (pade_55 at xi = 1 and 5: the coarsest window (2, 4, 8) still ends below the floor): the
+        # finest pair alone, the two runs of N and 2 N steps a period (N as damping_case counts them, after its
+        # scaling by max(1, 2 xi)) with the largest N below twice the window's coarsest whose finer run is above
+        # the floor (no coarser a step than the window's coarsest, so stable where it is)
+        scale = r["per_period"][0] / per_period[0]
+        for N in range(2 * r["per_period"][0] - 1, r["per_period"][0] - 1, -1):
+            pair = R.damping_case(method, xi, per_period=(N / scale, 2 * N / scale))
+            if min(pair["errors"][-1], pair["errors_v"][-1]) >= _rounding_floor(pair["per_period"][-1]):
+                r = pair
+                break
     k = record_order(method)
     # observed order at the finest pair, u and v, within 0.3 of the record's: the errors at the finest step
     # are far above rounding and still in the asymptotic range

@@ -175,9 +175,14 @@ def drift_function(lam_p: np.ndarray, S: np.ndarray):
 
     ``= exp(m Re S) |expm1(m (log lambda - S))|``: the free vibration's error
     after m steps relative to its initial amplitude, phase and amplitude together.
+    At the steps m (integers) any branch of the logarithm gives the same value; the
+    one nearest ``S`` (the phase error in (-pi, pi]) is taken, so that a root whose
+    angle has passed pi (a step of more than half a period, Omega > pi for a
+    high-order method) is not read as a phase error of 2 pi.
     """
     with np.errstate(divide="ignore", invalid="ignore"):
         delta = np.log(lam_p.astype(complex)) - S
+        delta = delta - 2j * np.pi * np.round(delta.imag / (2.0 * np.pi))
     c = -S.real
 
     def f(m):

@@ -106,11 +106,12 @@ def local_orders(dt, err) -> np.ndarray:
 
 def coarser_window(steps_per_period) -> tuple | None:
     """The window of runs one step coarser, the ratio 2 between runs kept: every count halved when
-    all are even, else the coarsest one less (``(5, 10, 20)`` -> ``(4, 8, 16)`` -> ``(2, 4, 8)``);
-    ``None`` below a coarsest count of 2. An eighth-order method reaches rounding from 20 steps
-    a period, where halving from 40 stops at 5."""
+    all are even and the coarsest above 4, else the coarsest one less (``(5, 10, 20)`` -> ``(4, 8, 16)``
+    -> ``(3, 6, 12)`` -> ``(2, 4, 8)``); ``None`` below a coarsest count of 2. An eighth-order method
+    reaches rounding from 20 steps a period, where halving from 40 stops at 5; a tenth-order one
+    (pade_55) from 16, where (2, 4, 8) reads its order from T/4 and T/8, before the asymptotic range."""
     n = [int(N) for N in steps_per_period]
-    if all(N % 2 == 0 for N in n):
+    if all(N % 2 == 0 for N in n) and n[0] > 4:
         out = [N // 2 for N in n]
     else:
         out = [(n[0] - 1) * 2**k for k in range(len(n))]

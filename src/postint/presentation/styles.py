@@ -68,6 +68,7 @@ KNOWN: dict[str, Style] = {
     "pade_22": Style("Pade [2/2] (= PI3's step)", "Pade 22", "C0", ":", "o"),
     "pade_33": Style("Pade [3/3]", "Pade 33", "C3", "-", "s"),
     "pade_44": Style("Pade [4/4]", "Pade 44", "C3", "-.", "D"),
+    "pade_55": Style("Pade [5/5]", "Pade 55", "darkred", "-", "^"),
     "pade_mixed_22": Style("Pade mixed [1/2]-[2/2]", "Pade mixed 22", "C3", ":", "v"),
     "pade_mixed_33": Style("Pade mixed [2/3]-[3/3]", "Pade mixed 33", "darkred", ":", "v"),
     "pade_mixed_44": Style("Pade mixed [3/4]-[4/4]", "Pade mixed 44", "darkred", "-.", "v"),

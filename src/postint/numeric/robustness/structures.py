@@ -151,12 +151,13 @@ def mdof_small(kern, *, rigid: bool = False, damping: str = "rayleigh", dt: floa
     C_ref = np.zeros_like(C) if undamped else C
     # an order is read from errors above rounding (10 n eps, n the steps of the finer run): where the
     # error at dt/2 is below it (an eighth-order method at Omega_max 0.17), dt is doubled, the same number
-    # of steps, up to Omega_max = 1 (still the asymptotic range)
+    # of steps, up to Omega_max = 1.5, still the asymptotic range: the tenth-order pade_55 reads 9.96 from
+    # Omega_max 1.32 (and 9.82 from 2.64), where at 0.66 its error at dt/2 is at rounding (9.22)
     omega_max = float(np.sqrt(np.max(np.linalg.eigvals(np.linalg.solve(m["M"], m["K"])).real)))
     floor = 10 * 2 * n_steps * float(np.finfo(float).eps)
     while True:
         errs, u1, v1 = _mdof_errors(kern, m, C_ref, damp, dt, n_steps, dps, params)
-        if errs[1][0] >= floor or 2 * dt * omega_max > 1.0:
+        if errs[1][0] >= floor or 2 * dt * omega_max > 1.5:
             break
         dt *= 2
     order = float(local_orders([dt, dt / 2], [errs[0][0], errs[1][0]])[0])
@@ -178,7 +179,7 @@ def mdof_small(kern, *, rigid: bool = False, damping: str = "rayleigh", dt: floa
     sum_diff = max(rel(u1 - us, us), rel(v1 - vs, vs))
     p = nominal_order(method, params)
     # order: within 0.3 of the nominal one (dt, dt/2 are in the asymptotic range:
-    # Omega_max <= 1, 0.17 unless the error was at rounding); sum of modes: the same per-mode arithmetic, only the
+    # Omega_max <= 1.5, 0.17 unless the error was at rounding); sum of modes: the same per-mode arithmetic, only the
     # phi q sums round differently (a few ulp of the amplitude)
     passed = bool(abs(order - p) <= 0.3 and sum_diff <= 1e-13 and finite(u1))
     criterion = f"observed order within 0.3 of {p}; single-mode sum within 1e-13"

@@ -85,10 +85,11 @@ KERNEL_METHODS: tuple[Method, ...] = (
            {"alpha_m": 1.0 / 3.0, "alpha_f": 4.0 / 9.0, "beta": 25.0 / 81.0, "gamma": 11.0 / 18.0}),
     # HHT-alpha (Hilber, Hughes & Taylor 1977) at alpha = -0.1
     Method("hht_01", KERNEL, "hht", {"alpha": -0.1}),
-    # the Pade steps of Song, Eisentraeger & Zhang: [3/3] and [4/4] (orders 6 and 8), and the mixed
-    # [3/4] + [4/4] member (order 7) at rho_inf = 0.8
+    # the Pade steps of Song, Eisentraeger & Zhang: [3/3], [4/4] and [5/5] (orders 6, 8 and 10), and the
+    # mixed [3/4] + [4/4] member (order 7) at rho_inf = 0.8
     Method("pade_33", KERNEL, "pade_33"),
     Method("pade_44", KERNEL, "pade_44"),
+    Method("pade_55", KERNEL, "pade_55"),
     Method("pade_mixed_44", KERNEL, "pade_mixed_44", {"rho_inf": 0.8}),
 )
 

@@ -179,7 +179,7 @@ SCENES = [
         params={
             "storeys": 20, "f1_hz": 0.5, "xi": 0.02, "duration": 10.0, "tol": 1e-3,
             "pacing_hz": [1.8, 2.2], "pacing_simulated_hz": [1.8, 2.0, 2.2], "dlf": [0.4, 0.1, 0.1],
-            "generalized_alpha": {"rho_inf": 0.8}, "pade": ["pade_33", "pade_44"], "pade_mixed": "pade_mixed_44",
+            "generalized_alpha": {"rho_inf": 0.8}, "pade": ["pade_33", "pade_44", "pade_55"], "pade_mixed": "pade_mixed_44",
         },
         outputs=("advice", "recommended"),
         run=run_advise,

@@ -32,7 +32,7 @@ from postint.report.scene import Result, Scene
 from .dissipative import chung_hulbert, peak, spectral_radius, strictly_inside
 
 #: the orders M of the diagonal members beyond PI3 ([2/2]), and of the mixed members
-HIGH_M, MIXED_M = (3, 4), (2, 3, 4)
+HIGH_M, MIXED_M = (3, 4, 5), (2, 3, 4)
 DIAGONAL = ("pade_22",) + tuple(f"pade_{m}{m}" for m in HIGH_M)
 MIXED = ("pade_mixed_22", "pade_mixed_33", "pade_mixed_44")
 METHODS = ("pi3", "trapezoidal", "generalized_alpha", "hht", "bathe") + DIAGONAL + MIXED
