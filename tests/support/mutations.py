@@ -9,7 +9,8 @@ whose MANIFEST input key the mutation changes, every method for a file of the
 derive flow, one for a registry entry, none for a run-side file), runs the test suite there
 without the freshness test (``tests/repo/test_generated_fresh.py``, which flags
 any derive-side change whether or not it matters), and reports the mutation as
-killed, with the tests that failed, or survived. A baseline run of the
+killed, with the tests that failed (the suite stops at the first, on every core, unless other
+pytest arguments are given), or survived. A baseline run of the
 unmutated copy comes first; a test that fails there kills nothing.
 
 A target is a dotted module name (``postint.symbolic.methods.quadrature``), a module and an
@@ -163,6 +164,10 @@ _IGNORE = shutil.ignore_patterns(".git", ".venv", "__pycache__", ".pytest_cache"
                                  "build", ".cache", "*.pyc", "*.so")
 
 
+#: a mutation is killed by its first failing test: the suite stops there (-x), on every core (-n auto)
+DEFAULT_PYTEST = ("-x", "-n", "auto")
+
+
 def _env(copy: Path, cache: Path) -> dict:
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(str(copy / p) for p in ("src", "generated", "."))
@@ -262,8 +267,10 @@ def main(argv=None) -> int:
     ap.add_argument("--timeout", type=float, default=3600.0, help="seconds per test-suite run")
     ap.add_argument("--keep", action="store_true", help="keep the temporary copies")
     ap.add_argument("--json", default="", help="write the results here as JSON")
-    ap.add_argument("pytest_args", nargs="*", help="passed to pytest after '--' (e.g. a subset of tests)")
+    ap.add_argument("pytest_args", nargs="*",
+                    help="passed to pytest after '--' (e.g. a subset of tests); default: " + " ".join(DEFAULT_PYTEST))
     args = ap.parse_args(argv)
+    args.pytest_args = args.pytest_args or list(DEFAULT_PYTEST)
 
     chosen = [m for m in MUTATIONS if not args.only or m.id in args.only.split(",")]
     unknown = set(filter(None, args.only.split(","))) - {m.id for m in MUTATIONS}
@@ -297,6 +304,11 @@ def main(argv=None) -> int:
             print(f"baseline: {baseline['summary']}", file=sys.stderr)
             return 1
         print(f"baseline: {baseline['summary']} ({baseline['seconds']} s)", flush=True)
+        if baseline["failed"] and "-x" in args.pytest_args:
+            print(f"baseline: {len(baseline['failed'])} test(s) fail unmutated ({', '.join(baseline['failed'][:3])}); "
+                  "with -x the tests after them never run, so a mutation's failures cannot be told apart: "
+                  "fix the suite first, or pass other pytest arguments after '--'", file=sys.stderr)
+            return 1
         already = set(baseline["failed"])
         for m in chosen:
             copy = tmp / m.id

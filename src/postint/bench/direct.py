@@ -228,6 +228,22 @@ def long_run(n: int = 100_000, n_steps: int = 10_000, dt: float = 1e-3) -> dict:
             "recorded_shape": list(U.shape)}
 
 
+def _pade_part(n: int, repeat: int) -> tuple:
+    """Part 3: the Pade members' time per step against PI3's at ``n`` DOF (chain and mesh), and error
+    against run time at :data:`TARGET_HIGH` on the damped chain; prints both tables."""
+    pade = []
+    for model in MODELS:
+        print(f"  Pade members: {model} {n} DOF", file=sys.stderr, flush=True)
+        pade.append(time_per_step(model, n, step_counts(n, 0.3), pade_methods(), repeat, plain=False))
+    print("Pade members: time per step against PI3's")
+    print(pade_table(pade))
+    print(f"  error against run time at {TARGET_HIGH:g}: chain of 1000 DOF ...", file=sys.stderr, flush=True)
+    wph = work_precision(1000, 10.0, 20, WP_HIGH, repeat=2)
+    print(wp_table(wph, TARGET_HIGH))
+    print(high_order_table(wph))
+    return pade, wph
+
+
 def main(argv=None) -> int:
     with one_blas_thread():
         return _main(argv)
@@ -239,11 +255,25 @@ def _main(argv=None) -> int:
     p.add_argument("--repeat", type=int, default=5, help="interleaved repetitions (best of)")
     p.add_argument("--quick", action="store_true", help="sizes 1e3 and 1e4 only, no long run, no 1e6 mesh")
     p.add_argument("--scale-only", action="store_true", help="only the 1e6-DOF mesh")
+    p.add_argument("--pade-only", action="store_true",
+                   help="only part 3: the Pade members against PI3 at 1e5 DOF and at 1e-8 relative error")
     p.add_argument("--scale-dof", type=int, default=SCALE_DOF, help=f"DOF of the mesh at scale (default {SCALE_DOF})")
     args, _ = p.parse_known_args(argv)  # the dispatcher passes the same extra arguments to every benchmark
     from postint.bench import machine
 
     print(machine.line(), flush=True)
+    if args.pade_only:
+        pade, wph = _pade_part(SIZES[-1], args.repeat)
+        args.out.mkdir(parents=True, exist_ok=True)
+        data = {"machine": machine.describe(), "pade_steps": pade, "goals": pade_goals(pade),
+                "work_precision_high": wph}
+        (args.out / "direct_pade.json").write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+        md = ["# Direct integration: the Pade members", "", machine.line(), "",
+              "## Pade members against PI3 (ms per step)", "", pade_table(pade),
+              f"## Error against run time at {TARGET_HIGH:g}", "", wp_table(wph, TARGET_HIGH), high_order_table(wph)]
+        (args.out / "direct_pade.md").write_text("\n".join(md))
+        print(f"wrote {args.out / 'direct_pade.json'} and {args.out / 'direct_pade.md'}")
+        return 0
     if args.scale_only:
         sc = at_scale(args.scale_dof)
         print(f"at scale: 2-D mesh, {args.scale_dof} DOF asked, {SCALE_STEPS} timed steps per method")
@@ -262,17 +292,7 @@ def _main(argv=None) -> int:
             results.append(time_per_step(model, n, steps, STEP_METHODS, args.repeat))
     print("time per step (ms), minimum over interleaved repetitions; factorisation in the last column")
     print(step_table(results))
-    pade = []
-    for model in MODELS:
-        n = sizes[-1]
-        print(f"  Pade members: {model} {n} DOF", file=sys.stderr, flush=True)
-        pade.append(time_per_step(model, n, step_counts(n, 0.3), pade_methods(), args.repeat, plain=False))
-    print("Pade members: time per step against PI3's")
-    print(pade_table(pade))
-    print("  error against run time at 1e-8: chain of 1000 DOF ...", file=sys.stderr, flush=True)
-    wph = work_precision(1000, 10.0, 20, WP_HIGH, repeat=2)
-    print(wp_table(wph, TARGET_HIGH))
-    print(high_order_table(wph))
+    pade, wph = _pade_part(sizes[-1], args.repeat)
     print("  error against run time: chain of 1000 DOF ...", file=sys.stderr, flush=True)
     wp = work_precision(1000, 10.0, 20, WP_METHODS, repeat=2)
     print(f"error against run time: chain of {wp['n_dof']} DOF, dashpots on 1 % of the storeys, "

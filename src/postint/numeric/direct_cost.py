@@ -235,14 +235,15 @@ WP_METHODS = {
     "trapezoidal": ("trapezoidal", {}, [4, 8, 16, 32, 64, 128, 256, 512]),
     "generalized_alpha": ("generalized_alpha", GA, [4, 8, 16, 32, 64, 128, 256, 512]),
 }
-#: the high-order comparison at TARGET_HIGH: PI3 (order 4), the Pade members (orders 3 to 8) and the
-#: quintic member (order 6), each over steps that bracket 1e-8 on the chain
+#: the high-order comparison at TARGET_HIGH: PI3 (order 4), Pade members (orders 3 to 10) and the
+#: trapezoidal rule, each over steps between outputs that bracket 1e-8 on the chain
 TARGET_HIGH = 1e-8
 WP_HIGH = {
     "pi3": ("pi3", {}, [2, 4, 8, 16, 32, 64, 128]),
     "pade_mixed_22": ("pade_mixed_22", {"rho_inf": 0.5}, [4, 8, 16, 32, 64, 128, 256]),
     "pade_33": ("pade_33", {}, [1, 2, 4, 8, 16, 32]),
     "pade_44": ("pade_44", {}, [1, 2, 4, 8, 16]),
+    "pade_55": ("pade_55", {}, [1, 2, 4, 8]),
     "trapezoidal": ("trapezoidal", {}, [64, 128, 256, 512, 1024, 2048]),
 }
 
