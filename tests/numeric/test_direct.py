@@ -214,7 +214,7 @@ def test_the_callable_load_is_evaluated_in_chunks(monkeypatch):
     n = 3
     M, C, K = chain(n)
     _, _, f = harmonic(n)
-    monkeypatch.setattr(direct, "LOAD_CHUNK_VALUES", 3 * n * 10)  # ten steps per call
+    monkeypatch.setattr(direct.loads, "LOAD_CHUNK_VALUES", 3 * n * 10)  # ten steps per call
     calls = []
     _, U, _ = mdof.solve_direct(M, K, C=C, load=lambda t: calls.append(len(t)) or f(t), dt=0.01, n_steps=95)
     assert len(calls) == 10 and max(calls) <= 21
@@ -229,7 +229,7 @@ def test_progress(monkeypatch, capsys):
     seen = []
     mdof.solve_direct(M, K, C=C, dt=0.01, n_steps=64, u0=0.01, progress=lambda i, total: seen.append((i, total)))
     assert seen[-1] == (64, 64)
-    monkeypatch.setattr(direct, "PROGRESS_SECONDS", 0.0)
+    monkeypatch.setattr(direct.loads, "PROGRESS_SECONDS", 0.0)
     mdof.solve_direct(M, K, C=C, dt=0.01, n_steps=64, u0=0.01)
     err = capsys.readouterr().err
     assert "solve_direct (pi3): step" in err and "64 steps in" in err
@@ -240,7 +240,7 @@ def test_progress(monkeypatch, capsys):
 def test_full_record_that_does_not_fit_is_refused_before_running(monkeypatch):
     n = 3
     M, C, K = chain(n)
-    monkeypatch.setattr(direct, "FULL_RECORD_BYTES", 1000)
+    monkeypatch.setattr(direct.loads, "FULL_RECORD_BYTES", 1000)
     with pytest.raises(ValueError, match="record="):
         mdof.solve_direct(M, K, C=C, dt=0.01, n_steps=100)
     _, U, _ = mdof.solve_direct(M, K, C=C, dt=0.01, n_steps=100, record=[0], u0=0.01)

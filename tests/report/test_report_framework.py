@@ -3,7 +3,9 @@ old results, deterministic PNG bytes, atomic stored results."""
 
 from __future__ import annotations
 
+import importlib.util
 import json
+import pkgutil
 
 import numpy as np
 import pytest
@@ -12,6 +14,7 @@ from postint.report import runner, store
 from postint.report.claims import claim
 from postint.report.document import all_text
 from postint.report.scene import Result, Scene, inputs_hash
+from postint.report.scenes import all_scenes
 
 CALLS: list[str] = []
 
@@ -135,3 +138,23 @@ def test_unknown_scene_name(tmp_path, capsys):
 def test_nan_is_refused():
     with pytest.raises(ValueError, match="not finite"):
         store.jsonable({"x": [1.0, float("nan")]})
+
+
+
+def test_a_package_among_a_scenes_sources_comes_with_its_modules():
+    """``inputs_hash`` reads a package's ``__init__.py`` only: a scene that depends on a package
+    names each of its modules too, else an edit of one of them leaves the scene "unchanged"."""
+    missing = set()
+    seen_package = False
+    for sc in all_scenes():
+        names = {sc.module, *sc.sources}
+        for name in sorted(names):
+            spec = importlib.util.find_spec(name)
+            if spec is None or not spec.submodule_search_locations:
+                continue
+            seen_package = True
+            modules = {f"{name}.{m.name}" for m in pkgutil.iter_modules(spec.submodule_search_locations)}
+            if not modules <= names:
+                missing.add((sc.name, name))
+    assert seen_package, "no scene lists a package: the check has nothing to check"
+    assert not missing, f"scenes whose sources name a package but not all of its modules: {sorted(missing)}"

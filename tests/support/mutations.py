@@ -132,7 +132,7 @@ MUTATIONS: tuple[Mutation, ...] = (
         "5e-11 relative: only the rho_inf route sees it",
     ),
     Mutation(
-        "direct_negative_stiffness", "postint.numeric.direct",
+        "direct_negative_stiffness", "postint.numeric.direct:DirectSolver",
         "        if lam is not None and lam < 0:\n",
         "        if lam is not None and lam < -1e300:\n",
         "solve_direct runs a K with a negative eigenvalue into exponential growth without a word again",

@@ -101,7 +101,10 @@ SCENES = [
         outputs=("steps", "work_precision", "goals"),
         run=run,
         order=210,
-        sources=("postint.numeric.direct_cost", "postint.numeric.direct"),
+        # a package is keyed by its __init__ only: every module of postint.numeric.direct is named
+        sources=("postint.numeric.direct_cost", "postint.numeric.direct", "postint.numeric.direct.checks",
+                 "postint.numeric.direct.factors", "postint.numeric.direct.loads", "postint.numeric.direct.rational",
+                 "postint.numeric.direct.rows", "postint.numeric.direct.solver"),
         machine_dependent=True,
     ),
 ]
