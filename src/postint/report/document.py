@@ -50,7 +50,7 @@ PARTS = (
 )
 DEFAULT_PART = "methods"
 
-#: the part of each scene module (the last component of the module's name)
+#: the part of each scene module, by its name under postint.report.scenes (a package of scenes: the package's)
 PART_OF_MODULE = {
     "equations": "paper", "frequency": "paper", "section5": "paper", "printed": "paper",
     "methods": "methods", "stability": "methods", "dissipative": "methods", "stiff": "methods",
@@ -71,8 +71,12 @@ FOLD_ROWS, FOLD_CHARS = 20, 12000
 
 
 def part_of(scene) -> str:
-    """The page stem of the part a scene belongs to."""
-    return PART_OF_MODULE.get(scene.module.rsplit(".", 1)[-1], DEFAULT_PART)
+    """The page stem of the part a scene belongs to: its module's, or for a module inside a package
+    of scenes (``postint.report.scenes.section5.figures``) that package's."""
+    module = scene.module
+    inside = module.removeprefix("postint.report.scenes.")
+    stem = inside.split(".", 1)[0] if inside != module else module.rsplit(".", 1)[-1]
+    return PART_OF_MODULE.get(stem, DEFAULT_PART)
 
 
 def page_names() -> list[str]:

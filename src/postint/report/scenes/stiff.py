@@ -21,7 +21,7 @@ from postint.presentation.markdown import table
 from postint.report.claims import claim
 from postint.report.scene import Result, Scene
 
-from .section5 import NAMED, method_rows, registered_methods, row_label
+from .section5.rows import NAMED, method_rows, registered_methods, row_label
 
 #: every registered method (the kernel package's list): a method joins the day it is registered
 METHODS = registered_methods()
@@ -405,7 +405,7 @@ SCENES = [
         run=run,
         order=900,
         sources=robustness.MODULES + ("postint.report.scenes.stability", "postint.numeric.robustness.conditional",
-                                      "postint.report.scenes.section5"),
+                                      "postint.report.scenes.section5.rows"),
     )
 ]
 
@@ -570,5 +570,5 @@ SCENES.append(Scene(
     outputs=("steps", "control", "equal_work"),
     run=run_limit,
     order=905,
-    sources=robustness.MODULES + ("postint.numeric.robustness.conditional", "postint.report.scenes.section5"),
+    sources=robustness.MODULES + ("postint.numeric.robustness.conditional", "postint.report.scenes.section5.rows"),
 ))
