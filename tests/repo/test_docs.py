@@ -5,7 +5,9 @@ A checked table follows a ``<!-- interface: NAME -->`` marker; its first column 
 in code spans and its ``status`` column says ``available`` or ``planned``. Planned items are
 not asserted. Completeness is checked where the code has a list to compare with: every
 registered method has a parameters row, every key of every derived record and every field
-of every claim is documented.
+of every claim is documented. Whatever any document (the README, every page of docs/) calls
+planned, in prose or in a table, must not exist yet: a registered method, a make target, a
+command, a path of the repository or a Python name.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from __future__ import annotations
 import ast
 import functools
 import importlib
+import importlib.util
 import inspect
 import json
 import re
@@ -440,6 +443,97 @@ def test_prose_check_catches_a_planned_module_that_exists(tmp_path):
     names = [s for s in spans(sentence) if _DOTTED.match(s)]
     assert [n for n in names if _resolves(n)] == ["postint.mdof", "postint.design", "postint.advise"]
     assert not _resolves("postint.no_such_module") and not _resolves("postint.mdof.no_such_function")
+
+
+
+# ---------------------------------------------------------------- "planned" that exists, of every kind
+
+
+def _make_targets() -> set[str]:
+    return set(re.findall(r"^([A-Za-z][\w.-]*):", (ROOT / "Makefile").read_text(encoding="utf-8"), re.M))
+
+
+def _cli_commands() -> set[str]:
+    from postint.cli import COMMANDS
+
+    return set(COMMANDS)
+
+
+#: a code span that names a path of the repository: it starts with one of its top-level folders
+_PATH = re.compile(r"^(src|docs|tests|derivations|generated|\.ci)/[\w./-]*$")
+
+
+def thing_exists(span: str) -> bool | None:
+    """Whether a code span names something the repository has: a registered method (`pade_33`),
+    a make target (`make card`, `make report SCENE=fig3`), a module run by `python -m`, a
+    subcommand of the `postint` command, a path (`src/postint/numeric/direct/`) or a Python
+    name (`postint.mdof`); None where the span names none of these kinds (a formula, a value)."""
+    words = span.split()
+    if not words:
+        return None
+    if words[0] == "make" and len(words) > 1:
+        return words[1] in _make_targets()
+    if words[:2] == ["python", "-m"] and len(words) > 2:
+        return importlib.util.find_spec(words[2]) is not None if _DOTTED.match(words[2]) else None
+    if words[0] == "postint" and len(words) > 1 and not words[1].startswith("-"):
+        return words[1] in _cli_commands()
+    if len(words) > 1:
+        return None
+    if _PATH.match(span):
+        return (ROOT / span).exists()
+    if _DOTTED.match(span):
+        return _resolves(span)
+    if re.fullmatch(r"[a-z][a-z0-9_]*", span) and span in registry_cases.names():
+        return True
+    return None
+
+
+def _table_rows(text: str):
+    """``(line, cells)`` of every Markdown table row of a text (separator rows left out)."""
+    for i, line in enumerate(text.splitlines(), 1):
+        if line.startswith("|") and not re.fullmatch(r"[|\s:-]+", line):
+            yield i, _cells(line)
+
+
+def stale_planned(text: str) -> list[tuple[int, str]]:
+    """``(line, span)`` of everything a text calls planned that exists: in prose, any span of a
+    sentence that says "planned"; in a table, the item (the first cell's first span) of a row
+    with a cell "planned"."""
+    out = []
+    for line, para in _paragraphs(text):
+        for sentence in re.split(r"(?<=[.;:])\s+", para):
+            if "planned" in re.findall(r"[a-z]+", sentence.lower()):
+                out += [(line, s) for s in spans(sentence) if thing_exists(s)]
+    for line, cells in _table_rows(text):
+        if "planned" in (c.strip("*_ ").lower() for c in cells[1:]):
+            item = spans(cells[0])[:1]
+            out += [(line, s) for s in item if thing_exists(s)]
+    return out
+
+
+def test_nothing_a_document_calls_planned_exists():
+    """Neither prose nor any table of the README and docs/ calls planned a registered method, a make
+    target, a command, a path or a Python name that exists (docs/interface.md's checked tables are
+    tested row by row above; this reads every document, and the tables that carry no marker)."""
+    stale = [(doc.relative_to(ROOT).as_posix(), line, s) for doc in DOCUMENTS
+             for line, s in stale_planned(doc.read_text(encoding="utf-8"))]
+    assert not stale, f"called planned, but they exist: {stale}"
+
+
+@pytest.mark.parametrize("text,caught", [
+    ("The [5/5] step `pade_44` is planned.", ["pade_44"]),
+    ("A `make lint` target is planned; `make card` is not there.", ["make lint"]),
+    ("`postint card` (planned) writes a card.", ["postint card"]),
+    ("The solver moves to `src/postint/numeric/direct/` (planned).", ["src/postint/numeric/direct/"]),
+    ("The planned `postint.numeric.direct.solver` module.", ["postint.numeric.direct.solver"]),
+    ("| `pade_33` | none | the [3/3] step | planned |", ["pade_33"]),
+    ("| `pade_55` | none | the [5/5] step | planned |", []),
+    ("The [5/5] step `pade_55` and `python -m postint.nowhere` are planned.", []),
+    ("`pade_44` is available; a `make card` target is planned.", []),
+])
+def test_the_planned_check_catches_each_kind(text, caught):
+    """The check is not vacuous: a stale "planned" of each kind is caught, a true one is not."""
+    assert [s for _, s in stale_planned(text)] == caught
 
 
 # ---------------------------------------------------------------- code blocks run as shown
