@@ -146,7 +146,7 @@ MUTATIONS: tuple[Mutation, ...] = (
         "lands on it",
     ),
     Mutation(
-        "quadratic_condition", "postint.symbolic.analysis.accuracy:_params_condition",
+        "quadratic_condition", "postint.symbolic.analysis.stability:_params_condition",
         "disc = _param_rel(p1**2 - 4 * p0 * p2, params",
         "disc = _param_rel(p1**2 - 2 * p0 * p2, params",
         "a quadratic p0 + p1 w + p2 w**2 >= 0 on w > 0 judged by p1**2 <= 2 p0 p2 (the discriminant's 4 "

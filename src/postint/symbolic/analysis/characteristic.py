@@ -480,7 +480,7 @@ def max_modulus(d, L: sp.Expr):
 def leading_radius(d):
     """``lim rho(A)`` as ``Omega -> oo`` (undamped) of any number of states: the largest root modulus
     of :func:`leading_polynomial` (the route of
-    :func:`postint.symbolic.analysis.accuracy.spectral_radius_infinity` beyond two states).
+    :func:`postint.symbolic.analysis.stability.spectral_radius_infinity` beyond two states).
 
     Where the characteristic polynomial splits into factors of degree <= 2,
     factor by factor (a quadratic with parameters: the two-state formula,
