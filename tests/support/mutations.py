@@ -133,7 +133,7 @@ MUTATIONS: tuple[Mutation, ...] = (
         "5e-11 relative: only the rho_inf route sees it",
     ),
     Mutation(
-        "direct_negative_stiffness", "postint.numeric.direct",
+        "direct_negative_stiffness", "postint.numeric.direct:DirectSolver",
         "        if lam is not None and lam < 0:\n",
         "        if lam is not None and lam < -1e300:\n",
         "solve_direct runs a K with a negative eigenvalue into exponential growth without a word again",
@@ -147,7 +147,7 @@ MUTATIONS: tuple[Mutation, ...] = (
         "lands on it",
     ),
     Mutation(
-        "quadratic_condition", "postint.symbolic.analysis.accuracy:_params_condition",
+        "quadratic_condition", "postint.symbolic.analysis.stability:_params_condition",
         "disc = _param_rel(p1**2 - 4 * p0 * p2, params",
         "disc = _param_rel(p1**2 - 2 * p0 * p2, params",
         "a quadratic p0 + p1 w + p2 w**2 >= 0 on w > 0 judged by p1**2 <= 2 p0 p2 (the discriminant's 4 "
