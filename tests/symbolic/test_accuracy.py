@@ -409,3 +409,32 @@ def test_non_defective_double_root_keeps_unconditional_stability(states):
                 - (_companion(_c).subs(dt, 1).charpoly(S.x).as_expr() * (S.x if states == 3 else 1)).subs(Om, 3))
     st = accuracy.stability(d)
     assert st["exact"] is True and st["unconditionally_stable"] is True and st["stability_limit"] == sp.oo
+
+
+#: the methods without parameters whose stability takes the Schur-Cohn route (two states)
+_TWO_STATE = [n for n in registry_cases.names()
+              if not registry_cases.record(n)["params"] and len(registry_cases.record(n)["states"]) == 2]
+
+
+@pytest.mark.parametrize("name", _TWO_STATE)
+def test_defective_unit_roots_are_the_jordan_blocks(name):
+    """A double eigenvalue +-1 at Omega > 0 ends the stable range exactly where A is not +-I there.
+    Independently of the analysis: the double roots from the characteristic polynomial of the
+    record's A, and A at each of them in 40 digits (pade_44's and pade_55's are -I, which an
+    entry-wise simplify at CRootOf values did not see; quintic_lobatto4's are Jordan blocks)."""
+    from postint.symbolic.analysis import stability
+
+    A = registry_cases.matrix(name, "A").subs(S.xi, 0)
+    got = sorted({float(r) for r in stability._defective_unit_roots(_fake(A))})
+    P = A.charpoly(S.x).as_expr()
+    want = set()
+    for x0 in (1, -1):
+        val, der = (sp.fraction(sp.cancel(e.subs(S.x, x0)))[0] for e in (P, sp.diff(P, S.x)))
+        g = sp.gcd(sp.Poly(val, Om), sp.Poly(der, Om))
+        for r in (g.real_roots() if g.degree() > 0 else []):
+            if r > 0:
+                with mpmath.workdps(40):
+                    M = A.subs(dt, 1).subs(Om, r.evalf(40)) - x0 * sp.eye(2)
+                    if max(abs(complex(e.evalf(40))) for e in M) > 1e-25:
+                        want.add(float(r))
+    assert got == pytest.approx(sorted(want), rel=1e-12)

@@ -84,19 +84,19 @@ def _strip_low(coeffs: list) -> tuple:
 def is_zero(expr) -> bool:
     """Exactly: ``expr`` (a rational function over the algebraic numbers) is zero.
 
-    Cancelling decides it for rational coefficients; with algebraic numbers
-    (where cancelling may leave, e.g., ``sqrt(2)*sqrt(3) - sqrt(6)``) every
-    coefficient of the numerator is decided by its minimal polynomial."""
+    The field of rational functions decides it for rational coefficients; with
+    algebraic numbers (where cancelling may leave, e.g., ``sqrt(2)*sqrt(3) - sqrt(6)``)
+    every coefficient of the numerator over a common denominator is decided by its
+    minimal polynomial."""
     expr = sp.sympify(expr)
     if expr == 0:
         return True
-    K, (elem,) = sp.construct_domain([expr], field=True)
-    if is_rational_function_domain(K):
-        return not elem  # rational coefficients in symbols: the field's zero test, no cancelling of trees
-    e = sp.cancel(sp.together(expr))
-    if e == 0:
-        return True
-    num = sp.expand(sp.fraction(sp.together(e))[0])
+    if not any(a.is_number for a in expr.atoms(sp.Pow, sp.CRootOf)):
+        K, (elem,) = sp.construct_domain([expr], field=True)
+        if is_rational_function_domain(K):
+            return not elem  # rational coefficients in symbols: the field's zero test, no cancelling of trees
+    # over a common denominator (a product of nonzero ones, not cancelled: the numerator alone decides)
+    num = sp.expand(sp.fraction(sp.together(expr))[0])
     if num == 0:
         return True
     syms = sorted(num.free_symbols, key=lambda s: s.name)

@@ -450,16 +450,28 @@ def _exact_unconditional(d: DerivedMethod, jury: list) -> tuple:
 def _defective_unit_roots(d: DerivedMethod) -> list:
     """``Omega > 0`` where A has a double eigenvalue ``+-1`` but is not ``+-I`` (linear growth)."""
     P = sp.Poly(frequency.resonance_polynomial(d), S.x)
+    A0 = d.A.subs(xi, 0)
     bad = []
     for x0 in (1, -1):
         val = sp.expand(P.as_expr().subs(S.x, x0))
         der = sp.expand(sp.diff(P.as_expr(), S.x).subs(S.x, x0))
         g = sp.gcd(sp.Poly(val, Omega), sp.Poly(der, Omega))
-        for r in (g.real_roots() if g.degree() > 0 else []):
-            if r > 0:
-                A = d.A.subs(xi, 0).subs(Omega, r).applyfunc(sp.simplify)
-                if A != x0 * sp.eye(2):
-                    bad.append(r)
+        if g.degree() <= 0:
+            continue
+        # A = x0 I at a root r exactly when r's minimal polynomial divides the numerator of every entry
+        # of A - x0 I (no root of a denominator: A is finite for Omega > 0)
+        numerators = None
+        for r in g.real_roots():
+            if not r > 0:
+                continue
+            if A0.shape != (2, 2):
+                bad.append(r)
+                continue
+            if numerators is None:
+                numerators = [sp.Poly(sp.fraction(sp.cancel(e))[0], Omega) for e in A0 - x0 * sp.eye(2)]
+            f = sp.minimal_polynomial(r, Omega, polys=True)
+            if any(not n.rem(f).is_zero for n in numerators):
+                bad.append(r)
     return bad
 
 
