@@ -471,12 +471,84 @@ def _interpret(node: Node, env: dict):
     raise CodegenError(f"unknown operation {op}")
 
 
+def _rational_field(exprs: list, symbols: dict):
+    """``(K, entries in K)``: the field of rational functions over QQ in every symbol of ``exprs``,
+    the inputs and the scale factors, or ``(None, None)`` where an entry has irrational numbers."""
+    exprs = [sp.sympify(e) for e in exprs]
+    if any(a.is_number for e in exprs for a in e.atoms(sp.Pow, sp.CRootOf)):
+        return None, None
+    gens = set(symbols.values()) | set(_SCALE.values())
+    for e in exprs:
+        gens |= e.free_symbols
+    K = sp.QQ.frac_field(*sorted(gens, key=sp.default_sort_key))
+    try:
+        return K, [K.from_sympy(e) for e in exprs]
+    except (sp.CoercionFailed, sp.PolynomialError):
+        return None, None
+
+
+def _interpret_in(K, node: Node, env: dict):
+    """:func:`_interpret` in the field ``K`` (canonical elements: no expression trees to cancel)."""
+    op, a = node.op, node.args
+    if op in ("in", "var"):
+        return env[a[0]]
+    if op == "const":
+        return K.from_sympy(sp.Integer(a[0]))
+    if op == "const_dd":
+        return K.from_sympy(sp.sympify(a[2]))
+    x = [_interpret_in(K, n, env) for n in a]
+    if op in ("two_sum", "add", "add_d"):
+        return x[0] + x[1]
+    if op in ("two_prod", "mul", "mul_d"):
+        return x[0] * x[1]
+    if op in ("div", "div_d", "recip_d"):
+        num, den = (K.one, x[0]) if op == "recip_d" else (x[0], x[1])
+        if not den:
+            raise CodegenError("the emitted program divides by zero")
+        return num / den
+    if op in ("neg", "negd"):
+        return -x[0]
+    if op == "from_d":
+        return x[0]
+    if op == "mant":
+        return x[0] * K.from_sympy(_SCALE[a[0].args[0]])
+    raise CodegenError(f"unknown operation {op}")
+
+
+def _verify_in(K, prog: Program, want_small: list, want_large: list, symbols: dict) -> None:
+    env = {name: K.from_sympy(sym) for name, sym in symbols.items()}
+    for s in prog.coeffs:
+        env[s.name] = _interpret_in(K, s.node, env)
+    T_O, T_dt = (K.from_sympy(_SCALE[x]) for x in ("Omega", "dt"))
+    for br in prog.branches():
+        benv = dict(env)
+        for s in br.stmts:
+            benv[s.name] = _interpret_in(K, s.node, benv)
+        want = want_small if br is prog.small else want_large
+        for label, out, (p, k), e in zip(prog.labels, br.outputs, br.scales, want):
+            got = K.zero if out is None else benv[out] / (T_O**p * T_dt**k)
+            if got != e:
+                raise CodegenError(f"{label} ({br.condition} Omega branch): the emitted program gives "
+                                   f"{K.to_sympy(got)}, not {K.to_sympy(e)}")
+
+
 def verify(prog: Program, exprs: list, symbols: dict, large_exprs: list | None = None) -> None:
     """Interpret both branches exactly and compare each output with its entry.
 
     ``symbols`` maps the input names to the SymPy symbols of ``exprs``. Raises
     :class:`CodegenError` on any difference: the emitted arithmetic is then wrong.
+    Entries with rational coefficients are compared in the field of rational
+    functions (the program interpreted there, every step canonical); entries
+    with irrational numbers as SymPy expressions, by :func:`is_zero`.
     """
+    K, small = _rational_field(exprs, symbols)
+    large = small
+    if K is not None and large_exprs is not None:
+        K2, large = _rational_field(exprs + list(large_exprs), symbols)
+        K, small, large = (K2, large[: len(exprs)], large[len(exprs):]) if K2 is not None else (None, None, None)
+    if K is not None:
+        _verify_in(K, prog, small, large, symbols)
+        return
     env = dict(symbols)
     for s in prog.coeffs:
         env[s.name] = _interpret(s.node, env)

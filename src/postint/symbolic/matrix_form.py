@@ -196,12 +196,12 @@ class Field:
                 continue
             i = min(cand, key=lambda i: (self.cost(R[i][j]), i))
             R[r], R[i] = R[i], R[r]
-            p = R[r][j]
-            R[r] = [e / p for e in R[r]]
+            inv = self.one / R[r][j]  # one inversion per pivot (in an algebraic field each is a gcdex)
+            R[r] = [e if self.is_zero(e) else e * inv for e in R[r]]
             for k in range(len(R)):
                 if k != r and not self.is_zero(R[k][j]):
                     f = R[k][j]
-                    R[k] = [x - f * y for x, y in zip(R[k], R[r])]
+                    R[k] = [x if self.is_zero(y) else x - f * y for x, y in zip(R[k], R[r])]
             pivots.append(j)
             r += 1
             if r == len(R):
@@ -269,8 +269,9 @@ class Field:
                 R[i], R[j] = R[j], R[i]
                 out = -out
             out = out * R[j][j]
+            inv = self.one / R[j][j]
             for k in range(j + 1, n):
-                f = R[k][j] / R[j][j]
+                f = R[k][j] * inv
                 R[k] = [x - f * y for x, y in zip(R[k], R[j])]
         return out
 
@@ -610,12 +611,12 @@ class _Algebra:
             for col, b in basis:
                 if not F.is_zero(vec[col]):
                     f = vec[col]
-                    vec = [x - f * y for x, y in zip(vec, b)]
+                    vec = [x if F.is_zero(y) else x - f * y for x, y in zip(vec, b)]
             col = next((j for j, x in enumerate(vec) if not F.is_zero(x)), None)
             if col is None:
                 continue
-            p = vec[col]
-            basis.append((col, [x / p for x in vec]))
+            inv = F.one / vec[col]
+            basis.append((col, [x if F.is_zero(x) else x * inv for x in vec]))
             chosen.append(row)
         return chosen
 
@@ -631,9 +632,11 @@ class _Algebra:
                 x += list(row.rhs.get(v, self.z3)[1:])
             X.append(x + list(row.load))
         rels = []
-        for w in self.F.left_nullspace(X):
-            kz = [sum((wi * row.lhs.get(v, self.z3)[0] for wi, row in zip(w, rows)), self.F.zero) for v in unknowns]
-            ky = [sum((wi * row.rhs.get(v, self.z3)[0] for wi, row in zip(w, rows)), self.F.zero) for v in knowns]
+        F = self.F
+        for w in F.left_nullspace(X):
+            used = [(wi, row) for wi, row in zip(w, rows) if not F.is_zero(wi)]
+            kz = [sum((wi * row.lhs[v][0] for wi, row in used if v in row.lhs), F.zero) for v in unknowns]
+            ky = [sum((wi * row.rhs[v][0] for wi, row in used if v in row.rhs), F.zero) for v in knowns]
             rels.append(kz + ky)
         return rels
 
