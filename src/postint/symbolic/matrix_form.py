@@ -806,10 +806,14 @@ def _mass_relations(alg: _Algebra, rows: list, unknowns) -> list:
     return out
 
 
-def _plans(alg: _Algebra, rows, unknowns, knowns, scale, eliminated, nonzero, depth=0, mass=False):
+def _plans(alg: _Algebra, rows, unknowns, knowns, scale, eliminated, nonzero, depth=0, mass=False, later=None):
     """Every plan: each choice of the unknowns the kinematic relations eliminate, recursively;
     and, where rows combine into ``M (sum kz z) = r`` (a mass relation, Newmark's family in
-    ``(u, v)``), the same with ``m = sum kz z`` as a new unknown solved with M alone."""
+    ``(u, v)``), the same with ``m = sum kz z`` as a new unknown solved with M alone.
+
+    Without ``mass``, the points where mass relations would branch off are appended to ``later``
+    (if given), in the order the plans reach them: :func:`_mass_plans` of each, in that order, then
+    yields what ``mass=True`` would have yielded beyond the plans without mass relations."""
     F = alg.F
     nu = len(unknowns)
     RR, piv = F.rref(alg.kinematic(rows, unknowns, knowns), nu + len(knowns))
@@ -828,18 +832,11 @@ def _plans(alg: _Algebra, rows, unknowns, knowns, scale, eliminated, nonzero, de
             names = [unknowns[j] for j in ui]
             blocks.append(_make_block(alg, alg.block_rows([square[i] for i in ri], names), names, scale, nz))
         yield eliminated, blocks, nz
-        if mass and depth < len(unknowns) and any(len(b["unknowns"]) > 1 for b in blocks):
-            for w, kz in _mass_relations(alg, square, unknowns):
-                aux = f"_m{depth}"
-                star = next(i for i, wi in enumerate(w) if not F.is_zero(wi))
-                relation = Row(lhs={**{v: (c, F.zero, F.zero) for v, c in zip(unknowns, kz) if not F.is_zero(c)},
-                                    aux: (-F.one, F.zero, F.zero)},
-                               rhs={}, load=[F.zero] * len(square[0].load))
-                mass = alg.combine(square, w)
-                mass.lhs = {aux: (F.one, F.zero, F.zero)}
-                new_rows = [r for i, r in enumerate(square) if i != star] + [relation, mass]
-                yield from _plans(alg, new_rows, unknowns + [aux], knowns, {**scale, aux: None}, eliminated,
-                                  nonzero, depth + 1, mass)
+        if depth < len(unknowns) and any(len(b["unknowns"]) > 1 for b in blocks):
+            if mass:
+                yield from _mass_plans(alg, square, unknowns, knowns, scale, eliminated, nonzero, depth)
+            elif later is not None:
+                later.append((square, unknowns, knowns, scale, eliminated, nonzero, depth))
         return
     q = len(rels)
     for E in itertools.combinations(range(nu), q):
@@ -873,7 +870,23 @@ def _plans(alg: _Algebra, rows, unknowns, knowns, scale, eliminated, nonzero, de
         extra = [] if F.is_const(det) else [f for f, _ in sp.factor_list(sp.fraction(sp.cancel(F.sympy(det)))[0])[1]
                                            if not f.is_number]
         yield from _plans(alg, alg.substitute(rows, new), [unknowns[j] for j in keep], knowns, scale, done,
-                          nonzero + extra, depth, mass)
+                          nonzero + extra, depth, mass, later)
+
+
+def _mass_plans(alg: _Algebra, square, unknowns, knowns, scale, eliminated, nonzero, depth):
+    """The plans through each mass relation of the square system ``square`` (see :func:`_plans`)."""
+    F = alg.F
+    for w, kz in _mass_relations(alg, square, unknowns):
+        aux = f"_m{depth}"
+        star = next(i for i, wi in enumerate(w) if not F.is_zero(wi))
+        relation = Row(lhs={**{v: (c, F.zero, F.zero) for v, c in zip(unknowns, kz) if not F.is_zero(c)},
+                            aux: (-F.one, F.zero, F.zero)},
+                       rhs={}, load=[F.zero] * len(square[0].load))
+        combined = alg.combine(square, w)
+        combined.lhs = {aux: (F.one, F.zero, F.zero)}
+        new_rows = [r for i, r in enumerate(square) if i != star] + [relation, combined]
+        yield from _plans(alg, new_rows, unknowns + [aux], knowns, {**scale, aux: None}, eliminated,
+                          nonzero, depth + 1, True)
 
 
 def _to_sympy_row(F: Field, row: Row) -> Row:
@@ -905,14 +918,19 @@ def solve_plan(mf: MatrixForm) -> Plan:
                 rhs={k: tuple(F(a) for a in v) for k, v in r.rhs.items()},
                 load=[F(a) for a in r.load]) for r in mf.rows]
     best = None
-    for mass in (False, True):  # mass relations only where kinematics alone leave a coupled block
-        if best is not None and best[0][0] == 1:
-            break
-        for eliminated, blocks, nonzero in _plans(alg, rows, list(mf.unknowns), list(mf.knowns), mf.scale, {}, [],
-                                                  mass=mass):
+    later: list = []
+
+    def consider(plans):
+        nonlocal best
+        for eliminated, blocks, nonzero in plans:
             cost = _plan_cost(F, eliminated, blocks, nonzero)
             if best is None or cost < best[0]:
                 best = (cost, eliminated, blocks, nonzero)
+
+    consider(_plans(alg, rows, list(mf.unknowns), list(mf.knowns), mf.scale, {}, [], later=later))
+    if best is None or best[0][0] != 1:  # mass relations only where kinematics alone leave a coupled block
+        for point in later:
+            consider(_mass_plans(alg, *point))
     if best is None:
         raise MatrixFormError(f"{what}: no elimination leaves a regular system (singular step)")
     cost, eliminated, blocks, nonzero = best
