@@ -23,6 +23,7 @@ import pytest
 from postint.numeric import exact
 from postint.numeric import robustness as R
 from postint.numeric.convergence import coarser_window
+from postint.numeric.robustness.resonance import RESOLVED_ERROR
 
 pytest.importorskip("postint_kernels")
 
@@ -210,14 +211,11 @@ def test_det_growth(method, Omega):
 
 @pytest.mark.parametrize("method", ALL)
 def test_resonance(method):
-    r = R.resonance(method)
     # the continuity is read where the method's error is far above the reference's own (1e-13): a tenth
     # order (pade_55) at T/20 is there (1e-13); the steps per period halve until the error at eps = 1 is
     # 100 times that (pade_55 at T/10)
-    per_period = 20
-    while min(row["error_u"] for row in r["rows"]) < 1e-11 and per_period > 5:
-        per_period //= 2
-        r = R.resonance(method, per_period=per_period)
+    r = R.resonance_above_rounding(method)
+    assert min(row["error_u"] for row in r["rows"]) >= RESOLVED_ERROR or r["dt"] >= 2 * math.pi / 5
     for row in r["rows"]:
         assert row["finite"]
         # the reference against 50-digit eq. (34) and its limit: terms of size omega t <= 40 pi, each

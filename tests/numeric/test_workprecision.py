@@ -253,7 +253,7 @@ def test_scene_declared():
     (scene,) = work_precision.SCENES
     assert scene.name == "work_precision" and set(scene.methods) == {"trapezoidal", "linear_acceleration",
                                                                       "newmark", "pi3", "generalized_alpha",
-                                                                      "hht", "pade_33", "pade_44",
+                                                                      "hht", "pade_33", "pade_44", "pade_55",
                                                                       "pade_mixed_44"}
     assert from_spec(scene.params["goal"]["problem"]).name == "eps0.9"
     assert scene.params["goal"]["target"] == 1e-6 and scene.params["goal"]["ratio"] == 100.0

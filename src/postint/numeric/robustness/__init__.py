@@ -27,7 +27,7 @@ from postint.numeric.robustness.damping import damping_case, damping_case_above_
 from postint.numeric.robustness.extremes import scale_load, scale_step, scale_time
 from postint.numeric.robustness.long_runs import (_power_exact, det_growth, exact_det, free_vibration, invariant_form,
                                                   quadratic, run_free, used_matrix)
-from postint.numeric.robustness.resonance import resonance, resonance_reference_error
+from postint.numeric.robustness.resonance import resonance, resonance_above_rounding, resonance_reference_error
 from postint.numeric.robustness.structures import (decades_model, eigen_accuracy, eigen_case, first_order_reference,
                                                    mdof_decades, mdof_small, small_model)
 
@@ -40,6 +40,7 @@ MODULES = tuple(f"{__name__}.{m}" for m in ("common", "damping", "extremes", "lo
 __all__ = [
     "DRIFT_TOL", "EPS", "MODULES", "chain", "damping_case", "damping_case_above_rounding", "rounding_floor", "decades_model", "det_growth", "eigen_accuracy",
     "eigen_case", "exact_det", "first_order_reference", "free_vibration", "invariant_form", "mdof_decades",
-    "mdof_small", "nominal_order", "quadratic", "resonance", "resonance_reference_error", "run_free", "scale_load",
+    "mdof_small", "nominal_order", "quadratic", "resonance", "resonance_above_rounding", "resonance_reference_error",
+    "run_free", "scale_load",
     "scale_step", "scale_time", "small_model", "used_matrix", "_power_exact",
 ]

@@ -96,3 +96,21 @@ def resonance(kern, eps_list=(1 - 1e-6, 1.0, 1 + 1e-6), *, per_period: int = 20,
                   and cont <= 1e-3)
     return {"method": name(kern), "dt": dt, "n_steps": n, "rows": rows, "continuity": cont, "passed": passed,
             "criterion": "finite; reference within 1e-13 of 50-digit eq. (34)/limit; error continuous (1e-3) across eps = 1"}
+
+
+#: the method's error at eps = 1 above which its continuity is read: 100 times the reference's own 1e-13
+RESOLVED_ERROR = 1e-11
+
+
+def resonance_above_rounding(kern, eps_list=(1 - 1e-6, 1.0, 1 + 1e-6), *, per_period: int = 20, n_periods: int = 20,
+                             **params) -> dict:
+    """:func:`resonance`, with the steps per period halved (down to 5) while the method's smallest
+    error is below :data:`RESOLVED_ERROR`: a relative change of an error at the reference's own
+    rounding is noise (a tenth-order step, pade_55, is at 1e-14 at T/20 and its continuity reads
+    0.17 there; at T/10 its error is read)."""
+    r = resonance(kern, eps_list, per_period=per_period, n_periods=n_periods, **params)
+    while min(row["error_u"] for row in r["rows"]) < RESOLVED_ERROR and per_period > 5:
+        per_period //= 2
+        r = resonance(kern, eps_list, per_period=per_period, n_periods=n_periods, **params)
+    return r
+

@@ -170,7 +170,8 @@ def run(ctx) -> Result:
         k = kernels[m]
         rp = p["resonance"]
         add("resonance eps = 1, 1 +- 1e-6", rid,
-            lambda k=k, mp=mp: R.resonance(k, rp["eps"], per_period=rp["per_period"], n_periods=rp["n_periods"], **mp),
+            lambda k=k, mp=mp: R.resonance_above_rounding(k, rp["eps"], per_period=rp["per_period"],
+                                                       n_periods=rp["n_periods"], **mp),
             lambda r: "error u {} (eps=1); reference error {}; continuity {}".format(
                 _g(next(x["error_u"] for x in r["rows"] if x["eps"] == 1.0)),
                 _g(max(x["ref_error_u"] for x in r["rows"])), _g(r["continuity"])),
