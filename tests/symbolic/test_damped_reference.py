@@ -187,7 +187,7 @@ def taylor_free(S_, n: int, z) -> list:
 # ------------------------------------------------------------------ the local truncation errors
 
 
-def lte(A, B, samples, states, n: int, z=xi) -> dict:
+def lte(A, B, samples, states, n: int, z=xi, forced: bool = True) -> dict:
     """Series (n terms) of the homogeneous and the (P-scaled) forced local truncation error, per state,
     against the exact solution at damping ratio ``z`` (symbolic by default; 0 for an undamped scheme).
 
@@ -195,15 +195,17 @@ def lte(A, B, samples, states, n: int, z=xi) -> dict:
     ``D B``), where no entry has a pole at ``dt = 0`` (a multistep method's v and a are differences
     of displacements over dt, dt**2), then scaled back: the error of the state at dt**(j - d) is
     that of the scaled state at dt**j, and a term below dt**0 (an inconsistent scheme) fails here.
-    The coefficients are polynomials of :class:`Series` (exact; ``bool(c)`` is the zero test)."""
-    ar = Series(A, B, list(samples))
+    The coefficients are polynomials of :class:`Series` (exact; ``bool(c)`` is the zero test).
+    ``forced=False``: the homogeneous part alone, in the field of A's entries (B and the samples may
+    hold a number field A does not: a Pade member's Lobatto nodes)."""
+    ar = Series(A, B, list(samples)) if forced else Series(A)
     R = ar.R
     z = R(z)
     parts = [state_parts(s) for s in states]
     top = max(d for d, _ in parts)
     m = n + top
     sA = [[ar.series(A[i, j], m, parts[i][0] - parts[j][0]) for j in range(A.shape[1])] for i in range(A.shape[0])]
-    sB = [[ar.series(B[i, j], m, parts[i][0]) for j in range(B.shape[1])] for i in range(B.shape[0])]
+    sB = [[ar.series(B[i, j], m, parts[i][0]) for j in range(B.shape[1])] for i in range(B.shape[0])] if forced else []
     c = taylor_free(ar, m + top, z)
     K = R(kappa)
 
@@ -216,28 +218,33 @@ def lte(A, B, samples, states, n: int, z=xi) -> dict:
     def forced_at(d, shift):  # dt**d P y_p^(d)(shift * dt) = dt**d kappa**d exp(kappa shift dt)
         return scaled(d, scale(K**d, exp_series(K * shift, m)))
 
-    hom, forced = {}, {}
+    hom, part_forced = {}, {}
     P = K**2 + 2 * z * R(omega) * K + R(omega) ** 2
-    r = [exp_series(K * ar.constant(cj), m) for cj in samples]
+    r = [exp_series(K * ar.constant(cj), m) for cj in samples] if forced else []
     old_free = [free_at(d, -lag) for d, lag in parts]  # y_j(0): x_k is k steps back, at -k dt
     old_forced = [forced_at(d, -lag) for d, lag in parts]
     for i, s in enumerate(states):
         d, lag = parts[i]
         h = add(free_at(d, 1 - lag), *[scale(-1, mul(sA[i][j], old_free[j])) for j in range(len(states))])
-        # P * (y_p(dt) - A y_p(0) - B r), y_p^(m) = kappa**m exp(kappa t) / P
-        f = add(forced_at(d, 1 - lag), *[scale(-1, mul(sA[i][j], old_forced[j])) for j in range(len(states))],
-                *[scale(-P, mul(sB[i][j], r[j])) for j in range(len(samples))])
-        for part, cs in (("homogeneous", h), ("forced", f)):
+        parts_i = [("homogeneous", h)]
+        if forced:
+            # P * (y_p(dt) - A y_p(0) - B r), y_p^(m) = kappa**m exp(kappa t) / P
+            f = add(forced_at(d, 1 - lag), *[scale(-1, mul(sA[i][j], old_forced[j])) for j in range(len(states))],
+                    *[scale(-P, mul(sB[i][j], r[j])) for j in range(len(samples))])
+            parts_i.append(("forced", f))
+            part_forced[s] = f[d:d + n]
+        for part, cs in parts_i:
             low = [j - d for j in range(d) if nonzero(cs[j])]
             assert not low, f"{part} {s}: a dt**{low[0]} error term (inconsistent)"
-        hom[s], forced[s] = h[d:d + n], f[d:d + n]
-    return {"homogeneous": hom, "forced": forced}
+        hom[s] = h[d:d + n]
+    return {"homogeneous": hom, "forced": part_forced} if forced else {"homogeneous": hom}
 
 
-def order_problems(A, B, samples, states, order: int, z=xi) -> list:
-    """What keeps the scheme from order ``order``: nonzero terms below dt**(order+1); empty if none."""
+def order_problems(A, B, samples, states, order: int, z=xi, forced: bool = True) -> list:
+    """What keeps the scheme from order ``order``: nonzero terms below dt**(order+1); empty if none
+    (``forced=False``: of the homogeneous part alone)."""
     out = []
-    for part, rows in lte(A, B, samples, states, order + 1, z).items():
+    for part, rows in lte(A, B, samples, states, order + 1, z, forced).items():
         for s, coeffs in rows.items():
             for p, cf in enumerate(coeffs):
                 if nonzero(cf):
@@ -376,10 +383,11 @@ def test_newmark_order_conditions_raise_the_order():
 
 @pytest.mark.parametrize("name", list(METHODS))
 def test_control_wrong_damping_factor_fails(name):
-    """The damping term of A halved (xi -> xi/2 in A only): the same check must fail."""
+    """The damping term of A halved (xi -> xi/2 in A only): the same check must fail, in its
+    homogeneous part (the free vibration, which A alone steps)."""
     rec, _, _, _, states = _loaded(name)
     for at, A, B, c in members(name):
-        problems = order_problems(A.subs(xi, xi / 2), B, c, states, int(rec["order"]))
+        problems = order_problems(A.subs(xi, xi / 2), B, c, states, int(rec["order"]), forced=False)
         assert any(p.startswith("homogeneous") for p in problems), f"{name} {at}: a wrong damping term passed"
 
 
