@@ -99,6 +99,16 @@ class Series:
         self.G = ground.frac_field(*self.params) if self.params else ground
         self.R = self.G[RING_SYMBOLS].ring
         self.zero, self.one = self.R.zero, self.R.one
+        # with irrational constants an expression is read with each radical as a generator, and the
+        # radicals' values in the number field are found once each (SymPy otherwise finds every
+        # coefficient's, sqrt(21)*sqrt(7 - 2*sqrt(7))/42, by a field isomorphism of its own: seconds each)
+        self.atoms = constants
+        if constants:
+            dums = [sp.Dummy(f"r{i}") for i in range(len(constants))]
+            self.dummy_of = dict(zip(constants, dums))
+            self.by_atoms = sp.ZZ.frac_field(*RING_SYMBOLS, *self.params, *dums)
+            self.atom_values = [self.G.from_sympy(a) for a in constants]
+            self.param_values = [self.G.from_sympy(q) for q in self.params]
 
     def _ring(self, p):
         """A polynomial of the field of everything as one of R (the parameters into the coefficients)."""
@@ -110,8 +120,25 @@ class Series:
             out[key] = out.get(key, self.G.zero) + coeff
         return self.R.from_dict({k: v for k, v in out.items() if v})
 
+    def _ring_of_atoms(self, p):
+        """A polynomial over ZZ in RING_SYMBOLS, the parameters and the radicals' generators as one of R."""
+        n = len(RING_SYMBOLS)
+        out = {}
+        for monom, c in p.terms():
+            g = self.G.convert(int(c))
+            for v, k in zip(self.param_values + self.atom_values, monom[n:]):
+                if k:
+                    g = g * v**k
+            key = monom[:n]
+            out[key] = out.get(key, self.G.zero) + g
+        return self.R.from_dict({k: v for k, v in out.items() if v})
+
     def element(self, expr):
         """``(numerator, denominator)`` of an expression, polynomials of R."""
+        if self.atoms:
+            E = self.by_atoms
+            n, d = (E.from_sympy(part.xreplace(self.dummy_of)) for part in sp.fraction(sp.sympify(expr)))
+            return self._ring_of_atoms(E.numer(n) * E.denom(d)), self._ring_of_atoms(E.denom(n) * E.numer(d))
         F = self.everything
         # numerator and denominator read apart: the fraction need not be in lowest terms (series()
         # cancels powers of dt), and reading it whole would cost a multivariate gcd
