@@ -93,40 +93,25 @@ class Series:
         constants = sorted({p for e in exprs for p in e.atoms(sp.Pow) if p.is_number and not p.is_Rational},
                            key=sp.default_sort_key)
         ground = sp.QQ.algebraic_field(*constants) if constants else sp.QQ
-        # the field of everything, for reading an expression as numerator / denominator at once (over
-        # ZZ where it can be: the same field as over QQ, with the faster gcd)
-        self.everything = (ground if constants else sp.ZZ).frac_field(*RING_SYMBOLS, *self.params)
         self.G = ground.frac_field(*self.params) if self.params else ground
         self.R = self.G[RING_SYMBOLS].ring
         self.zero, self.one = self.R.zero, self.R.one
-        # with irrational constants an expression is read with each radical as a generator, and the
-        # radicals' values in the number field are found once each (SymPy otherwise finds every
-        # coefficient's, sqrt(21)*sqrt(7 - 2*sqrt(7))/42, by a field isomorphism of its own: seconds each)
-        self.atoms = constants
-        if constants:
-            dums = [sp.Dummy(f"r{i}") for i in range(len(constants))]
-            self.dummy_of = dict(zip(constants, dums))
-            self.by_atoms = sp.ZZ.frac_field(*RING_SYMBOLS, *self.params, *dums)
-            self.atom_values = [self.G.from_sympy(a) for a in constants]
-            self.param_values = [self.G.from_sympy(q) for q in self.params]
+        # an expression is read over ZZ with each irrational constant (a radical) as a generator of its
+        # own, in the field of everything; the constants' values in the number field are found once each
+        # (SymPy otherwise finds every coefficient's, sqrt(21)*sqrt(7 - 2*sqrt(7))/42, by a field
+        # isomorphism of its own: seconds each)
+        dums = [sp.Dummy(f"r{i}") for i in range(len(constants))]
+        self.dummy_of = dict(zip(constants, dums))
+        self.everything = sp.ZZ.frac_field(*RING_SYMBOLS, *self.params, *dums)
+        self.values = [self.G.from_sympy(q) for q in self.params] + [self.G.from_sympy(a) for a in constants]
 
     def _ring(self, p):
-        """A polynomial of the field of everything as one of R (the parameters into the coefficients)."""
+        """A polynomial of the field of everything as one of R (the parameters and the constants into
+        the coefficients)."""
         n, out = len(RING_SYMBOLS), {}
         for monom, c in p.terms():
-            coeff = self.G.convert(c) if not self.params else self.G.from_sympy(
-                sp.Mul(self.everything.domain.to_sympy(c), *[g**k for g, k in zip(self.params, monom[n:])]))
-            key = monom[:n]
-            out[key] = out.get(key, self.G.zero) + coeff
-        return self.R.from_dict({k: v for k, v in out.items() if v})
-
-    def _ring_of_atoms(self, p):
-        """A polynomial over ZZ in RING_SYMBOLS, the parameters and the radicals' generators as one of R."""
-        n = len(RING_SYMBOLS)
-        out = {}
-        for monom, c in p.terms():
             g = self.G.convert(int(c))
-            for v, k in zip(self.param_values + self.atom_values, monom[n:]):
+            for v, k in zip(self.values, monom[n:]):
                 if k:
                     g = g * v**k
             key = monom[:n]
@@ -135,14 +120,10 @@ class Series:
 
     def element(self, expr):
         """``(numerator, denominator)`` of an expression, polynomials of R."""
-        if self.atoms:
-            E = self.by_atoms
-            n, d = (E.from_sympy(part.xreplace(self.dummy_of)) for part in sp.fraction(sp.sympify(expr)))
-            return self._ring_of_atoms(E.numer(n) * E.denom(d)), self._ring_of_atoms(E.denom(n) * E.numer(d))
         F = self.everything
         # numerator and denominator read apart: the fraction need not be in lowest terms (series()
         # cancels powers of dt), and reading it whole would cost a multivariate gcd
-        n, d = (F.from_sympy(part) for part in sp.fraction(sp.sympify(expr)))
+        n, d = (F.from_sympy(part.xreplace(self.dummy_of)) for part in sp.fraction(sp.sympify(expr)))
         return self._ring(F.numer(n) * F.denom(d)), self._ring(F.denom(n) * F.numer(d))
 
     def constant(self, expr):
