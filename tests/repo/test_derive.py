@@ -240,6 +240,11 @@ def test_a_method_is_keyed_by_its_own_definition_not_by_the_registry_file():
 
     sources = derive._source_files()
     assert ROOT / "derivations" / "registry.py" not in sources
+    # nor the modules of definitions it lists: moving a definition between them re-keys nothing
+    from derivations import registry
+
+    for module, _ in registry.LISTED:
+        assert Path(module.__file__).resolve() not in sources, module.__name__
     assert ROOT / "derivations" / "derive.py" in sources
     assert any(p.is_relative_to(ROOT / "src" / "postint" / "symbolic") for p in sources)
     keys = {name: derive.inputs_hash(d) for name, d in METHODS.items()}
@@ -252,6 +257,21 @@ def test_a_method_is_keyed_by_its_own_definition_not_by_the_registry_file():
             if isinstance(value, str) and f.name not in ("name", "forcing"):  # forcing: one of two words
                 edited = dataclasses.replace(d, **{f.name: value + " (edited)"})
                 assert derive.inputs_hash(edited) != keys[name], f"{name}: editing {f.name} keeps its key"
+
+
+def test_the_registry_lists_exactly_the_definitions(monkeypatch):
+    """A definition its module holds but the registry does not list (or the reverse) fails the
+    import, naming it."""
+    from derivations import registry
+
+    module, names = registry.LISTED[0]
+    monkeypatch.setitem(module.DEFINITIONS, "unlisted_member", module.DEFINITIONS[names[0]])
+    with pytest.raises(ImportError, match="unlisted_member"):
+        registry._methods()
+    monkeypatch.delitem(module.DEFINITIONS, "unlisted_member")
+    monkeypatch.delitem(module.DEFINITIONS, names[0])
+    with pytest.raises(ImportError, match=names[0]):
+        registry._methods()
 
 
 def test_a_method_taken_out_of_the_registry_loses_its_files(tmp_path, monkeypatch, capsys):

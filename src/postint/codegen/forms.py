@@ -28,7 +28,7 @@ from functools import reduce
 
 import sympy as sp
 
-from postint.symbolic.taylor import is_rational_function_domain
+from postint.symbolic.number_fields import is_rational_function_domain
 
 
 class CodegenError(ValueError):

@@ -101,20 +101,22 @@ def as_dd(x: Node) -> Node:
     return x if x.kind == DD else Node("from_d", (x,), DD)
 
 
-def add(x: Node, y: Node) -> Node:
+def _commutative(op: str, exact: str, x: Node, y: Node) -> Node:
+    """``x op y`` for a commutative ``op``: ``exact`` (the error-free transformation) of two
+    doubles, else the double-word operand first and ``op_d`` where the other is a double."""
     if x.kind == D and y.kind == D:
-        return Node("two_sum", (x, y), DD)
+        return Node(exact, (x, y), DD)
     if x.kind == D:
         x, y = y, x
-    return Node("add_d" if y.kind == D else "add", (x, y), DD)
+    return Node(op + "_d" if y.kind == D else op, (x, y), DD)
+
+
+def add(x: Node, y: Node) -> Node:
+    return _commutative("add", "two_sum", x, y)
 
 
 def mul(x: Node, y: Node) -> Node:
-    if x.kind == D and y.kind == D:
-        return Node("two_prod", (x, y), DD)
-    if x.kind == D:
-        x, y = y, x
-    return Node("mul_d" if y.kind == D else "mul", (x, y), DD)
+    return _commutative("mul", "two_prod", x, y)
 
 
 def div(x: Node, y: Node) -> Node:

@@ -356,6 +356,29 @@ class DerivedMethod:
             if st.A.shape != self.A.shape or st.B.shape != self.B.shape or st.steps < 1:
                 raise ValueError(f"{self.name}: a start-up step must have A {self.A.shape}, B {self.B.shape}, steps >= 1")
 
+    @classmethod
+    def of(cls, definition, producer: str, A: sp.Matrix, B: sp.Matrix, samples: tuple, states=("u", "v"),
+           **more) -> DerivedMethod:
+        """The derived method of a registry ``definition``, by its ``producer``: the definition's
+        name, parameters, description, equations, note and expected values, the definition
+        itself as ``source``; ``more``, the fields a producer adds (``reparametrisations``,
+        ``startup``, ``opensees``)."""
+        return cls(
+            name=definition.name,
+            states=tuple(states),
+            parameters=tuple(definition.params),
+            A=A,
+            B=B,
+            samples=samples,
+            description=definition.description,
+            equations=dict(definition.equations),
+            note=definition.note,
+            expected=dict(definition.expected),
+            producer=producer,
+            source=definition,
+            **more,
+        )
+
     @property
     def history(self) -> bool:
         """Some state is an earlier step's (a linear multistep method)."""

@@ -265,20 +265,7 @@ def derive(defn: PadeMethod) -> DerivedMethod:
         return to_Omega(num.xreplace(to_symbols) / det).xreplace(back)
 
     B = sp.Matrix(2, len(samples), entry)
-    return DerivedMethod(
-        name=defn.name,
-        states=("u", "v"),
-        parameters=tuple(defn.params),
-        A=A,
-        B=B,
-        samples=samples,
-        description=defn.description,
-        equations=dict(defn.equations),
-        note=defn.note,
-        expected=dict(defn.expected),
-        producer="pade",
-        source=defn,
-    )
+    return DerivedMethod.of(defn, "pade", A, B, samples)
 
 
 def step_system(defn: PadeMethod) -> tuple:

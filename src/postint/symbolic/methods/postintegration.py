@@ -227,18 +227,4 @@ def derive(scheme: Scheme) -> DerivedMethod:
     inputs = [un, vn]
     A = sp.Matrix(2, 2, lambda i, j: to_Omega(sp.diff(sol[i], inputs[j])))
     B = sp.Matrix(2, len(r), lambda i, j: to_Omega(sp.diff(sol[i], r[j])))
-    return DerivedMethod(
-        name=scheme.name,
-        states=("u", "v"),
-        parameters=tuple(scheme.params),
-        A=A,
-        B=B,
-        samples=samples,
-        description=scheme.description,
-        equations=dict(scheme.equations),
-        note=scheme.note,
-        expected=dict(scheme.expected),
-        producer="postintegration",
-        source=scheme,
-        opensees=scheme.opensees,
-    )
+    return DerivedMethod.of(scheme, "postintegration", A, B, samples, opensees=scheme.opensees)

@@ -261,23 +261,9 @@ def derive(defn: StepMethod) -> DerivedMethod:
     for i, st in enumerate(defn.startup):
         As, Bs = _solve_step(defn, st.step, st.intermediates, len(samples), f"{what}, start-up step {i}")
         startup.append(StartupStep(As, Bs, int(st.steps), st.doc))
-    return DerivedMethod(
-        name=defn.name,
-        states=tuple(defn.states),
-        parameters=tuple(defn.params),
-        A=A,
-        B=B,
-        samples=samples,
-        description=defn.description,
-        equations=dict(defn.equations),
-        note=defn.note,
-        expected=dict(defn.expected),
-        producer="step_equations",
-        source=defn,
-        reparametrisations=tuple(defn.reparametrisations),
-        startup=tuple(startup),
-        opensees=defn.opensees,
-    )
+    return DerivedMethod.of(defn, "step_equations", A, B, samples, states=defn.states,
+                            reparametrisations=tuple(defn.reparametrisations), startup=tuple(startup),
+                            opensees=defn.opensees)
 
 
 def _solve_step(defn: StepMethod, step: tuple, intermediates: tuple, k: int, what: str) -> tuple:
