@@ -1,13 +1,19 @@
-"""What the scenes of :mod:`postint.report.scenes.equations` share: SymPy imported on demand, the
-exact zero test, the claim for one printed item (:func:`compare`) and the text of expressions.
+"""What the scenes of :mod:`postint.report.scenes.equations` share: their common inputs, SymPy
+imported on demand, the exact zero test, the claim for one printed item (:func:`compare`) and the
+text of expressions.
 """
 
 from __future__ import annotations
 
 from postint.report.claims import claim
 
-#: the other method of the pair (pi3, trapezoidal): each claim's negative control runs on it
-SWAP = {"pi3": "trapezoidal", "trapezoidal": "pi3"}
+#: SymPy is imported inside the functions below, and only the scenes that declare
+#: ``needs_sympy=True`` (tables, items, section3) import this module
+NEEDS_SYMPY = True
+
+#: the inputs every scene of the package shares (beside its own module)
+SOURCES = ("postint.reference.paper", "postint.reference.errata", "postint.symbolic.symbols",
+           "postint.report.scenes.printed", "postint.numeric.convergence", "postint.report.scenes.equations.common")
 
 
 def _sp():

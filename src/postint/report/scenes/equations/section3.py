@@ -5,8 +5,8 @@ each postintegration member derived here against the textbook Newmark step, exac
 from __future__ import annotations
 
 from postint.report.claims import claim
-from postint.report.scene import Result
-from postint.report.scenes.equations.common import _is_zero, _sp
+from postint.report.scene import Result, Scene
+from postint.report.scenes.equations.common import SOURCES, _is_zero, _sp
 
 
 def _textbook_newmark(beta, gamma):
@@ -117,3 +117,11 @@ def run_section3(ctx):
     ]
     ctx.progress(4, 4, "done")
     return Result(data={}, claims=claims)
+
+
+SCENES = [
+    Scene("section3", "Section 3: the Newmark members as postintegration methods", (), {}, (), run_section3,
+          order=3, needs_sympy=True,
+          sources=SOURCES + ("postint.symbolic.methods.postintegration", "postint.symbolic.methods.step_equations",
+                             "postint.symbolic.methods.quadrature", "postint.symbolic.methods.interpolants")),
+]

@@ -1,14 +1,11 @@
-"""Eqs. (10)-(11) on the kernels: their ``integrate`` (the derived A and B) against each method run one
-implicit step at a time without A or B, by steppers written here from section 3 (PI3) and the
-textbook (the trapezoidal rule as Newmark's step). The run side has no such stepper (its methods
-are the kernels), so these are the report's own references."""
+"""The references of eqs. (10)-(11): each method run one implicit step at a time without A or B,
+by steppers written here from section 3 (PI3) and the textbook (the trapezoidal rule as Newmark's
+step), and the kernels' recursion rebuilt from their own A and B. The run side has no such
+stepper (its methods are the kernels), so these are the report's own references (numpy only)."""
 
 from __future__ import annotations
 
 import numpy as np
-
-from postint.report.claims import claim
-from postint.report.scenes.equations.common import SWAP
 
 #: the problem of the step-by-step comparison: u'' + 2 xi omega u' + omega**2 u = f (eq. 4)
 STEP_CASE = {"omega": 1.3, "dt": 0.21, "n": 200, "u0": 0.4, "v0": -0.2}
@@ -96,43 +93,3 @@ def _numeric_recursion(ctx, method):
     ref = np.array(ref)
     scale = np.max(np.abs(ref), axis=0)
     return float(max(np.max(np.abs(u - ref[:, 0])) / scale[0], np.max(np.abs(v - ref[:, 1])) / scale[1]))
-
-
-def step_claims(ctx) -> tuple:
-    """eq10 and eq11, and the consistency row of the kernels' recursion: ``(claims, rows)``."""
-    claims, consistency = [], []
-    swap = SWAP
-    # eqs. (10)-(11): the kernels' recursion (their A and B) against each method run step by step without A or B
-    XIS = (0.0, 0.05)
-    step = {m: {str(xi): _step_difference(ctx.kernel(m), STEPPERS[m], xi) for xi in XIS} for m in STEPPERS}
-    ctl = {m: _step_difference(ctx.kernel(m), STEPPERS[swap[m]], 0.0) for m in STEPPERS}
-    # 200 steps of two floating-point evaluations of one recurrence: a few ulp per step, not amplified (|eig| <= 1)
-    STEP_TOL = 1e-12
-    okr = all(d <= STEP_TOL for v in step.values() for d in v.values())
-    p = STEP_CASE
-    step_txt = (f"(ω = {p['omega']} rad/s, Δt = {p['dt']} s, {p['n']} steps, u0 = {p['u0']}, v0 = {p['v0']}, two-tone "
-                "force, ξ = 0 and 0.05): max relative difference "
-                + "; ".join(f"{m} " + ", ".join(f"{d:.1e} (ξ = {xi})" for xi, d in v.items()) for m, v in step.items()))
-    step_kw = dict(
-        criterion=f"max |integrate - step-by-step| / max |step-by-step| <= {STEP_TOL:g} for u and v, both methods, "
-                  "ξ = 0 and 0.05 (round-off of 200 steps)",
-        control="the same comparison with the methods swapped (the PI3 kernel against the textbook trapezoidal step, "
-                "the trapezoidal kernel against the PI3 step), ξ = 0: "
-                + ", ".join(f"{m} kernel {d:.2g}" for m, d in ctl.items()) + ".",
-        control_fails=all(d > STEP_TOL for d in ctl.values()), check="methods_step_by_step")
-    claims.append(claim(
-        "eq10", okr,
-        "eq. (10), y_{n+1} = A y_n + L_n: the kernels' integrate, which applies the derived A and B, equals each "
-        "method run one implicit step at a time without A or B (PI3: eqs. 15-18 with the cubic Hermite, Simpson's "
-        "rule and the acceleration from eq. 4; the trapezoidal rule: the textbook Newmark step) " + step_txt + ".",
-        {"max_rel_diff": step, "control": ctl}, **step_kw))
-    claims.append(claim(
-        "eq11", okr,
-        "eq. (11), L_n = B r_n with r_n the samples of eqs. (14), (24): the load enters the same comparison as eq. (10) "
-        "(the step-by-step methods sample f at t_n + c dt themselves) " + step_txt + ".",
-        {"max_rel_diff": step}, **step_kw))
-    rel = {m: _numeric_recursion(ctx, m) for m in ("pi3", "trapezoidal")}
-    consistency.append(["integrate equals the recursion built from the kernel's own amplification and load_matrix",
-                        ", ".join(f"{m} {r:.1e}" for m, r in rel.items()), "<= 1e-12 (round-off)",
-                        "yes" if all(r <= 1e-12 for r in rel.values()) else "**no**"])
-    return claims, consistency

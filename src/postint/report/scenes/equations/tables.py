@@ -5,8 +5,17 @@ from __future__ import annotations
 
 from postint.presentation.markdown import table
 from postint.report.claims import claim
-from postint.report.scene import Result
-from postint.report.scenes.equations.common import EXACT, _expr_txt, _is_zero, _order, _sp, _tex, compare
+from postint.report.scene import Result, Scene
+from postint.report.scenes.equations.common import (
+    EXACT,
+    SOURCES,
+    _expr_txt,
+    _is_zero,
+    _order,
+    _sp,
+    _tex,
+    compare,
+)
 
 
 def _lte_entry(rec: dict, key: str, q: str):
@@ -98,3 +107,9 @@ def run_tables(ctx):
         ["method", "LTE u (hom.)", "LTE v (hom.)", "LTE u (part.)", "LTE v (part.)", "adr", "rpe"], other_rows)
     data = {"tables": measured} if ctx.wants("tables") else {}
     return Result(data=data, tables=tables, claims=claims)
+
+
+SCENES = [
+    Scene("tables", "Tables 1 and 2: derived against the paper", ("pi3", "trapezoidal", "linear_acceleration"),
+          {}, ("tables",), run_tables, order=1, needs_sympy=True, sources=SOURCES),
+]
