@@ -2,7 +2,9 @@
 OpenSees repository), as their step equations
 (:class:`~postint.symbolic.methods.step_equations.StepMethod`): its linear multistep methods
 with their trapezoidal start-up, and its other integrators, each compared exactly
-(``same_as``) with the textbook method it is where it is one. Part of the registry
+(``same_as``) with the textbook method it is where it is one. The textbook methods that
+OpenSees has too (Newmark's members, generalized-alpha, HHT, Bathe, central differences) are
+defined with theirs and name their OpenSees form in ``opensees``. Part of the registry
 (:mod:`derivations.registry`, which lists every method).
 """
 

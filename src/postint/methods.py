@@ -8,7 +8,7 @@ defining step equations, eqs. 10-11) with these names only::
         force, equilibrium, dt, omega, xi
 
 ``postint card FILE.py:NAME`` then derives, analyses and draws it without a
-registry entry; ``derivations/registry.py`` imports the same names.
+registry entry; the registry's modules (``derivations/``) import the same names.
 
 Names
 -----

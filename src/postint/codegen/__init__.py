@@ -11,7 +11,8 @@ The flow: every entry of A and B (eqs. 10-11) -> an overflow-free rational
 form (:mod:`.forms`) -> a straight-line double-word program with canonical CSE
 (:mod:`.program`), checked exactly against the entry; with the samples, states
 and parameters, the language-neutral :class:`~.method.Kernels` of the method
-(:mod:`.method`) -> printed as numpy (:mod:`.python`) and as C (:mod:`.c`).
+(:mod:`.method`) -> printed as numpy (:mod:`.python`, its text templates in
+:mod:`.python_templates`) and as C (:mod:`.c`).
 Output is deterministic: fixed banner without dates or versions, canonical CSE
 with the symbol stream ``_tmp0, _tmp1, ...``, row-major emission, methods
 sorted by name, LF.

@@ -7,8 +7,8 @@ acceleration then comes from the equation of motion (eq. 19, with damping),
 
 To add an interpolant, subclass :class:`Interpolant`, implement
 ``displacement`` (and ``velocity`` where it is not the derivative), give it a
-unique ``name`` and list it in :data:`KNOWN`; the registry in
-``derivations/registry.py`` then combines it with any quadrature rule, and
+unique ``name`` and list it in :data:`KNOWN`; a registry entry
+(``derivations/postintegration.py``) then combines it with any quadrature rule, and
 :func:`by_name` finds it by its name.
 """
 
