@@ -24,15 +24,6 @@ from postint.design.spec import SpecError, member_name, parse
 __all__ = ["analyse", "parse", "member_name", "SpecError", "pade_of_principal_root"]
 
 
-def _pade_exp(L: int, M: int) -> tuple:
-    """Numerator and denominator of the [L/M] Pade approximant of ``exp(z)`` (polynomials in ``z``)."""
-    z = sp.Symbol("z")
-    fac = sp.factorial
-    P = sum(fac(L + M - j) * fac(L) / (fac(L + M) * fac(j) * fac(L - j)) * z**j for j in range(L + 1))
-    Q = sum(fac(L + M - j) * fac(M) / (fac(L + M) * fac(j) * fac(M - j)) * (-z) ** j for j in range(M + 1))
-    return z, sp.expand(P), sp.expand(Q)
-
-
 def pade_of_principal_root(d, max_degree: int = 4):
     """``(L, M)`` when ``x = P_LM(I Omega)/Q_LM(I Omega)``, the [L/M] Pade approximant of
     ``exp(I Omega)``, is a root of the resonance polynomial (eqs. 28-29) for every Omega; else None.
@@ -51,10 +42,7 @@ def pade_of_principal_root(d, max_degree: int = 4):
             M = total - L
             if M > max_degree:
                 continue
-            z, num, den = _pade_exp(L, M)
-            Nz, Dz = num.subs(z, sp.I * S.Omega), den.subs(z, sp.I * S.Omega)
-            value = sum(c * Nz**k * Dz ** (P.degree() - k) for (k,), c in P.terms())
-            if sp.expand(value) == 0:
+            if frequency.is_pade_root(P, L, M):
                 return (L, M)
     return None
 

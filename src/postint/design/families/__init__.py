@@ -46,7 +46,6 @@ from __future__ import annotations
 
 from postint.design.families.analysis import (  # noqa: F401 - the package's names
     _between,
-    _exact_propagator_series,
     _poly_strings,
     _sign_at,
     _sign_value,
@@ -66,6 +65,25 @@ from postint.design.families.analysis import (  # noqa: F401 - the package's nam
     stability_windows,
     unconditional_set,
     windows_text,
+)
+from postint.design.families.dissipation import (  # noqa: F401 - the package's names
+    CUBIC_INVARIANTS,
+    QUINTIC_INVARIANTS,
+    _cubic_member_from_inv,
+    _d_positive_quintic,
+    _family_invariants,
+    _moments_from_cubic_invariants,
+    _moments_from_quintic_invariants,
+    _proportional,
+    _quintic_member_from_inv,
+    _rho_inf_numeric,
+    closed_characteristic,
+    cubic_dissipation,
+    dissipative_family,
+    moments_of,
+    optimal_family,
+    optimal_invariants,
+    quintic_dissipation,
 )
 from postint.design.families.moments import (  # noqa: F401 - the package's names
     INTERPOLANTS,
@@ -99,30 +117,14 @@ from postint.design.families.output import (  # noqa: F401 - the package's names
     main,
 )
 from postint.design.families.questions import (  # noqa: F401 - the package's names
-    CUBIC_INVARIANTS,
-    QUINTIC_INVARIANTS,
-    _cubic_member_from_inv,
-    _d_positive_quintic,
-    _family_invariants,
     _matrix_strings,
-    _moments_from_cubic_invariants,
-    _moments_from_quintic_invariants,
-    _proportional,
-    _quintic_member_from_inv,
-    _rho_inf_numeric,
+    _top_order_members,
     _windows_of,
-    closed_characteristic,
-    cubic_dissipation,
     cubic_fourth_order,
-    dissipative_family,
-    moments_of,
     named_rules,
-    optimal_family,
-    optimal_invariants,
-    positive_search,
-    quintic_dissipation,
     quintic_sixth_order,
     sampled_member,
     signed_rules,
 )
+from postint.design.families.search import positive_search  # noqa: F401 - the package's names
 from postint.paths import ROOT  # noqa: F401 - as before the split

@@ -10,11 +10,12 @@ from dataclasses import dataclass
 import sympy as sp
 
 from postint.symbolic import symbols as S
+from postint.symbolic.analysis import two_state
 from postint.symbolic.methods.interpolants import CubicHermite, QuinticHermite
 from postint.symbolic.methods.quadrature import Rule
 
-#: ``w = Omega**2``: every undamped stability polynomial is a polynomial in it
-W = sp.Symbol("w", positive=True)
+#: ``w = Omega**2``: every undamped stability polynomial is a polynomial in it (the engine's)
+W = two_state.W
 R = sp.Rational
 
 #: the interpolants studied, by name: (interpolant, highest moment index = degree of u)

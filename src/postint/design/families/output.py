@@ -16,19 +16,17 @@ from postint.design.families.analysis import (
     stability_windows,
     windows_text,
 )
-from postint.design.families.moments import R, rule_moments
-from postint.design.families.orders import top_order_family
-from postint.design.families.questions import (
+from postint.design.families.dissipation import (
     CUBIC_INVARIANTS,
     QUINTIC_INVARIANTS,
     closed_characteristic,
     cubic_dissipation,
-    cubic_fourth_order,
-    named_rules,
-    positive_search,
     quintic_dissipation,
-    quintic_sixth_order,
 )
+from postint.design.families.moments import R, rule_moments
+from postint.design.families.orders import top_order_family
+from postint.design.families.questions import cubic_fourth_order, named_rules, quintic_sixth_order
+from postint.design.families.search import positive_search
 from postint.paths import GENERATED, ROOT  # noqa: F401 - ROOT as before
 
 OUT = GENERATED / "design"

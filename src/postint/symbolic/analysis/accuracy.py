@@ -47,6 +47,7 @@ from postint.symbolic.taylor import Taylor, trig_series
 __all__ = [
     "homogeneous_solution", "particular_solution", "lte_homogeneous", "lte_particular", "recurrence_order",
     "displacement_order", "ORDER_DEFINITION", "order_definition", "order_of_accuracy", "order_conditions",
+    "homogeneous_order_equations", "homogeneous_order_conditions",
     "adr", "rpe", "adr_damped", "rpe_damped", "stability", "reparametrised_stability", "spectral_radius",
     "spectral_radius_infinity", "spectral_radius_sweep", "sweep_stable", "kappa", "MAX_POWER",
 ]
@@ -355,6 +356,19 @@ def _admissible(d: DerivedMethod, sol: dict) -> bool:
     return True
 
 
+def homogeneous_order_equations(d: DerivedMethod, k: int) -> list:
+    """The equations in the parameters for a homogeneous LTE ``O(dt**(k+1))`` (Table 1): every
+    coefficient of ``dt**j``, ``j <= k``, zero for all ``u0, v0, omega``. Empty: order ``k`` holds."""
+    tau = _lte_homogeneous_series(d, k + 2)
+    return [e for t in tau for j in range(k + 1) for e in _monomial_equations(t.expr(j), tuple(d.params))]
+
+
+@per_derivation
+def homogeneous_order_conditions(d: DerivedMethod, max_order: int) -> list:
+    """:func:`order_conditions` of the homogeneous LTE alone (eq. 8, Table 1): the order of ``A``."""
+    return _order_conditions(d, _lte_homogeneous_series(d, max_order + 2), max_order)
+
+
 @per_derivation
 def order_conditions(d: DerivedMethod, max_order: int = 6) -> list:
     """Parameter values for each order of accuracy, from the LTE (the Newmark family).
@@ -370,11 +384,14 @@ def order_conditions(d: DerivedMethod, max_order: int = 6) -> list:
         stops at the first order with no solution.
         Empty for methods without parameters.
     """
-    params = tuple(d.params)
-    if not params:
+    if not d.params:
         return []
-    prec = max_order + 2
-    tau = _order_series(d, prec)
+    return _order_conditions(d, _order_series(d, max_order + 2), max_order)
+
+
+def _order_conditions(d: DerivedMethod, tau: list, max_order: int) -> list:
+    """The solutions order by order of the equations that the coefficients of ``tau`` vanish."""
+    params = tuple(d.params)
     solutions = [{}]
     out = []
     for k in range(0, max_order + 1):

@@ -37,10 +37,30 @@ def _phase2_and_log(d: DerivedMethod, prec: int, damped: bool):
     ``u**2 = (q - p**2)/p**2`` rational: no radical enters the coefficients
     (``sqrt(1 - xi**2)`` would make every ``cancel`` slow).
     """
-    P, Q = ch.principal_pq(d, prec + 3, damped)
+    return _phase2_and_log_of(*ch.principal_pq(d, prec + 3, damped), prec)
+
+
+def _phase2_and_log_of(P: Taylor, Q: Taylor, prec: int) -> tuple:
     phi2 = frequency.phase_squared(P, Q)
     sigma = Q.log() * sp.Rational(1, 2)
     return phi2.truncate(prec + 2), sigma.truncate(prec + 1)
+
+
+def _adr_of(phi2: Taylor, sigma: Taylor) -> Taylor:
+    return -(sigma / phi2.sqrt())  # undamped: xibar = -log|lambda| / Omegabar, Omegabar = phi
+
+
+def _rpe_of(phi2: Taylor, prec: int) -> Taylor:
+    return (Taylor.of(Omega**2, Omega, prec + 2, phi2.K) / phi2).sqrt() - 1
+
+
+def series_of_pq(P: Taylor, Q: Taylor, prec: int) -> tuple:
+    """``(rpe, xibar)`` to ``O(Omega**prec)`` of the roots of ``x**2 - 2 p x + q``, from the series
+    ``P``, ``Q`` of ``p``, ``q`` in ``Omega`` (to ``O(Omega**(prec + 3))``): the undamped series of
+    :func:`rpe` and :func:`adr` for a characteristic polynomial given by its coefficients (a family
+    in closed form)."""
+    phi2, sigma = _phase2_and_log_of(P, Q, prec)
+    return _rpe_of(phi2, prec), _adr_of(phi2, sigma)
 
 
 def _first_term(fn, d: DerivedMethod):
@@ -53,14 +73,13 @@ def _first_term(fn, d: DerivedMethod):
 
 @per_derivation
 def _adr_series(d: DerivedMethod, prec: int) -> Taylor:
-    phi2, sigma = _phase2_and_log(d, prec, damped=False)
-    return -(sigma / phi2.sqrt())  # undamped: xibar = -log|lambda| / Omegabar, Omegabar = phi
+    return _adr_of(*_phase2_and_log(d, prec, damped=False))
 
 
 @per_derivation
 def _rpe_series(d: DerivedMethod, prec: int) -> Taylor:
     phi2, _ = _phase2_and_log(d, prec, damped=False)
-    return (Taylor.of(Omega**2, Omega, prec + 2, phi2.K) / phi2).sqrt() - 1
+    return _rpe_of(phi2, prec)
 
 
 def adr(d: DerivedMethod) -> tuple:

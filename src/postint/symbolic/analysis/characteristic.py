@@ -181,7 +181,17 @@ def char_poly(d, damped: bool = False) -> sp.Poly:
     Raises ``ValueError`` if ``dt`` does not cancel.
     """
     A = d.A if damped else d.A.subs(xi, 0)
-    n = d.n_states
+    return matrix_char_poly(A, generators(d, damped), number_domain(d), d.name)
+
+
+def matrix_char_poly(A: sp.Matrix, gens: tuple, domain=None, name: str = "A") -> sp.Poly:
+    """:func:`char_poly` of a bare matrix: ``det(x I - A)`` cleared of denominators, primitive, in ``gens``
+    (``x`` first; every symbol of ``A`` but ``dt`` among them). ``domain``: ``QQ`` or the number field
+    of ``A``'s irrational constants (``None``: found from ``A``)."""
+    if domain is None:
+        nf = number_field(algebraic_numbers(A))
+        domain = sp.QQ if nf is sp.QQ else nf[0]
+    n = A.shape[0]
     num = _charpoly_numerator(A)
     if num is None:  # entries outside a polynomial domain's fraction field (irrational constants)
         if n == 2:
@@ -189,11 +199,10 @@ def char_poly(d, damped: bool = False) -> sp.Poly:
         else:
             char = (x * sp.eye(n) - A).det(method="berkowitz")
         num, _ = sp.fraction(sp.cancel(sp.together(char)))
-    gens = generators(d, damped)
     extra = sorted(str(sy) for sy in num.free_symbols - set(gens))
     if extra:
-        raise ValueError(f"{d.name}: characteristic polynomial depends on {extra} (dt must cancel)")
-    return primitive(num, gens, number_domain(d))
+        raise ValueError(f"{name}: characteristic polynomial depends on {extra} (dt must cancel)")
+    return primitive(num, gens, domain)
 
 
 def x_coeffs(P: sp.Poly) -> list:

@@ -88,6 +88,21 @@ def resonance_polynomial(d: DerivedMethod) -> sp.Expr:
     return sp.collect(_resonance_poly(d).as_expr(), x)
 
 
+def is_pade_root(P, L: int, M: int) -> bool:
+    """Exact: ``x = P_LM(I Omega)/Q_LM(I Omega)``, the [L/M] Pade approximant of ``exp(I Omega)``
+    (:func:`postint.symbolic.methods.pade.pade_exp`), is a root of the polynomial ``P`` in ``x`` (with
+    coefficients in ``Omega``) for every ``Omega``: the numerator of ``P`` at that ``x`` vanishes identically.
+    """
+    from postint.symbolic.methods.pade import pade_exp
+
+    P = sp.Poly(P, x)
+    p, q = pade_exp(L, M)
+    z = sp.I * Omega
+    num = sp.Add(*[c * z**j for j, c in enumerate(p)])
+    den = sp.Add(*[c * z**j for j, c in enumerate(q)])
+    return sp.expand(sp.Add(*[c * num**k * den ** (P.degree() - k) for (k,), c in P.terms()])) == 0
+
+
 def _principal_coeffs(d: DerivedMethod) -> tuple:
     """``(c2, c1, c0)`` of the exact principal quadratic factor (undamped); ``NotImplementedError`` if none."""
     F = ch.principal_factor(d, False)

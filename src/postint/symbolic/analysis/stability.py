@@ -13,7 +13,7 @@ from __future__ import annotations
 import sympy as sp
 
 from postint.symbolic import symbols as S
-from postint.symbolic.analysis import admissible, circle, family_stability, frequency
+from postint.symbolic.analysis import admissible, circle, family_stability, frequency, two_state
 from postint.symbolic.analysis import characteristic as ch
 from postint.symbolic.analysis.adr_rpe import _char
 from postint.symbolic.analysis.characteristic import per_derivation
@@ -24,12 +24,7 @@ Omega, dt, omega, nu, xi = S.Omega, S.dt, S.omega, S.nu, S.xi
 
 def _w_poly(expr: sp.Expr, params: tuple):
     """``expr`` (even in Omega) as a polynomial in ``w = Omega**2``."""
-    w = sp.Symbol("w", positive=True)
-    e = sp.expand(expr)
-    poly = sp.Poly(e, Omega)
-    if any(m[0] % 2 for m in poly.monoms()):
-        raise ValueError("odd power of Omega in an undamped stability polynomial")
-    return sp.Poly(sp.expand(e.subs(Omega, sp.sqrt(w))), w), w
+    return sp.Poly(two_state.in_w(expr), two_state.W), two_state.W
 
 
 def _interval_points(roots: list) -> list:
@@ -68,13 +63,11 @@ def _jury(d: DerivedMethod) -> list:
     ``[(name, polynomial in Omega)]``, ``c2`` first.
     """
     P = sp.Poly(frequency.resonance_polynomial(d), S.x)
-    c2, c1, c0 = (sp.expand(c) for c in P.all_coeffs())
-    return [
-        ("c2 > 0", c2),
-        ("|det A| <= 1", sp.expand(c2 - c0)),
-        ("P(1) >= 0", sp.expand(c2 + c1 + c0)),
-        ("P(-1) >= 0", sp.expand(c2 - c1 + c0)),
-    ]
+    return list(zip(_JURY_NAMES, two_state.polynomials(*P.all_coeffs())))
+
+
+#: the names of :func:`.two_state.polynomials` in the stability entries
+_JURY_NAMES = ("c2 > 0", "|det A| <= 1", "P(1) >= 0", "P(-1) >= 0")
 
 
 def _factor_jury(d: DerivedMethod) -> list:
@@ -102,12 +95,7 @@ def _factor_jury_of(F: sp.Poly, name: str = "") -> list:
         c0, c1, c2 = cs
         if sp.sympify(c2).subs(Omega, 0).is_number and sp.sympify(c2).subs(Omega, 0) < 0:
             c0, c1, c2 = -c0, -c1, -c2
-        return [
-            ("c2 > 0", c2),
-            ("|det A| <= 1", sp.expand(c2 - c0)),
-            ("P(1) >= 0", sp.expand(c2 + c1 + c0)),
-            ("P(-1) >= 0", sp.expand(c2 - c1 + c0)),
-        ]
+        return list(zip(_JURY_NAMES, two_state.polynomials(c2, c1, c0)))
     raise ValueError(f"{name}: a factor of degree {len(cs) - 1} in x")
 
 
@@ -385,7 +373,7 @@ def stability(d: DerivedMethod) -> dict:
         decided = False
         if jury_route:
             try:
-                ok, limit = _exact_unconditional(d, _jury(d))
+                ok, limit = _exact_unconditional(d)
                 out["method"] = "Schur-Cohn conditions on eqs. (28)-(29), exact"
                 limit = sp.oo if ok else sp.nsimplify(limit)
                 decided = True
@@ -424,27 +412,20 @@ def stability(d: DerivedMethod) -> dict:
     return out
 
 
-def _exact_unconditional(d: DerivedMethod, jury: list) -> tuple:
-    """``(rho <= 1 for all Omega > 0, largest Omega up to which rho <= 1)``, no parameters.
+def _exact_unconditional(d: DerivedMethod) -> tuple:
+    """``(rho <= 1 for all Omega > 0, largest Omega up to which rho <= 1)``, two states, no parameters.
 
-    Exact: the positive real roots of the Schur-Cohn polynomials (in
-    ``w = Omega**2``) split ``w > 0`` into intervals; each is tested at a
-    rational point strictly inside it, from ``w = 0`` outwards. A zero of
-    ``c2`` (an eigenvalue through infinity) and a defective double eigenvalue
-    on the unit circle also end the stable range.
+    Exact: the end of the first stability window in ``w = Omega**2``
+    (:func:`.two_state.windows`: the positive real roots of the Schur-Cohn
+    polynomials split ``w > 0`` into intervals, each tested at a rational point
+    strictly inside it, each root decided exactly; a zero of ``c2``, an
+    eigenvalue through infinity, and a defective double eigenvalue on the unit
+    circle also end the stable range).
     """
-    polys = [_w_poly(g, ())[0] for _, g in jury]
-    c2 = polys[0]
-    defective = [sp.sympify(r) ** 2 for r in _defective_unit_roots(d)]
-    roots = [r for g in polys for r in _positive_roots(g)] + defective
-    bad = set(_positive_roots(c2)) | set(defective)
-    for lo, point in _interval_points(roots):
-        if lo in bad:
-            return False, sp.sqrt(lo)
-        values = [g.eval(point) for g in polys]
-        if values[0] <= 0 or any(v < 0 for v in values[1:]):
-            return False, sp.sqrt(lo)
-    return True, sp.oo
+    P = sp.Poly(frequency.resonance_polynomial(d), S.x)
+    c2, c1, c0 = (two_state.in_w(c) for c in P.all_coeffs())
+    ok, lim = two_state.limit(two_state.windows(c2, c1, c0, d.A.subs(xi, 0)))
+    return ok, sp.oo if ok else sp.sqrt(lim)
 
 
 def _defective_unit_roots(d: DerivedMethod) -> list:
@@ -458,19 +439,10 @@ def _defective_unit_roots(d: DerivedMethod) -> list:
         g = sp.gcd(sp.Poly(val, Omega), sp.Poly(der, Omega))
         if g.degree() <= 0:
             continue
-        # A = x0 I at a root r exactly when r's minimal polynomial divides the numerator of every entry
-        # of A - x0 I (no root of a denominator: A is finite for Omega > 0)
-        numerators = None
+        # A = x0 I at a root r exactly when r**2's minimal polynomial divides the numerator of every
+        # entry of A - x0 I in w = Omega**2 (no root of a denominator: A is finite for Omega > 0)
         for r in g.real_roots():
-            if not r > 0:
-                continue
-            if A0.shape != (2, 2):
-                bad.append(r)
-                continue
-            if numerators is None:
-                numerators = [sp.Poly(sp.fraction(sp.cancel(e))[0], Omega) for e in A0 - x0 * sp.eye(2)]
-            f = sp.minimal_polynomial(r, Omega, polys=True)
-            if any(not n.rem(f).is_zero for n in numerators):
+            if r > 0 and (A0.shape != (2, 2) or not two_state.scalar_at(A0, x0, r**2)):
                 bad.append(r)
     return bad
 
@@ -524,8 +496,7 @@ def spectral_radius_infinity(d: DerivedMethod) -> sp.Expr:
     if c2 == 0:  # an eigenvalue of A grows without bound (explicit: central difference, a family's too)
         return sp.oo
     if not d.params:
-        roots = sp.Poly(c2 * S.x**2 + c1 * S.x + c0, S.x).all_roots()
-        return sp.nsimplify(max((sp.Abs(r) for r in roots), key=lambda v: float(v)))
+        return two_state.radius_at_infinity(*coeffs, Omega)
     disc = sp.expand(c1**2 - 4 * c0 * c2)
     complex_rho = sp.sqrt(sp.factor(c0 / c2))
     real_rho = (sp.Abs(c1) + sp.sqrt(disc)) / (2 * sp.Abs(c2))

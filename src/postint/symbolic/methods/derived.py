@@ -389,3 +389,17 @@ class DerivedMethod:
     def defaults(self) -> dict:
         """``{symbol: default}`` for every parameter."""
         return {p.symbol: p.default for p in self.parameters}
+
+
+def bare_method(A: sp.Matrix, params=(), name: str = "A") -> DerivedMethod:
+    """An amplification matrix alone as a method, for the analyses that read only ``A``.
+
+    The characteristic polynomial, stability and the homogeneous local truncation error depend on
+    ``A`` only; a family given by its ``A`` (the moment families of :mod:`postint.design.families`)
+    reaches them through this. ``params``: the free symbols of ``A`` taken as its parameters
+    (unbounded, default 0); two states ``(u, v)`` or three ``(u, v, a)``; no forcing (``B`` has no
+    columns, no samples).
+    """
+    n = A.shape[0]
+    return DerivedMethod(name=name, states=("u", "v", "a")[:n], parameters=tuple(Param(p, 0) for p in params),
+                         A=sp.Matrix(A), B=sp.zeros(n, 0), samples=())

@@ -58,6 +58,17 @@ from postint.symbolic.methods.step_equations import NEW, OLD, force
 z = sp.Symbol("z")
 
 
+def pade_exp(L: int, M: int) -> tuple:
+    """``(p, q)``: numerator and denominator coefficients (ascending powers of ``z``) of the [L/M]
+    Pade approximant of ``exp(z)``, ``q_0 = p_0 = 1`` (exact):
+    ``p_j = (L + M - j)! L!/((L + M)! j! (L - j)!)``, ``q_j = (-1)**j (L + M - j)! M!/((L + M)! j! (M - j)!)``."""
+    top = factorial(L + M)
+    p = tuple(sp.Rational(factorial(L + M - j) * factorial(L), top * factorial(j) * factorial(L - j)) for j in range(L + 1))
+    q = tuple(sp.Rational((-1) ** j * factorial(L + M - j) * factorial(M), top * factorial(j) * factorial(M - j))
+              for j in range(M + 1))
+    return p, q
+
+
 def pade_coefficients(m: int, w=1) -> tuple:
     """``(p, q)``: numerator and denominator coefficients (in ascending powers of ``z``) of
     ``w [M/M] + (1 - w) [M-1/M]`` as ``TimeIntgCoeff.m`` forms them (exact).
@@ -68,11 +79,10 @@ def pade_coefficients(m: int, w=1) -> tuple:
     """
     w = sp.sympify(w)
 
-    def expansion(L):
-        p = [sp.Integer(factorial(m + L - i)) / (factorial(i) * factorial(L - i)) for i in range(L + 1)]
-        q = [sp.Integer((-1) ** i * factorial(m + L - i) * factorial(m)) / (factorial(i) * factorial(m - i) * factorial(L))
-             for i in range(m + 1)]
-        return p + [sp.Integer(0)] * (m - L), q
+    def expansion(L):  # pade_exp(L, m) times (m + L)!/L!
+        scale = sp.Rational(factorial(m + L), factorial(L))
+        p, q = pade_exp(L, m)
+        return [scale * c for c in p] + [sp.Integer(0)] * (m - L), [scale * c for c in q]
 
     p1, q1 = expansion(m)
     if w == 1:
