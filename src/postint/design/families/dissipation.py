@@ -96,6 +96,23 @@ def dissipative_family(interp: str) -> dict:
             "closed_matches_engine": bool(matches), "order_holds": bool(order_ok), "jury": J, "rpe": rpe, "xib": xib}
 
 
+def _family_entries(F: dict, family: str) -> dict:
+    """The entries of a dissipation answer about its family (:func:`dissipative_family`), as text."""
+    return {
+        "family": family,
+        "order_holds": F["order_holds"],
+        "invariants": {k: sp.sstr(v) for k, v in F["invariants"].items()},
+        "closed_characteristic": dict(zip(("c2", "c1", "c0"), (sp.sstr(c) for c in F["closed"]))),
+        "closed_matches_engine": F["closed_matches_engine"],
+        "jury": {k: sp.sstr(sp.factor(v)) for k, v in F["jury"].items()},
+    }
+
+
+def _series_entries(rpe_lead, adr_lead, order: int) -> dict:
+    """The leading rpe and adr terms of an order-``order`` family as text (``Omega**(order+1)``, ``Omega**order``)."""
+    return {"rpe": f"{sp.sstr(rpe_lead)} * Omega**{order + 1}", "adr": f"{sp.sstr(adr_lead)} * Omega**{order}"}
+
+
 def optimal_family(interp: str):
     """The least-rpe unconditionally stable dissipative member for each rho_inf, in closed form.
 
@@ -184,12 +201,8 @@ def cubic_dissipation() -> dict:
     cs = closed_characteristic("cubic", pade12)
     pade_entry["pade_1_2"] = bool(is_pade_root(*cs, 1, 2))
     return {
-        "family": "cubic Hermite, any D rule and V rule, order 3: m_0..m_2 = 1, 1/2, 1/3, nu_0, nu_1 = 1/2, 1/6; free nu_2, nu_3, m_3",
-        "order_holds": F["order_holds"],
-        "invariants": {k: sp.sstr(v) for k, v in inv.items()},
-        "closed_characteristic": {"c2": sp.sstr(F["closed"][0]), "c1": sp.sstr(F["closed"][1]), "c0": sp.sstr(F["closed"][2])},
-        "closed_matches_engine": F["closed_matches_engine"],
-        "jury": {k: sp.sstr(sp.factor(v)) for k, v in F["jury"].items()},
+        **_family_entries(F, "cubic Hermite, any D rule and V rule, order 3: m_0..m_2 = 1, 1/2, 1/3, nu_0, nu_1 = 1/2, "
+                             "1/6; free nu_2, nu_3, m_3"),
         "stability_conditions": "d >= 0; alpha >= 0 (P(1) = w (alpha w + 12)); P(-1) = 48 + 4 (alpha - 2) w + "
                                 "beta w**2 >= 0: beta >= 0 and (alpha >= 2 or (2 - alpha)**2 <= 12 beta)",
         "real_moments": "beta <= d**2 + (1 - alpha)/3  [d**2 + (1 - alpha)/3 - beta = (12 nu_2 + d - 1)**2]",
@@ -205,8 +218,7 @@ def cubic_dissipation() -> dict:
             "3 - 2x - y <= (1 - x)(3 + x), (1 - y)**2 >= 36 d**2 and |x| <= 1, so "
             "12 beta - (2 - alpha)**2 <= -12 [(1 - x - 2 d)**2 + 2 d**2] < 0 unless d = 0, x = y = 1 (PI3's moments)"
         ),
-        "rpe": sp.sstr(rpe_lead) + " * Omega**4",
-        "adr": sp.sstr(adr_lead) + " * Omega**3",
+        **_series_entries(rpe_lead, adr_lead, 3),
         "rpe_bound": "10 alpha + 15 beta - 3 >= 10 alpha + 5 (2 - alpha)**2/4 - 3 = 2 + 5 alpha + 5 alpha**2/4 "
                      ">= 2 for alpha < 2 (>= 17 for alpha >= 2): rpe >= Omega**4/720 (PI3), equality iff alpha = 0, beta = 1/3",
         "optimality": (
@@ -374,12 +386,8 @@ def quintic_dissipation() -> dict:
     pade_entry["pade_2_3"] = bool(is_pade_root(*closed_characteristic("quintic", pade23), 2, 3))
     pade_entry["moments"] = {k: sp.sstr(v_) for k, v_ in _moments_from_quintic_invariants(pade23).items()}
     return {
-        "family": "quintic Hermite, any D rule and V rule, order 5: m_0..m_4 = 1/(k+1), nu_0..nu_3 = 1/((k+1)(k+2)); free nu_4, nu_5, m_5",
-        "order_holds": F["order_holds"],
-        "invariants": {k: sp.sstr(v_) for k, v_ in inv.items()},
-        "closed_characteristic": {"c2": sp.sstr(F["closed"][0]), "c1": sp.sstr(F["closed"][1]), "c0": sp.sstr(F["closed"][2])},
-        "closed_matches_engine": F["closed_matches_engine"],
-        "jury": {k: sp.sstr(sp.factor(v_)) for k, v_ in F["jury"].items()},
+        **_family_entries(F, "quintic Hermite, any D rule and V rule, order 5: m_0..m_4 = 1/(k+1), nu_0..nu_3 = "
+                             "1/((k+1)(k+2)); free nu_4, nu_5, m_5"),
         "stability_conditions": "d >= 0; P(1)/(5 w) = Y w**2 - 6 X w + 360 >= 0: Y >= 0 and (X <= 0 or X**2 <= "
                                 "40 Y); P(-1) >= 0 (a cubic in w; its leading coefficient gives 5 X + 10 Y <= 11)",
         "real_moments": "Y <= (X - 1)/10 + 6 d**2  [(X - 1)/10 + 6 d**2 - Y = 6 (30 nu_4 - 1 - d)**2]",
@@ -401,8 +409,7 @@ def quintic_dissipation() -> dict:
             "g <= -2 forces v >= 11/4200 and d <= 1/100, so Y <= -1/10 + 360 v d <= -0.088 < 0: P(1) < 0 at large w. "
             "No fifth-order quintic member with a positive D rule is unconditionally stable, dissipative or not"
         ),
-        "rpe": sp.sstr(rpe_lead) + " * Omega**6",
-        "adr": sp.sstr(adr_lead) + " * Omega**5",
+        **_series_entries(rpe_lead, adr_lead, 5),
         "rpe_bound": "27 + 70 Y - 14 X >= 27 + 7 X**2/4 - 14 X >= 6 on 0 < X <= 2 (Y >= X**2/40 and 5 X + 10 Y "
                      "<= 11 give X <= 2); X <= 0: >= 27. So rpe >= Omega**6/100800 (the [3/3] member), equality iff X = 2, Y = 1/10",
         "optimality": (

@@ -63,13 +63,24 @@ def _window_probe(label: str, interp: str, rule_name: str, top: int) -> dict:
     return out
 
 
+def _probes_around(cs, sym, name: str, star: tuple, step, other: tuple) -> dict:
+    """The stable member ``star = (value, label)`` of a one-parameter family as the candidate; the
+    members ``step`` either side of it and ``other`` (a named rule's) as controls."""
+    def probe(value, label, stable):
+        return _probe(f"{name} = {label}", tuple(sp.expand(c.subs(sym, value)) for c in cs), stable, 1 if stable else None)
+
+    (v, label), (o, other_label) = star, other
+    return {"candidates": [probe(v, f"{v} ({label})", True)],
+            "controls": [probe(v + step, f"{v} + {step}", False), probe(v - step, f"{v} - {step}", False),
+                         probe(o, f"{o} ({other_label})", False)]}
+
+
 def claims_data(q1: dict, q2: dict, dc: dict, dq: dict, search: dict) -> list:
     """The claims with their criteria, controls and the numbers a scene checks again (mpmath)."""
     T4, T6 = top_order_family("cubic"), top_order_family("quintic")
     (nu3,), (nu5,) = T4["free"], T6["free"]
     c4 = characteristic(T4["A"])
     c6 = characteristic(T6["A"])
-    at = lambda cs, s, v: tuple(sp.expand(c.subs(s, v)) for c in cs)  # noqa: E731
 
     claims = []
     ok1 = (q1["order_conditions"]["exact_moment_pattern"] and q1["order_conditions"]["max_order"] == 4 and q1["det_is_one"]
@@ -98,10 +109,7 @@ def claims_data(q1: dict, q2: dict, dc: dict, dq: dict, search: dict) -> list:
             f"(1/24 the lower end: D must be Simpson's weights on 0, 1/2). Mixed D = Simpson, V = simpson38: A = PI3's, "
             f"samples {', '.join(q1['mixed_realization']['samples'])}, order {q1['mixed_realization']['order']}."
         ),
-        "candidates": [_probe("nu_3 = 1/24 (PI3)", at(c4, nu3, R(1, 24)), True, 1)],
-        "controls": [_probe("nu_3 = 1/24 + 1/240", at(c4, nu3, R(1, 24) + R(1, 240)), False),
-                     _probe("nu_3 = 1/24 - 1/240", at(c4, nu3, R(1, 24) - R(1, 240)), False),
-                     _probe("nu_3 = 1/20 (Gauss-Lobatto(4), exact integration)", at(c4, nu3, R(1, 20)), False)],
+        **_probes_around(c4, nu3, "nu_3", (R(1, 24), "PI3"), R(1, 240), (R(1, 20), "Gauss-Lobatto(4), exact integration")),
     })
     sr = q2["signed_rules"]
     ok2 = (q2["order_conditions"]["exact_moment_pattern"] and q2["order_conditions"]["max_order"] == 6 and q2["det_is_one"]
@@ -132,10 +140,7 @@ def claims_data(q1: dict, q2: dict, dc: dict, dq: dict, search: dict) -> list:
             f"{', '.join(sr['equispaced(7)']['weights'])}; LTE {sr['equispaced(7)'].get('lte_homogeneous')} (homogeneous), "
             f"{sr['equispaced(7)'].get('lte_particular')} (particular)."
         ),
-        "candidates": [_probe("nu_5 = 1/40 (Pade [3/3])", at(c6, nu5, R(1, 40)), True, 1)],
-        "controls": [_probe("nu_5 = 1/40 + 1/400", at(c6, nu5, R(1, 40) + R(1, 400)), False),
-                     _probe("nu_5 = 1/40 - 1/400", at(c6, nu5, R(1, 40) - R(1, 400)), False),
-                     _probe("nu_5 = 29/1200 (Gauss-Legendre(3))", at(c6, nu5, R(29, 1200)), False)],
+        **_probes_around(c6, nu5, "nu_5", (R(1, 40), "Pade [3/3]"), R(1, 400), (R(29, 1200), "Gauss-Legendre(3)")),
     })
     ok3 = all(dx[key] for dx in (dc, dq) for key in ("order_holds", "closed_matches_engine", "real_identity",
                                                      "same_rule_identity", "infinity_cayley_identity"))

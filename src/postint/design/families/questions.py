@@ -74,6 +74,19 @@ def _windows_of(interp: str, nu, m) -> dict:
             "stability_limit_Omega": None if limit in (None, "oo") else float(sp.sqrt(sp.sympify(limit)))}
 
 
+def _stable_top_member(interp: str) -> tuple:
+    """The top-order family, its one free moment, ``A``, the Schur-Cohn polynomials, the exact
+    unconditionally stable set, its single point (or None) and ``A`` there."""
+    T = top_order_family(interp)
+    (free,) = T["free"]
+    A = T["A"]
+    c2, c1, c0 = characteristic(A)
+    stable = unconditional_set(c2, c1, c0, free, A)
+    point = stable[0]["lo"] if len(stable) == 1 and stable[0]["lo"] == stable[0]["hi"] else None
+    A_star = A.subs(free, sp.sympify(point)).applyfunc(sp.factor) if point else None
+    return T, free, A, jury(c2, c1, c0), stable, point, A_star
+
+
 def _top_order_members(interp: str) -> list:
     """The named rules (one for D and V) whose members have the top order, and exact integration:
     the free moment ``nu_top``, the same rule's ``mu_(top+1) = 1/(top+1) - nu_top``, the windows."""
@@ -111,6 +124,7 @@ def sampled_member(interp: str, rule_d: Rule, rule_v: Rule, name: str) -> dict:
     out["seconds"] = round(time.perf_counter() - t0, 2)
     return out
 
+
 # ---------------------------------------------------------------- question 1: cubic Hermite, fourth order
 
 
@@ -119,14 +133,7 @@ def cubic_fourth_order() -> dict:
     from postint.symbolic.methods import quadrature as Q
     from postint.symbolic.methods.postintegration import Scheme, derive
 
-    T = top_order_family("cubic")
-    (nu3,) = T["free"]
-    A = T["A"]
-    c2, c1, c0 = characteristic(A)
-    J = jury(c2, c1, c0)
-    stable = unconditional_set(c2, c1, c0, nu3, A)
-    point = stable[0]["lo"] if len(stable) == 1 and stable[0]["lo"] == stable[0]["hi"] else None
-    A_star = A.subs(nu3, sp.sympify(point)).applyfunc(sp.factor) if point else None
+    T, nu3, A, J, stable, point, A_star = _stable_top_member("cubic")
     pi3 = derive(Scheme("pi3", CubicHermite(), Q.simpson(), Q.simpson())).A.subs(S.xi, 0)
     equals_pi3 = A_star is not None and all(sp.cancel(A_star[i] - pi3[i]) == 0 for i in range(4))
     cs = characteristic(A_star) if A_star is not None else None
@@ -160,19 +167,13 @@ def cubic_fourth_order() -> dict:
         "members": members,
     }
 
+
 # ---------------------------------------------------------------- question 2: quintic Hermite, sixth order
 
 
 def quintic_sixth_order() -> dict:
     """Every quintic-Hermite member of order 6, which is unconditionally stable, and which rules give it."""
-    T = top_order_family("quintic")
-    (nu5,) = T["free"]
-    A = T["A"]
-    c2, c1, c0 = characteristic(A)
-    J = jury(c2, c1, c0)
-    stable = unconditional_set(c2, c1, c0, nu5, A)
-    point = stable[0]["lo"] if len(stable) == 1 and stable[0]["lo"] == stable[0]["hi"] else None
-    A_star = A.subs(nu5, sp.sympify(point)).applyfunc(sp.factor) if point else None
+    T, nu5, A, J, stable, point, A_star = _stable_top_member("quintic")
     cs = characteristic(A_star)
     # the lead's closed form of the stable member
     O, dt = S.Omega, S.dt
