@@ -3,7 +3,8 @@ derived ``A``: the spectral radius of ``A`` (undamped) as a function of ``Omega`
 ``Omega -> oo``, and whether ``rho(A) <= 1`` for every ``Omega > 0``, from the Schur-Cohn (Jury)
 conditions on the characteristic polynomial of ``A`` (the resonance polynomial of eqs. 28-29).
 For the Newmark family these give the parameter conditions; nothing about ``beta`` and ``gamma``
-is typed in. More states (or irrational constants): the exact unit-circle scan (:mod:`.circle`),
+is typed in. Two states without parameters: the exact windows of :mod:`.two_state` (their first
+end is the stability limit). More states (or irrational constants): the exact unit-circle scan (:mod:`.circle`),
 a one-parameter family's exact stable set (:mod:`.family_stability`), Routh-Hurwitz for several
 parameters and a cubic.
 """
