@@ -4,7 +4,8 @@
 ``A``, ``B`` and ``samples`` (docs/interface.md), computed exactly by
 :mod:`postint.symbolic.analysis.accuracy` (section 4, Tables 1-2: the LTE and the order; stability and
 the spectral radius in :mod:`.stability` (two states: the Schur-Cohn windows and one-parameter stable
-sets of :mod:`.two_state`), adr and rpe in :mod:`.adr_rpe`, both also reached through ``accuracy``) and :mod:`postint.symbolic.analysis.frequency` (eqs. 25-33); ``tex(d, results)`` their LaTeX. Every expression is written
+sets of :mod:`.two_state`), adr and rpe in :mod:`.adr_rpe`, both also reached through ``accuracy``) and
+:mod:`postint.symbolic.analysis.frequency` (eqs. 25-33); ``tex(d, results)`` their LaTeX. Every expression is written
 with :func:`postint.symbolic.records.expr_text` (``sympy.sstr``), deterministic.
 
 Contract keys: ``unconditionally_stable``, ``lte_homogeneous``,
