@@ -438,3 +438,29 @@ def test_defective_unit_roots_are_the_jordan_blocks(name):
                     if max(abs(complex(e.evalf(40))) for e in M) > 1e-25:
                         want.add(float(r))
     assert got == pytest.approx(sorted(want), rel=1e-12)
+
+
+def _rational_two_state():
+    from postint.symbolic.taylor import algebraic_numbers
+
+    return [n for n in _TWO_STATE if not algebraic_numbers(registry_cases.matrix(n, "A").subs(S.xi, 0))]
+
+
+@pytest.mark.parametrize("name", _rational_two_state())
+def test_schur_cohn_windows_agree_with_the_unit_circle_scan(name):
+    """Two exact routes to where a two-state member is stable: the Schur-Cohn windows in Omega**2
+    (``two_state.windows``, which the record's stability limit comes from) and the unit-circle scan
+    (``circle.scan``, resultants of P and its reciprocal). The same limit and the same windows
+    beyond it, ends compared at 30 digits."""
+    from postint.symbolic.analysis import circle, frequency, two_state
+
+    d = _fake(registry_cases.matrix(name, "A"))
+    P = sp.Poly(frequency.resonance_polynomial(d), S.x)
+    wins = two_state.windows(*(two_state.in_w(c) for c in P.all_coeffs()), d.A.subs(S.xi, 0))
+    scan = circle.scan(d)
+    ok, lim = two_state.limit(wins)
+    assert ok == scan["stable"]
+    ends = [(w["lo"], w["hi"]) for w in wins if w["lo"] != 0]
+    got = [float(sp.sqrt(lim))] + [float(sp.sqrt(e)) if e is not None else None for pair in ends for e in pair]
+    want = [float(scan["limit"])] + [None if e == sp.oo else float(e) for pair in scan["windows"] for e in pair]
+    assert got == pytest.approx(want, rel=1e-12), (got, want)

@@ -149,3 +149,37 @@ def test_mixed_members_are_recorded_unconditionally_stable(name):
     for p, q in ((0, 1), (1, 2), (1, 1)):
         assert excess(p, q) <= 1e-30, (p, q)
     assert excess(6, 5) > 1e-3
+
+
+@pytest.mark.parametrize("L,M", [(L, M) for L in range(5) for M in range(5) if L + M])
+def test_pade_exp_is_the_approximant(L, M):
+    p, q = pade.pade_exp(L, M)
+    assert sp.cancel(sum(c * z**i for i, c in enumerate(p)) / sum(c * z**i for i, c in enumerate(q))
+                     - _pade_by_series(L, M)) == 0
+
+
+DIAGONAL = [n for n, d in METHODS.items() if isinstance(d, pade.PadeMethod) and d.weight == 1]
+
+
+@pytest.mark.parametrize("name", DIAGONAL)
+def test_principal_root_of_a_diagonal_member_is_its_pade_approximant(name):
+    """``frequency.is_pade_root`` on the record's resonance polynomial: [M/M] of exp(I Omega) is a root
+    for every Omega; the neighbours [M-1/M] and [M/M+1] are not (controls)."""
+    import dataclasses
+
+    from postint.symbolic.analysis import frequency
+
+    m = METHODS[name].m
+    A = sp.Matrix([[S.parse(e) for e in row] for row in _record(name)["A"]])
+    d = dataclasses.replace(derived("trapezoidal"), A=A)
+    P = frequency.resonance_polynomial(d)
+    assert frequency.is_pade_root(P, m, m)
+    assert not frequency.is_pade_root(P, m - 1, m) and not frequency.is_pade_root(P, m, m + 1)
+
+
+def _record(name):
+    import json
+
+    from postint.paths import DERIVED
+
+    return json.loads((DERIVED / f"{name}.json").read_text())
