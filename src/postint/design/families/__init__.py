@@ -37,6 +37,13 @@ Definitions used throughout (undamped, ``w = Omega**2``):
 * *unconditionally stable*: those hold for every ``w > 0``, with no defective
   double eigenvalue on the unit circle.
 
+Every fact about an ``A`` comes from the exact analysis engine
+(:mod:`postint.symbolic.analysis`, through :mod:`.analysis`); the package adds what is
+about families: the moments (:mod:`.moments`), the order conditions as equations in them
+(:mod:`.orders`), the three questions (:mod:`.questions`: fourth and sixth order;
+:mod:`.dissipation`: algorithmic dissipation), the search over positive rules
+(:mod:`.search`) and the output (:mod:`.output`).
+
 ``python -m postint.design.families`` derives everything and writes
 ``generated/design/families.json`` and ``families.md``; the report scene
 ``design_families`` presents that file.
