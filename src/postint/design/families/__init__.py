@@ -37,6 +37,13 @@ Definitions used throughout (undamped, ``w = Omega**2``):
 * *unconditionally stable*: those hold for every ``w > 0``, with no defective
   double eigenvalue on the unit circle.
 
+Every fact about an ``A`` comes from the exact analysis engine
+(:mod:`postint.symbolic.analysis`, through :mod:`.analysis`); the package adds what is
+about families: the moments (:mod:`.moments`), the order conditions as equations in them
+(:mod:`.orders`), the three questions (:mod:`.questions`: fourth and sixth order;
+:mod:`.dissipation`: algorithmic dissipation), the search over positive rules
+(:mod:`.search`) and the output (:mod:`.output`).
+
 ``python -m postint.design.families`` derives everything and writes
 ``generated/design/families.json`` and ``families.md``; the report scene
 ``design_families`` presents that file.
@@ -46,7 +53,6 @@ from __future__ import annotations
 
 from postint.design.families.analysis import (  # noqa: F401 - the package's names
     _between,
-    _exact_propagator_series,
     _poly_strings,
     _sign_at,
     _sign_value,
@@ -66,6 +72,25 @@ from postint.design.families.analysis import (  # noqa: F401 - the package's nam
     stability_windows,
     unconditional_set,
     windows_text,
+)
+from postint.design.families.dissipation import (  # noqa: F401 - the package's names
+    CUBIC_INVARIANTS,
+    QUINTIC_INVARIANTS,
+    _cubic_member_from_inv,
+    _d_positive_quintic,
+    _family_invariants,
+    _moments_from_cubic_invariants,
+    _moments_from_quintic_invariants,
+    _proportional,
+    _quintic_member_from_inv,
+    _rho_inf_numeric,
+    closed_characteristic,
+    cubic_dissipation,
+    dissipative_family,
+    moments_of,
+    optimal_family,
+    optimal_invariants,
+    quintic_dissipation,
 )
 from postint.design.families.moments import (  # noqa: F401 - the package's names
     INTERPOLANTS,
@@ -99,30 +124,14 @@ from postint.design.families.output import (  # noqa: F401 - the package's names
     main,
 )
 from postint.design.families.questions import (  # noqa: F401 - the package's names
-    CUBIC_INVARIANTS,
-    QUINTIC_INVARIANTS,
-    _cubic_member_from_inv,
-    _d_positive_quintic,
-    _family_invariants,
     _matrix_strings,
-    _moments_from_cubic_invariants,
-    _moments_from_quintic_invariants,
-    _proportional,
-    _quintic_member_from_inv,
-    _rho_inf_numeric,
+    _top_order_members,
     _windows_of,
-    closed_characteristic,
-    cubic_dissipation,
     cubic_fourth_order,
-    dissipative_family,
-    moments_of,
     named_rules,
-    optimal_family,
-    optimal_invariants,
-    positive_search,
-    quintic_dissipation,
     quintic_sixth_order,
     sampled_member,
     signed_rules,
 )
+from postint.design.families.search import positive_search  # noqa: F401 - the package's names
 from postint.paths import ROOT  # noqa: F401 - as before the split
