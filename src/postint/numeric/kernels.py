@@ -47,18 +47,25 @@ def kernel(method):
     return mod
 
 
+def real_array(x, unreadable: str, not_real: str) -> np.ndarray:
+    """``x`` as a float array, or a TypeError: ``unreadable: <numpy's reason>`` when numpy cannot
+    read it, ``not_real, got dtype ...`` when its entries are not real numbers (object, complex,
+    strings). Shapes and finiteness are the caller's to check."""
+    try:
+        a = np.asarray(x)
+    except Exception as exc:  # noqa: BLE001 - numpy raises many kinds for unreadable input
+        raise TypeError(f"{unreadable}: {exc}") from None
+    if a.dtype == object or np.iscomplexobj(a) or not (np.issubdtype(a.dtype, np.number) or a.dtype == bool):
+        raise TypeError(f"{not_real}, got dtype {a.dtype}")
+    return a.astype(float, copy=False)
+
+
 def vector(name: str, x, n: int) -> np.ndarray:
     """``x`` as a float vector of ``n`` finite reals (a scalar is repeated; None: zeros), or a
     TypeError / ValueError naming ``name``."""
     if x is None:
         return np.zeros(n)
-    try:
-        a = np.asarray(x)
-    except Exception as exc:  # noqa: BLE001
-        raise TypeError(f"{name} must be a vector of {n} real numbers: {exc}") from None
-    if a.dtype == object or np.iscomplexobj(a) or not (np.issubdtype(a.dtype, np.number) or a.dtype == bool):
-        raise TypeError(f"{name} must be real numbers, got dtype {a.dtype}")
-    a = a.astype(float)
+    a = real_array(x, f"{name} must be a vector of {n} real numbers", f"{name} must be real numbers")
     if a.ndim == 0:
         a = np.full(n, float(a))
     if a.shape != (n,):

@@ -23,11 +23,9 @@ import scipy.linalg
 # public here: postint.mdof.solve_direct (direct integration with any damping, the methods' matrix
 # forms), mdof.kernel and mdof.available_methods (the kernel loader)
 from postint.numeric.direct import solve_direct
-from postint.numeric.kernels import available_methods, kernel, vector
+from postint.numeric.direct.checks import SYMMETRY_RTOL, _check_step, _is_sparse, _matrix
+from postint.numeric.kernels import available_methods, kernel, real_array, vector
 
-#: relative size of a symmetric matrix's asymmetry that is still rounding
-#: (assembled models are symmetric to a few ulp; anything larger is a wrong model)
-SYMMETRY_RTOL = 1e-10
 #: an eigenvalue of (K, M) below this times n * eps * max|lambda| is zero: the
 #: absolute rounding error of the generalised eigensolver is of that size
 RIGID_FACTOR = 16.0
@@ -61,30 +59,16 @@ class Modes:
 
 
 def _square(name: str, X, n: int | None = None) -> np.ndarray:
-    """A real, finite, symmetric square matrix (symmetrised), or a ValueError naming it."""
-    if X is None:
-        raise TypeError(f"{name} is required (a square matrix)")
-    try:
-        A = np.asarray(X)
-    except Exception as exc:  # noqa: BLE001 - anything numpy cannot read is bad input
-        raise TypeError(f"{name} must be a square matrix of real numbers: {exc}") from None
-    if A.dtype == object or not (np.issubdtype(A.dtype, np.number) or A.dtype == bool):
-        raise TypeError(f"{name} must be a square matrix of real numbers, got dtype {A.dtype}")
-    if np.iscomplexobj(A):
-        raise TypeError(f"{name} must be real, got a complex matrix")
-    A = A.astype(float)
-    if A.ndim != 2 or A.shape[0] != A.shape[1] or A.shape[0] == 0:
-        raise ValueError(f"{name} must be a non-empty square matrix, got shape {A.shape}")
-    if n is not None and A.shape[0] != n:
-        raise ValueError(f"{name} has shape {A.shape}, but M is {n} x {n}")
-    if not np.all(np.isfinite(A)):
-        raise ValueError(f"{name} has non-finite entries (NaN or inf)")
+    """A real, finite, symmetric square matrix as a dense array (symmetrised), or a TypeError /
+    ValueError naming it; the checks are :func:`postint.numeric.direct.checks._matrix`'s."""
+    A = _matrix(name, X, n)
+    if _is_sparse(A):
+        A = A.toarray()
     scale = np.max(np.abs(A))
     asym = np.max(np.abs(A - A.T))
     if asym > SYMMETRY_RTOL * scale:
         raise ValueError(f"{name} must be symmetric (largest |{name} - {name}.T| = {asym:.3g}, max |{name}| = {scale:.3g})")
     return (A + A.T) / 2
-
 
 def _nonnegative_real(name: str, x) -> float:
     if isinstance(x, bool) or not isinstance(x, numbers.Real):
@@ -242,13 +226,8 @@ def _modal_load(load, phi: np.ndarray, n_steps: int, n_samples: int) -> Callable
             return f @ phi
 
         return modal
-    try:
-        r = np.asarray(load)
-    except Exception as exc:  # noqa: BLE001
-        raise TypeError(f"load must be a callable or an array of samples: {exc}") from None
-    if r.dtype == object or np.iscomplexobj(r) or not (np.issubdtype(r.dtype, np.number) or r.dtype == bool):
-        raise TypeError(f"load must be a callable or an array of real samples, got dtype {r.dtype}")
-    r = r.astype(float)
+    r = real_array(load, "load must be a callable or an array of samples",
+                   "load must be a callable or an array of real samples")
     if n == 1 and r.shape == (n_steps, n_samples):
         r = r[..., None]
     if r.shape != (n_steps, n_samples, n):
@@ -258,19 +237,6 @@ def _modal_load(load, phi: np.ndarray, n_steps: int, n_samples: int) -> Callable
     if not np.all(np.isfinite(r)):
         raise ValueError("load samples have non-finite entries (NaN or inf)")
     return r @ phi
-
-
-def _check_step(dt, n_steps) -> tuple[float, int]:
-    if isinstance(dt, bool) or not isinstance(dt, numbers.Real):
-        raise TypeError(f"dt must be a real number, got {type(dt).__name__}")
-    dt = float(dt)
-    if not np.isfinite(dt) or dt <= 0:
-        raise ValueError(f"dt must be finite and > 0, got {dt!r}")
-    if isinstance(n_steps, bool) or not isinstance(n_steps, numbers.Integral):
-        raise TypeError(f"n_steps must be an integer, got {type(n_steps).__name__}")
-    if n_steps < 0:
-        raise ValueError(f"n_steps must be >= 0, got {n_steps}")
-    return dt, int(n_steps)
 
 
 def solve_modal(

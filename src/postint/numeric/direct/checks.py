@@ -17,7 +17,8 @@ from postint.numeric.expressions import evaluate
 from postint.numeric.kernels import kernel
 from postint.numeric.method_facts import admits as _admits
 
-#: relative asymmetry of M still taken as rounding (as postint.numeric.mdof's)
+#: relative asymmetry of a matrix still taken as rounding (assembled models are symmetric to a
+#: few ulp; anything larger is a wrong model); postint.numeric.mdof checks with it too
 SYMMETRY_RTOL = 1e-10
 
 

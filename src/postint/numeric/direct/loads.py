@@ -11,6 +11,7 @@ import numpy as np
 import scipy.sparse
 
 from postint.numeric.direct.checks import _is_sparse
+from postint.numeric.kernels import real_array
 
 #: the callable load is evaluated on at most this many values at a time
 LOAD_CHUNK_VALUES = 4_000_000
@@ -34,12 +35,8 @@ class _Loads:
         elif callable(load):
             self.fn = load
         else:
-            try:
-                r = np.asarray(load)
-            except Exception as exc:  # noqa: BLE001
-                raise TypeError(f"load must be a callable or an array of samples: {exc}") from None
-            if r.dtype == object or np.iscomplexobj(r) or not (np.issubdtype(r.dtype, np.number) or r.dtype == bool):
-                raise TypeError(f"load must be a callable or an array of real samples, got dtype {r.dtype}")
+            r = real_array(load, "load must be a callable or an array of samples",
+                           "load must be a callable or an array of real samples")
             if n == 1 and r.shape == (n_steps, self.S):
                 r = r[..., None]
             if r.shape != (n_steps, self.S, n):

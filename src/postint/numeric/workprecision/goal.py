@@ -68,16 +68,7 @@ def goal_comparison(
     n = _cheapest_steps(problem, mf, target, mod, lo, hi)
 
     # solve_ivp: the cheapest rtol on a fine grid that meets the target
-    best = None
-    for k in range(2 * rtols_per_decade, 13 * rtols_per_decade + 1):
-        rtol = 10.0 ** (-k / rtols_per_decade)
-        run = prepare(problem, mr, rtol)
-        t, u = run.work()
-        e = error_norms(u, problem.exact_at(t))["max"]
-        if e <= target and (best is None or run.counters["nfev"] < best[1]):
-            best = (rtol, run.counters["nfev"], e)
-        if best is not None and run.counters["nfev"] > 2 * best[1]:
-            break  # tighter tolerances only cost more from here on
+    best = _cheapest_rtol(problem, mr, target, rtols_per_decade)
     if best is None:
         raise RuntimeError(f"{reference} does not reach {target:g} down to rtol 1e-13")
     rtol = best[0]

@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from postint.numeric.models import chain
 from postint.presentation.markdown import table
 from postint.report.scene import Result, Scene
 
@@ -40,14 +41,7 @@ def shear_building(n: int, f1: float):
     ``omega_j = 2 sqrt(k) sin((2j - 1) pi / (2 (2n + 1)))`` for a cantilevered chain of n equal storeys.
     """
     k = (TWO_PI * f1 / (2.0 * math.sin(math.pi / (2 * (2 * n + 1))))) ** 2
-    K = np.zeros((n, n))
-    for i in range(n):  # storey i joins floor i to floor i - 1 (the ground for i = 0)
-        K[i, i] += k
-        if i > 0:
-            K[i - 1, i - 1] += k
-            K[i - 1, i] -= k
-            K[i, i - 1] -= k
-    return np.eye(n), K
+    return chain(np.full(n, k), np.ones(n))  # storey i joins floor i to floor i - 1 (the ground for i = 0)
 
 
 def shown(ctx) -> tuple[list, list, dict]:
@@ -186,7 +180,7 @@ SCENES = [
         order=200,
         sources=("postint.advise.advice", "postint.advise.cost", "postint.advise.figure", "postint.advise.inputs",
                  "postint.advise.response", "postint.advise.search", "postint.advise.simulate",
-                 "postint.numeric.mdof", "postint.numeric.method_facts"),
+                 "postint.numeric.mdof", "postint.numeric.method_facts", "postint.numeric.models"),
         machine_dependent=True,
     ),
 ]
