@@ -28,6 +28,18 @@ def spectral_radius(A) -> np.ndarray:
     return np.max(np.abs(np.linalg.eigvals(np.asarray(A, dtype=float))), axis=-1)
 
 
+def kernel_spectral_radius(kern, Omega, **params) -> np.ndarray:
+    """``rho(A(Omega))`` of a kernel's undamped amplification matrix (``dt = 1``) at each ``Omega``.
+
+    Parameters
+    ----------
+    kern : a kernel module (``postint_kernels.<method>``).
+    Omega : array_like, ``omega dt`` (dimensionless).
+    **params : the method's parameters.
+    """
+    return spectral_radius(kern.amplification(np.asarray(Omega, dtype=float), 1.0, **params))
+
+
 def jury_stable(A) -> np.ndarray:
     """Stability of ``y -> A y`` (all eigenvalues in the closed unit disk), per matrix of a stack.
 

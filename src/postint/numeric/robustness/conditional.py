@@ -23,6 +23,7 @@ import math
 import numpy as np
 
 from postint.numeric import exact, mdof, method_facts
+from postint.numeric.amplification import kernel_spectral_radius
 from postint.numeric.robustness.common import check_count, kernel, name
 from postint.numeric.robustness.structures import decades_model
 from postint.numeric.workprecision.methods import load_evaluations
@@ -31,12 +32,6 @@ from postint.numeric.workprecision.methods import load_evaluations
 BLOCK = 100_000
 #: where the kernel's spectral radius is swept when the record gives no limit at the parameters
 SWEEP = (1e-4, 1e8, 241)
-
-
-def spectral_radius(kern, Omega, **params) -> np.ndarray:
-    """max |eigenvalue| of the kernel's undamped A at each ``Omega`` (``dt = 1``)."""
-    A = np.asarray(kern.amplification(np.asarray(Omega, dtype=float), 1.0, **params))
-    return np.max(np.abs(np.linalg.eigvals(A)), axis=-1)
 
 
 def stability_limit(kern, method: str | None = None, params: dict | None = None) -> float:
@@ -56,7 +51,7 @@ def stability_limit(kern, method: str | None = None, params: dict | None = None)
     lo, hi, n = SWEEP
     grid = np.geomspace(lo, hi, n)
     # 1e-12: entries rounded to about an ulp; a radius of exactly 1 comes out within that
-    bad = spectral_radius(kern, grid, **params) > 1 + 1e-12
+    bad = kernel_spectral_radius(kern, grid, **params) > 1 + 1e-12
     if not bad.any():
         return math.inf
     k = int(np.argmax(bad))
@@ -65,7 +60,7 @@ def stability_limit(kern, method: str | None = None, params: dict | None = None)
     a, b = float(grid[k - 1]), float(grid[k])
     while b - a > 1e-12 * b:
         c = 0.5 * (a + b)
-        a, b = (c, b) if spectral_radius(kern, c, **params) <= 1 + 1e-12 else (a, c)
+        a, b = (c, b) if kernel_spectral_radius(kern, c, **params) <= 1 + 1e-12 else (a, c)
     return a
 
 

@@ -26,6 +26,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from postint.numeric.amplification import kernel_spectral_radius
 from postint.presentation.markdown import table
 from postint.report.claims import claim
 from postint.report.scene import Result, Scene
@@ -50,12 +51,6 @@ def members(p) -> list[tuple[str, str, dict, float | None]]:
     out += [(f"WBZ α={a:.4g}", "wbz", {"alpha": a}, (1 + a) / (1 - a)) for a in p["wbz"]]
     out += [("trapezoidal", "trapezoidal", {}, 1.0), ("PI3", "pi3", {}, None)]
     return out
-
-
-def spectral_radius(kernel, Omega, params) -> np.ndarray:
-    """max |eigenvalue| of the undamped A at each Omega."""
-    A = np.asarray(kernel.amplification(np.asarray(Omega, dtype=float), 1.0, **params))
-    return np.max(np.abs(np.linalg.eigvals(A)), axis=-1)
 
 
 def peak(kernel, Omega: float, params) -> tuple[float, float]:
@@ -94,7 +89,7 @@ def run_radius(ctx):
     for i, (lab, m, par, rho_inf) in enumerate(members(p)):
         ctx.progress(i, len(members(p)), lab)
         k = ctx.kernel(m)
-        r = spectral_radius(k, Om, par)
+        r = kernel_spectral_radius(k, Om, **par)
         # generalized-alpha as wide pale bands, the others thin and dashed on top: curves that coincide
         # (rho_inf = 1 with the trapezoidal rule and PI3, rho_inf = 0.5 with HHT alpha = -1/3) stay visible
         if m == "generalized_alpha":
@@ -102,7 +97,7 @@ def run_radius(ctx):
         else:
             ax.semilogx(Om, r, label=lab, color=f"C{i}", linewidth=1.5, linestyle=("--" if m in BESIDE else "-."),
                         zorder=3)
-        rb = spectral_radius(k, big, par)
+        rb = kernel_spectral_radius(k, big, **par)
         if rho_inf is None or rho_inf == 1.0:
             rows.append([lab, "1" if rho_inf else "-", f"{rb[-1]:.15f}", "-", "-"])
             limits[lab] = {"rho_inf": rho_inf, "radius_at_max": float(rb[-1])}
@@ -114,7 +109,7 @@ def run_radius(ctx):
         rows.append([lab, f"{rho_inf:.6g}", f"{rb[-1]:.12f}", f"{d[-1]:.3g}", f"{q:.3f}"])
     cd = ctx.kernel("central_difference")
     Oc = Om[Om <= 2.0]
-    ax.semilogx(Oc, spectral_radius(cd, Oc, {}), color="k", linestyle=":", label="central difference (Ω ≤ 2)")
+    ax.semilogx(Oc, kernel_spectral_radius(cd, Oc), color="k", linestyle=":", label="central difference (Ω ≤ 2)")
     ctx.progress(1, 1, "done")
     ax.set_xlabel("Ω = ωΔt (-)")
     ax.set_ylabel("spectral radius of A (-)")
@@ -218,7 +213,7 @@ def run_peak(ctx):
         k = ctx.kernel(m)
         # principal roots on the unit circle: the pole of H_u is on the real eps axis (infinite peak);
         # the kernel refuses eps = resonance_eps there, and the ratio grows as 1/|eps - eps_res| next to it
-        rad = spectral_radius(k, Om, par)
+        rad = kernel_spectral_radius(k, Om, **par)
         on_circle = bool(np.all(np.abs(rad - 1.0) <= 1e-12))
         circle[lab] = float(np.max(np.abs(rad - 1.0)))
         if on_circle:
@@ -445,7 +440,7 @@ def run_stable_sets(ctx):
     step = p["step"]
 
     def max_rho(family, value):
-        return float(np.max(spectral_radius(ga, Om, as_generalized_alpha(family, value))))
+        return float(np.max(kernel_spectral_radius(ga, Om, **as_generalized_alpha(family, value))))
 
     fams = {"hht": record("hht"), "wbz": record("wbz")}
     sets = {
@@ -505,22 +500,25 @@ def run_stable_sets(ctx):
     return Result(data=data, tables={"Where the families are unconditionally stable": md + note}, claims=claims)
 
 
+#: the run-side modules the scenes compute with
+SOURCES = ("postint.numeric.amplification",)
+
 COMMON = {"rhos": list(RHOS), "hht": [-0.1, -1.0 / 3.0], "wbz": [-0.1]}
 
 SCENES = [
     Scene("dissipative_radius", "Dissipative methods: spectral radius and rho_inf", METHODS,
           {**COMMON, "Omega_range": [1e-2, 1e4], "n": 241, "fit_range": [1e3, 1e7], "limit_tol": 1e-3},
-          ("radius", "rate"), run_radius, order=80),
+          ("radius", "rate"), run_radius, order=80, sources=SOURCES),
     Scene("dissipative_peak", "Dissipative methods: the height of the spurious peak", METHODS,
           {**COMMON, "hht": [], "wbz": [], "Omega_range": [1e-3, 3.0], "n": 29, "ylim": [1.0, 1e8],
            "fit_below": 0.1, "removed_tol": 0.1, "keep_below": 1.0, "Omega_over_2pi": 0.2,
            "scaling_range": [1e-2, 1e-1], "scaling_tol": 0.02},
-          ("peak_height",), run_peak, order=81, needs_sympy=True),
+          ("peak_height",), run_peak, order=81, needs_sympy=True, sources=SOURCES),
     Scene("dissipative_cost", "Dissipative methods: the cost in accuracy at eps = 0.9", METHODS,
           {**COMMON, "nu": 1.0, "eps": 0.9, "steps_per_period": 20, "periods": 20, "cost_tol": 0.01},
-          ("max_error",), run_cost, order=82),
+          ("max_error",), run_cost, order=82, sources=SOURCES),
     Scene("dissipative_stability", "Dissipative methods: where the families are unconditionally stable", METHODS,
           {"Omega_range": [1e-3, 1e4], "n": 701, "step": 0.01, "inside_tol": 1e-9, "outside_min": 1e-4,
            "control_end": -1.0 / 3.0},
-          ("ends",), run_stable_sets, order=83),
+          ("ends",), run_stable_sets, order=83, sources=SOURCES),
 ]

@@ -25,11 +25,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from postint.numeric.amplification import kernel_spectral_radius
 from postint.presentation.markdown import table
 from postint.report.claims import claim
 from postint.report.scene import Result, Scene
 
-from .dissipative import chung_hulbert, peak, spectral_radius, strictly_inside
+from .dissipative import chung_hulbert, peak, strictly_inside
 
 #: the orders M of the diagonal members beyond PI3 ([2/2]), and of the mixed members
 HIGH_M, MIXED_M = (3, 4, 5), (2, 3, 4)
@@ -205,11 +206,11 @@ def run(ctx) -> Result:
     for i, (lab, m, par, _) in enumerate(peak_mem):
         ctx.progress(i, len(peak_mem), f"peak {lab}")
         k = ctx.kernel(m)
-        radius[lab] = float(np.max(spectral_radius(k, Om, par)))
+        radius[lab] = float(np.max(kernel_spectral_radius(k, Om, **par)))
         heights[lab] = [peak(k, float(O), par)[1] for O in Om]
     diag_radius = {}
     for lab, m in (("PI3", "pi3"), *((f"Padé [{m}/{m}]", f"pade_{m}{m}") for m in HIGH_M)):
-        r = spectral_radius(ctx.kernel(m), Om, {})
+        r = kernel_spectral_radius(ctx.kernel(m), Om)
         diag_radius[lab] = float(np.max(np.abs(r - 1.0)))
     fig2, cx = plots.figure(figsize=(7.0, 4.4))
     for i, (lab, m, _, _) in enumerate(peak_mem):
@@ -302,5 +303,6 @@ SCENES = [
         run=run,
         order=85,
         needs_sympy=True,
+        sources=("postint.numeric.amplification",),
     ),
 ]
