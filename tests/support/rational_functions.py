@@ -56,13 +56,16 @@ def _primitive(alg: list) -> tuple:
     return {c: as_poly(c) for c in alg}, minimal
 
 
-def equal(a, b) -> bool:
-    """``a == b`` exactly, for rational functions of symbols over the algebraic numbers."""
+def equal(a, b, primitive: tuple | None = None) -> bool:
+    """``a == b`` exactly, for rational functions of symbols over the algebraic numbers.
+
+    ``primitive``: ``_primitive`` of a set of constants that holds all of ``a``'s and ``b``'s (a
+    matrix's, found once: a primitive element costs a PSLQ per constant)."""
     a, b = sp.sympify(a), sp.sympify(b)
     alg = constants(a, b)
     minimal = None
     if alg:
-        subs, minimal = _primitive(alg)
+        subs, minimal = primitive if primitive is not None else _primitive(alg)
         a, b = a.xreplace(subs), b.xreplace(subs)
         assert not constants(a, b), f"irrational constants left after writing them in theta: {constants(a, b)}"
     F = field(a, b, first=(THETA,) if alg else ())
@@ -78,4 +81,8 @@ def equal(a, b) -> bool:
 
 
 def matrices_equal(A: sp.MatrixBase, B: sp.MatrixBase) -> bool:
-    return A.shape == B.shape and all(equal(A[i, j], B[i, j]) for i in range(A.shape[0]) for j in range(A.shape[1]))
+    if A.shape != B.shape:
+        return False
+    alg = constants(A, B)
+    primitive = _primitive(alg) if alg else None
+    return all(equal(A[i, j], B[i, j], primitive) for i in range(A.shape[0]) for j in range(A.shape[1]))

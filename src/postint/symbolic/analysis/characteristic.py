@@ -24,6 +24,9 @@ from __future__ import annotations
 import functools
 
 import sympy as sp
+from sympy.polys.densearith import dup_div, dup_mul, dup_rem, dup_sub
+from sympy.polys.densebasic import dup_strip
+from sympy.polys.euclidtools import dup_gcdex
 
 from postint.symbolic import symbols as S
 from postint.symbolic.root_modulus import MaxAbsRoot
@@ -281,67 +284,6 @@ def principal_pq_exact(d, damped: bool):
 # --- the principal quadratic factor as power series (Hensel lifting) ---------------------
 
 
-def _pnorm(a: list) -> list:
-    while a and a[-1] == 0:
-        a = a[:-1]
-    return a
-
-
-def _padd(a: list, b: list, K) -> list:
-    n = max(len(a), len(b))
-    return _pnorm([(a[i] if i < len(a) else K.zero) + (b[i] if i < len(b) else K.zero) for i in range(n)])
-
-
-def _pscale(a: list, c) -> list:
-    return _pnorm([c * ai for ai in a])
-
-
-def _psub(a: list, b: list, K) -> list:
-    return _padd(a, _pscale(b, -1), K)
-
-
-def _pmul(a: list, b: list, K) -> list:
-    if not a or not b:
-        return []
-    out = [K.zero] * (len(a) + len(b) - 1)
-    for i, ai in enumerate(a):
-        if ai == 0:
-            continue
-        for j, bj in enumerate(b):
-            if bj != 0:
-                out[i + j] += ai * bj
-    return _pnorm(out)
-
-
-def _pdivmod(a: list, b: list, K) -> tuple:
-    a, b = _pnorm(list(a)), _pnorm(list(b))
-    if not b:
-        raise ZeroDivisionError("polynomial division by zero")
-    inv = 1 / b[-1]
-    q = [K.zero] * max(len(a) - len(b) + 1, 0)
-    while len(a) >= len(b) and a:
-        c = a[-1] * inv
-        k = len(a) - len(b)
-        q[k] = c
-        a = _psub(a, [K.zero] * k + _pscale(b, c), K)
-    return _pnorm(q), a
-
-
-def _pgcdex(a: list, b: list, K) -> tuple:
-    """``(s, t)`` with ``s a + t b = 1`` for coprime ``a``, ``b`` (extended Euclid over ``K``)."""
-    r0, r1 = _pnorm(list(a)), _pnorm(list(b))
-    s0, s1, t0, t1 = [K.one], [], [], [K.one]
-    while r1:
-        q, r = _pdivmod(r0, r1, K)
-        r0, r1 = r1, r
-        s0, s1 = s1, _psub(s0, _pmul(q, s1, K), K)
-        t0, t1 = t1, _psub(t0, _pmul(q, t1, K), K)
-    if len(r0) != 1:
-        raise ValueError("Hensel lifting: (x - 1)**2 and the cofactor at Omega = 0 are not coprime")
-    inv = 1 / r0[0]
-    return _pscale(s0, inv), _pscale(t0, inv)
-
-
 @per_derivation
 def hensel(d, prec: int, damped: bool = False) -> tuple:
     """``(Q, S)``: ``P/lc_x(P) = Q S`` as power series in ``Omega`` to ``O(Omega**prec)``.
@@ -359,28 +301,32 @@ def hensel(d, prec: int, damped: bool = False) -> tuple:
     n = len(cs) - 1
     inv = cs[n].inverse()
     m = [c * inv for c in cs]  # monic in x
-    M = [[m[j].coeff(k) for j in range(n + 1)] for k in range(prec)]  # M[k]: the Omega**k part, a polynomial in x
+    # M[k]: the Omega**k part, a polynomial in x (SymPy's dense form: coefficients descending)
+    M = [[m[j].coeff(k) for j in range(n, -1, -1)] for k in range(prec)]
+    D = K.to_domain() if hasattr(K, "to_domain") else K  # the domain SymPy's dense arithmetic takes
     Q0 = [K.one, K.from_expr(-2), K.one]
-    S0, rem = _pdivmod(M[0], Q0, K)
+    S0, rem = dup_div(dup_strip(M[0]), Q0, D)
     if rem:
         raise ValueError(f"{d.name}: P(x, 0) is not divisible by (x - 1)**2 (no principal double root 1)")
     if sum(S0, K.zero) == 0:
         raise ValueError(f"{d.name}: x = 1 is more than a double root of P(x, 0)")
-    _, t = _pgcdex(Q0, S0, K)
+    _, t, h = dup_gcdex(Q0, S0, D)  # s Q0 + t S0 = h
+    if h != [K.one]:
+        raise ValueError("Hensel lifting: (x - 1)**2 and the cofactor at Omega = 0 are not coprime")
     Qs, Ss = [Q0], [S0]
     for k in range(1, prec):
-        E = _pnorm(list(M[k]))
+        E = dup_strip(M[k])
         for j in range(1, k):
-            E = _psub(E, _pmul(Qs[j], Ss[k - j], K), K)
-        _, Qk = _pdivmod(_pmul(t, E, K), Q0, K)
-        Sk, r = _pdivmod(_psub(E, _pmul(S0, Qk, K), K), Q0, K)
+            E = dup_sub(E, dup_mul(Qs[j], Ss[k - j], D), D)
+        Qk = dup_rem(dup_mul(t, E, D), Q0, D)
+        Sk, r = dup_div(dup_sub(E, dup_mul(S0, Qk, D), D), Q0, D)
         if r:
             raise ValueError(f"{d.name}: Hensel lifting failed at Omega**{k}")
         Qs.append(Qk)
         Ss.append(Sk)
 
-    def series(polys, j):
-        return Taylor(Omega, 0, tuple(p[j] if j < len(p) else K.zero for p in polys), K)
+    def series(polys, j):  # the x**j coefficient of each (dense, descending) polynomial
+        return Taylor(Omega, 0, tuple(p[len(p) - 1 - j] if j < len(p) else K.zero for p in polys), K)
 
     Q = [series(Qs, j) for j in range(3)]
     S = [series(Ss, j) for j in range(n - 1)]

@@ -28,6 +28,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.polys.matrices import DomainMatrix
 
 from postint.symbolic import symbols as S
 from postint.symbolic.matrix_form.field import _is_zero, _simp
@@ -138,7 +139,15 @@ class MatrixForm:
         L = sp.Matrix(m, m, lambda i, j: val(self.rows[i].lhs.get(self.unknowns[j], _zero_triple())))
         R = sp.Matrix(m, len(self.knowns), lambda i, j: val(self.rows[i].rhs.get(self.knowns[j], _zero_triple())))
         D = sp.Matrix(m, len(self.samples), lambda i, j: self.rows[i].load[j])
-        X = L.LUsolve(R.row_join(D))
+        # L is usually polynomial in omega, xi, dt (and rational in the parameters), while the
+        # loads carry the rules' irrational nodes: L**-1 = adj / det, fraction-free over that
+        # domain, keeps every entry one fraction (an LU solve of expressions nests one per pivot)
+        Ld = DomainMatrix.from_Matrix(L)
+        if Ld.domain.is_EX:
+            X = L.LUsolve(R.row_join(D))
+        else:
+            adj, det = Ld.inv_den()
+            X = adj.to_Matrix() * R.row_join(D) / Ld.domain.to_sympy(det)
         n = len(self.states)
         A = sp.Matrix(n, n, lambda i, j: X[i, j] * h ** (self.scale[self.knowns[j]] - self.scale[self.unknowns[i]]))
         B = sp.Matrix(n, len(self.samples), lambda i, j: X[i, len(self.knowns) + j] * h ** (2 - self.scale[self.unknowns[i]]))
