@@ -16,6 +16,7 @@ from derived_schemes import derived, zero
 from postint.symbolic import analysis
 from postint.symbolic import symbols as S
 from postint.symbolic.analysis import accuracy, frequency
+from postint.symbolic.analysis.stability import stability
 from postint.symbolic.methods.interpolants import CubicHermite, LinearLagrange, QuinticHermite
 from postint.symbolic.methods.postintegration import INTERPOLATED, Scheme, derive
 from postint.symbolic.methods.quadrature import gauss_legendre, gauss_lobatto, one_point, simpson
@@ -243,10 +244,11 @@ def test_irrational_newmark_member_equals_the_family():
 
 
 def test_irrational_member_stability_limit():
-    r = record("cubic_one_node")
-    assert r["unconditionally_stable"] is False and r["stability_method"].startswith("exact")
-    lim = float(S.parse(r["stability_limit"]))
+    # the stability analysis alone (the record's other fields are tested on the members above)
     d = member("cubic_one_node")
+    r = stability(d)
+    assert r["unconditionally_stable"] is False and r["method"].startswith("exact")
+    lim = float(r["stability_limit"])
     A = d.A.subs(xi, 0).subs(dt, 1)
     with mpmath.workdps(30):
         def rho(O):

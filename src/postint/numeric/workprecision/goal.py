@@ -14,9 +14,18 @@ from postint.numeric.workprecision.problems import Problem
 from postint.numeric.workprecision.results import BASELINE
 
 
-def _cheapest_steps(problem: Problem, method: Method, target: float, mod, lo: int, hi: int) -> int:
-    """The least n_steps in (lo, hi] whose max error is <= target, by bisection (err(hi) <= target < err(lo))."""
-    while hi - lo > 1:
+def _cheapest_steps(problem: Problem, method: Method, target: float, mod, max_steps: int) -> int | None:
+    """The least n_steps whose max error is <= target: doubling from ``problem.n_steps(4)``, then
+    bisection between the last two; None if ``max_steps`` steps do not reach it."""
+    lo, hi = 0, max(1, problem.n_steps(4))
+    while True:
+        t, u = prepare(problem, method, hi, mod).work()
+        if error_norms(u, problem.exact_at(t))["max"] <= target:
+            break
+        lo, hi = hi, 2 * hi
+        if hi > max_steps:
+            return None
+    while hi - lo > 1:  # err(hi) <= target < err(lo)
         mid = (lo + hi) // 2
         t, u = prepare(problem, method, mid, mod).work()
         if error_norms(u, problem.exact_at(t))["max"] <= target:
@@ -57,15 +66,9 @@ def goal_comparison(
     mod = kernel_for(mf, kernels)
 
     # kernel: double until the target is met, then bisect
-    lo, hi = 0, max(1, problem.n_steps(4))
-    while True:
-        t, u = prepare(problem, mf, hi, mod).work()
-        if error_norms(u, problem.exact_at(t))["max"] <= target:
-            break
-        lo, hi = hi, 2 * hi
-        if hi > 2**26:
-            raise RuntimeError(f"{fast} does not reach {target:g} within 2**26 steps")
-    n = _cheapest_steps(problem, mf, target, mod, lo, hi)
+    n = _cheapest_steps(problem, mf, target, mod, 2**26)
+    if n is None:
+        raise RuntimeError(f"{fast} does not reach {target:g} within 2**26 steps")
 
     # solve_ivp: the cheapest rtol on a fine grid that meets the target
     best = _cheapest_rtol(problem, mr, target, rtols_per_decade)
@@ -167,18 +170,10 @@ def fastest_against(
     runs, info = {}, {}
     for name, m in candidates.items():
         mod = kernel_for(m)
-        lo, hi = 0, max(1, problem.n_steps(4))
-        while True:
-            t, u = prepare(problem, m, hi, mod).work()
-            if error_norms(u, problem.exact_at(t))["max"] <= target:
-                break
-            lo, hi = hi, 2 * hi
-            if hi > max_steps:
-                break
-        if hi > max_steps:
+        n = _cheapest_steps(problem, m, target, mod, max_steps)
+        if n is None:
             info[name] = {"kind": KERNEL, "reached": False, "max_steps": max_steps}
             continue
-        n = _cheapest_steps(problem, m, target, mod, lo, hi)
         runs[name] = prepare(problem, m, n, mod)
         info[name] = {"kind": KERNEL, "setting": n}
     for ref in references:
