@@ -205,7 +205,8 @@ def test_one_sample_member_analyses():
 def test_lobatto_5_member_analyses():
     r = record("quintic_lobatto5")
     assert r["order"] == 6 and r["rpe"]["power"] == 6
-    assert r["stability_method"].startswith("exact")
+    # decided exactly (the Schur-Cohn windows, or the exact scan), not by the numeric sweep
+    assert "exact" in r["stability_method"] and "sweep" not in r["stability_method"]
     d = member("quintic_lobatto5")
     lim = float(S.parse(r["stability_limit"]))
     for lo, _hi in r["stability_windows"]:
