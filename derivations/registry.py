@@ -14,9 +14,8 @@ module per kind, each a dict ``DEFINITIONS``; :data:`LISTED` names every method 
 - ``derivations/opensees.py``: OpenSees' integrators as OpenSees applies them (step equations).
 
 A method's record and kernel come from its definition alone (its fingerprint is the derive
-key), so moving a definition between these modules re-derives nothing.
-
-kernel module (``postint_kernels.<name>``) and its tests.
+key), so moving a definition between these modules re-derives nothing. Each registered method gets
+its derived record, its kernel module (``postint_kernels.<name>``) and its tests.
 
 Parametrisations:
 

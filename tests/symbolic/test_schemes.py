@@ -153,12 +153,12 @@ def local_error_powers(d, N=9, xi=0):
     y0 = sp.Matrix([u.subs(t, 0), sp.diff(u, t).subs(t, 0)])
     r = sp.Matrix([f.subs(t, ci * S.dt) for ci in d.samples])
     y1 = sp.Matrix([u.subs(t, S.dt), sp.diff(u, t).subs(t, S.dt)])
-    err = d.A.subs(sub) * y0 + d.B.subs(sub) * r - y1
-    powers = []
-    for e in err:
-        series = sp.series(e, S.dt, 0, N - 1).removeO()
-        powers.append(next((k for k in range(N - 1) if sp.simplify(series.coeff(S.dt, k)) != 0), None))
-    return powers
+    # the series of each entry of A and B (small rational functions) in dt, then the products
+    # with the polynomials y0 and r: y0 and r have no negative powers of dt, so the error's terms
+    # below dt**(N - 1) are exact (a series of the whole error redoes each entry's per c_k)
+    series = lambda e: sp.series(e.subs(sub), S.dt, 0, N + 2).removeO()  # noqa: E731
+    err = (d.A.applyfunc(series) * y0 + d.B.applyfunc(series) * r - y1).applyfunc(sp.expand)
+    return [next((k for k in range(N - 1) if sp.simplify(e.coeff(S.dt, k)) != 0), None) for e in err]
 
 
 def test_quintic_hermite_takes_the_end_accelerations_from_the_equation_of_motion():
