@@ -25,6 +25,7 @@ import mpmath
 import numpy as np
 import pytest
 import sympy as sp
+from recursion import recursion
 from test_kernels_accuracy import check_against_mpmath
 
 from postint import codegen
@@ -182,28 +183,6 @@ def test_shapes(pkg):
 # ---------------------------------------------------------------- integrate
 
 
-def recursion3(A, B, r, y0):
-    """y_{n+1} = A y_n + B r_n in Python floats, in the order the kernels document."""
-    a, b = np.asarray(A, dtype=float), np.asarray(B, dtype=float)
-    N, S_ = b.shape
-    y = [float(x) for x in y0]
-    us, vs = [y[0]], [y[1]]
-    for rn in np.asarray(r, dtype=float).tolist():
-        lk = [b[k, 0] * rn[0] for k in range(N)]
-        for j in range(1, S_):
-            lk = [lk[k] + b[k, j] * rn[j] for k in range(N)]
-        yn = []
-        for k in range(N):
-            s = a[k, 0] * y[0] + a[k, 1] * y[1]
-            for c in range(2, N):
-                s = s + a[k, c] * y[c]
-            yn.append(s + lk[k])
-        y = yn
-        us.append(y[0])
-        vs.append(y[1])
-    return np.array(us), np.array(vs)
-
-
 def test_three_state_integrate_is_the_documented_recursion(pkg):
     """a_0 = f(0) - 2 xi omega v0 - omega**2 u0 (the sample at 0), then eq. (10), bit for bit."""
     k = pkg.newmark3
@@ -215,7 +194,7 @@ def test_three_state_integrate_is_the_documented_recursion(pkg):
     A = k.amplification(w * dt, dt, xi=xi, **params)
     B = k.load_matrix(w * dt, dt, xi=xi, **params)
     a0 = (F[0, 0] - ((2.0 * xi) * w) * v0) - (w * w) * u0
-    ur, vr = recursion3(A, B, F, (u0, v0, a0))
+    ur, vr = recursion(A, B, F, (u0, v0, a0))
     assert np.array_equal(u, ur) and np.array_equal(v, vr)
     assert np.array_equal(t, np.arange(n + 1) * dt)
 

@@ -54,6 +54,15 @@ def _with_parents(module: str) -> set[str]:
     return {".".join(parts[:i]) for i in range(1, len(parts) + 1)}
 
 
+def _absolute(package: str, module: str | None, level: int) -> str:
+    """The absolute name of ``from <level dots><module> import ...`` in ``package``."""
+    if not level:
+        return module or ""
+    base = package.split(".")
+    base = base[: len(base) - (level - 1)] if level > 1 else base
+    return ".".join(base + ([module] if module else []))
+
+
 def imports(name: str, source: str, is_package: bool = False) -> tuple[set[str], set[str]]:
     """The modules ``name`` imports: ``(at import time, inside functions)``.
 
@@ -67,11 +76,7 @@ def imports(name: str, source: str, is_package: bool = False) -> tuple[set[str],
     lazy: set[str] = set()
 
     def resolve(module: str | None, level: int) -> str:
-        if not level:
-            return module or ""
-        base = package.split(".")
-        base = base[: len(base) - (level - 1)] if level > 1 else base
-        return ".".join(base + ([module] if module else []))
+        return _absolute(package, module, level)
 
     def visit(node, in_function: bool) -> None:
         found: list[str] = []
@@ -266,11 +271,7 @@ def module_imports(name: str, source: str, sources: dict[str, str], is_package: 
     package = name if is_package else name.rpartition(".")[0]
 
     def resolve(module: str | None, level: int) -> str:
-        if not level:
-            return module or ""
-        base = package.split(".")
-        base = base[: len(base) - (level - 1)] if level > 1 else base
-        return ".".join(base + ([module] if module else []))
+        return _absolute(package, module, level)
 
     def known(module: str) -> str | None:
         while module and module not in sources:

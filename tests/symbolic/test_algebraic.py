@@ -202,6 +202,16 @@ def test_one_sample_member_analyses():
     assert abs(ru - 1) < 1e-3  # second order: O(Omega**2) = 1e-4
 
 
+def _limit_is_sharp(d, lim: float) -> bool:
+    """``rho(A) <= 1`` just below ``lim`` and ``> 1`` just above it (undamped, 30 digits)."""
+    A = d.A.subs(xi, 0).subs(dt, 1)
+    with mpmath.workdps(30):
+        def rho(O):
+            M = mpmath.matrix([[sp.lambdify(Om, A[i, j], "mpmath")(mpmath.mpf(O)) for j in range(2)] for i in range(2)])
+            return max(abs(e) for e in mpmath.eig(M, left=False, right=False))
+        return rho(lim * 0.999) <= 1 + mpmath.mpf("1e-25") and rho(lim * 1.001) > 1
+
+
 def test_lobatto_5_member_analyses():
     r = record("quintic_lobatto5")
     assert r["order"] == 6 and r["rpe"]["power"] == 6
@@ -211,12 +221,7 @@ def test_lobatto_5_member_analyses():
     lim = float(S.parse(r["stability_limit"]))
     for lo, _hi in r["stability_windows"]:
         assert float(S.parse(lo)) > lim
-    A = d.A.subs(xi, 0).subs(dt, 1)
-    with mpmath.workdps(30):
-        def rho(O):
-            M = mpmath.matrix([[sp.lambdify(Om, A[i, j], "mpmath")(mpmath.mpf(O)) for j in range(2)] for i in range(2)])
-            return max(abs(e) for e in mpmath.eig(M, left=False, right=False))
-        assert rho(lim * 0.999) <= 1 + mpmath.mpf("1e-25") and rho(lim * 1.001) > 1  # 30 digits
+    assert _limit_is_sharp(d, lim)
 
 
 # --- an irrational amplification matrix -----------------------------------------------------------
@@ -250,9 +255,4 @@ def test_irrational_member_stability_limit():
     r = stability(d)
     assert r["unconditionally_stable"] is False and r["method"].startswith("exact")
     lim = float(r["stability_limit"])
-    A = d.A.subs(xi, 0).subs(dt, 1)
-    with mpmath.workdps(30):
-        def rho(O):
-            M = mpmath.matrix([[sp.lambdify(Om, A[i, j], "mpmath")(mpmath.mpf(O)) for j in range(2)] for i in range(2)])
-            return max(abs(e) for e in mpmath.eig(M, left=False, right=False))
-        assert rho(lim * 0.999) <= 1 + mpmath.mpf("1e-25") and rho(lim * 1.001) > 1  # 30 digits
+    assert _limit_is_sharp(d, lim)
