@@ -210,16 +210,23 @@ def consistency(d: DerivedMethod) -> None:
         entries = [(y[j], d.A[i, j].subs(sub)) for j in range(d.n_states)]
         entries += [(F, d.B[i, l].subs(sub)) for l in range(d.B.shape[1])]
         entries.append((-y[i], sp.Integer(1)))
-        upto = 2 if i in rates else 1
-        series = _series_of(entries, x, upto)  # of y1[i] - y[i]
-        for k in sorted(set(series) | ({1} if i in rates else set())):
-            c = series.get(k, 0) - (rates[i] if k == 1 and i in rates else 0)
-            if k < upto and not _zero(c):
-                if k < 1:
-                    what = f"a consistent state's {d.states[i]} is not reproduced as dt -> 0 (dt**{k} term)"
-                else:
-                    what = f"d{d.states[i]}/dt does not tend to the equation of motion's as dt -> 0"
-                raise DerivationCheckError(f"{d.name}: {what}: {sp.factor(c)}")
+        rate = rates.get(i)
+        upto = 1 if rate is None else 2
+        _check_advance(d, d.states[i], _series_of(entries, x, upto), rate, upto)  # of y1[i] - y[i]
+
+
+def _check_advance(d: DerivedMethod, q: str, series: dict, rate, upto: int, what: str = "") -> None:
+    """The series ``{k: coefficient of dt**k}`` of ``y_1[q] - y[q]`` from a consistent state is
+    ``rate dt + O(dt**2)`` (``upto = 2``), or ``O(dt)`` (``upto = 1``, ``rate`` None), or a
+    DerivationCheckError naming the state and the first term that is not."""
+    for k in sorted(set(series) | ({1} if rate is not None else set())):
+        c = series.get(k, 0) - (rate if k == 1 and rate is not None else 0)
+        if k < upto and not _zero(c):
+            if k < 1:
+                why = f"a consistent state's {q} is not reproduced as dt -> 0 (dt**{k} term)"
+            else:
+                why = f"d{q}/dt does not tend to the equation of motion's as dt -> 0"
+            raise DerivationCheckError(f"{d.name}: {why}{what}: {sp.factor(c)}")
 
 
 def _consistency_history(d: DerivedMethod, A, B, what: str) -> None:
@@ -245,15 +252,7 @@ def _consistency_history(d: DerivedMethod, A, B, what: str) -> None:
             if not _zero(p.get(0, sp.Integer(0)) - 1):
                 rate = None  # slaved to equilibrium: reproduced to O(dt) only
         upto = 1 if rate is None else 2
-        series = _laurent(sp.expand(y1[i] - y[i]), x, upto)
-        for k in sorted(set(series) | ({1} if rate is not None else set())):
-            c = series.get(k, 0) - (rate if k == 1 and rate is not None else 0)
-            if k < upto and not _zero(c):
-                if k < 1:
-                    why = f"a consistent state's {q} is not reproduced as dt -> 0 (dt**{k} term)"
-                else:
-                    why = f"d{q}/dt does not tend to the equation of motion's as dt -> 0"
-                raise DerivationCheckError(f"{d.name}: {why}{what}: {sp.factor(c)}")
+        _check_advance(d, q, _laurent(sp.expand(y1[i] - y[i]), x, upto), rate, upto, what)
 
 
 def newmark_parameters(d: DerivedMethod) -> dict:

@@ -174,8 +174,17 @@ def _from_kappa(c: sp.Expr) -> sp.Expr:
     return sp.factor(sp.expand(sp.sympify(c).subs(kappa, sp.I * nu)))
 
 
-def _lte_leading(series_of, d: DerivedMethod) -> dict:
-    for prec in (4, 7, MAX_POWER + 1):
+def _precisions(start: int = 4) -> tuple:
+    """The series precisions tried for a leading term, from ``start`` up to ``MAX_POWER + 1``.
+
+    A term below the precision is exact at any precision, so starting higher finds the same
+    leading term; it only saves the lower attempts when a bound on its power is known."""
+    start = min(max(start, 4), MAX_POWER + 1)
+    return (start, *(p for p in (7, MAX_POWER + 1) if p > start))
+
+
+def _lte_leading(series_of, d: DerivedMethod, start: int = 4) -> dict:
+    for prec in _precisions(start):
         tau = series_of(d, prec)
         # a history state's row is the shift, exact: its error is the earlier step's
         own = [i for i, q in enumerate(d.states) if not state_label(q)[1]]
@@ -208,7 +217,11 @@ def lte_particular(d: DerivedMethod) -> dict:
     samples. Same layout as :func:`lte_homogeneous`; coefficients in ``omega``
     and ``nu``.
     """
-    return _lte_leading(_lte_particular_series, d)
+    try:  # its power is usually the homogeneous one's or below (the homogeneous series is cheaper)
+        start = min(p for _, p in lte_homogeneous(d).values()) + 1
+    except ValueError:
+        start = 4
+    return _lte_leading(_lte_particular_series, d, start)
 
 
 # --- the order from the characteristic recurrence (any number of states) ---------------
@@ -272,8 +285,8 @@ def _recurrence_series(d: DerivedMethod, prec: int) -> list:
     return [s.shift(-1).truncate(prec) for s in out]
 
 
-def _recurrence_leading(d: DerivedMethod) -> list:
-    for prec in (4, 7, MAX_POWER + 1):
+def _recurrence_leading(d: DerivedMethod, start: int = 4) -> list:
+    for prec in _precisions(start):
         tau = _recurrence_series(d, prec)
         lead = [t.leading() for t in tau]
         if all(p is not None for _, p in lead):
@@ -294,7 +307,9 @@ def displacement_order(d: DerivedMethod) -> int:
     forms of central differences carry ``v_n = (u_n - u_{n-1})/dt``, a first-order velocity at
     ``t_n``, with the displacements of the second-order central difference method.
     """
-    hom_u, _, part_u, _ = _recurrence_leading(d)
+    # two states: at least the one-step order k, so the residual's terms start at dt**(k + 1)
+    start = order_of_accuracy(d) + 2 if d.n_states == 2 else 4
+    hom_u, _, part_u, _ = _recurrence_leading(d, start)
     return min(hom_u[1], part_u[1]) - 1
 
 

@@ -526,8 +526,7 @@ def spectral_radius_sweep(d: DerivedMethod, n: int = 2001, lo: float = 1e-6, hi:
     fq = sp.lambdify(Omega, q, modules="mpmath")
     fdisc = sp.lambdify(Omega, disc, modules="mpmath")
     with mpmath.workdps(dps):
-        a, b = mpmath.log10(mpmath.mpf(lo)), mpmath.log10(mpmath.mpf(hi))
-        Os = [mpmath.mpf(10) ** (a + (b - a) * k / (n - 1)) for k in range(n)]
+        Os = _sweep_grid(lo, hi, n)
         rhos = []
         for O in Os:
             pv, qv = mpmath.mpf(fp(O)), mpmath.mpf(fq(O))
@@ -536,6 +535,14 @@ def spectral_radius_sweep(d: DerivedMethod, n: int = 2001, lo: float = 1e-6, hi:
             small = qv / big if big != 0 else pv - root
             rhos.append(max(abs(big), abs(small)))
     return Os, rhos
+
+
+def _sweep_grid(lo: float, hi: float, n: int) -> list:
+    """``n`` values of ``Omega`` evenly spaced in ``log10`` from ``lo`` to ``hi`` (mpmath, at the working precision)."""
+    import mpmath
+
+    a, b = mpmath.log10(mpmath.mpf(lo)), mpmath.log10(mpmath.mpf(hi))
+    return [mpmath.mpf(10) ** (a + (b - a) * k / (n - 1)) for k in range(n)]
 
 
 def _sweep_roots(d: DerivedMethod, n: int, lo: float, hi: float, dps: int, values=None):
@@ -550,8 +557,7 @@ def _sweep_roots(d: DerivedMethod, n: int, lo: float, hi: float, dps: int, value
     A = d.A.subs(xi, 0).subs(subs).subs(dt, 1)
     fA = sp.lambdify(Omega, A, modules="mpmath")
     with mpmath.workdps(dps):
-        a, b = mpmath.log10(mpmath.mpf(lo)), mpmath.log10(mpmath.mpf(hi))
-        Os = [mpmath.mpf(10) ** (a + (b - a) * k / (n - 1)) for k in range(n)]
+        Os = _sweep_grid(lo, hi, n)
         rhos = []
         for O in Os:
             M = mpmath.matrix(fA(O).tolist() if hasattr(fA(O), "tolist") else fA(O))
