@@ -8,6 +8,7 @@ from __future__ import annotations
 import sympy as sp
 
 from postint.symbolic.methods.derived import exact_zero
+from postint.symbolic.number_fields import AlgebraicElement, coefficient_field
 
 
 def _simp(e) -> sp.Expr:
@@ -31,10 +32,17 @@ class Field:
     """Exact arithmetic in the smallest SymPy domain holding the given numbers and expressions
     (``QQ``, ``QQ<sqrt(3)>``, ``ZZ(beta, gamma)``, the rational functions over an algebraic
     field such as ``QQ<sqrt(5)>(rho_inf)``, else ``EX``): canonical elements, so that a zero
-    test is exact and cheap."""
+    test is exact and cheap.
+
+    Over rational functions with algebraic coefficients the elements are computed as
+    coordinates ``sum f_i theta**i`` with ``f_i`` in ``QQ(symbols)``
+    (:class:`~postint.symbolic.number_fields.NumberFieldExtension`: every gcd over ``QQ``,
+    where SymPy's frac field over ``QQ<theta>`` takes a gcd over the number field per
+    product); ``K`` is then that frac field, used only to read a denominator's factors."""
 
     def __init__(self, exprs):
         exprs = [sp.sympify(e) for e in exprs] + [sp.Integer(1)]
+        self.ext = None  # the coordinate arithmetic over QQ(symbols)(theta), where it is used
         self.K, _ = sp.construct_domain(exprs, field=True, extension=True)
         if getattr(self.K, "is_EX", False):
             # parameters over radicals (a mixed Pade member's rho_inf with its Lobatto nodes):
@@ -50,20 +58,38 @@ class Field:
                     pass  # not rational in the symbols over those radicals: EX stays
                 else:
                     self.K = K
-        self.zero, self.one = self.K.zero, self.K.one
+                    self.ext = coefficient_field(*symbols, constants=radicals)
+        if self.ext is not None:
+            self.zero, self.one = self.ext.zero, self.ext.one
+        else:
+            self.zero, self.one = self.K.zero, self.K.one
         self._denominators = {}
 
     def __call__(self, e):
+        if self.ext is not None:
+            return self.ext.from_expr(sp.sympify(e))
         return self.K.from_sympy(sp.sympify(e))
 
     def sympy(self, x) -> sp.Expr:
+        if isinstance(x, AlgebraicElement):
+            return x.as_expr()
         return self.K.to_sympy(x)
 
     def is_zero(self, x) -> bool:
+        if isinstance(x, AlgebraicElement):
+            return not x
         return self.K.is_zero(x)
+
+    def _ground_denominator(self, x) -> bool:
+        """``x`` is a polynomial in the parameters (its denominator a number)."""
+        if isinstance(x, AlgebraicElement):
+            return all(c.denom.is_ground for c in x.c)
+        return bool(getattr(self.K, "is_FractionField", False)) and x.denom.is_ground
 
     def is_const(self, x) -> bool:
         """Free of the parameters (a number of the domain)."""
+        if isinstance(x, AlgebraicElement):
+            return all(c.numer.is_ground and c.denom.is_ground for c in x.c)
         if getattr(self.K, "is_FractionField", False):
             return x.numer.is_ground and x.denom.is_ground
         if getattr(self.K, "is_EX", False) or getattr(self.K, "is_EXRAW", False):
@@ -71,8 +97,9 @@ class Field:
         return True
 
     def cost(self, x) -> tuple:
-        """Pivot preference: a number first, then the shortest."""
-        return (0 if self.is_const(x) else 1, len(str(x)))
+        """Pivot preference: a number first, then the shortest (the choice changes the work,
+        never the reduced echelon form, which is unique)."""
+        return (0 if self.is_const(x) else 1, len(str(x.c if isinstance(x, AlgebraicElement) else x)))
 
     def rref(self, rows: list, ncols: int) -> tuple:
         """Reduced row echelon form: ``(rows, pivot columns)``, numbers preferred as pivots."""
@@ -121,17 +148,19 @@ class Field:
             return w
         den = self.one
         for x in w:
-            if not self.is_zero(x) and not x.denom.is_ground:
-                d = self.K.from_sympy(sp.factor(self.sympy(x)).as_numer_denom()[1])
-                den = den * d / self.K.from_sympy(sp.gcd(self.sympy(den), self.sympy(d)))
+            if not self.is_zero(x) and not self._ground_denominator(x):
+                d = self(sp.factor(self.sympy(x)).as_numer_denom()[1])
+                den = den * d / self(sp.gcd(self.sympy(den), self.sympy(d)))
         return [x * den for x in w]
 
     def denominators(self, x) -> dict:
         """The parameter-dependent irreducible factors of ``x``'s denominator, by their text."""
-        if self.is_zero(x) or self.is_const(x):
+        if self.is_zero(x) or self.is_const(x) or self._ground_denominator(x):
             return {}
-        key = str(x)
+        key = str(x.c if isinstance(x, AlgebraicElement) else x)
         if key not in self._denominators:
+            if isinstance(x, AlgebraicElement):
+                x = self.K.from_sympy(x.as_expr())
             if getattr(self.K, "is_FractionField", False):
                 found = {str(f): f.as_expr() for f, _ in x.denom.factor_list()[1] if not f.is_ground}
             else:
