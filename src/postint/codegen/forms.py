@@ -24,11 +24,11 @@ Omega nor a huge dt overflows on its own (see :mod:`.program`).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import reduce
+from functools import lru_cache, reduce
 
 import sympy as sp
 
-from postint.symbolic.number_fields import is_rational_function_domain
+from postint.symbolic.number_fields import algebraic_numbers, coefficient_field, is_rational_function_domain
 
 
 class CodegenError(ValueError):
@@ -91,6 +91,10 @@ def is_zero(expr) -> bool:
     expr = sp.sympify(expr)
     if expr == 0:
         return True
+    if expr.free_symbols:
+        got = _field_zero(expr)
+        if got is not None:
+            return got
     if not any(a.is_number for a in expr.atoms(sp.Pow, sp.CRootOf)):
         K, (elem,) = sp.construct_domain([expr], field=True)
         if is_rational_function_domain(K):
@@ -103,6 +107,45 @@ def is_zero(expr) -> bool:
     coeffs = sp.Poly(num, *syms).coeffs() if syms else [num]
     z = sp.Dummy("z")
     return all(c == 0 or (not c.is_Rational and sp.minimal_polynomial(c, z) == z) for c in coeffs)
+
+
+@lru_cache(maxsize=8192)
+def _in_field(K, e: sp.Expr):
+    """``e`` evaluated in the field ``K`` from its parts (sums, products, integer powers), so that
+    no product is expanded as an expression tree (memoised: an entry and its parts recur in the
+    checks of its form and of its program)."""
+    if e.is_number or e.is_Symbol:
+        return K.from_expr(e)
+    if isinstance(e, sp.Add):
+        out = K.zero
+        for a in e.args:
+            out = out + _in_field(K, a)
+        return out
+    if isinstance(e, sp.Mul):
+        out = K.one
+        for a in e.args:
+            out = out * _in_field(K, a)
+        return out
+    if isinstance(e, sp.Pow) and e.exp.is_Integer:
+        b = _in_field(K, e.base)
+        out = b ** abs(int(e.exp))
+        return out if e.exp >= 0 else 1 / out
+    raise ValueError(f"not a rational function: {e}")
+
+
+def _field_zero(expr: sp.Expr) -> bool | None:
+    """The zero test of a rational function with algebraic coefficients in the field of its symbols
+    over the number field of its constants (every gcd over ``QQ``), or None where that field does not
+    hold it. Only for square roots of rationals: the number field of nested radicals (Lobatto(6)'s
+    nodes) costs more to build than the test it would save."""
+    if any(a.base.is_number and not a.exp.is_Integer and not (a.base.is_Rational and a.exp.is_Rational and a.exp.q == 2)
+           for a in expr.atoms(sp.Pow)) or expr.has(sp.CRootOf):
+        return None
+    try:
+        K = coefficient_field(*expr.free_symbols, constants=algebraic_numbers(expr))
+        return not _in_field(K, expr)
+    except (ValueError, ZeroDivisionError, NotImplementedError, sp.CoercionFailed, sp.PolynomialError):
+        return None
 
 
 def _numbers(c, gens: tuple) -> list:
