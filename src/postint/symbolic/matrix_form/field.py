@@ -64,11 +64,44 @@ class Field:
         else:
             self.zero, self.one = self.K.zero, self.K.one
         self._denominators = {}
+        self._numbers = {}
 
     def __call__(self, e):
+        e = sp.sympify(e)
         if self.ext is not None:
-            return self.ext.from_expr(sp.sympify(e))
-        return self.K.from_sympy(sp.sympify(e))
+            return self.ext.from_expr(e)
+        if e.is_number and getattr(self.K, "is_Algebraic", False):
+            return self._number(e)
+        return self.K.from_sympy(e)
+
+    def _number(self, e):
+        """A number of the algebraic field ``K``, from its parts (sums, products, integer powers;
+        each radical converted once, memoised): SymPy's conversion of a whole number finds its
+        minimal polynomial and the field isomorphism anew. Elements of ``K`` are its unique
+        coordinates, so the result is the whole number's."""
+        hit = self._numbers.get(e)
+        if hit is not None:
+            return hit
+        K = self.K
+        out = None
+        try:
+            if isinstance(e, sp.Add):
+                out = K.zero
+                for a in e.args:
+                    out = out + self._number(a)
+            elif isinstance(e, sp.Mul):
+                out = K.one
+                for a in e.args:
+                    out = out * self._number(a)
+            elif isinstance(e, sp.Pow) and e.exp.is_Integer:
+                b = self._number(e.base)
+                out = b ** int(e.exp) if e.exp >= 0 else K.one / b ** int(-e.exp)
+        except (sp.CoercionFailed, ValueError, NotImplementedError, ZeroDivisionError):
+            out = None  # a part outside K (a product in it, its factors not): the whole number
+        if out is None:
+            out = K.from_sympy(e)
+        self._numbers[e] = out
+        return out
 
     def sympy(self, x) -> sp.Expr:
         if isinstance(x, AlgebraicElement):
