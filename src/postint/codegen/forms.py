@@ -28,7 +28,7 @@ from functools import lru_cache, reduce
 
 import sympy as sp
 
-from postint.symbolic.number_fields import algebraic_numbers, coefficient_field, is_rational_function_domain
+from postint.symbolic.number_fields import algebraic_numbers, by_parts, coefficient_field, is_rational_function_domain
 
 
 class CodegenError(ValueError):
@@ -116,21 +116,10 @@ def _in_field(K, e: sp.Expr):
     checks of its form and of its program)."""
     if e.is_number or e.is_Symbol:
         return K.from_expr(e)
-    if isinstance(e, sp.Add):
-        out = K.zero
-        for a in e.args:
-            out = out + _in_field(K, a)
-        return out
-    if isinstance(e, sp.Mul):
-        out = K.one
-        for a in e.args:
-            out = out * _in_field(K, a)
-        return out
-    if isinstance(e, sp.Pow) and e.exp.is_Integer:
-        b = _in_field(K, e.base)
-        out = b ** abs(int(e.exp))
-        return out if e.exp >= 0 else 1 / out
-    raise ValueError(f"not a rational function: {e}")
+    out = by_parts(e, lambda a: _in_field(K, a), K.zero, K.one)
+    if out is None:
+        raise ValueError(f"not a rational function: {e}")
+    return out
 
 
 def _field_zero(expr: sp.Expr) -> bool | None:

@@ -27,6 +27,26 @@ from sympy.polys.matrices import DomainMatrix
 from sympy.polys.polyerrors import CoercionFailed
 
 
+def by_parts(e: sp.Expr, part, zero, one):
+    """``e`` evaluated in a field from its parts: the sum, product or integer power of ``part(a)``
+    over its arguments ``a`` (``zero``, ``one``: the field's), so that no product of expression trees
+    is expanded; None where ``e`` is not a sum, product or integer power."""
+    if isinstance(e, sp.Add):
+        out = zero
+        for a in e.args:
+            out = out + part(a)
+        return out
+    if isinstance(e, sp.Mul):
+        out = one
+        for a in e.args:
+            out = out * part(a)
+        return out
+    if isinstance(e, sp.Pow) and e.exp.is_Integer:
+        base = part(e.base)
+        return base ** int(e.exp) if e.exp >= 0 else one / base ** int(-e.exp)
+    return None
+
+
 def is_rational_function_domain(K) -> bool:
     """``K`` (a SymPy domain) is ``ZZ``, ``QQ``, or polynomials or rational functions over them in
     symbols only: ``sqrt(3)`` taken as a generator does not count (its relations would be lost)."""
@@ -265,17 +285,7 @@ class NumberFieldExtension:
             out = self.number(c) * self.number(rest)
         else:
             try:
-                if isinstance(e, sp.Add):
-                    out = alg.zero
-                    for a in e.args:
-                        out = out + self.number(a)
-                elif isinstance(e, sp.Mul):
-                    out = alg.one
-                    for a in e.args:
-                        out = out * self.number(a)
-                elif isinstance(e, sp.Pow) and e.exp.is_Integer:
-                    base = self.number(e.base)
-                    out = base ** int(e.exp) if e.exp >= 0 else alg.one / base ** int(-e.exp)
+                out = by_parts(e, self.number, alg.zero, alg.one)
             except (CoercionFailed, ValueError, NotImplementedError):
                 out = None
             if out is None:

@@ -8,7 +8,7 @@ from __future__ import annotations
 import sympy as sp
 
 from postint.symbolic.methods.derived import exact_zero
-from postint.symbolic.number_fields import AlgebraicElement, coefficient_field
+from postint.symbolic.number_fields import AlgebraicElement, by_parts, coefficient_field
 
 
 def _simp(e) -> sp.Expr:
@@ -85,17 +85,7 @@ class Field:
         K = self.K
         out = None
         try:
-            if isinstance(e, sp.Add):
-                out = K.zero
-                for a in e.args:
-                    out = out + self._number(a)
-            elif isinstance(e, sp.Mul):
-                out = K.one
-                for a in e.args:
-                    out = out * self._number(a)
-            elif isinstance(e, sp.Pow) and e.exp.is_Integer:
-                b = self._number(e.base)
-                out = b ** int(e.exp) if e.exp >= 0 else K.one / b ** int(-e.exp)
+            out = by_parts(e, self._number, K.zero, K.one)
         except (sp.CoercionFailed, ValueError, NotImplementedError, ZeroDivisionError):
             out = None  # a part outside K (a product in it, its factors not): the whole number
         if out is None:
